@@ -1,0 +1,234 @@
+//! The biped's constants (SPEC 2): one struct, in SI units, apart from any per-step state
+//! (MuJoCo's mjModel). Every field has a documented name by which a config file overrides it.
+
+/// Every constant of the biped model. Angles are stored in radians; their config names
+/// say `_deg` and are given in degrees.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BipedModel {
+    pub trunk_mass: f64,          // kg
+    pub trunk_com: f64,           // m above the hip joint
+    pub trunk_inertia: f64,       // kg m^2 about its centre of mass
+    pub thigh_length: f64,        // m
+    pub thigh_mass: f64,          // kg
+    pub thigh_com: f64,           // m below the hip
+    pub thigh_inertia: f64,       // kg m^2
+    pub shank_length: f64,        // m, hip... knee to point foot
+    pub shank_mass: f64,          // kg (foot included)
+    pub shank_com: f64,           // m below the knee
+    pub shank_inertia: f64,       // kg m^2
+    pub hip_stiffness: f64,       // N m / rad
+    pub hip_damping: f64,         // N m s / rad
+    pub knee_stiffness: f64,      // N m / rad
+    pub knee_damping: f64,        // N m s / rad
+    pub stop_stiffness: f64,      // N m / rad
+    pub stop_damping: f64,        // N m s / rad
+    pub hip_min: f64,             // rad
+    pub hip_max: f64,             // rad
+    pub knee_min: f64,            // rad (full flexion)
+    pub knee_max: f64,            // rad (no hyperextension)
+    pub ground_stiffness: f64,    // N / m
+    pub ground_damping: f64,      // N s / m
+    pub friction_stiffness: f64,  // N / m
+    pub friction_damping: f64,    // N s / m
+    pub friction_mu: f64,         // 1
+    pub gravity: f64,             // m / s^2, along -z
+    pub dt: f64,                  // s, physics substep
+    pub network_dt: f64,          // s, one network update
+    pub fall_fraction: f64,       // 1, trial ends when COM z < fall_fraction * h0
+    pub max_speed: f64,           // m/s or rad/s, any velocity above it = exploded
+    pub hip_motor_min: f64,       // rad, rest angle at the bottom of the motor output range
+    pub hip_motor_max: f64,       // rad, at the top
+    pub knee_motor_min: f64,      // rad
+    pub knee_motor_max: f64,      // rad
+}
+
+impl Default for BipedModel {
+    fn default() -> Self {
+        let deg = std::f64::consts::PI / 180.0;
+        BipedModel {
+            trunk_mass: 48.0,
+            trunk_com: 0.30,
+            trunk_inertia: 3.0,
+            thigh_length: 0.43,
+            thigh_mass: 7.0,
+            thigh_com: 0.19,
+            thigh_inertia: 0.13,
+            shank_length: 0.43,
+            shank_mass: 4.0,
+            shank_com: 0.24,
+            shank_inertia: 0.07,
+            hip_stiffness: 300.0,
+            hip_damping: 20.0,
+            knee_stiffness: 300.0,
+            knee_damping: 20.0,
+            stop_stiffness: 2000.0,
+            stop_damping: 50.0,
+            hip_min: -120.0 * deg,
+            hip_max: 120.0 * deg,
+            knee_min: -100.0 * deg,
+            knee_max: 0.0,
+            ground_stiffness: 2e5,
+            ground_damping: 2e3,
+            friction_stiffness: 1e5,
+            friction_damping: 1e3,
+            friction_mu: 0.8,
+            gravity: 9.81,
+            dt: 0.001,
+            network_dt: 0.025,
+            fall_fraction: 0.5,
+            max_speed: 100.0,
+            hip_motor_min: -94.0 * deg,
+            hip_motor_max: 101.0 * deg,
+            knee_motor_min: 0.0,
+            knee_motor_max: -89.0 * deg,
+        }
+    }
+}
+
+/// How a parameter is written in a config file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Unit {
+    /// Stored as given; must be > 0.
+    Positive,
+    /// Stored as given; must be >= 0.
+    NonNegative,
+    /// Given in degrees, stored in radians; any finite value.
+    Degrees,
+}
+
+/// One documented, overridable constant: config name, unit text, description, accessor.
+pub struct Param {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub kind: Unit,
+    pub doc: &'static str,
+    pub field: fn(&mut BipedModel) -> &mut f64,
+}
+
+macro_rules! params {
+    ($( $name:literal, $field:ident, $kind:expr, $unit:literal, $doc:literal; )*) => {
+        /// The table of every model constant, in documentation order.
+        pub const PARAMS: &[Param] = &[ $( Param { name: $name, unit: $unit, kind: $kind, doc: $doc,
+            field: |m: &mut BipedModel| &mut m.$field } ),* ];
+    };
+}
+use Unit::*;
+params! {
+    "trunk_mass", trunk_mass, Positive, "kg", "pelvis, trunk, head and arms (one rigid body)";
+    "trunk_com", trunk_com, NonNegative, "m", "trunk centre of mass above the hip joint";
+    "trunk_inertia", trunk_inertia, Positive, "kg m^2", "trunk inertia about its centre of mass";
+    "thigh_length", thigh_length, Positive, "m", "hip to knee";
+    "thigh_mass", thigh_mass, Positive, "kg", "one thigh";
+    "thigh_com", thigh_com, NonNegative, "m", "thigh centre of mass below the hip";
+    "thigh_inertia", thigh_inertia, Positive, "kg m^2", "thigh inertia about its centre of mass";
+    "shank_length", shank_length, Positive, "m", "knee to point foot";
+    "shank_mass", shank_mass, Positive, "kg", "one shank, foot included";
+    "shank_com", shank_com, NonNegative, "m", "shank centre of mass below the knee";
+    "shank_inertia", shank_inertia, Positive, "kg m^2", "shank inertia about its centre of mass";
+    "hip_stiffness", hip_stiffness, NonNegative, "N m/rad", "hip torsional spring";
+    "hip_damping", hip_damping, NonNegative, "N m s/rad", "hip damper";
+    "knee_stiffness", knee_stiffness, NonNegative, "N m/rad", "knee torsional spring";
+    "knee_damping", knee_damping, NonNegative, "N m s/rad", "knee damper";
+    "stop_stiffness", stop_stiffness, NonNegative, "N m/rad", "joint stop spring (one-sided)";
+    "stop_damping", stop_damping, NonNegative, "N m s/rad", "joint stop damper (pushes only)";
+    "hip_min_deg", hip_min, Degrees, "deg", "hip stop, backwards";
+    "hip_max_deg", hip_max, Degrees, "deg", "hip stop, forwards";
+    "knee_min_deg", knee_min, Degrees, "deg", "knee stop, full flexion";
+    "knee_max_deg", knee_max, Degrees, "deg", "knee stop, no hyperextension";
+    "ground_stiffness", ground_stiffness, NonNegative, "N/m", "normal contact spring k_n";
+    "ground_damping", ground_damping, NonNegative, "N s/m", "normal contact damper c_n";
+    "friction_stiffness", friction_stiffness, Positive, "N/m", "tangential anchor spring k_t";
+    "friction_damping", friction_damping, NonNegative, "N s/m", "tangential damper c_t";
+    "friction_mu", friction_mu, NonNegative, "1", "Coulomb friction coefficient";
+    "gravity", gravity, NonNegative, "m/s^2", "gravitational acceleration along -z";
+    "dt", dt, Positive, "s", "physics substep (network_dt must be a whole number of them)";
+    "network_dt", network_dt, Positive, "s", "time between network updates";
+    "fall_fraction", fall_fraction, NonNegative, "1", "trial ends when COM height < this x h0";
+    "max_speed", max_speed, Positive, "m/s, rad/s", "any speed above it ends the trial as exploded";
+    "hip_motor_min_deg", hip_motor_min, Degrees, "deg", "hip rest angle at the lowest motor output";
+    "hip_motor_max_deg", hip_motor_max, Degrees, "deg", "hip rest angle at the highest motor output";
+    "knee_motor_min_deg", knee_motor_min, Degrees, "deg", "knee rest angle at the lowest motor output";
+    "knee_motor_max_deg", knee_motor_max, Degrees, "deg", "knee rest angle at the highest motor output";
+}
+
+impl BipedModel {
+    /// Override one constant by its documented name. The value is in the unit of the table.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), String> {
+        let p = PARAMS
+            .iter()
+            .find(|p| p.name == name)
+            .ok_or_else(|| format!("unknown model constant `{name}` (see docs/model.md for the list)"))?;
+        if !value.is_finite() {
+            return Err(format!("model constant `{name}` must be finite, got {value}"));
+        }
+        let stored = match p.kind {
+            Positive if value <= 0.0 => {
+                return Err(format!("model constant `{name}` must be > 0, got {value}"))
+            }
+            NonNegative if value < 0.0 => {
+                return Err(format!("model constant `{name}` must be >= 0, got {value}"))
+            }
+            Degrees => value.to_radians(),
+            _ => value,
+        };
+        *(p.field)(self) = stored;
+        Ok(())
+    }
+
+    /// Value of a constant by name, in the unit of the table.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        let mut m = self.clone();
+        let p = PARAMS.iter().find(|p| p.name == name)?;
+        let v = *(p.field)(&mut m);
+        Some(if p.kind == Degrees { v.to_degrees() } else { v })
+    }
+
+    /// Checks that relate several constants.
+    pub fn validate(&self) -> Result<(), String> {
+        let n = self.network_dt / self.dt;
+        if (n - n.round()).abs() > 1e-6 || n.round() < 1.0 {
+            return Err(format!(
+                "network_dt ({}) must be a whole number of physics steps dt ({})",
+                self.network_dt, self.dt
+            ));
+        }
+        if self.hip_min >= self.hip_max || self.knee_min >= self.knee_max {
+            return Err("joint stops: hip_min_deg < hip_max_deg and knee_min_deg < knee_max_deg are required".into());
+        }
+        if self.thigh_com > self.thigh_length || self.shank_com > self.shank_length {
+            return Err("thigh_com / shank_com must lie within the segment's length".into());
+        }
+        Ok(())
+    }
+
+    /// Physics substeps per network step (25 at the defaults).
+    pub fn substeps(&self) -> usize {
+        (self.network_dt / self.dt).round() as usize
+    }
+
+    pub fn total_mass(&self) -> f64 {
+        self.trunk_mass + 2.0 * (self.thigh_mass + self.shank_mass)
+    }
+
+    /// Static compression of each foot's contact spring when standing (half the weight each).
+    pub fn static_compression(&self) -> f64 {
+        if self.ground_stiffness > 0.0 {
+            0.5 * self.total_mass() * self.gravity / self.ground_stiffness
+        } else {
+            0.0
+        }
+    }
+
+    /// Hip height of the standing state (SPEC 2): straight legs, feet at static compression.
+    pub fn standing_hip_height(&self) -> f64 {
+        self.thigh_length + self.shank_length - self.static_compression()
+    }
+
+    /// h0: height of the whole body's centre of mass in the standing state.
+    pub fn standing_com_height(&self) -> f64 {
+        let z = self.standing_hip_height();
+        let legs = self.thigh_mass * (z - self.thigh_com)
+            + self.shank_mass * (z - self.thigh_length - self.shank_com);
+        (self.trunk_mass * (z + self.trunk_com) + 2.0 * legs) / self.total_mass()
+    }
+}

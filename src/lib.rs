@@ -1,0 +1,15 @@
+//! gaswalk: evolves GasNets, CTRNNs and plastic networks to make a planar biped walk,
+//! reproducing McHale & Husbands (see SPEC.md and docs/model.md).
+//!
+//! Modules, one concept each:
+//! - [`simulate`]: the biped alone under a schedule of rest angles;
+//! - [`config`], [`files`], [`error`]: input parsing, atomic writes, errors with exit codes;
+//! - [`cli`]: raw arguments into one validated plan per command.
+
+pub mod cli;
+pub mod config;
+pub mod error;
+pub mod files;
+pub mod simulate;
+
+pub use gaswalk_kernels as kernels;
