@@ -9,7 +9,11 @@
 pub mod cli;
 pub mod config;
 pub mod error;
+pub mod evaluate;
 pub mod files;
+pub mod genome;
+pub mod phenotype;
+pub mod rng;
 pub mod simulate;
 
 pub use gaswalk_kernels as kernels;

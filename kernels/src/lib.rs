@@ -5,7 +5,9 @@
 pub mod biped;
 pub mod lane;
 pub mod math;
+pub mod nets;
 pub mod soa;
+pub mod trial;
 
 pub use lane::{Lane, Widest};
 pub use math::SinCos;

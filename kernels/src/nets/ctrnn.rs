@@ -1,0 +1,30 @@
+//! CTRNN, types 1R and 2R (SPEC 6.1-6.2): Euler step of eq. 2 with T = 1,
+//! y_i <- y_i + (1/tau_i)(-y_i + sum_j w_ji sigma(y_j + theta_j) + I_i).
+
+use super::layout::Layout;
+use super::MAX_NODES;
+use crate::lane::Lane;
+use crate::math::logistic;
+
+#[inline(always)]
+pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES]) -> [L; 4] {
+    let n = lay.n;
+    // firing rates from the previous state (synchronous update)
+    let mut rate = [L::zero(); MAX_NODES];
+    for j in 0..n {
+        rate[j] = logistic(blk[lay.y + j] + blk[lay.theta + j]);
+    }
+    let mut acc = [L::zero(); MAX_NODES];
+    for j in 0..n {
+        let row = &blk[lay.w + j * n..lay.w + (j + 1) * n];
+        for i in 0..n {
+            acc[i] += row[i] * rate[j];
+        }
+    }
+    for i in 0..n {
+        let y = blk[lay.y + i];
+        blk[lay.y + i] = y + blk[lay.inv_tau + i] * (acc[i] - y + input[i]); // eq. 2
+    }
+    // motor output sigma(y_i + theta_i) in [0, 1]
+    lay.motor_nodes.map(|i| logistic(blk[lay.y + i] + blk[lay.theta + i]))
+}

@@ -1,0 +1,43 @@
+//! CTRNN/PNN hybrid, type 5R (SPEC 6.5, eq. 14): the CTRNN update with adaptive weights
+//! w_ji = sign(w0_ji) 4 m_ji; m adapts by node i's rule with x = sigma(y_j + theta_j) from the
+//! previous state and y = sigma(y_i + theta_i) from the new one.
+
+use super::layout::Layout;
+use super::plasticity::{adapt, delta, Rule};
+use super::MAX_NODES;
+use crate::lane::Lane;
+use crate::math::logistic;
+
+#[inline(always)]
+pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES]) -> [L; 4] {
+    let n = lay.n;
+    let mut rate = [L::zero(); MAX_NODES];
+    for j in 0..n {
+        rate[j] = logistic(blk[lay.y + j] + blk[lay.theta + j]);
+    }
+    let mut acc = [L::zero(); MAX_NODES];
+    for j in 0..n {
+        for i in 0..n {
+            // w[j*n+i] holds sign(w0) * 4, so the product is the current weight exactly
+            let weight = blk[lay.w + j * n + i] * blk[lay.plastic + j * n + i];
+            acc[i] += weight * rate[j];
+        }
+    }
+    let mut post = [L::zero(); MAX_NODES];
+    let mut rules = [Rule::<L>::load(L::zero(), L::zero(), L::zero()); MAX_NODES];
+    for i in 0..n {
+        let y = blk[lay.y + i];
+        let y_new = y + blk[lay.inv_tau + i] * (acc[i] - y + input[i]); // eq. 14
+        blk[lay.y + i] = y_new;
+        post[i] = logistic(y_new + blk[lay.theta + i]);
+        rules[i] = Rule::load(blk[lay.rule_post + i], blk[lay.rule_pre + i], blk[lay.rule_cov + i]);
+    }
+    for j in 0..n {
+        for i in 0..n {
+            let k = lay.plastic + j * n + i;
+            let dm = delta(&rules[i], blk[k], rate[j], post[i]);
+            blk[k] = adapt(blk[k], blk[lay.eta + i], dm);
+        }
+    }
+    lay.motor_nodes.map(|i| post[i])
+}

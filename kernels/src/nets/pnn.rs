@@ -1,0 +1,71 @@
+//! Plastic networks, types 3R (basic) and 4R (gas-modulated) (SPEC 6.3-6.4).
+//! Activation (eq. 11): y_i <- sigma(sum_j s_j w_ji y_j) + I_i; then every weight adapts by
+//! its postsynaptic node's rule (eq. 5), with x = min(1, y_j) from the previous step and
+//! y = min(1, y_i) from the new one. In 4R, plain-Hebb and postsynaptic nodes scale dw by
+//! the local gas ratio (eqs. 12-13).
+
+use super::gas;
+use super::layout::Layout;
+use super::plasticity::{adapt, delta, Rule};
+use super::MAX_NODES;
+use crate::lane::Lane;
+use crate::math::logistic;
+
+#[inline(always)]
+pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES], gas_on: bool) -> [L; 4] {
+    let n = lay.n;
+    let one = L::one();
+    if gas_on {
+        gas::concentrations(lay, blk); // 6.6 step 1: this step's gas
+    }
+    let mut x = [L::zero(); MAX_NODES]; // presynaptic activity, previous step
+    let mut signed = [L::zero(); MAX_NODES]; // s_j y_j
+    for j in 0..n {
+        let y = blk[lay.y + j];
+        x[j] = y.min(one);
+        signed[j] = blk[lay.sign + j] * y;
+    }
+    let mut acc = [L::zero(); MAX_NODES];
+    for j in 0..n {
+        let row = &blk[lay.plastic + j * n..lay.plastic + (j + 1) * n];
+        for i in 0..n {
+            acc[i] += row[i] * signed[j];
+        }
+    }
+    let mut y_new = [L::zero(); MAX_NODES];
+    let mut post = [L::zero(); MAX_NODES]; // min(1, y_i), new
+    let mut rate = [L::zero(); MAX_NODES]; // eta_i times node i's gas factor
+    let mut rules = [Rule::<L>::load(L::zero(), L::zero(), L::zero()); MAX_NODES];
+    for i in 0..n {
+        y_new[i] = logistic(acc[i]) + input[i]; // eq. 11
+        post[i] = y_new[i].min(one);
+        rules[i] = Rule::load(blk[lay.rule_post + i], blk[lay.rule_pre + i], blk[lay.rule_cov + i]);
+        let eta = blk[lay.eta + i];
+        rate[i] = if gas_on {
+            // eqs. 12-13: plain Hebb by c1/(c1+c2), postsynaptic by c2/(c1+c2), 0 if no gas
+            let (c1, c2) = (blk[lay.c1 + i], blk[lay.c2 + i]);
+            let total = c1 + c2;
+            let has_gas = total.gt(L::zero());
+            let plain = L::not(L::or(rules[i].post, L::or(rules[i].pre, rules[i].cov)));
+            let ratio = L::select(rules[i].post, c2 / total, c1 / total);
+            let factor = L::select(L::or(plain, rules[i].post), L::select(has_gas, ratio, L::zero()), one);
+            eta * factor
+        } else {
+            eta
+        };
+    }
+    for j in 0..n {
+        let row = &mut blk[lay.plastic + j * n..lay.plastic + (j + 1) * n];
+        for i in 0..n {
+            let dw = delta(&rules[i], row[i], x[j], post[i]);
+            row[i] = adapt(row[i], rate[i], dw);
+        }
+    }
+    for i in 0..n {
+        blk[lay.y + i] = y_new[i];
+    }
+    if gas_on {
+        gas::update_emission(lay, blk, &y_new); // 6.6 step 4
+    }
+    lay.motor_nodes.map(|i| post[i]) // min(1, y_i) in [0, 1]
+}

@@ -1,0 +1,239 @@
+//! The network types of Table 1, each one description: its node genes (names, kinds,
+//! ranges), sensor layout, cell count and kernel family. Adding a type means adding one
+//! entry to [`all`] (and a kernel in `kernels/src/nets` if its dynamics are new).
+
+use super::gene::{GeneSpec, Kind};
+use gaswalk_kernels::nets::{Family, Sensor, MAX_NODES};
+use std::f64::consts::TAU;
+use std::sync::OnceLock;
+
+/// Sensor layout of SPEC 3.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SensorLayout {
+    R,
+    I,
+}
+
+impl SensorLayout {
+    /// Which foot feeds each node (1-based node numbers in the comments, as in the paper).
+    pub fn sensors(self) -> [Sensor; MAX_NODES] {
+        let mut s = [Sensor::None; MAX_NODES];
+        let (right, left): (&[usize], &[usize]) = match self {
+            SensorLayout::R => (&[2, 6, 10, 14], &[3, 7, 11, 15]),
+            SensorLayout::I => (&[8, 9, 10], &[11, 12, 13, 14]),
+        };
+        for &i in right {
+            s[i - 1] = Sensor::Right;
+        }
+        for &i in left {
+            s[i - 1] = Sensor::Left;
+        }
+        s
+    }
+}
+
+/// One network type.
+#[derive(Debug)]
+pub struct NetType {
+    pub id: &'static str,
+    pub name: &'static str,
+    pub layout: SensorLayout,
+    pub cells: usize,
+    pub family: Family,
+    /// Fully recurrent GasNet (eq. 20): every ordered pair connected, arcs unexpressed.
+    pub fully_recurrent: bool,
+    /// Center-crossing initialisation of the biases (eq. 4), 2R.
+    pub center_crossing: bool,
+    pub genes: Vec<GeneSpec>,
+    /// Genes per node in the paper's Table 1.
+    pub paper_genes: usize,
+    /// Where and why our count differs from the paper's (empty when it does not).
+    pub note: &'static str,
+}
+
+impl NetType {
+    pub fn gene_index(&self, name: &str) -> Option<usize> {
+        self.genes.iter().position(|g| g.name == name)
+    }
+    /// Nodes mutated per mutation event: round(0.2 N) (SPEC 5).
+    pub fn mutated_nodes(&self) -> usize {
+        (0.2 * self.cells as f64).round() as usize
+    }
+    /// Output range of the motor nodes.
+    pub fn output_range(&self) -> (f64, f64) {
+        match self.family {
+            Family::GasNet { .. } => (-1.0, 1.0),
+            _ => (0.0, 1.0),
+        }
+    }
+}
+
+pub const RULES: &[&str] = &["plain_hebb", "postsynaptic", "presynaptic", "covariance"];
+pub const ETAS: &[f64] = &[0.0, 0.3, 0.6, 0.9];
+pub const SIGNS: &[&str] = &["+1", "-1"];
+/// The GasNet gain set P of SPEC 6.6.
+pub const GAINS: &[f64] = &[-4.0, -2.0, -1.0, -0.5, -0.25, -0.125, 0.0, 0.125, 0.25, 0.5, 1.0, 2.0, 4.0];
+pub const REC: &[&str] = &["none", "+1", "-1"];
+pub const TE: &[&str] = &["never", "electrical", "gas1", "gas2"];
+pub const CE: &[&str] = &["gas1", "gas2"];
+
+fn real(name: &'static str, lo: f64, hi: f64, doc: &'static str) -> GeneSpec {
+    GeneSpec { name, kind: Kind::Real { lo, hi, step_range: hi - lo }, expressed: true, doc }
+}
+fn angle(name: &'static str, doc: &'static str) -> GeneSpec {
+    GeneSpec { name, kind: Kind::Angle, expressed: true, doc }
+}
+fn ordered(name: &'static str, values: &'static [f64], doc: &'static str) -> GeneSpec {
+    GeneSpec { name, kind: Kind::Ordered { values }, expressed: true, doc }
+}
+fn nominal(name: &'static str, labels: &'static [&'static str], doc: &'static str) -> GeneSpec {
+    GeneSpec { name, kind: Kind::Nominal { labels }, expressed: true, doc }
+}
+fn tau() -> GeneSpec {
+    GeneSpec { name: "tau", kind: Kind::TimeConstant, expressed: true, doc: "time constant tau = 1 + r 10^f (eq. 1)" }
+}
+fn weights(name: &'static str, doc: &'static str) -> GeneSpec {
+    GeneSpec { name, kind: Kind::Weights { lo: -4.0, hi: 4.0 }, expressed: true, doc }
+}
+fn unexpressed(mut g: GeneSpec) -> GeneSpec {
+    g.expressed = false;
+    g
+}
+
+/// x, y, the six arc genes and rec of SPEC 6.6.
+fn gasnet_geometry() -> Vec<GeneSpec> {
+    vec![
+        real("x", 0.0, 1.0, "position on the unit plane"),
+        real("y", 0.0, 1.0, "position on the unit plane"),
+        real("exc_radius", 0.0, 0.5, "excitatory input arc radius R+"),
+        real("exc_extent", 0.0, TAU, "excitatory arc extent E+ (rad, clamped)"),
+        angle("exc_orientation", "excitatory arc orientation O+ (rad, wraps)"),
+        real("inh_radius", 0.0, 0.5, "inhibitory input arc radius R-"),
+        real("inh_extent", 0.0, TAU, "inhibitory arc extent E- (rad, clamped)"),
+        angle("inh_orientation", "inhibitory arc orientation O- (rad, wraps)"),
+        nominal("rec", REC, "self-connection: none, +1 or -1"),
+    ]
+}
+
+/// TE, CE, s, emission radius of SPEC 6.6.
+fn gasnet_emission() -> Vec<GeneSpec> {
+    vec![
+        nominal("te", TE, "when the node emits: never, electrically (output > 0.5), or when gas 1 / gas 2 > 0.1"),
+        nominal("ce", CE, "which gas it emits"),
+        real("s", 1.0, 11.0, "build-up / decay time in network steps"),
+        real("emission_radius", 0.1, 0.6, "radius r of its gas cloud"),
+    ]
+}
+
+fn k_index() -> GeneSpec {
+    ordered("k", GAINS, "index into the gain set P")
+}
+
+fn ctrnn_genes(bias_lo: f64, bias_hi: f64, step: f64) -> Vec<GeneSpec> {
+    vec![
+        weights("weights", "incoming weights w_1i..w_Ni"),
+        tau(),
+        GeneSpec { name: "bias", kind: Kind::Real { lo: bias_lo, hi: bias_hi, step_range: step }, expressed: true, doc: "bias theta_i" },
+    ]
+}
+
+fn pnn_genes() -> Vec<GeneSpec> {
+    vec![
+        nominal("sign", SIGNS, "sign of all the node's outgoing synapses"),
+        nominal("rule", RULES, "Hebbian rule of the node's incoming synapses"),
+        ordered("eta", ETAS, "learning rate of the node's incoming synapses"),
+    ]
+}
+
+fn gasnet_genes(bias: f64, fully_recurrent: bool, leaky: bool, gas: bool) -> Vec<GeneSpec> {
+    let mut g = gasnet_geometry();
+    if fully_recurrent {
+        for gene in &mut g[2..8] {
+            gene.expressed = false;
+        }
+    }
+    if gas {
+        g.extend(gasnet_emission());
+    }
+    g.push(k_index());
+    g.push(real("bias", -bias, bias, "bias b_i"));
+    if leaky {
+        g.push(tau());
+    }
+    g
+}
+
+/// Every network type, in Table 1 order.
+pub fn all() -> &'static [NetType] {
+    static TYPES: OnceLock<Vec<NetType>> = OnceLock::new();
+    TYPES.get_or_init(build)
+}
+
+/// Look a type up by its id ("6R"), case-insensitively.
+pub fn by_id(id: &str) -> Option<&'static NetType> {
+    all().iter().find(|t| t.id.eq_ignore_ascii_case(id))
+}
+
+fn build() -> Vec<NetType> {
+    use SensorLayout::{I, R};
+    let gas_leaky = Family::GasNet { leaky: true, gas: true };
+    let nogas_leaky = Family::GasNet { leaky: true, gas: false };
+    let gasnet = Family::GasNet { leaky: false, gas: true };
+    let t = |id, name, layout, cells, family, fully_recurrent, genes: Vec<GeneSpec>, paper_genes, note| NetType {
+        id,
+        name,
+        layout,
+        cells,
+        family,
+        fully_recurrent,
+        center_crossing: id == "2R",
+        genes,
+        paper_genes,
+        note,
+    };
+    let mut pnn4 = pnn_genes();
+    for mut g in gasnet_geometry() {
+        if g.name != "x" && g.name != "y" {
+            g = unexpressed(g);
+        }
+        pnn4.push(g);
+    }
+    pnn4.extend(gasnet_emission());
+    pnn4.push(unexpressed(k_index()));
+    let mut hybrid5 = vec![weights("weights", "initial incoming weights w0_1i..w0_Ni (sign kept, magnitude adapts)"), tau()];
+    hybrid5.push(real("bias", -2.0, 2.0, "bias theta_i"));
+    hybrid5.push(nominal("rule", RULES, "Hebbian rule of the node's incoming synapses"));
+    hybrid5.push(ordered("eta", ETAS, "learning rate of the node's incoming synapses"));
+    vec![
+        t("1R", "Conventional CTRNN", R, 16, Family::Ctrnn, false, ctrnn_genes(-2.0, 2.0, 4.0), 18, ""),
+        t("2R", "Center-Crossing CTRNN", R, 16, Family::Ctrnn, false, ctrnn_genes(-32.0, 32.0, 4.0), 18,
+            "bias range widened to [-32, 32] so eq. 4's values fit; mutation steps keep 1R's width"),
+        t("3R", "Basic PNN", R, 16, Family::Pnn { gas: false }, false, pnn_genes(), 3, ""),
+        t("4R", "Gas-Modulated PNN", R, 16, Family::Pnn { gas: true }, false, pnn4, 17,
+            "arc, rec and k genes carried (and mutated) but not expressed"),
+        t("5R", "CTRNN/PNN Hybrid", R, 16, Family::CtrnnPnn, false, hybrid5, 20, ""),
+        t("6R", "Conventional GasNet", R, 16, gasnet, false, gasnet_genes(1.0, false, false, true), 15, ""),
+        t("7R", "Fully Recurrent GasNet", R, 16, gasnet, true, gasnet_genes(1.0, true, false, true), 15,
+            "arc genes carried but not expressed; every pair connected with weight +1"),
+        t("8R", "CTRNN/GasNet Hybrid no Gas", R, 16, nogas_leaky, false, gasnet_genes(1.0, false, true, false), 5,
+            "12 genes: arc connectivity needs x, y, six arc genes and rec, plus k, bias, tau; 5 cannot hold it"),
+        t("9R", "CTRNN/GasNet Hybrid with Gas", R, 16, gas_leaky, false, gasnet_genes(1.0, false, true, true), 18,
+            "16 genes: the 15 of 6R plus tau"),
+        t("10I", "Conventional GasNet 16 Cell", I, 16, gasnet, false, gasnet_genes(4.0, false, false, true), 15,
+            "bias range [-4, 4]"),
+        t("11I", "Conventional GasNet 32 Cell", I, 32, gasnet, false, gasnet_genes(4.0, false, false, true), 15,
+            "bias range [-4, 4]; cells 17-32 hidden"),
+        t("12I", "Fully Recurrent GasNet", I, 16, gasnet, true, gasnet_genes(4.0, true, false, true), 15,
+            "bias range [-4, 4]; arc genes carried but not expressed"),
+        t("13I", "CTRNN/GasNet Hybrid no Gas", I, 16, nogas_leaky, false, gasnet_genes(4.0, false, true, false), 5,
+            "12 genes, as 8R (the paper's text says based on 9R; its name says no gas)"),
+        t("14I", "CTRNN/GasNet Hybrid with Gas", I, 16, gas_leaky, false, gasnet_genes(4.0, false, true, true), 18,
+            "16 genes, as 9R"),
+    ]
+}
+
+impl PartialEq for NetType {
+    fn eq(&self, other: &Self) -> bool {
+        self.id == other.id
+    }
+}

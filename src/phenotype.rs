@@ -1,0 +1,304 @@
+//! Decoding (SPEC 6): genome -> phenotype, once per evaluation. The phenotype is both a
+//! readable description (for `gaswalk inspect`) and the flat parameter block a kernel lane
+//! is loaded from.
+
+use crate::genome::types::{GAINS, ETAS};
+use crate::genome::{Genome, NetType};
+use crate::rng::{Purpose, Stream};
+use gaswalk_kernels::nets::{Family, GasNetInput, Layout, NONE};
+use glam::DVec2;
+use std::f64::consts::TAU;
+
+/// A gas emitter's parameters (SPEC 6.6).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Emitter {
+    /// 0 never, 1 electrically, 2 when gas 1 > 0.1, 3 when gas 2 > 0.1.
+    pub trigger: usize,
+    /// 0: gas 1, 1: gas 2.
+    pub gas: usize,
+    pub build_up: f64, // s, network steps
+    pub radius: f64,   // r, plane units
+}
+
+#[derive(Clone, Debug)]
+pub struct Phenotype {
+    pub net: &'static NetType,
+    pub n: usize,
+    /// [j*n+i]: weight of the connection j -> i. CTRNN: evolved weight; GasNet: 0 or +-1
+    /// (from the arcs, or all +1 when fully recurrent); 5R: sign(w0) * 4.
+    pub weights: Vec<f64>,
+    pub bias: Vec<f64>,
+    pub tau: Vec<f64>,
+    /// PNN: sign of node j's outgoing synapses.
+    pub sign: Vec<f64>,
+    /// Index into RULES.
+    pub rule: Vec<usize>,
+    pub eta: Vec<f64>,
+    /// GasNet: index into the gain set P.
+    pub gain_index: Vec<usize>,
+    pub positions: Vec<DVec2>,
+    pub emitters: Vec<Emitter>,
+    /// [j*n+i]: e^(-2 d/r_j) if node i lies within emitter j's radius (j != i), else 0.
+    pub falloff: Vec<f64>,
+    /// Initial plastic weights: 3R/4R w_ji uniform in [0, 0.1] keyed by the genome hash;
+    /// 5R m_ji = |w0_ji| / 4.
+    pub plastic0: Vec<f64>,
+}
+
+/// The kernel layout of a network type.
+pub fn layout_for(net: &NetType, input: GasNetInput) -> Layout {
+    Layout::new(net.family, net.cells, net.layout.sensors(), input)
+}
+
+/// Is the bearing from i to j (rad, in [0, 2 pi)) inside the arc [o, o + e] (mod 2 pi)?
+fn in_arc(bearing: f64, orientation: f64, extent: f64) -> bool {
+    (bearing - orientation).rem_euclid(TAU) <= extent.clamp(0.0, TAU)
+}
+
+/// Connections from the arcs (SPEC 6.6): j (j != i) is an input of i with +1 inside i's
+/// excitatory arc, -1 inside its inhibitory arc (both: 0); the self-connection from rec.
+pub fn arc_connections(positions: &[DVec2], arcs: &[[f64; 6]], rec: &[usize]) -> Vec<f64> {
+    let n = positions.len();
+    let mut w = vec![0.0; n * n];
+    for i in 0..n {
+        let [er, ee, eo, ir, ie, io] = arcs[i];
+        for j in 0..n {
+            if j == i {
+                continue;
+            }
+            let d = positions[j] - positions[i];
+            let dist = d.length();
+            if dist <= 0.0 {
+                continue;
+            }
+            let bearing = d.y.atan2(d.x).rem_euclid(TAU);
+            let mut v = 0.0;
+            if dist <= er && in_arc(bearing, eo, ee) {
+                v += 1.0;
+            }
+            if dist <= ir && in_arc(bearing, io, ie) {
+                v -= 1.0;
+            }
+            w[j * n + i] = v;
+        }
+        w[i * n + i] = match rec[i] {
+            1 => 1.0,
+            2 => -1.0,
+            _ => 0.0,
+        };
+    }
+    w
+}
+
+/// e^(-2 d / r_j) for d < r_j (eq. 16), j != i.
+pub fn gas_falloff(positions: &[DVec2], emitters: &[Emitter]) -> Vec<f64> {
+    let n = positions.len();
+    let mut f = vec![0.0; n * n];
+    for j in 0..n {
+        for i in 0..n {
+            let d = positions[i].distance(positions[j]);
+            if i != j && d < emitters[j].radius {
+                f[j * n + i] = (-2.0 * d / emitters[j].radius).exp();
+            }
+        }
+    }
+    f
+}
+
+pub fn decode(g: &Genome) -> Phenotype {
+    let net = g.net;
+    let n = net.cells;
+    let real = |i: usize, name: &str| g.gene(i, name).real();
+    let index = |i: usize, name: &str| g.gene(i, name).index();
+    let has = |name: &str| net.gene_index(name).is_some();
+    let mut p = Phenotype {
+        net,
+        n,
+        weights: vec![0.0; n * n],
+        bias: vec![0.0; n],
+        tau: vec![1.0; n],
+        sign: vec![1.0; n],
+        rule: vec![0; n],
+        eta: vec![0.0; n],
+        gain_index: vec![6; n],
+        positions: vec![DVec2::ZERO; n],
+        emitters: Vec::new(),
+        falloff: vec![0.0; n * n],
+        plastic0: vec![0.0; n * n],
+    };
+    for i in 0..n {
+        if has("bias") {
+            p.bias[i] = real(i, "bias");
+        }
+        if has("tau") {
+            p.tau[i] = g.gene(i, "tau").tau();
+        }
+        if has("rule") {
+            p.rule[i] = index(i, "rule");
+            p.eta[i] = ETAS[index(i, "eta")];
+        }
+        if has("sign") {
+            p.sign[i] = if index(i, "sign") == 0 { 1.0 } else { -1.0 };
+        }
+        if has("k") {
+            p.gain_index[i] = index(i, "k");
+        }
+        if has("x") {
+            p.positions[i] = DVec2::new(real(i, "x"), real(i, "y"));
+        }
+        if has("te") {
+            p.emitters.push(Emitter {
+                trigger: index(i, "te"),
+                gas: index(i, "ce"),
+                build_up: real(i, "s"),
+                radius: real(i, "emission_radius"),
+            });
+        }
+    }
+    match net.family {
+        Family::Ctrnn | Family::CtrnnPnn => {
+            for i in 0..n {
+                let w = g.gene(i, "weights").weights(); // node i's incoming weights w_ji
+                for j in 0..n {
+                    if net.family == Family::Ctrnn {
+                        p.weights[j * n + i] = w[j];
+                    } else {
+                        p.weights[j * n + i] = if w[j] < 0.0 { -4.0 } else { 4.0 };
+                        p.plastic0[j * n + i] = w[j].abs() / 4.0;
+                    }
+                }
+            }
+        }
+        Family::Pnn { .. } => {
+            let mut rng = Stream::new(g.hash(), Purpose::PnnWeights, 0);
+            for v in p.plastic0.iter_mut() {
+                *v = 0.1 * rng.uniform();
+            }
+        }
+        Family::GasNet { .. } => {
+            if net.fully_recurrent {
+                for j in 0..n {
+                    for i in 0..n {
+                        p.weights[j * n + i] = 1.0;
+                    }
+                }
+                for i in 0..n {
+                    p.weights[i * n + i] = [0.0, 1.0, -1.0][index(i, "rec")];
+                }
+            } else {
+                let arcs: Vec<[f64; 6]> = (0..n)
+                    .map(|i| {
+                        ["exc_radius", "exc_extent", "exc_orientation", "inh_radius", "inh_extent", "inh_orientation"]
+                            .map(|name| real(i, name))
+                    })
+                    .collect();
+                let rec: Vec<usize> = (0..n).map(|i| index(i, "rec")).collect();
+                p.weights = arc_connections(&p.positions, &arcs, &rec);
+            }
+        }
+    }
+    if !p.emitters.is_empty() {
+        p.falloff = gas_falloff(&p.positions, &p.emitters);
+    }
+    p
+}
+
+impl Phenotype {
+    /// The flat parameter block of one lane, in the layout's order (length `state_start`).
+    pub fn params(&self, lay: &Layout) -> Vec<f32> {
+        let mut out = vec![0.0f32; lay.state_start];
+        let mut put = |offset: usize, values: &mut dyn Iterator<Item = f64>| {
+            if offset != NONE {
+                for (k, v) in values.enumerate() {
+                    out[offset + k] = v as f32;
+                }
+            }
+        };
+        put(lay.w, &mut self.weights.iter().copied());
+        put(lay.theta, &mut self.bias.iter().copied());
+        put(lay.inv_tau, &mut self.tau.iter().map(|t| 1.0 / t));
+        put(lay.sign, &mut self.sign.iter().copied());
+        put(lay.rule_post, &mut self.rule.iter().map(|&r| (r == 1) as u8 as f64));
+        put(lay.rule_pre, &mut self.rule.iter().map(|&r| (r == 2) as u8 as f64));
+        put(lay.rule_cov, &mut self.rule.iter().map(|&r| (r == 3) as u8 as f64));
+        put(lay.eta, &mut self.eta.iter().copied());
+        put(lay.gain0, &mut self.gain_index.iter().map(|&k| k as f64));
+        put(lay.falloff, &mut self.falloff.iter().copied());
+        put(lay.gas1, &mut self.emitters.iter().map(|e| (e.gas == 0) as u8 as f64));
+        put(lay.trig_elec, &mut self.emitters.iter().map(|e| (e.trigger == 1) as u8 as f64));
+        put(lay.trig_gas1, &mut self.emitters.iter().map(|e| (e.trigger == 2) as u8 as f64));
+        put(lay.trig_gas2, &mut self.emitters.iter().map(|e| (e.trigger == 3) as u8 as f64));
+        put(lay.inv_s, &mut self.emitters.iter().map(|e| 1.0 / e.build_up));
+        put(lay.plastic0, &mut self.plastic0.iter().copied());
+        out
+    }
+
+    /// A person-readable account of the decoded network.
+    pub fn describe(&self) -> String {
+        use crate::genome::types::{CE, RULES, TE};
+        use std::fmt::Write;
+        let n = self.n;
+        let net = self.net;
+        let mut s = String::new();
+        let _ = writeln!(s, "type {} ({}), {} nodes, sensor layout {:?}", net.id, net.name, n, net.layout);
+        let sensors = net.layout.sensors();
+        let role = |i: usize| -> String {
+            let mut r = Vec::new();
+            match i {
+                0 => r.push("motor: left hip"),
+                4 => r.push("motor: right hip"),
+                8 => r.push("motor: left knee"),
+                12 => r.push("motor: right knee"),
+                _ => {}
+            }
+            match sensors[i] {
+                gaswalk_kernels::nets::Sensor::Left => r.push("sensor: left foot"),
+                gaswalk_kernels::nets::Sensor::Right => r.push("sensor: right foot"),
+                _ => {}
+            }
+            r.join(", ")
+        };
+        let gasnet = matches!(net.family, Family::GasNet { .. });
+        for i in 0..n {
+            let _ = write!(s, "\nnode {:>2}  {}\n", i + 1, role(i));
+            if net.family.has_tau() {
+                let _ = writeln!(s, "  tau = {:.6e}, bias = {:+.4}", self.tau[i], self.bias[i]);
+            } else if gasnet {
+                let _ = writeln!(s, "  bias = {:+.4}", self.bias[i]);
+            }
+            if gasnet {
+                let _ = writeln!(s, "  position ({:.3}, {:.3}), gain k0 = {} (index {})", self.positions[i].x, self.positions[i].y, GAINS[self.gain_index[i]], self.gain_index[i]);
+            }
+            if net.family.is_plastic() {
+                let _ = writeln!(s, "  incoming synapses: rule {}, eta {}", RULES[self.rule[i]], self.eta[i]);
+            }
+            if matches!(net.family, Family::Pnn { .. }) {
+                let _ = writeln!(s, "  outgoing sign {:+}", self.sign[i]);
+            }
+            let inputs: Vec<String> = (0..n)
+                .filter(|&j| self.weights[j * n + i] != 0.0)
+                .map(|j| {
+                    let w = self.weights[j * n + i];
+                    match net.family {
+                        Family::CtrnnPnn => format!("{}({:+}, m0 {:.3})", j + 1, w.signum(), self.plastic0[j * n + i]),
+                        _ => format!("{}({:+.3})", j + 1, w),
+                    }
+                })
+                .collect();
+            if !matches!(net.family, Family::Pnn { .. }) {
+                let _ = writeln!(s, "  inputs from {}: {}", inputs.len(), if inputs.is_empty() { "none".into() } else { inputs.join(" ") });
+            } else {
+                let _ = writeln!(s, "  fully connected; initial incoming weights in [0, 0.1] (genome-keyed)");
+            }
+            if let Some(e) = self.emitters.get(i) {
+                if e.trigger == 0 {
+                    let _ = writeln!(s, "  emits no gas");
+                } else {
+                    let reached = (0..n).filter(|&k| self.falloff[i * n + k] > 0.0).count();
+                    let _ = writeln!(s, "  emits {} ({}), radius {:.3} reaching {} nodes, build-up {:.2} steps", CE[e.gas], TE[e.trigger], e.radius, reached, e.build_up);
+                }
+            }
+        }
+        s
+    }
+}

@@ -1,0 +1,56 @@
+//! Random streams (SPEC 5): every consumer draws from its own xoshiro256++ stream, seeded by
+//! SplitMix64 over (seed, purpose, index), so no draw depends on how earlier work came out or
+//! was batched.
+
+use rand_core::{RngCore, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+/// SplitMix64's finaliser: a good 64-bit mix, written out so it never changes.
+pub fn splitmix64(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Fold a sequence of 64-bit words into one hash (SplitMix64 chained).
+pub fn fold(words: impl IntoIterator<Item = u64>) -> u64 {
+    let mut h = 0x6761_7377_616c_6b00; // "gaswalk\0"
+    for w in words {
+        h = splitmix64(h ^ w);
+    }
+    h
+}
+
+/// What a stream is for: its draws never overlap another purpose's.
+#[derive(Clone, Copy, Debug)]
+#[repr(u64)]
+pub enum Purpose {
+    InitialPopulation = 1,
+    Tournament = 2,
+    PnnWeights = 3,
+}
+
+pub struct Stream(Xoshiro256PlusPlus);
+
+impl Stream {
+    pub fn new(seed: u64, purpose: Purpose, index: u64) -> Stream {
+        Stream(Xoshiro256PlusPlus::seed_from_u64(fold([seed, purpose as u64, index])))
+    }
+    /// Uniform in [0, 1) with 53 random bits.
+    pub fn uniform(&mut self) -> f64 {
+        (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+    /// Uniform in [lo, hi].
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
+    }
+    /// Uniform integer in 0..n.
+    pub fn below(&mut self, n: usize) -> usize {
+        ((self.uniform() * n as f64) as usize).min(n - 1)
+    }
+    /// True with probability p.
+    pub fn chance(&mut self, p: f64) -> bool {
+        self.uniform() < p
+    }
+}
