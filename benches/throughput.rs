@@ -41,7 +41,7 @@ fn bench_width<L: SinCos>(g: &mut criterion::BenchmarkGroup<'_, criterion::measu
         let mut t = 0.0;
         bench.iter(|| {
             for b in state.iter_mut() {
-                biped::substeps(&c, black_box(b), t, SUBSTEPS);
+                biped::substeps(&c, black_box(b), SUBSTEPS);
             }
             t += 0.025;
             if t > 2.0 {
@@ -67,7 +67,7 @@ fn biped_group(cr: &mut Criterion) {
         let mut t = 0.0;
         bench.iter(|| {
             state.par_iter_mut().for_each(|b| {
-                biped::substeps(&c, b, t, SUBSTEPS);
+                biped::substeps(&c, b, SUBSTEPS);
             });
             t += 0.025;
             if t > 2.0 {

@@ -3,7 +3,14 @@
 
 use crate::error::{io_err, Error, Result};
 use crate::files;
+use crate::ga::Batching;
+use crate::genome::{read_genome_file, types, Genome, NetType};
+use crate::phenotype::decode;
+use crate::rng::{Purpose, Stream};
+use crate::run::{RunDir, RunSpec};
+use crate::settings::{self, Settings};
 use crate::simulate;
+use crate::study::{self, RunPlan, Verbosity};
 use clap::{Parser, Subcommand};
 use gaswalk_kernels::Widest;
 use std::ffi::OsString;
@@ -29,6 +36,130 @@ enum Command {
         #[arg(long)]
         every_substep: bool,
     },
+    /// Print Table 1 as gaswalk implements it (genes per node, ours and the paper's).
+    Types,
+    /// Write a random genome of a type as JSON to standard output.
+    RandomGenome {
+        #[arg(long = "type")]
+        net_type: String,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+    },
+    /// Print a genome file's decoded network: connections, time constants, emitters, rules.
+    Inspect { genome: PathBuf },
+    /// One evolutionary run of one network type and seed.
+    Evolve {
+        #[arg(long = "type")]
+        net_type: String,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[command(flatten)]
+        common: CommonArgs,
+        /// Output folder (default runs/<type>/seed<seed>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Many runs (types x seeds) advancing together; resumable and shardable.
+    Study {
+        #[command(flatten)]
+        grid: GridArgs,
+        #[command(flatten)]
+        common: CommonArgs,
+        /// Results folder: one sub-folder per run, <out>/<type>/seed<seed>.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+    },
+}
+
+/// The study grid: which types, which seeds, which shard.
+#[derive(clap::Args, Debug)]
+struct GridArgs {
+    /// Network types, comma-separated ids or "all".
+    #[arg(long, default_value = "all")]
+    types: String,
+    /// Seeds: inclusive ranges and commas, e.g. 0-4,7.
+    #[arg(long, default_value = "0-9")]
+    seeds: String,
+    /// Take shard K of N of the runs (default: from SLURM_ARRAY_TASK_* when set).
+    #[arg(long)]
+    shard: Option<String>,
+}
+
+/// Settings shared by evolve, study and reproduce; they override the config file.
+#[derive(clap::Args, Debug)]
+struct CommonArgs {
+    /// Generations after generation 0 (default 200).
+    #[arg(long)]
+    generations: Option<u64>,
+    /// exact (bit-identical to the sequential GA) or generation.
+    #[arg(long)]
+    batching: Option<String>,
+    /// TOML config file (see README "Configuration").
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// SIMD lane width 1, 8 or 16 (results do not depend on it).
+    #[arg(long)]
+    lane_width: Option<usize>,
+    /// Start over even if the run is finished or has a checkpoint.
+    #[arg(long)]
+    force: bool,
+}
+
+impl CommonArgs {
+    fn settings(&self) -> Result<Settings> {
+        let mut s = match &self.config {
+            Some(p) => Settings::from_toml(&files::read_to_string(p)?, &p.display().to_string())?,
+            None => Settings::default(),
+        };
+        if let Some(g) = self.generations {
+            s.generations = settings::check_generations(g)?;
+        }
+        if let Some(b) = &self.batching {
+            s.batching = Batching::parse(b).ok_or_else(|| Error::Input(format!("--batching must be exact or generation, got `{b}`")))?;
+        }
+        if let Some(w) = self.lane_width {
+            s.eval.lane_width = settings::check_lane_width(w)?;
+        }
+        Ok(s)
+    }
+}
+
+fn net_type(id: &str) -> Result<&'static NetType> {
+    types::by_id(id).ok_or_else(|| Error::Input(format!("unknown network type `{id}` (run `gaswalk types` for the list)")))
+}
+
+fn spec(net: &'static NetType, seed: u64, s: &Settings) -> RunSpec {
+    RunSpec { net, seed, generations: s.generations, batching: s.batching, eval: s.eval.clone() }
+}
+
+/// The validated plan of a study: every run and its folder.
+pub fn study_plans(types_arg: &str, seeds_arg: &str, shard_arg: Option<&str>, s: &Settings, out: &std::path::Path) -> Result<Vec<RunPlan>> {
+    let nets = settings::parse_types(types_arg)?;
+    let seeds = settings::parse_seeds(seeds_arg)?;
+    let shard = match shard_arg {
+        Some(x) => Some(settings::parse_shard(x)?),
+        None => settings::shard_from_slurm(|k| std::env::var(k).ok())?,
+    };
+    let all: Vec<RunPlan> = nets
+        .iter()
+        .flat_map(|net| seeds.iter().map(move |&seed| (*net, seed)))
+        .map(|(net, seed)| RunPlan { spec: spec(net, seed, s), dir: out.join(net.id).join(format!("seed{seed}")) })
+        .collect();
+    Ok(settings::shard_select(&all, shard))
+}
+
+pub fn print_types() -> String {
+    let mut s = format!("{:<5} {:<30} {:<6} {:>5} {:>10} {:>12}  {}\n", "type", "name", "layout", "cells", "genes/node", "paper genes", "note");
+    for t in types::all() {
+        let ours: usize = t.genes.iter().map(|g| if matches!(g.kind, crate::genome::Kind::Weights { .. }) { t.cells } else { 1 }).sum();
+        s.push_str(&format!("{:<5} {:<30} {:<6} {:>5} {:>10} {:>12}  {}\n", t.id, t.name, format!("{:?}", t.layout), t.cells, ours, t.paper_genes, t.note));
+    }
+    s
+}
+
+fn stdout(text: &str) -> Result<()> {
+    use std::io::Write;
+    std::io::stdout().write_all(text.as_bytes()).map_err(|e| io_err(std::path::Path::new("<stdout>"), e))
 }
 
 pub fn main(args: Vec<OsString>) -> Result<()> {
@@ -51,11 +182,40 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             let csv = simulate::to_csv(&traj);
             match out {
                 Some(p) => files::write_atomic(&p, csv.as_bytes()),
-                None => {
-                    use std::io::Write;
-                    std::io::stdout().write_all(csv.as_bytes()).map_err(|e| io_err(std::path::Path::new("<stdout>"), e))
-                }
+                None => stdout(&csv),
             }
+        }
+        Command::Types => stdout(&print_types()),
+        Command::RandomGenome { net_type: id, seed } => {
+            let net = net_type(&id)?;
+            let g = Genome::random(net, &mut Stream::new(seed, Purpose::InitialPopulation, 0));
+            stdout(&crate::run::pretty(&g.to_json()))
+        }
+        Command::Inspect { genome } => {
+            let g = read_genome_file(&genome)?;
+            stdout(&decode(&g).describe())
+        }
+        Command::Evolve { net_type: id, seed, common, out } => {
+            let net = net_type(&id)?;
+            let s = common.settings()?;
+            let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(net.id).join(format!("seed{seed}")));
+            let plan = RunPlan { spec: spec(net, seed, &s), dir: dir.clone() };
+            if RunDir::new(&dir).is_finished() && !common.force {
+                eprintln!("{}: run already finished (use --force to run it again)", dir.display());
+                return Ok(());
+            }
+            let summary = study::run_all(&[plan], common.force, Verbosity::EveryGeneration)?;
+            eprintln!("{}", summary.closing_line());
+            eprintln!("results in {}", dir.display());
+            Ok(())
+        }
+        Command::Study { grid, common, out } => {
+            let s = common.settings()?;
+            let plans = study_plans(&grid.types, &grid.seeds, grid.shard.as_deref(), &s, &out)?;
+            let summary = study::run_all(&plans, common.force, Verbosity::Summary)?;
+            eprintln!("{}", summary.closing_line());
+            eprintln!("results in {}", out.display());
+            Ok(())
         }
     }
 }

@@ -1,15 +1,12 @@
-//! The lockstep evaluator (SPEC 3-4): a batch of genomes of one type is decoded into SoA
-//! lanes and advanced together through the trial; lanes whose biped has fallen are
-//! compacted away as the trial goes. Work is split over rayon workers in pieces; a genome's
-//! result never depends on its piece, lane, batch or the thread count.
+//! Evaluation (SPEC 3-4): its settings, its outcomes, and the one-batch entry point. The
+//! lockstep lane pool that does the work is [`crate::engine`].
 
-use crate::genome::NetType;
-use crate::phenotype::{layout_for, Phenotype};
-use gaswalk_kernels::biped::{self, BipedLanes, BipedModel, EXPLODED, FELL, RUNNING};
-use gaswalk_kernels::nets::{GasNetInput, Layout};
-use gaswalk_kernels::soa;
-use gaswalk_kernels::trial::{network_step, TrialModel};
-use gaswalk_kernels::{Lane, SinCos};
+use crate::genome::{Genome, NetType};
+use crate::engine::Engine;
+use crate::phenotype::{decode, Phenotype};
+use gaswalk_kernels::biped::BipedModel;
+use gaswalk_kernels::nets::GasNetInput;
+use gaswalk_kernels::SinCos;
 use rayon::prelude::*;
 use wide::{f32x16, f32x8};
 
@@ -78,10 +75,8 @@ impl Usage {
     }
 }
 
-/// Lanes per piece of work handed to one rayon task.
-const PIECE_LANES: usize = 64;
-
-/// Evaluate phenotypes of one network type. Results are in input order.
+/// Evaluate genomes of one type in one lane pool (both cores once it holds four chunks or
+/// more). Results in input order.
 pub fn evaluate(net: &'static NetType, phenotypes: &[Phenotype], s: &EvalSettings) -> (Vec<Outcome>, Usage) {
     match s.lane_width {
         1 => evaluate_with::<f32>(net, phenotypes, s),
@@ -91,134 +86,23 @@ pub fn evaluate(net: &'static NetType, phenotypes: &[Phenotype], s: &EvalSetting
     }
 }
 
+/// Decode and evaluate genomes of one type.
+pub fn evaluate_genomes(genomes: &[Genome], s: &EvalSettings) -> (Vec<Outcome>, Usage) {
+    let Some(first) = genomes.first() else { return (Vec::new(), Usage::default()) };
+    let phenotypes: Vec<Phenotype> = genomes.par_iter().map(decode).collect();
+    evaluate(first.net, &phenotypes, s)
+}
+
 fn evaluate_with<L: SinCos>(net: &'static NetType, phenotypes: &[Phenotype], s: &EvalSettings) -> (Vec<Outcome>, Usage) {
-    let lay = layout_for(net, s.gasnet_input);
-    let model = TrialModel::<L>::new(&s.model, net.output_range());
-    let pieces: Vec<(Vec<Outcome>, Usage)> =
-        phenotypes.par_chunks(PIECE_LANES).map(|piece| run_piece(&model, &lay, piece, s)).collect();
-    let mut out = Vec::with_capacity(phenotypes.len());
-    let mut usage = Usage::default();
-    for (o, u) in pieces {
-        out.extend(o);
-        usage.add(u);
+    let mut engine = Engine::<L, usize>::new(net, s);
+    for (i, p) in phenotypes.iter().enumerate() {
+        engine.submit(i, p);
     }
-    (out, usage)
-}
-
-/// Lane status for padding lanes that hold no genome.
-const UNUSED: f64 = 3.0;
-
-fn run_piece<L: SinCos>(m: &TrialModel<L>, lay: &Layout, piece: &[Phenotype], s: &EvalSettings) -> (Vec<Outcome>, Usage) {
-    let w = L::WIDTH;
-    let n_chunks = soa::chunks_for::<L>(piece.len());
-    let body_stride = biped::lanes_per_chunk::<L>();
-    let mut bodies = vec![BipedLanes::<L>::standing(&s.model); n_chunks];
-    let mut nets = vec![L::zero(); n_chunks * lay.stride];
-    // lane -> index in `piece` (None: padding)
-    let mut owner: Vec<Option<usize>> = (0..n_chunks * w).map(|l| (l < piece.len()).then_some(l)).collect();
-    for (l, slot) in owner.iter().enumerate() {
-        let g = slot.unwrap_or(0); // padding lanes copy genome 0 and are marked unused
-        let params = piece[g].params(lay);
-        let blk = &mut nets[(l / w) * lay.stride..(l / w + 1) * lay.stride];
-        for (k, v) in params.iter().enumerate() {
-            blk[k] = blk[k].replace(l % w, *v as f64);
+    let mut out = vec![None; phenotypes.len()];
+    while engine.in_flight() > 0 {
+        for (i, o) in engine.step() {
+            out[i] = Some(o);
         }
     }
-    for (c, body) in bodies.iter_mut().enumerate() {
-        lay.reset(&mut nets[c * lay.stride..(c + 1) * lay.stride]);
-        body.start_trial(&m.body);
-        for i in 0..w {
-            if owner[c * w + i].is_none() {
-                body.status = body.status.replace(i, UNUSED);
-            }
-        }
-    }
-    let mut results = vec![Outcome { fitness: 0.0, ending: Ending::Completed, t_end: 0.0 }; piece.len()];
-    let mut usage = Usage::default();
-    let mut live_chunks = n_chunks;
-    let mut t = 0.0;
-    for _step in 0..s.steps {
-        if live_chunks == 0 {
-            break;
-        }
-        let mut running = 0u64;
-        for c in 0..live_chunks {
-            running += (0..w).filter(|&i| bodies[c].status.extract(i) == RUNNING).count() as u64;
-        }
-        usage.useful_lane_steps += running;
-        usage.computed_lane_steps += (live_chunks * w) as u64;
-        let mut t_next = t;
-        for c in 0..live_chunks {
-            t_next = network_step(m, lay, &mut bodies[c], &mut nets[c * lay.stride..(c + 1) * lay.stride], t);
-        }
-        t = t_next;
-        // Compact once at least a whole chunk's worth of lanes has ended.
-        let ended: usize = (0..live_chunks * w).filter(|&l| bodies[l / w].status.extract(l % w) != RUNNING).count();
-        if ended >= w {
-            live_chunks = compact(&mut bodies, &mut nets, lay.stride, body_stride, &mut owner, live_chunks, &mut results);
-        }
-    }
-    for c in 0..live_chunks {
-        biped::observe(&m.body, &mut bodies[c], L::splat(t));
-        for i in 0..w {
-            if let Some(g) = owner[c * w + i] {
-                results[g] = outcome(&bodies[c], i);
-            }
-        }
-    }
-    (results, usage)
-}
-
-fn outcome<L: Lane>(b: &BipedLanes<L>, i: usize) -> Outcome {
-    let status = b.status.extract(i);
-    let ending = if status == EXPLODED {
-        Ending::Exploded
-    } else if status == FELL {
-        Ending::Fell
-    } else {
-        Ending::Completed
-    };
-    let fitness = b.progress.extract(i);
-    Outcome { fitness: if fitness.is_finite() && ending != Ending::Exploded { fitness } else { 0.0 }, ending, t_end: b.t_end.extract(i) }
-}
-
-/// Record the ended lanes, move the running ones to the front (in order), and return the
-/// new number of chunks. Padding lanes of the last chunk copy lane 0 and are marked unused.
-fn compact<L: Lane>(
-    bodies: &mut [BipedLanes<L>],
-    nets: &mut [L],
-    net_stride: usize,
-    body_stride: usize,
-    owner: &mut [Option<usize>],
-    live_chunks: usize,
-    results: &mut [Outcome],
-) -> usize {
-    let w = L::WIDTH;
-    let mut kept = 0usize;
-    for l in 0..live_chunks * w {
-        let (c, i) = (l / w, l % w);
-        let running = bodies[c].status.extract(i) == RUNNING;
-        if !running {
-            if let Some(g) = owner[l] {
-                results[g] = outcome(&bodies[c], i);
-            }
-            owner[l] = None;
-            continue;
-        }
-        if kept != l {
-            soa::move_lane(biped::flat_mut(bodies), body_stride, l, kept);
-            soa::move_lane(nets, net_stride, l, kept);
-            owner[kept] = owner[l];
-            owner[l] = None;
-        }
-        kept += 1;
-    }
-    let chunks = kept.div_ceil(w);
-    for l in kept..chunks * w {
-        soa::move_lane(biped::flat_mut(bodies), body_stride, 0, l);
-        soa::move_lane(nets, net_stride, 0, l);
-        bodies[l / w].status = bodies[l / w].status.replace(l % w, UNUSED);
-        owner[l] = None;
-    }
-    chunks
+    (out.into_iter().map(|o| o.expect("every genome evaluated")).collect(), engine.usage)
 }

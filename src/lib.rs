@@ -8,12 +8,17 @@
 
 pub mod cli;
 pub mod config;
+pub mod engine;
 pub mod error;
 pub mod evaluate;
+pub mod ga;
 pub mod files;
 pub mod genome;
 pub mod phenotype;
 pub mod rng;
+pub mod run;
+pub mod settings;
+pub mod study;
 pub mod simulate;
 
 pub use gaswalk_kernels as kernels;

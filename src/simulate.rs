@@ -172,10 +172,9 @@ pub fn run<L: SinCos>(sc: &Scenario, initial: &[([f64; 7], [f64; 7])], every_sub
     record(&chunks, &mut out, 0.0);
     for n in 0..steps {
         let rest = sc.rest_at(n);
-        let t = n as f64 * sc.model.dt;
         for b in chunks.iter_mut() {
             b.rest = rest.map(L::splat);
-            biped::substep(&c, b, L::splat(t));
+            biped::substep(&c, b);
         }
         if (n + 1) % every == 0 || n + 1 == steps {
             record(&chunks, &mut out, (n + 1) as f64 * sc.model.dt);

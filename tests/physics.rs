@@ -290,7 +290,7 @@ fn kernel_accelerations(md: &BipedModel, q: &[f64; 7], qd: &[f64; 7], rest: &[f6
     b.q = *q;
     b.qd = *qd;
     b.rest = *rest;
-    biped::substep(&c, &mut b, 0.0);
+    biped::substep(&c, &mut b);
     std::array::from_fn(|i| b.qd[i] - qd[i])
 }
 

@@ -12,6 +12,7 @@ use wide::{f32x16, f32x8, Select};
 /// A SIMD lane type: `WIDTH` independent values advanced by the same instructions.
 pub trait Lane:
     Copy
+    + bytemuck::Pod
     + Send
     + Sync
     + 'static

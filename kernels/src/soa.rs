@@ -5,30 +5,38 @@
 
 use crate::lane::Lane;
 
-/// Copy sub-lane `from_sub` of every quantity in `src` into sub-lane `to_sub` of `dst`.
-pub fn copy_lane<L: Lane>(dst: &mut [L], to_sub: usize, src: &[L], from_sub: usize) {
-    debug_assert_eq!(dst.len(), src.len());
-    for (d, s) in dst.iter_mut().zip(src) {
-        *d = d.replace(to_sub, s.extract(from_sub));
-    }
-}
-
 /// Move lane `from` to lane `to` within one flat SoA array of `stride` lane vectors per chunk.
 pub fn move_lane<L: Lane>(data: &mut [L], stride: usize, from: usize, to: usize) {
     let w = L::WIDTH;
     let (fc, fs, tc, ts) = (from / w, from % w, to / w, to % w);
-    if fc == tc {
-        let chunk = &mut data[fc * stride..(fc + 1) * stride];
-        for v in chunk.iter_mut() {
-            *v = v.replace(ts, v.extract(fs));
+    // Lane vectors are plain arrays of f32 (or f64) values: move the scalars directly.
+    if core::mem::size_of::<L>() == 4 * w {
+        let scalars: &mut [f32] = bytemuck::cast_slice_mut(data);
+        for v in 0..stride {
+            scalars[(tc * stride + v) * w + ts] = scalars[(fc * stride + v) * w + fs];
         }
     } else {
-        let (lo, hi) = data.split_at_mut(fc.max(tc) * stride);
-        let (a, b) = (&mut lo[fc.min(tc) * stride..(fc.min(tc) + 1) * stride], &mut hi[..stride]);
-        if fc < tc {
-            copy_lane(b, ts, a, fs)
-        } else {
-            copy_lane(a, ts, b, fs)
+        let scalars: &mut [f64] = bytemuck::cast_slice_mut(data);
+        for v in 0..stride {
+            scalars[(tc * stride + v) * w + ts] = scalars[(fc * stride + v) * w + fs];
+        }
+    }
+}
+
+/// Write one lane's scalar values (`values.len()` == stride) into lane `lane`.
+pub fn write_lane<L: Lane>(data: &mut [L], stride: usize, lane: usize, values: &[f32]) {
+    let w = L::WIDTH;
+    let (c, i) = (lane / w, lane % w);
+    debug_assert_eq!(values.len(), stride);
+    if core::mem::size_of::<L>() == 4 * w {
+        let scalars: &mut [f32] = bytemuck::cast_slice_mut(data);
+        for (v, x) in values.iter().enumerate() {
+            scalars[(c * stride + v) * w + i] = *x;
+        }
+    } else {
+        let scalars: &mut [f64] = bytemuck::cast_slice_mut(data);
+        for (v, x) in values.iter().enumerate() {
+            scalars[(c * stride + v) * w + i] = *x as f64;
         }
     }
 }

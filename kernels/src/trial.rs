@@ -51,11 +51,11 @@ pub fn contact_sensors<L: SinCos>(m: &TrialModel<L>, body: &BipedLanes<L>) -> [L
     k.foot_z.map(|z| L::from_mask(z.lt(L::zero())))
 }
 
-/// Advance one chunk by one network step starting at time `t0` (s); returns the new time.
+/// Advance one chunk by one network step.
 #[inline(always)]
-pub fn network_step<L: SinCos>(m: &TrialModel<L>, lay: &Layout, body: &mut BipedLanes<L>, net: &mut [L], t0: f64) -> f64 {
+pub fn network_step<L: SinCos>(m: &TrialModel<L>, lay: &Layout, body: &mut BipedLanes<L>, net: &mut [L]) {
     let contact = contact_sensors(m, body);
     let out = nets::step(lay, net, contact);
     body.rest = m.rest_angles(out);
-    biped::substeps(&m.body, body, t0, m.substeps)
+    biped::substeps(&m.body, body, m.substeps);
 }

@@ -93,6 +93,51 @@ impl Genome {
         crate::rng::fold(words)
     }
 
+    /// Every gene value as one flat list of numbers, in node and gene order (time constants
+    /// as f, r; weight vectors expanded). The compact form used in checkpoints.
+    pub fn to_flat(&self) -> Vec<f64> {
+        let mut out = Vec::new();
+        for node in &self.nodes {
+            for v in node {
+                match v {
+                    Value::Real(x) => out.push(*x),
+                    Value::Index(i) => out.push(*i as f64),
+                    Value::Tau { f, r } => {
+                        out.push(*f as f64);
+                        out.push(*r);
+                    }
+                    Value::Weights(w) => out.extend_from_slice(w),
+                }
+            }
+        }
+        out
+    }
+
+    /// Inverse of [`Genome::to_flat`], validated.
+    pub fn from_flat(net: &'static NetType, flat: &[f64]) -> std::result::Result<Genome, String> {
+        let mut it = flat.iter().copied();
+        let mut next = || it.next().ok_or_else(|| "too few values".to_string());
+        let mut nodes = Vec::with_capacity(net.cells);
+        for _ in 0..net.cells {
+            let mut node = Vec::with_capacity(net.genes.len());
+            for spec in &net.genes {
+                node.push(match spec.kind {
+                    Kind::Real { .. } | Kind::Angle => Value::Real(next()?),
+                    Kind::Ordered { .. } | Kind::Nominal { .. } => Value::Index(next()? as usize),
+                    Kind::TimeConstant => Value::Tau { f: next()? as i32, r: next()? },
+                    Kind::Weights { .. } => Value::Weights((0..net.cells).map(|_| next()).collect::<std::result::Result<_, _>>()?),
+                });
+            }
+            nodes.push(node);
+        }
+        if it.next().is_some() {
+            return Err("too many values".into());
+        }
+        let g = Genome { net, nodes };
+        g.validate()?;
+        Ok(g)
+    }
+
     pub fn to_json(&self) -> Json {
         let nodes: Vec<Json> = self
             .nodes

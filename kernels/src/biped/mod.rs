@@ -138,7 +138,8 @@ pub struct BipedLanes<L> {
     pub origin: [L; 3],    // [hip, foot l, foot r]: m, x at the start of the trial
     pub status: L,         // RUNNING / FELL / EXPLODED, latched at the first end
     pub progress: L,       // m, min forward displacement (SPEC 4), frozen once ended
-    pub t_end: L,          // s, time of the end (or of the last check while running)
+    pub t_end: L,          // s, trial time of the end (or of the last check while running)
+    pub clock: L,          // s, trial time of this lane (lanes of a chunk may start at different times)
 }
 
 /// Positions of the points a user or a sensor needs, for one chunk.
@@ -202,7 +203,7 @@ fn joint_torque<L: Lane>(c: &Consts<L>, k: L, b: L, rest: L, th: L, thd: L, lo: 
 
 /// End-of-trial checks on the current state (SPEC 4): latch status, progress and t_end.
 #[inline(always)]
-fn check<L: Lane>(c: &Consts<L>, b: &mut BipedLanes<L>, k: &Kinematics<L>, time: L) {
+fn check<L: Lane>(c: &Consts<L>, b: &mut BipedLanes<L>, k: &Kinematics<L>) {
     let mut sum = L::zero();
     let mut fast = b.qd[0].abs().gt(c.max_speed);
     for i in 0..7 {
@@ -216,24 +217,24 @@ fn check<L: Lane>(c: &Consts<L>, b: &mut BipedLanes<L>, k: &Kinematics<L>, time:
         .min(b.q[X] - b.origin[0]);
     let running = b.status.lt(L::splat(0.5));
     b.progress = L::select(running, L::select(exploded, L::zero(), progress), b.progress);
-    b.t_end = L::select(running, time, b.t_end);
+    b.t_end = L::select(running, b.clock, b.t_end);
     let new_status = L::select(exploded, L::splat(EXPLODED), L::select(fell, L::splat(FELL), L::zero()));
     b.status = L::select(running, new_status, b.status);
 }
 
 /// Check the current state without stepping (call once after the last substep of a trial).
-pub fn observe<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>, time: L) {
+pub fn observe<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>) {
     let k = kinematics(c, b);
-    check(c, b, &k, time);
+    check(c, b, &k);
 }
 
 /// One physics substep for one chunk: checks the state it starts from (the state after the
 /// previous substep), then integrates by semi-implicit Euler. Never allocates.
 #[inline(always)]
-pub fn substep<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>, time: L) {
+pub fn substep<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>) {
     let t = trig(&b.q);
     let kin = kinematics_from(c, &b.q, &t);
-    check(c, b, &kin, time);
+    check(c, b, &kin);
 
     let zero = L::zero();
     let (sp, cp) = t.trunk;
@@ -407,16 +408,15 @@ pub fn substep<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>, time: L) {
         b.qd[i] += c.dt * acc[i];
         b.q[i] += c.dt * b.qd[i];
     }
+    b.clock += c.dt;
 }
 
-/// Advance a chunk by `n` substeps starting at time `t0` (s); returns the new time.
+/// Advance a chunk by `n` substeps.
 #[inline(never)]
-pub fn substeps<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>, t0: f64, n: usize) -> f64 {
-    let dt = c.dt.extract(0);
-    for s in 0..n {
-        substep(c, b, L::splat(t0 + s as f64 * dt));
+pub fn substeps<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>, n: usize) {
+    for _ in 0..n {
+        substep(c, b);
     }
-    t0 + n as f64 * dt
 }
 
 impl<L: Lane> BipedLanes<L> {
@@ -437,6 +437,7 @@ impl<L: Lane> BipedLanes<L> {
             status: L::splat(RUNNING),
             progress: z,
             t_end: z,
+            clock: z,
         }
     }
 
@@ -456,6 +457,7 @@ impl<L: Lane> BipedLanes<L> {
         self.status = L::splat(RUNNING);
         self.progress = L::zero();
         self.t_end = L::zero();
+        self.clock = L::zero();
     }
 
     /// All fields as one slice of lane vectors (for moving single lanes between chunks).

@@ -1,0 +1,210 @@
+//! The lane pool (SPEC 3-4, 8): genomes of one network type, queued, are worked through by
+//! chunks of SIMD lanes that all advance in lockstep, one network step (and its 25 physics
+//! substeps) at a time. A lane whose trial ends (fall, blow-up, or full length) is refilled
+//! at once with the next queued genome, from the start of a fresh trial; when the queue runs
+//! dry, idle lanes are compacted away so that finished bipeds stop costing time.
+//!
+//! Lanes never interact, so each genome's trial is computed exactly as it would be alone:
+//! its result does not depend on its lane, its chunk, when it entered the pool, or what else
+//! is in the pool.
+
+use crate::evaluate::{Ending, EvalSettings, Outcome, Usage};
+use crate::genome::NetType;
+use crate::phenotype::{layout_for, Phenotype};
+use gaswalk_kernels::biped::{self, BipedLanes, EXPLODED, FELL, RUNNING};
+use gaswalk_kernels::nets::Layout;
+use gaswalk_kernels::soa;
+use gaswalk_kernels::trial::{network_step, TrialModel};
+use gaswalk_kernels::{Lane, SinCos};
+use rayon::prelude::*;
+use std::collections::VecDeque;
+
+/// Lane status of a lane that holds no genome.
+const IDLE: f64 = 3.0;
+/// The pool never grows beyond this many chunks.
+const MAX_CHUNKS: usize = 64;
+/// With at least this many chunks, one network step is spread over the rayon workers.
+const PARALLEL_CHUNKS: usize = 4;
+
+pub struct Engine<L: SinCos, T> {
+    lay: Layout,
+    model: TrialModel<L>,
+    steps: usize,
+    fresh_body: Vec<f32>,         // [lanes_per_chunk] the start of every trial, as scalars
+    blank: BipedLanes<L>,         // a chunk of standing bipeds, for new chunks
+    bodies: Vec<BipedLanes<L>>,   // [chunk] biped state
+    nets: Vec<L>,                 // [chunk * lay.stride] network parameters and state
+    owner: Vec<Option<T>>,        // [lane] whose genome the lane holds
+    steps_done: Vec<usize>,       // [lane] network steps of the lane's current trial
+    queue: VecDeque<(T, Vec<f32>)>, // genomes waiting: tag and parameter block
+    pub usage: Usage,
+}
+
+impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
+    pub fn new(net: &NetType, s: &EvalSettings) -> Self {
+        let c = biped::Consts::<f32>::new(&s.model, true);
+        let mut b = BipedLanes::<f32>::standing(&s.model);
+        b.start_trial(&c);
+        let model = TrialModel::<L>::new(&s.model, net.output_range());
+        let mut blank = BipedLanes::<L>::standing(&s.model);
+        blank.start_trial(&model.body);
+        blank.status = L::splat(IDLE);
+        Engine {
+            blank,
+            lay: layout_for(net, s.gasnet_input),
+            model,
+            steps: s.steps,
+            fresh_body: b.as_lanes().to_vec(),
+            bodies: Vec::new(),
+            nets: Vec::new(),
+            owner: Vec::new(),
+            steps_done: Vec::new(),
+            queue: VecDeque::new(),
+            usage: Usage::default(),
+        }
+    }
+
+    pub fn submit(&mut self, tag: T, p: &Phenotype) {
+        let mut block = p.params(&self.lay);
+        block.resize(self.lay.stride, 0.0);
+        self.lay.reset(&mut block);
+        self.queue.push_back((tag, block));
+    }
+
+    /// Genomes queued or in a lane.
+    pub fn in_flight(&self) -> usize {
+        self.queue.len() + self.owner.iter().filter(|o| o.is_some()).count()
+    }
+
+    fn lanes(&self) -> usize {
+        self.bodies.len() * L::WIDTH
+    }
+
+    /// Put the next queued genome into lane `l`, or mark it idle.
+    fn refill(&mut self, l: usize) {
+        let w = L::WIDTH;
+        match self.queue.pop_front() {
+            Some((tag, block)) => {
+                soa::write_lane(&mut self.nets, self.lay.stride, l, &block);
+                soa::write_lane(biped::flat_mut(&mut self.bodies), biped::lanes_per_chunk::<L>(), l, &self.fresh_body);
+                self.owner[l] = Some(tag);
+                self.steps_done[l] = 0;
+            }
+            None => {
+                self.owner[l] = None;
+                let c = &mut self.bodies[l / w];
+                c.status = c.status.replace(l % w, IDLE);
+            }
+        }
+    }
+
+    /// Grow the pool while more genomes wait than lanes are idle.
+    fn grow(&mut self) {
+        let w = L::WIDTH;
+        let idle = self.owner.iter().filter(|o| o.is_none()).count();
+        let mut waiting = self.queue.len().saturating_sub(idle);
+        // fill idle lanes first
+        for l in 0..self.lanes() {
+            if self.owner[l].is_none() && !self.queue.is_empty() {
+                self.refill(l);
+            }
+        }
+        while waiting > 0 && self.bodies.len() < MAX_CHUNKS {
+            self.bodies.push(self.blank);
+            self.nets.extend(std::iter::repeat_n(L::zero(), self.lay.stride));
+            self.owner.extend(std::iter::repeat_n(None, w));
+            self.steps_done.extend(std::iter::repeat_n(0, w));
+            let c = self.bodies.len() - 1;
+            for i in 0..w {
+                self.refill(c * w + i);
+            }
+            waiting = waiting.saturating_sub(w);
+        }
+    }
+
+    /// Advance every busy lane by one network step; returns the genomes that finished.
+    pub fn step(&mut self) -> Vec<(T, Outcome)> {
+        self.grow();
+        let w = L::WIDTH;
+        let busy = self.owner.iter().filter(|o| o.is_some()).count();
+        if busy == 0 {
+            return Vec::new();
+        }
+        self.usage.useful_lane_steps += busy as u64;
+        self.usage.computed_lane_steps += self.lanes() as u64;
+        let (lay, model) = (&self.lay, &self.model);
+        if self.bodies.len() >= PARALLEL_CHUNKS {
+            self.bodies
+                .par_iter_mut()
+                .zip(self.nets.par_chunks_mut(lay.stride))
+                .for_each(|(b, n)| network_step(model, lay, b, n));
+        } else {
+            for (b, n) in self.bodies.iter_mut().zip(self.nets.chunks_mut(lay.stride)) {
+                network_step(model, lay, b, n);
+            }
+        }
+        let mut finished = Vec::new();
+        for c in 0..self.bodies.len() {
+            // A lane that ran its full length gets its last check (idempotent for the others).
+            let full = (0..w).any(|i| self.owner[c * w + i].is_some() && self.steps_done[c * w + i] + 1 == self.steps);
+            if full {
+                biped::observe(&self.model.body, &mut self.bodies[c]);
+            }
+            for i in 0..w {
+                let l = c * w + i;
+                let Some(tag) = self.owner[l] else { continue };
+                self.steps_done[l] += 1;
+                if self.bodies[c].status.extract(i) != RUNNING || self.steps_done[l] == self.steps {
+                    finished.push((tag, outcome(&self.bodies[c], i)));
+                    self.refill(l);
+                }
+            }
+        }
+        if self.queue.is_empty() {
+            let idle = self.owner.iter().filter(|o| o.is_none()).count();
+            if idle >= w {
+                self.compact();
+            }
+        }
+        finished
+    }
+
+    /// Move the busy lanes to the front (in order) and drop the empty chunks at the end.
+    fn compact(&mut self) {
+        let w = L::WIDTH;
+        let body_stride = biped::lanes_per_chunk::<L>();
+        let mut kept = 0usize;
+        for l in 0..self.lanes() {
+            if self.owner[l].is_none() {
+                continue;
+            }
+            if kept != l {
+                soa::move_lane(biped::flat_mut(&mut self.bodies), body_stride, l, kept);
+                soa::move_lane(&mut self.nets, self.lay.stride, l, kept);
+                self.owner[kept] = self.owner[l].take();
+                self.steps_done[kept] = self.steps_done[l];
+                let c = &mut self.bodies[l / w];
+                c.status = c.status.replace(l % w, IDLE);
+            }
+            kept += 1;
+        }
+        let chunks = kept.div_ceil(w);
+        self.bodies.truncate(chunks);
+        self.nets.truncate(chunks * self.lay.stride);
+        self.owner.truncate(chunks * w);
+        self.steps_done.truncate(chunks * w);
+    }
+}
+
+fn outcome<L: Lane>(b: &BipedLanes<L>, i: usize) -> Outcome {
+    let status = b.status.extract(i);
+    let ending = if status == EXPLODED {
+        Ending::Exploded
+    } else if status == FELL {
+        Ending::Fell
+    } else {
+        Ending::Completed
+    };
+    let fitness = b.progress.extract(i);
+    Outcome { fitness: if fitness.is_finite() && ending != Ending::Exploded { fitness } else { 0.0 }, ending, t_end: b.t_end.extract(i) }
+}

@@ -1,0 +1,258 @@
+//! The distributed steady-state GA of SPEC 5: a 10 x 10 toroidal grid, tournaments of three
+//! found by short random walks, the principal-fittest rule, single-point crossover between
+//! nodes and mutation by gene kind. Pure logic: no I/O, no evaluation.
+
+use crate::genome::{Genome, Kind, NetType, Value};
+use crate::rng::{Purpose, Stream};
+use std::f64::consts::TAU;
+
+pub const GRID: usize = 10;
+pub const POPULATION: usize = GRID * GRID;
+
+/// How tournaments are grouped into evaluation batches (SPEC 5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Batching {
+    /// Bit-identical to the sequential algorithm.
+    Exact,
+    /// All 100 tournaments of a pseudo-generation drawn against its starting population.
+    Generation,
+}
+
+impl Batching {
+    pub fn name(self) -> &'static str {
+        match self {
+            Batching::Exact => "exact",
+            Batching::Generation => "generation",
+        }
+    }
+    pub fn parse(s: &str) -> Option<Batching> {
+        match s {
+            "exact" => Some(Batching::Exact),
+            "generation" => Some(Batching::Generation),
+            _ => None,
+        }
+    }
+}
+
+/// The three cells of a tournament, in draw order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Members {
+    pub principal: usize,
+    pub others: [usize; 2],
+}
+
+/// One of the 8 neighbours of `cell` on the torus, chosen uniformly.
+fn neighbour(cell: usize, rng: &mut Stream) -> usize {
+    const STEPS: [(isize, isize); 8] = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)];
+    let (dr, dc) = STEPS[rng.below(8)];
+    let g = GRID as isize;
+    let (r, c) = ((cell / GRID) as isize, (cell % GRID) as isize);
+    (((r + dr).rem_euclid(g)) * g + (c + dc).rem_euclid(g)) as usize
+}
+
+/// A random walk of uniform length 1..=4 from `start`.
+fn walk(start: usize, rng: &mut Stream) -> usize {
+    let len = 1 + rng.below(4);
+    (0..len).fold(start, |cell, _| neighbour(cell, rng))
+}
+
+/// The principal (uniform) and two co-competitors by random walks, distinct from the
+/// principal and from each other (a walk is redrawn otherwise).
+pub fn draw_members(rng: &mut Stream) -> Members {
+    let principal = rng.below(POPULATION);
+    let a = loop {
+        let c = walk(principal, rng);
+        if c != principal {
+            break c;
+        }
+    };
+    let b = loop {
+        let c = walk(principal, rng);
+        if c != principal && c != a {
+            break c;
+        }
+    };
+    Members { principal, others: [a, b] }
+}
+
+/// Torus distance in moves (king moves) between two cells.
+pub fn torus_moves(a: usize, b: usize) -> usize {
+    let d = |x: usize, y: usize| {
+        let d = x.abs_diff(y);
+        d.min(GRID - d)
+    };
+    d(a / GRID, b / GRID).max(d(a % GRID, b % GRID))
+}
+
+/// What a tournament decided, before its child is evaluated.
+#[derive(Clone, Debug)]
+pub struct Offspring {
+    /// Global tournament index n (evaluation 100 + n of the run).
+    pub tournament: u64,
+    pub members: Members,
+    /// The cell the child replaces (the weakest member).
+    pub target: usize,
+    /// True: mutated copy of the principal; false: crossover of the two fittest, mutated.
+    pub from_principal: bool,
+    pub child: Genome,
+}
+
+/// The stream of tournament n of a run.
+pub fn tournament_stream(seed: u64, n: u64) -> Stream {
+    Stream::new(seed, Purpose::Tournament, n)
+}
+
+/// Play tournament n against the population as given (SPEC 5).
+pub fn tournament(seed: u64, n: u64, population: &[Genome], fitness: &[f64]) -> Offspring {
+    let mut rng = tournament_stream(seed, n);
+    let members = draw_members(&mut rng);
+    let order = [members.principal, members.others[0], members.others[1]];
+    // weakest: lowest fitness, ties to the later-drawn member
+    let mut weakest = 0;
+    for k in 1..3 {
+        if fitness[order[k]] <= fitness[order[weakest]] {
+            weakest = k;
+        }
+    }
+    let fp = fitness[members.principal];
+    let principal_fittest = fp >= fitness[order[1]] && fp >= fitness[order[2]];
+    let target = order[weakest];
+    let net = population[0].net;
+    let (from_principal, mut child) = if principal_fittest {
+        (true, population[members.principal].clone())
+    } else {
+        let fittest: Vec<usize> = (0..3).filter(|&k| k != weakest).map(|k| order[k]).collect();
+        (false, crossover(&population[fittest[0]], &population[fittest[1]], &mut rng))
+    };
+    mutate(&mut child, net, &mut rng);
+    Offspring { tournament: n, members, target, from_principal, child }
+}
+
+/// Single-point crossover between nodes: a cut uniform over the N-1 inner points; nodes
+/// before the cut from one parent, after from the other; which parent first, at random.
+pub fn crossover(a: &Genome, b: &Genome, rng: &mut Stream) -> Genome {
+    let n = a.nodes.len();
+    let cut = 1 + rng.below(n - 1);
+    let (first, second) = if rng.chance(0.5) { (a, b) } else { (b, a) };
+    let mut nodes = first.nodes[..cut].to_vec();
+    nodes.extend_from_slice(&second.nodes[cut..]);
+    Genome { net: a.net, nodes }
+}
+
+/// +/- 4 % of `range` with probability 0.2, else +/- 1 %; sign uniform.
+fn real_step(range: f64, rng: &mut Stream) -> f64 {
+    let size = if rng.chance(0.2) { 0.04 } else { 0.01 };
+    let sign = if rng.chance(0.5) { 1.0 } else { -1.0 };
+    sign * size * range
+}
+
+/// Mutation (SPEC 5, the paper's 3.4): round(0.2 N) distinct nodes; in each, one non-weight
+/// gene chosen uniformly is mutated by its kind, and the node's weight vector (if any) has
+/// every weight moved.
+pub fn mutate(g: &mut Genome, net: &NetType, rng: &mut Stream) {
+    let n = g.nodes.len();
+    let k = net.mutated_nodes();
+    // k distinct nodes: a partial Fisher-Yates shuffle
+    let mut idx: Vec<usize> = (0..n).collect();
+    for i in 0..k {
+        let j = i + rng.below(n - i);
+        idx.swap(i, j);
+    }
+    let params: Vec<usize> = (0..net.genes.len()).filter(|&i| !matches!(net.genes[i].kind, Kind::Weights { .. })).collect();
+    let weight_gene = net.genes.iter().position(|s| matches!(s.kind, Kind::Weights { .. }));
+    for &node in &idx[..k] {
+        let gi = params[rng.below(params.len())];
+        mutate_gene(&net.genes[gi].kind, &mut g.nodes[node][gi], rng);
+        if let Some(wi) = weight_gene {
+            if let (Kind::Weights { lo, hi }, Value::Weights(w)) = (&net.genes[wi].kind, &mut g.nodes[node][wi]) {
+                for x in w.iter_mut() {
+                    *x = (*x + real_step(hi - lo, rng)).clamp(*lo, *hi);
+                }
+            }
+        }
+    }
+}
+
+/// Mutate one gene by its kind.
+pub fn mutate_gene(kind: &Kind, v: &mut Value, rng: &mut Stream) {
+    match (kind, v) {
+        (Kind::Real { lo, hi, step_range }, Value::Real(x)) => *x = (*x + real_step(*step_range, rng)).clamp(*lo, *hi),
+        (Kind::Angle, Value::Real(x)) => *x = (*x + real_step(TAU, rng)).rem_euclid(TAU),
+        (Kind::Ordered { values }, Value::Index(i)) => {
+            let count = values.len();
+            if rng.chance(0.8) {
+                *i = if rng.chance(0.5) { (*i + 1).min(count - 1) } else { i.saturating_sub(1) };
+            } else {
+                *i = redraw_other(*i, count, rng);
+            }
+        }
+        (Kind::Nominal { labels }, Value::Index(i)) => {
+            let count = labels.len();
+            if rng.chance(0.8) {
+                *i = if rng.chance(0.5) { (*i + 1) % count } else { (*i + count - 1) % count };
+            } else {
+                *i = redraw_other(*i, count, rng);
+            }
+        }
+        (Kind::TimeConstant, Value::Tau { f, r }) => {
+            if rng.chance(0.2) {
+                *f = (*f + if rng.chance(0.5) { 1 } else { -1 }).clamp(-10, 10);
+            } else {
+                *r = rng.uniform();
+            }
+        }
+        (kind, v) => panic!("gene {v:?} does not match its kind {kind:?}"),
+    }
+}
+
+/// A uniformly drawn value in 0..count different from `current`.
+fn redraw_other(current: usize, count: usize, rng: &mut Stream) -> usize {
+    let k = rng.below(count - 1);
+    if k >= current {
+        k + 1
+    } else {
+        k
+    }
+}
+
+/// The initial population: genome i from its own stream (seed, initial population, i).
+pub fn initial_population(net: &'static NetType, seed: u64) -> Vec<Genome> {
+    (0..POPULATION as u64).map(|i| Genome::random(net, &mut Stream::new(seed, Purpose::InitialPopulation, i))).collect()
+}
+
+/// Draw the next batch of tournaments starting at tournament `first` (SPEC 5), at most
+/// `limit` of them (the rest of the generation). Exact: stop before the first tournament
+/// that reads a cell an earlier tournament of the batch replaces.
+pub fn next_batch(seed: u64, first: u64, limit: u64, batching: Batching, population: &[Genome], fitness: &[f64]) -> Vec<Offspring> {
+    let mut batch: Vec<Offspring> = Vec::new();
+    let mut written = [false; POPULATION];
+    for n in first..first + limit {
+        if batching == Batching::Exact {
+            // The members depend only on the stream, so they can be checked before playing.
+            let m = draw_members(&mut tournament_stream(seed, n));
+            if written[m.principal] || m.others.iter().any(|&c| written[c]) {
+                break;
+            }
+        }
+        let o = tournament(seed, n, population, fitness);
+        written[o.target] = true;
+        batch.push(o);
+    }
+    batch
+}
+
+/// Per-generation statistics of a population.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stats {
+    pub best: f64,
+    pub mean: f64,
+    pub median: f64,
+}
+
+pub fn stats(fitness: &[f64]) -> Stats {
+    let mut s = fitness.to_vec();
+    s.sort_by(f64::total_cmp);
+    let n = s.len();
+    let median = if n % 2 == 0 { 0.5 * (s[n / 2 - 1] + s[n / 2]) } else { s[n / 2] };
+    Stats { best: s[n - 1], mean: s.iter().sum::<f64>() / n as f64, median }
+}

@@ -1,0 +1,427 @@
+//! One evolutionary run: its settings, its whole state (population, fitness, counters,
+//! history, peak), how it advances batch by batch, and its files (results, checkpoint).
+
+use crate::error::{input, Error, Result};
+use crate::evaluate::{Ending, EvalSettings, Outcome};
+use crate::files::{read_to_string, write_atomic};
+use crate::ga::{self, Batching, Offspring, Stats, POPULATION};
+use crate::genome::{Genome, NetType};
+use gaswalk_kernels::biped::model::PARAMS;
+use gaswalk_kernels::nets::GasNetInput;
+use serde_json::{json, Value as Json};
+use std::path::{Path, PathBuf};
+
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// Everything that decides a run's results.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSpec {
+    pub net: &'static NetType,
+    pub seed: u64,
+    pub generations: u64,
+    pub batching: Batching,
+    pub eval: EvalSettings,
+}
+
+pub fn gasnet_input_name(g: GasNetInput) -> &'static str {
+    match g {
+        GasNetInput::Paper => "paper",
+        GasNetInput::Original => "original",
+    }
+}
+
+impl RunSpec {
+    /// run.json: every setting that decides the results, and the version.
+    pub fn to_json(&self) -> Json {
+        let mut model = serde_json::Map::new();
+        for p in PARAMS {
+            let v = self.eval.model.get(p.name).expect("listed parameter");
+            model.insert(p.name.into(), json!(v));
+        }
+        json!({
+            "gaswalk_version": VERSION,
+            "type": self.net.id,
+            "seed": self.seed,
+            "generations": self.generations,
+            "batching": self.batching.name(),
+            "gasnet_input": gasnet_input_name(self.eval.gasnet_input),
+            "trial_steps": self.eval.steps,
+            "population": POPULATION,
+            "model": Json::Object(model),
+        })
+    }
+}
+
+/// A genome with where it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Champion {
+    pub fitness: f64,
+    pub genome: Genome,
+    /// Evaluation index (0-based) that produced it; generation = evaluation / 100.
+    pub evaluation: u64,
+}
+
+impl Champion {
+    pub fn to_json(&self) -> Json {
+        json!({
+            "fitness": self.fitness,
+            "generation": self.evaluation / POPULATION as u64,
+            "evaluation": self.evaluation,
+            "genome": self.genome.to_json(),
+        })
+    }
+    fn from_json(j: &Json, ctx: &str) -> Result<Champion> {
+        let bad = || Error::Input(format!("{ctx}: malformed champion record"));
+        Ok(Champion {
+            fitness: j.get("fitness").and_then(Json::as_f64).ok_or_else(bad)?,
+            evaluation: j.get("evaluation").and_then(Json::as_u64).ok_or_else(bad)?,
+            genome: Genome::from_json(j.get("genome").ok_or_else(bad)?, ctx)?,
+        })
+    }
+}
+
+/// One line of generations.csv.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GenerationRecord {
+    pub generation: u64,
+    pub evaluations: u64,
+    pub stats: Stats,
+    pub peak: f64,
+    /// Evaluations so far whose physics blew up (fitness 0).
+    pub warnings: u64,
+}
+
+/// The whole state of a run between batches.
+#[derive(Clone, Debug)]
+pub struct RunState {
+    pub spec: RunSpec,
+    pub population: Vec<Genome>,
+    pub fitness: Vec<f64>,
+    /// Evaluation index that produced each cell's genome.
+    pub born: Vec<u64>,
+    pub evaluations: u64,
+    pub history: Vec<GenerationRecord>,
+    pub peak: Option<Champion>,
+    pub warnings: u64,
+}
+
+/// Genomes waiting for evaluation: the initial population, or a batch of offspring.
+pub enum Pending {
+    Initial(Vec<Genome>),
+    Offspring(Vec<Offspring>),
+}
+
+impl Pending {
+    pub fn genomes(&self) -> Vec<&Genome> {
+        match self {
+            Pending::Initial(g) => g.iter().collect(),
+            Pending::Offspring(o) => o.iter().map(|o| &o.child).collect(),
+        }
+    }
+}
+
+impl RunState {
+    pub fn new(spec: RunSpec) -> RunState {
+        let population = ga::initial_population(spec.net, spec.seed);
+        RunState {
+            spec,
+            population,
+            fitness: vec![f64::NEG_INFINITY; POPULATION],
+            born: (0..POPULATION as u64).collect(),
+            evaluations: 0,
+            history: Vec::new(),
+            peak: None,
+            warnings: 0,
+        }
+    }
+
+    /// Generations completed (generation 0 = the initial population evaluated).
+    pub fn generations_done(&self) -> u64 {
+        self.evaluations / POPULATION as u64
+    }
+
+    pub fn finished(&self) -> bool {
+        self.generations_done() > self.spec.generations
+    }
+
+    /// Total evaluations of the run: the initial population plus 100 per generation.
+    pub fn total_evaluations(&self) -> u64 {
+        (self.spec.generations + 1) * POPULATION as u64
+    }
+
+    pub fn pending(&self) -> Pending {
+        if self.evaluations == 0 {
+            return Pending::Initial(self.population.clone());
+        }
+        let n = self.evaluations - POPULATION as u64; // next tournament
+        let left_in_generation = POPULATION as u64 - n % POPULATION as u64;
+        Pending::Offspring(ga::next_batch(self.spec.seed, n, left_in_generation, self.spec.batching, &self.population, &self.fitness))
+    }
+
+    /// Insert evaluated genomes (in tournament order); returns true if a generation ended.
+    pub fn complete(&mut self, pending: Pending, outcomes: &[Outcome]) -> bool {
+        let before = self.generations_done();
+        let note = |state: &mut RunState, genome: &Genome, o: &Outcome| {
+            let e = state.evaluations;
+            if o.ending == Ending::Exploded {
+                state.warnings += 1;
+            }
+            if state.peak.as_ref().is_none_or(|p| o.fitness > p.fitness) {
+                state.peak = Some(Champion { fitness: o.fitness, genome: genome.clone(), evaluation: e });
+            }
+            state.evaluations += 1;
+            e
+        };
+        match pending {
+            Pending::Initial(genomes) => {
+                for (i, (g, o)) in genomes.iter().zip(outcomes).enumerate() {
+                    let e = note(self, g, o);
+                    self.fitness[i] = o.fitness;
+                    self.born[i] = e;
+                }
+            }
+            Pending::Offspring(batch) => {
+                for (off, o) in batch.into_iter().zip(outcomes) {
+                    let e = note(self, &off.child, o);
+                    self.population[off.target] = off.child;
+                    self.fitness[off.target] = o.fitness;
+                    self.born[off.target] = e;
+                }
+            }
+        }
+        let after = self.generations_done();
+        if after > before {
+            self.history.push(GenerationRecord {
+                generation: after - 1,
+                evaluations: self.evaluations,
+                stats: ga::stats(&self.fitness),
+                peak: self.peak.as_ref().map_or(f64::NAN, |p| p.fitness),
+                warnings: self.warnings,
+            });
+            true
+        } else {
+            false
+        }
+    }
+
+    /// The fittest genome of the current population (lowest cell on ties).
+    pub fn final_best(&self) -> Champion {
+        let mut best = 0;
+        for i in 1..POPULATION {
+            if self.fitness[i] > self.fitness[best] {
+                best = i;
+            }
+        }
+        Champion { fitness: self.fitness[best], genome: self.population[best].clone(), evaluation: self.born[best] }
+    }
+
+    fn checkpoint_json(&self) -> Json {
+        json!({
+            "settings": self.spec.to_json(),
+            "evaluations": self.evaluations,
+            "warnings": self.warnings,
+            "fitness": self.fitness,
+            "born": self.born,
+            "population": self.population.iter().map(Genome::to_flat).collect::<Vec<_>>(),
+            "peak": self.peak.as_ref().map(Champion::to_json),
+            "history": self.history.iter().map(|h| json!([h.generation, h.evaluations, h.stats.best, h.stats.mean, h.stats.median, h.peak, h.warnings])).collect::<Vec<_>>(),
+        })
+    }
+
+    fn from_checkpoint(spec: RunSpec, j: &Json, ctx: &str) -> Result<RunState> {
+        let bad = |what: &str| Error::Input(format!("{ctx}: malformed checkpoint ({what}); delete it to start the run afresh"));
+        let nums = |key: &str| -> Result<Vec<f64>> {
+            j.get(key).and_then(Json::as_array).ok_or_else(|| bad(key))?.iter().map(|v| v.as_f64().ok_or_else(|| bad(key))).collect()
+        };
+        let population = j
+            .get("population")
+            .and_then(Json::as_array)
+            .ok_or_else(|| bad("population"))?
+            .iter()
+            .map(|g| {
+                let flat: Option<Vec<f64>> = g.as_array().and_then(|a| a.iter().map(Json::as_f64).collect());
+                Genome::from_flat(spec.net, &flat.ok_or_else(|| bad("population"))?).map_err(|e| bad(&format!("population: {e}")))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let fitness = nums("fitness")?;
+        let born: Vec<u64> = nums("born")?.into_iter().map(|v| v as u64).collect();
+        if population.len() != POPULATION || fitness.len() != POPULATION || born.len() != POPULATION {
+            return Err(bad("population size"));
+        }
+        let mut history = Vec::new();
+        for h in j.get("history").and_then(Json::as_array).ok_or_else(|| bad("history"))? {
+            let a: Vec<f64> = h.as_array().ok_or_else(|| bad("history"))?.iter().map(|v| v.as_f64().unwrap_or(f64::NAN)).collect();
+            if a.len() != 7 {
+                return Err(bad("history"));
+            }
+            history.push(GenerationRecord {
+                generation: a[0] as u64,
+                evaluations: a[1] as u64,
+                stats: Stats { best: a[2], mean: a[3], median: a[4] },
+                peak: a[5],
+                warnings: a[6] as u64,
+            });
+        }
+        let peak = match j.get("peak") {
+            Some(Json::Null) | None => None,
+            Some(p) => Some(Champion::from_json(p, ctx)?),
+        };
+        Ok(RunState {
+            spec,
+            population,
+            fitness,
+            born,
+            evaluations: j.get("evaluations").and_then(Json::as_u64).ok_or_else(|| bad("evaluations"))?,
+            history,
+            peak,
+            warnings: j.get("warnings").and_then(Json::as_u64).ok_or_else(|| bad("warnings"))?,
+        })
+    }
+}
+
+/// A run's folder and its files.
+pub struct RunDir {
+    pub path: PathBuf,
+}
+
+/// Names of settings whose values differ between two run.json objects.
+fn differing_settings(a: &Json, b: &Json, prefix: &str, out: &mut Vec<String>) {
+    match (a, b) {
+        (Json::Object(x), Json::Object(y)) => {
+            for (k, v) in x {
+                match y.get(k) {
+                    Some(w) => differing_settings(v, w, &format!("{prefix}{k}."), out),
+                    None => out.push(format!("{prefix}{k}")),
+                }
+            }
+            for k in y.keys().filter(|k| !x.contains_key(*k)) {
+                out.push(format!("{prefix}{k}"));
+            }
+        }
+        _ if a != b => out.push(format!("{} (checkpoint: {a}, now: {b})", prefix.trim_end_matches('.'))),
+        _ => {}
+    }
+}
+
+impl RunDir {
+    pub fn new(path: impl Into<PathBuf>) -> RunDir {
+        RunDir { path: path.into() }
+    }
+    fn file(&self, name: &str) -> PathBuf {
+        self.path.join(name)
+    }
+    pub fn checkpoint_path(&self) -> PathBuf {
+        self.file("checkpoint.json")
+    }
+    /// A run is finished when its final results are written.
+    pub fn is_finished(&self) -> bool {
+        self.file("final_best.json").exists() && self.file("generations.csv").exists()
+    }
+
+    /// Resume from the checkpoint if there is one (refusing other settings), else start.
+    pub fn load_or_start(&self, spec: RunSpec, force: bool) -> Result<RunState> {
+        let cp = self.checkpoint_path();
+        if force || !cp.exists() {
+            return Ok(RunState::new(spec));
+        }
+        let ctx = cp.display().to_string();
+        let j: Json = serde_json::from_str(&read_to_string(&cp)?)
+            .map_err(|e| Error::Input(format!("{ctx}: not valid JSON ({e}); delete it to start the run afresh")))?;
+        let saved = j.get("settings").cloned().unwrap_or(Json::Null);
+        let now = spec.to_json();
+        if saved != now {
+            let mut diff = Vec::new();
+            differing_settings(&saved, &now, "", &mut diff);
+            return input(format!(
+                "{}: the checkpoint was made with other settings: {}. Use the same settings, another --out folder, or --force to start over",
+                self.path.display(),
+                diff.join("; ")
+            ));
+        }
+        RunState::from_checkpoint(spec, &j, &ctx)
+    }
+
+    /// Write run.json and machine.json at the start (or restart) of a run.
+    pub fn write_start(&self, state: &RunState, threads: usize) -> Result<()> {
+        write_atomic(&self.file("run.json"), pretty(&state.spec.to_json()).as_bytes())?;
+        write_atomic(&self.file("machine.json"), pretty(&machine_json(threads, state.spec.eval.lane_width)).as_bytes())
+    }
+
+    /// After a generation: the results so far and the checkpoint, each atomically. The
+    /// checkpoint goes last, so a run killed in between redoes at most that generation.
+    pub fn write_generation(&self, state: &RunState, timing: &[(u64, f64)]) -> Result<()> {
+        let mut csv = String::from("generation,evaluations,best,mean,median,peak,warnings\n");
+        for h in &state.history {
+            csv.push_str(&format!("{},{},{},{},{},{},{}\n", h.generation, h.evaluations, h.stats.best, h.stats.mean, h.stats.median, h.peak, h.warnings));
+        }
+        write_atomic(&self.file("generations.csv"), csv.as_bytes())?;
+        let mut t = String::from("generation,seconds\n");
+        for (g, s) in timing {
+            t.push_str(&format!("{g},{s:.4}\n"));
+        }
+        write_atomic(&self.file("timing.csv"), t.as_bytes())?;
+        if let Some(p) = &state.peak {
+            write_atomic(&self.file("peak.json"), pretty(&p.to_json()).as_bytes())?;
+        }
+        if state.finished() {
+            write_atomic(&self.file("final_best.json"), pretty(&state.final_best().to_json()).as_bytes())?;
+        }
+        write_atomic(&self.checkpoint_path(), state.checkpoint_json().to_string().as_bytes())
+    }
+
+    /// timing.csv lines of generations up to `done` (kept on resume).
+    pub fn read_timing(&self, done: u64) -> Vec<(u64, f64)> {
+        let Ok(text) = std::fs::read_to_string(self.file("timing.csv")) else { return Vec::new() };
+        text.lines()
+            .skip(1)
+            .filter_map(|l| {
+                let (g, s) = l.split_once(',')?;
+                Some((g.parse().ok()?, s.parse().ok()?))
+            })
+            .filter(|(g, _)| *g < done)
+            .collect()
+    }
+}
+
+pub fn pretty(j: &Json) -> String {
+    let mut s = serde_json::to_string_pretty(j).expect("JSON values serialise");
+    s.push('\n');
+    s
+}
+
+/// machine.json: what ran it (not a result).
+pub fn machine_json(threads: usize, lane_width: usize) -> Json {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|c| c.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+        .unwrap_or_else(|| "unknown".into());
+    let mut features = Vec::new();
+    if cfg!(target_feature = "sse4.2") {
+        features.push("sse4.2");
+    }
+    if cfg!(target_feature = "avx2") {
+        features.push("avx2");
+    }
+    if cfg!(target_feature = "fma") {
+        features.push("fma");
+    }
+    if cfg!(target_feature = "avx512f") {
+        features.push("avx512f");
+    }
+    json!({
+        "gaswalk_version": VERSION,
+        "cpu": cpu,
+        "threads": threads,
+        "lane_width": lane_width,
+        "target_features": features,
+        "arch": std::env::consts::ARCH,
+        "os": std::env::consts::OS,
+    })
+}
+
+/// Read a run folder's results (for the report).
+pub fn read_champion(path: &Path) -> Result<Champion> {
+    let ctx = path.display().to_string();
+    let j: Json = serde_json::from_str(&read_to_string(path)?).map_err(|e| Error::Input(format!("{ctx}: not valid JSON: {e}")))?;
+    Champion::from_json(&j, &ctx)
+}

@@ -1,0 +1,167 @@
+//! Study settings from a TOML config file (every key optional) and the command line; the
+//! command line wins. See README.md "Configuration" for a commented example.
+
+use crate::config::apply_model_table;
+use crate::error::{input, Error, Result};
+use crate::evaluate::EvalSettings;
+use crate::ga::Batching;
+use gaswalk_kernels::nets::GasNetInput;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settings {
+    pub generations: u64,
+    pub batching: Batching,
+    pub eval: EvalSettings,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings { generations: 200, batching: Batching::Exact, eval: EvalSettings::default() }
+    }
+}
+
+const KEYS: [&str; 6] = ["generations", "batching", "gasnet_input", "trial_steps", "lane_width", "model"];
+
+pub fn parse_gasnet_input(s: &str) -> Option<GasNetInput> {
+    match s {
+        "paper" => Some(GasNetInput::Paper),
+        "original" => Some(GasNetInput::Original),
+        _ => None,
+    }
+}
+
+pub fn check_lane_width(w: usize) -> Result<usize> {
+    if [1, 8, 16].contains(&w) {
+        Ok(w)
+    } else {
+        input(format!("lane width must be 1, 8 or 16, got {w}"))
+    }
+}
+
+pub fn check_generations(g: u64) -> Result<u64> {
+    if (1..=1_000_000).contains(&g) {
+        Ok(g)
+    } else {
+        input(format!("generations must be in 1..=1000000, got {g}"))
+    }
+}
+
+impl Settings {
+    pub fn from_toml(text: &str, ctx: &str) -> Result<Settings> {
+        let t: toml::Table = text.parse().map_err(|e| Error::Input(format!("{ctx}: not valid TOML: {e}")))?;
+        let mut s = Settings::default();
+        for k in t.keys() {
+            if !KEYS.contains(&k.as_str()) {
+                return input(format!("{ctx}: unknown key `{k}` (allowed: {})", KEYS.join(", ")));
+            }
+        }
+        let int = |k: &str| -> Result<Option<u64>> {
+            match t.get(k) {
+                None => Ok(None),
+                Some(v) => v.as_integer().filter(|i| *i >= 0).map(|i| Some(i as u64)).ok_or_else(|| Error::Input(format!("{ctx}: `{k}` must be a non-negative integer"))),
+            }
+        };
+        let string = |k: &str| -> Result<Option<String>> {
+            match t.get(k) {
+                None => Ok(None),
+                Some(v) => v.as_str().map(|s| Some(s.to_string())).ok_or_else(|| Error::Input(format!("{ctx}: `{k}` must be a string"))),
+            }
+        };
+        if let Some(g) = int("generations")? {
+            s.generations = check_generations(g).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
+        }
+        if let Some(b) = string("batching")? {
+            s.batching = Batching::parse(&b).ok_or_else(|| Error::Input(format!("{ctx}: batching must be \"exact\" or \"generation\", got \"{b}\"")))?;
+        }
+        if let Some(g) = string("gasnet_input")? {
+            s.eval.gasnet_input = parse_gasnet_input(&g).ok_or_else(|| Error::Input(format!("{ctx}: gasnet_input must be \"paper\" or \"original\", got \"{g}\"")))?;
+        }
+        if let Some(n) = int("trial_steps")? {
+            if !(1..=100_000).contains(&n) {
+                return input(format!("{ctx}: trial_steps must be in 1..=100000, got {n}"));
+            }
+            s.eval.steps = n as usize;
+        }
+        if let Some(w) = int("lane_width")? {
+            s.eval.lane_width = check_lane_width(w as usize).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
+        }
+        if let Some(m) = t.get("model") {
+            let m = m.as_table().ok_or_else(|| Error::Input(format!("{ctx}: [model] must be a table")))?;
+            apply_model_table(&mut s.eval.model, m, ctx)?;
+        }
+        Ok(s)
+    }
+}
+
+/// Parse a seed list: inclusive ranges and commas, e.g. "0-4,7".
+pub fn parse_seeds(s: &str) -> Result<Vec<u64>> {
+    let mut out = Vec::new();
+    for part in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        let bad = || Error::Input(format!("bad seed list `{s}`: use numbers, inclusive ranges and commas, e.g. 0-4,7"));
+        match part.split_once('-') {
+            Some((a, b)) => {
+                let (a, b): (u64, u64) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
+                if a > b || b - a > 100_000 {
+                    return Err(bad());
+                }
+                out.extend(a..=b);
+            }
+            None => out.push(part.parse().map_err(|_| bad())?),
+        }
+    }
+    if out.is_empty() {
+        return input(format!("empty seed list `{s}`"));
+    }
+    let mut seen = std::collections::HashSet::new();
+    out.retain(|x| seen.insert(*x));
+    Ok(out)
+}
+
+/// Parse a type list: "all" or comma-separated ids.
+pub fn parse_types(s: &str) -> Result<Vec<&'static crate::genome::NetType>> {
+    if s.trim().eq_ignore_ascii_case("all") {
+        return Ok(crate::genome::types::all().iter().collect());
+    }
+    let mut out = Vec::new();
+    for id in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+        let t = crate::genome::types::by_id(id).ok_or_else(|| Error::Input(format!("unknown network type `{id}` (run `gaswalk types` for the list)")))?;
+        if !out.contains(&t) {
+            out.push(t);
+        }
+    }
+    if out.is_empty() {
+        return input("empty type list");
+    }
+    Ok(out)
+}
+
+/// A shard "K/N" (1 <= K <= N).
+pub fn parse_shard(s: &str) -> Result<(usize, usize)> {
+    let bad = || Error::Input(format!("bad shard `{s}`: use K/N with 1 <= K <= N, e.g. 2/8"));
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if k == 0 || n == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// The shard from Slurm's job-array variables, when present.
+pub fn shard_from_slurm(env: impl Fn(&str) -> Option<String>) -> Result<Option<(usize, usize)>> {
+    let (Some(id), Some(count)) = (env("SLURM_ARRAY_TASK_ID"), env("SLURM_ARRAY_TASK_COUNT")) else { return Ok(None) };
+    let min = env("SLURM_ARRAY_TASK_MIN").unwrap_or_else(|| "0".into());
+    let p = |v: &str, name: &str| v.trim().parse::<usize>().map_err(|_| Error::Input(format!("{name}={v} is not a number")));
+    let (id, count, min) = (p(&id, "SLURM_ARRAY_TASK_ID")?, p(&count, "SLURM_ARRAY_TASK_COUNT")?, p(&min, "SLURM_ARRAY_TASK_MIN")?);
+    if id < min || id - min + 1 > count {
+        return input(format!("Slurm array task {id} is outside min {min}, count {count}"));
+    }
+    Ok(Some((id - min + 1, count)))
+}
+
+/// The runs of shard k of n: run i (in type-major, seed-minor order) goes to shard i mod n.
+pub fn shard_select<T: Clone>(items: &[T], shard: Option<(usize, usize)>) -> Vec<T> {
+    match shard {
+        None => items.to_vec(),
+        Some((k, n)) => items.iter().enumerate().filter(|(i, _)| i % n == k - 1).map(|(_, x)| x.clone()).collect(),
+    }
+}

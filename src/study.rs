@@ -1,0 +1,283 @@
+//! Runs many evolutionary runs together (SPEC 7). Runs of one type share a lane pool
+//! ([`Engine`]): each run keeps one batch of children in the pool; the moment its batch is
+//! back, it inserts the children and submits its next batch, so the lanes stay full while
+//! each run follows its own sequential GA exactly. Groups of runs go to the rayon workers.
+//! A run's results are the same as when it runs alone.
+
+use crate::engine::Engine;
+use crate::error::Result;
+use crate::evaluate::{Outcome, Usage};
+use crate::phenotype::decode;
+use crate::run::{Pending, RunDir, RunSpec, RunState};
+use gaswalk_kernels::SinCos;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::Mutex;
+use wide::{f32x16, f32x8};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// One run to do: what and where.
+#[derive(Clone, Debug)]
+pub struct RunPlan {
+    pub spec: RunSpec,
+    pub dir: PathBuf,
+}
+
+/// How to report progress.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verbosity {
+    /// A line per generation of every run (used by `evolve`).
+    EveryGeneration,
+    /// A bar on a terminal, else a line every few seconds and one per finished run.
+    Summary,
+    Quiet,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct StudySummary {
+    pub runs_done: usize,
+    pub runs_skipped: usize,
+    pub evaluations: u64,
+    pub seconds: f64,
+    pub usage: Usage,
+    pub warnings: u64,
+}
+
+impl StudySummary {
+    pub fn closing_line(&self) -> String {
+        format!(
+            "{} run(s) done, {} already finished; {} evaluations in {:.1} s = {:.0} evaluations/s; lane utilisation {:.1} % (useful / computed lane-steps); {} physics warning(s)",
+            self.runs_done,
+            self.runs_skipped,
+            self.evaluations,
+            self.seconds,
+            self.evaluations as f64 / self.seconds.max(1e-9),
+            100.0 * self.usage.utilisation(),
+            self.warnings
+        )
+    }
+}
+
+struct Active {
+    plan: RunPlan,
+    dir: RunDir,
+    state: RunState,
+    timing: Vec<(u64, f64)>,
+    generation_started: Instant,
+}
+
+/// Run (or resume) every plan; finished runs are skipped unless `force`.
+pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<StudySummary> {
+    let started = Instant::now();
+    let mut summary = StudySummary::default();
+    let mut active: Vec<Active> = Vec::new();
+    for plan in plans {
+        let dir = RunDir::new(&plan.dir);
+        if dir.is_finished() && !force {
+            summary.runs_skipped += 1;
+            continue;
+        }
+        let state = dir.load_or_start(plan.spec.clone(), force)?;
+        if state.finished() {
+            // checkpoint complete but final files missing: rewrite them
+            dir.write_generation(&state, &dir.read_timing(state.generations_done()))?;
+            summary.runs_done += 1;
+            continue;
+        }
+        dir.write_start(&state, rayon::current_num_threads())?;
+        let timing = dir.read_timing(state.generations_done());
+        if verbosity == Verbosity::EveryGeneration && state.evaluations > 0 {
+            eprintln!("{} seed {}: resuming after generation {}", plan.spec.net.id, plan.spec.seed, state.generations_done() - 1);
+        }
+        active.push(Active { plan: plan.clone(), dir, state, timing, generation_started: Instant::now() });
+    }
+    let total: u64 = active.iter().map(|a| a.state.total_evaluations() - a.state.evaluations).sum();
+    let bar = (verbosity == Verbosity::Summary && std::io::stderr().is_terminal()).then(|| {
+        let b = ProgressBar::new(total);
+        b.set_style(
+            ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {percent}% {human_pos}/{human_len} evals, {per_sec}, ETA {eta} {msg}")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+        b
+    });
+    let progress = Progress {
+        bar,
+        verbosity,
+        total,
+        runs_total: active.len(),
+        started,
+        done: AtomicU64::new(0),
+        runs_done: AtomicUsize::new(0),
+        last_line: Mutex::new(Instant::now()),
+    };
+    let groups = partition(active, 2 * rayon::current_num_threads());
+    let outcomes: Vec<Result<GroupSummary>> = groups.into_par_iter().map(|g| run_group(g, &progress)).collect();
+    if let Some(b) = &progress.bar {
+        b.finish_and_clear();
+    }
+    for o in outcomes {
+        let g = o?;
+        summary.runs_done += g.runs_done;
+        summary.evaluations += g.evaluations;
+        summary.warnings += g.warnings;
+        summary.usage.add(g.usage);
+    }
+    summary.seconds = started.elapsed().as_secs_f64();
+    Ok(summary)
+}
+
+/// Shared progress reporting of all groups.
+struct Progress {
+    bar: Option<ProgressBar>,
+    verbosity: Verbosity,
+    total: u64,
+    runs_total: usize,
+    started: Instant,
+    done: AtomicU64,
+    runs_done: AtomicUsize,
+    last_line: Mutex<Instant>,
+}
+
+impl Progress {
+    fn evaluated(&self, n: u64) {
+        let done = self.done.fetch_add(n, Ordering::Relaxed) + n;
+        if let Some(b) = &self.bar {
+            b.set_position(done);
+        } else if self.verbosity == Verbosity::Summary {
+            let mut last = self.last_line.lock().expect("progress lock");
+            if last.elapsed() > Duration::from_secs(10) {
+                *last = Instant::now();
+                let rate = done as f64 / self.started.elapsed().as_secs_f64().max(1e-9);
+                eprintln!(
+                    "progress: {done}/{} evaluations ({:.1} %), {rate:.0} evaluations/s, about {:.0} s left, {}/{} runs done",
+                    self.total,
+                    100.0 * done as f64 / self.total.max(1) as f64,
+                    (self.total.saturating_sub(done)) as f64 / rate.max(1e-9),
+                    self.runs_done.load(Ordering::Relaxed),
+                    self.runs_total
+                );
+            }
+        }
+    }
+    fn line(&self, msg: String) {
+        match (&self.bar, self.verbosity) {
+            (Some(b), _) => b.println(msg),
+            (None, Verbosity::Quiet) => {}
+            (None, _) => eprintln!("{msg}"),
+        }
+    }
+}
+
+#[derive(Default)]
+struct GroupSummary {
+    runs_done: usize,
+    evaluations: u64,
+    warnings: u64,
+    usage: Usage,
+}
+
+/// Runs of one type share a lane pool; big groups are split until there are enough groups
+/// to keep every worker busy.
+fn partition(active: Vec<Active>, want: usize) -> Vec<Vec<Active>> {
+    let mut groups: Vec<Vec<Active>> = Vec::new();
+    for a in active {
+        match groups.iter_mut().find(|g| g[0].plan.spec.net == a.plan.spec.net && g[0].plan.spec.eval == a.plan.spec.eval) {
+            Some(g) => g.push(a),
+            None => groups.push(vec![a]),
+        }
+    }
+    while groups.len() < want {
+        let (k, len) = groups.iter().enumerate().map(|(k, g)| (k, g.len())).max_by_key(|x| x.1).unwrap_or((0, 0));
+        if len < 2 {
+            break;
+        }
+        let tail = groups[k].split_off(len / 2);
+        groups.push(tail);
+    }
+    groups
+}
+
+fn run_group(group: Vec<Active>, progress: &Progress) -> Result<GroupSummary> {
+    match group[0].plan.spec.eval.lane_width {
+        1 => run_group_with::<f32>(group, progress),
+        8 => run_group_with::<f32x8>(group, progress),
+        _ => run_group_with::<f32x16>(group, progress),
+    }
+}
+
+/// A run's batch in the pool: what it is, and the outcomes that came back so far.
+struct InFlight {
+    pending: Pending,
+    outcomes: Vec<Option<Outcome>>,
+    waiting: usize,
+}
+
+fn run_group_with<L: SinCos>(mut runs: Vec<Active>, progress: &Progress) -> Result<GroupSummary> {
+    let spec0 = runs[0].plan.spec.clone();
+    let mut engine = Engine::<L, (usize, usize)>::new(spec0.net, &spec0.eval);
+    let mut flying: Vec<Option<InFlight>> = runs.iter().map(|_| None).collect();
+    let mut summary = GroupSummary::default();
+    loop {
+        // Every run without a batch in the pool submits its next one.
+        for (r, a) in runs.iter().enumerate() {
+            if flying[r].is_none() && !a.state.finished() {
+                let pending = a.state.pending();
+                let genomes = pending.genomes();
+                for (i, g) in genomes.iter().enumerate() {
+                    engine.submit((r, i), &decode(g));
+                }
+                let n = genomes.len();
+                flying[r] = Some(InFlight { pending, outcomes: vec![None; n], waiting: n });
+            }
+        }
+        if engine.in_flight() == 0 {
+            break;
+        }
+        for ((r, i), o) in engine.step() {
+            let f = flying[r].as_mut().expect("outcome of a batch in flight");
+            f.outcomes[i] = Some(o);
+            f.waiting -= 1;
+            if f.waiting > 0 {
+                continue;
+            }
+            let f = flying[r].take().expect("batch in flight");
+            let outcomes: Vec<Outcome> = f.outcomes.into_iter().map(|o| o.expect("all outcomes in")).collect();
+            summary.evaluations += outcomes.len() as u64;
+            progress.evaluated(outcomes.len() as u64);
+            let a = &mut runs[r];
+            if !a.state.complete(f.pending, &outcomes) {
+                continue;
+            }
+            let g = a.state.generations_done() - 1;
+            a.timing.push((g, a.generation_started.elapsed().as_secs_f64()));
+            a.generation_started = Instant::now();
+            a.dir.write_generation(&a.state, &a.timing)?;
+            let h = a.state.history.last().expect("a generation ended");
+            if progress.verbosity == Verbosity::EveryGeneration {
+                progress.line(format!(
+                    "{} seed {}: generation {:>3}/{} best {:.4} mean {:.4} median {:.4} peak {:.4} m",
+                    a.plan.spec.net.id, a.plan.spec.seed, g, a.plan.spec.generations, h.stats.best, h.stats.mean, h.stats.median, h.peak
+                ));
+            }
+            if a.state.finished() {
+                summary.runs_done += 1;
+                summary.warnings += a.state.warnings;
+                let n = progress.runs_done.fetch_add(1, Ordering::Relaxed) + 1;
+                progress.line(format!(
+                    "finished {} seed {} ({n}/{} runs): peak {:.4} m, final best {:.4} m",
+                    a.plan.spec.net.id,
+                    a.plan.spec.seed,
+                    progress.runs_total,
+                    a.state.peak.as_ref().map_or(0.0, |p| p.fitness),
+                    a.state.final_best().fitness
+                ));
+            }
+        }
+    }
+    summary.usage = engine.usage;
+    Ok(summary)
+}
