@@ -1,19 +1,11 @@
-use gaswalk::evaluate::*;
-use gaswalk::genome::{types, Genome};
-use gaswalk::phenotype::decode;
-use gaswalk::rng::{Purpose, Stream};
+use gaswalk::evaluate::EvalSettings;
 fn main() {
+    let p = std::env::args().nth(1).unwrap();
+    let g = gaswalk::genome::read_genome_file(std::path::Path::new(&p)).unwrap();
     let s = EvalSettings::default();
-    for net in types::all() {
-        let mut rng = Stream::new(0, Purpose::InitialPopulation, 0);
-        let ph: Vec<_> = (0..200).map(|_| decode(&Genome::random(net, &mut rng))).collect();
-        let t = std::time::Instant::now();
-        let (o, u) = evaluate(net, &ph, &s);
-        let dt = t.elapsed().as_secs_f64();
-        let best = o.iter().map(|x| x.fitness).fold(f64::MIN, f64::max);
-        let fell = o.iter().filter(|x| x.ending == Ending::Fell).count();
-        let ex = o.iter().filter(|x| x.ending == Ending::Exploded).count();
-        let mean_t: f64 = o.iter().map(|x| x.t_end).sum::<f64>() / o.len() as f64;
-        println!("{:>4} {:7.1} evals/s best {:6.3} fell {fell} exploded {ex} mean t_end {mean_t:5.2} util {:.2}", net.id, 200.0 / dt, best, u.utilisation());
+    let r = gaswalk::replay::replay(&g, &s, 800);
+    println!("fitness {} ended {:?}", r.fitness, r.ended_at);
+    for x in r.samples.iter().step_by(20) {
+        println!("t {:5.2} x {:7.3} z {:6.3} pitch {:6.2} hips {:6.2} {:6.2} knees {:6.2} {:6.2} feet ({:6.2},{:6.3}) ({:6.2},{:6.3}) c {:?} xd {:6.2} st {}", x.t, x.q[0], x.q[1], x.q[2], x.q[3], x.q[4], x.q[5], x.q[6], x.foot[0], x.foot[1], x.foot[2], x.foot[3], x.contact, x.qd[0], x.status);
     }
 }

@@ -148,8 +148,8 @@ fn real_step(range: f64, rng: &mut Stream) -> f64 {
 
 /// Mutation (SPEC 5, the paper's 3.4): round(0.2 N) distinct nodes; in each, one non-weight
 /// gene chosen uniformly is mutated by its kind, and the node's weight vector (if any) has
-/// every weight moved.
-pub fn mutate(g: &mut Genome, net: &NetType, rng: &mut Stream) {
+/// every weight moved. Returns the mutated nodes.
+pub fn mutate(g: &mut Genome, net: &NetType, rng: &mut Stream) -> Vec<usize> {
     let n = g.nodes.len();
     let k = net.mutated_nodes();
     // k distinct nodes: a partial Fisher-Yates shuffle
@@ -171,6 +171,8 @@ pub fn mutate(g: &mut Genome, net: &NetType, rng: &mut Stream) {
             }
         }
     }
+    idx.truncate(k);
+    idx
 }
 
 /// Mutate one gene by its kind.

@@ -15,6 +15,7 @@ pub mod ga;
 pub mod files;
 pub mod genome;
 pub mod phenotype;
+pub mod replay;
 pub mod rng;
 pub mod run;
 pub mod settings;

@@ -11,6 +11,17 @@ use super::MAX_NODES;
 use crate::lane::Lane;
 use crate::math::logistic;
 
+/// The gas modulation of eqs. 12-13: plain Hebb scales dw by c1/(c1+c2), postsynaptic by
+/// c2/(c1+c2), both 0 when c1 + c2 = 0; the other rules are not modulated.
+#[inline(always)]
+pub fn gas_factor<L: Lane>(rule: &Rule<L>, c1: L, c2: L) -> L {
+    let total = c1 + c2;
+    let has_gas = total.gt(L::zero());
+    let plain = L::not(L::or(rule.post, L::or(rule.pre, rule.cov)));
+    let ratio = L::select(rule.post, c2 / total, c1 / total);
+    L::select(L::or(plain, rule.post), L::select(has_gas, ratio, L::zero()), L::one())
+}
+
 #[inline(always)]
 pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES], gas_on: bool) -> [L; 4] {
     let n = lay.n;
@@ -41,18 +52,7 @@ pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES], gas_on
         post[i] = y_new[i].min(one);
         rules[i] = Rule::load(blk[lay.rule_post + i], blk[lay.rule_pre + i], blk[lay.rule_cov + i]);
         let eta = blk[lay.eta + i];
-        rate[i] = if gas_on {
-            // eqs. 12-13: plain Hebb by c1/(c1+c2), postsynaptic by c2/(c1+c2), 0 if no gas
-            let (c1, c2) = (blk[lay.c1 + i], blk[lay.c2 + i]);
-            let total = c1 + c2;
-            let has_gas = total.gt(L::zero());
-            let plain = L::not(L::or(rules[i].post, L::or(rules[i].pre, rules[i].cov)));
-            let ratio = L::select(rules[i].post, c2 / total, c1 / total);
-            let factor = L::select(L::or(plain, rules[i].post), L::select(has_gas, ratio, L::zero()), one);
-            eta * factor
-        } else {
-            eta
-        };
+        rate[i] = if gas_on { eta * gas_factor(&rules[i], blk[lay.c1 + i], blk[lay.c2 + i]) } else { eta };
     }
     for j in 0..n {
         let row = &mut blk[lay.plastic + j * n..lay.plastic + (j + 1) * n];

@@ -1,0 +1,53 @@
+//! Re-simulate one genome and record its trajectory (SPEC 7 `replay`): the same trial as the
+//! evaluator computes (a scalar lane gives identical bits), sampled every network step.
+
+use crate::evaluate::EvalSettings;
+use crate::genome::Genome;
+use crate::phenotype::{decode, layout_for};
+use crate::simulate::{sample, Sample};
+use gaswalk_kernels::biped::{self, BipedLanes, EXPLODED, RUNNING};
+use gaswalk_kernels::nets;
+use gaswalk_kernels::trial::{contact_sensors, TrialModel};
+
+/// A recorded trial.
+pub struct Replay {
+    /// t = 0, then one sample after every network step, for `steps` steps (the biped is
+    /// simulated on after a fall, for the figures; the fitness is taken at the end).
+    pub samples: Vec<Sample>,
+    /// Network step at which the trial ended by a fall or blow-up, if it did.
+    pub ended_at: Option<usize>,
+    /// The trial's fitness (SPEC 4), as the evaluator computes it.
+    pub fitness: f64,
+}
+
+pub fn replay(g: &Genome, s: &EvalSettings, steps: usize) -> Replay {
+    let lay = layout_for(g.net, s.gasnet_input);
+    let m = TrialModel::<f32>::new(&s.model, g.net.output_range());
+    let mut body = BipedLanes::<f32>::standing(&s.model);
+    body.start_trial(&m.body);
+    let mut blk = decode(g).params(&lay);
+    blk.resize(lay.stride, 0.0);
+    lay.reset(&mut blk);
+    let mut samples = vec![sample(&m.body, &body, 0, 0, 0.0)];
+    let mut ended_at = None;
+    let mut fitness = None;
+    for step in 1..=steps.max(s.steps) {
+        let contact = contact_sensors(&m, &body);
+        let out = nets::step(&lay, &mut blk, contact);
+        body.rest = m.rest_angles(out);
+        biped::substeps(&m.body, &mut body, m.substeps);
+        if step == s.steps {
+            biped::observe(&m.body, &mut body);
+        }
+        if ended_at.is_none() && body.status != RUNNING as f32 {
+            ended_at = Some(step);
+        }
+        if fitness.is_none() && (ended_at.is_some() || step == s.steps) {
+            fitness = Some(if body.status == EXPLODED as f32 { 0.0 } else { body.progress as f64 });
+        }
+        if step <= steps {
+            samples.push(sample(&m.body, &body, 0, 0, step as f64 * s.model.network_dt));
+        }
+    }
+    Replay { samples, ended_at, fitness: fitness.unwrap_or(0.0) }
+}

@@ -1,0 +1,301 @@
+//! The GA of SPEC 5 and the run files of `gaswalk evolve`: operators, the sequential
+//! algorithm under exact batching, determinism across threads and lane widths, resume.
+
+use gaswalk::evaluate::{evaluate_genomes, Ending, EvalSettings};
+use gaswalk::ga::{self, Batching, POPULATION};
+use gaswalk::genome::{types, Genome};
+use gaswalk::rng::{Purpose, Stream};
+use gaswalk::run::{RunSpec, RunState};
+use std::path::Path;
+use std::process::Command;
+
+fn short_eval(width: usize) -> EvalSettings {
+    EvalSettings { steps: 120, lane_width: width, ..EvalSettings::default() }
+}
+
+#[test]
+fn tournament_members_are_distinct_and_within_four_moves() {
+    let mut far = 0;
+    for n in 0..20_000 {
+        let m = ga::draw_members(&mut ga::tournament_stream(5, n));
+        let [a, b] = m.others;
+        assert!(a != m.principal && b != m.principal && a != b, "tournament {n}: {m:?}");
+        for c in [a, b] {
+            let d = ga::torus_moves(m.principal, c);
+            assert!((1..=4).contains(&d), "tournament {n}: {d} moves");
+            far = far.max(d);
+        }
+    }
+    assert_eq!(far, 4, "walks of length 4 do reach 4 moves away");
+    // the torus wraps: cell 0's neighbours include 9, 90 and 99
+    assert_eq!(ga::torus_moves(0, 99), 1);
+    assert_eq!(ga::torus_moves(0, 55), 5);
+}
+
+#[test]
+fn principal_fittest_rule_and_weakest_replacement() {
+    let net = types::by_id("6R").unwrap();
+    let pop = ga::initial_population(net, 1);
+    // fitness with many ties, so both branches and the tie rules are exercised
+    let fitness: Vec<f64> = (0..POPULATION).map(|i| ((i * 37) % 7) as f64).collect();
+    let (mut copies, mut crosses) = (0, 0);
+    for n in 0..2000 {
+        let o = ga::tournament(1, n, &pop, &fitness);
+        let order = [o.members.principal, o.members.others[0], o.members.others[1]];
+        let f = order.map(|c| fitness[c]);
+        let principal_fittest = f[0] >= f[1] && f[0] >= f[2];
+        assert_eq!(o.from_principal, principal_fittest, "tournament {n}");
+        let min = f.iter().cloned().fold(f64::INFINITY, f64::min);
+        let weakest = (0..3).rev().find(|&k| f[k] == min).unwrap(); // ties: the later-drawn
+        assert_eq!(o.target, order[weakest], "tournament {n}");
+        if o.from_principal {
+            copies += 1;
+            assert_ne!(o.target, o.members.principal);
+            // a mutated copy: differs from the principal in at most round(0.2 N) nodes
+            let diff = (0..16).filter(|&i| o.child.nodes[i] != pop[o.members.principal].nodes[i]).count();
+            assert!(diff <= net.mutated_nodes());
+        } else {
+            crosses += 1;
+        }
+    }
+    assert!(copies > 100 && crosses > 100, "both branches happen ({copies}, {crosses})");
+}
+
+#[test]
+fn mutation_touches_exactly_round_of_a_fifth_of_the_nodes_and_stays_in_range() {
+    for net in types::all() {
+        let mut rng = Stream::new(9, Purpose::Tournament, 0);
+        let mut g = Genome::random(net, &mut rng);
+        let k = (0.2 * net.cells as f64).round() as usize;
+        assert_eq!(k, if net.cells == 32 { 6 } else { 3 });
+        for _ in 0..200 {
+            let before = g.clone();
+            let touched = ga::mutate(&mut g, net, &mut rng);
+            assert_eq!(touched.len(), k, "{}", net.id);
+            let mut sorted = touched.clone();
+            sorted.sort();
+            sorted.dedup();
+            assert_eq!(sorted.len(), k, "{}: distinct nodes", net.id);
+            for i in 0..net.cells {
+                if !touched.contains(&i) {
+                    assert_eq!(g.nodes[i], before.nodes[i], "{}: node {i} untouched", net.id);
+                }
+            }
+            assert!(g.validate().is_ok(), "{}: {:?}", net.id, g.validate());
+        }
+    }
+}
+
+#[test]
+fn crossover_cuts_between_nodes() {
+    let net = types::by_id("1R").unwrap();
+    let a = Genome::random(net, &mut Stream::new(1, Purpose::InitialPopulation, 0));
+    let b = Genome::random(net, &mut Stream::new(1, Purpose::InitialPopulation, 1));
+    let mut cuts = std::collections::HashSet::new();
+    let mut rng = Stream::new(2, Purpose::Tournament, 0);
+    for _ in 0..2000 {
+        let c = ga::crossover(&a, &b, &mut rng);
+        let from_a: Vec<bool> = (0..16).map(|i| c.nodes[i] == a.nodes[i]).collect();
+        for i in 0..16 {
+            assert!(c.nodes[i] == a.nodes[i] || c.nodes[i] == b.nodes[i], "node {i} comes whole from a parent");
+        }
+        let cut = (1..16).find(|&i| from_a[i] != from_a[0]).expect("both parents contribute");
+        assert!(from_a[cut..].iter().all(|&x| x == from_a[cut]), "one cut point");
+        cuts.insert((cut, from_a[0]));
+    }
+    assert_eq!(cuts.len(), 30, "all 15 inner cut points, either parent first");
+}
+
+/// The paper's algorithm, one child at a time: play a tournament, evaluate, insert.
+fn sequential_reference(net: &'static gaswalk::genome::NetType, seed: u64, generations: u64, eval: &EvalSettings) -> (Vec<f64>, Vec<Genome>) {
+    let mut pop = ga::initial_population(net, seed);
+    let (o, _) = evaluate_genomes(&pop, eval);
+    let mut fitness: Vec<f64> = o.iter().map(|x| x.fitness).collect();
+    for n in 0..generations * POPULATION as u64 {
+        let off = ga::tournament(seed, n, &pop, &fitness);
+        let (o, _) = evaluate_genomes(std::slice::from_ref(&off.child), eval);
+        pop[off.target] = off.child;
+        fitness[off.target] = o[0].fitness;
+    }
+    (fitness, pop)
+}
+
+fn run_in_memory(net: &'static gaswalk::genome::NetType, seed: u64, generations: u64, batching: Batching, eval: &EvalSettings) -> RunState {
+    let mut st = RunState::new(RunSpec { net, seed, generations, batching, eval: eval.clone() });
+    let mut batch_sizes = Vec::new();
+    while !st.finished() {
+        let p = st.pending();
+        let genomes: Vec<Genome> = p.genomes().into_iter().cloned().collect();
+        batch_sizes.push(genomes.len());
+        let (o, _) = evaluate_genomes(&genomes, eval);
+        st.complete(p, &o);
+    }
+    if batching == Batching::Exact {
+        let mean = batch_sizes[1..].iter().sum::<usize>() as f64 / (batch_sizes.len() - 1) as f64;
+        assert!(mean > 3.0 && mean < 20.0, "exact batches hold several tournaments ({mean:.1})");
+    }
+    st
+}
+
+#[test]
+fn exact_batching_reproduces_the_sequential_algorithm() {
+    let eval = short_eval(16);
+    for id in ["1R", "6R"] {
+        let net = types::by_id(id).unwrap();
+        let (fit, pop) = sequential_reference(net, 4, 3, &eval);
+        let st = run_in_memory(net, 4, 3, Batching::Exact, &eval);
+        assert_eq!(st.fitness, fit, "{id}: fitness of every cell");
+        assert_eq!(st.population, pop, "{id}: every genome");
+        // generation batching is a different algorithm: it does not match
+        let g = run_in_memory(net, 4, 3, Batching::Generation, &eval);
+        assert_ne!(g.population, pop, "{id}: generation batching differs");
+    }
+}
+
+#[test]
+fn initial_population_fitness_is_identical_at_lane_widths_1_8_16() {
+    for id in ["2R", "4R", "9R", "11I"] {
+        let pop = ga::initial_population(types::by_id(id).unwrap(), 3);
+        let f = |w| evaluate_genomes(&pop, &short_eval(w)).0.iter().map(|o| o.fitness.to_bits()).collect::<Vec<_>>();
+        let scalar = f(1);
+        assert_eq!(scalar, f(8), "{id}");
+        assert_eq!(scalar, f(16), "{id}");
+    }
+}
+
+#[test]
+fn an_exploding_genome_gets_a_finite_fitness_and_a_warning() {
+    // A contact spring far too stiff for the 1 ms step: the explicit integrator blows up.
+    let mut eval = short_eval(16);
+    eval.model.set("ground_stiffness", 5e8).unwrap();
+    let pop = ga::initial_population(types::by_id("1R").unwrap(), 0);
+    let (o, _) = evaluate_genomes(&pop[..20], &eval);
+    assert!(o.iter().any(|x| x.ending == Ending::Exploded), "{o:?}");
+    assert!(o.iter().all(|x| x.fitness.is_finite()));
+    assert!(o.iter().filter(|x| x.ending == Ending::Exploded).all(|x| x.fitness == 0.0));
+    let mut st = RunState::new(RunSpec { net: pop[0].net, seed: 0, generations: 1, batching: Batching::Exact, eval: eval.clone() });
+    let p = st.pending();
+    let genomes: Vec<Genome> = p.genomes().into_iter().cloned().collect();
+    let (o, _) = evaluate_genomes(&genomes, &eval);
+    st.complete(p, &o);
+    assert!(st.warnings > 0);
+    assert!(st.history[0].stats.mean.is_finite());
+}
+
+// ---- the binary: result files, threads, resume ----
+
+const RESULT_FILES: [&str; 4] = ["run.json", "generations.csv", "final_best.json", "peak.json"];
+
+fn gaswalk(args: &[&str], threads: usize) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gaswalk")).args(args).env("RAYON_NUM_THREADS", threads.to_string()).output().expect("gaswalk runs")
+}
+
+fn config(dir: &Path) -> String {
+    let p = dir.join("fast.toml");
+    std::fs::write(&p, "trial_steps = 160\n").unwrap();
+    p.display().to_string()
+}
+
+fn read(dir: &Path, f: &str) -> Vec<u8> {
+    std::fs::read(dir.join(f)).unwrap_or_else(|e| panic!("{}/{f}: {e}", dir.display()))
+}
+
+#[test]
+fn same_seed_same_files_whatever_the_thread_count_and_lane_width() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = config(tmp.path());
+    let dirs: Vec<_> = ["a", "b", "c", "d"].iter().map(|d| tmp.path().join(d)).collect();
+    let runs = [(&dirs[0], 1, "16"), (&dirs[1], 2, "16"), (&dirs[2], 2, "16"), (&dirs[3], 2, "8")];
+    for (dir, threads, width) in runs {
+        let out = gaswalk(&["evolve", "--type", "9R", "--seed", "2", "--generations", "3", "--config", &cfg, "--lane-width", width, "--out", dir.to_str().unwrap()], threads);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    for f in RESULT_FILES {
+        let a = read(&dirs[0], f);
+        for d in &dirs[1..] {
+            assert_eq!(a, read(d, f), "{f} differs in {}", d.display());
+        }
+    }
+    let csv = String::from_utf8(read(&dirs[0], "generations.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5, "header and generations 0..=3");
+}
+
+#[test]
+fn a_killed_run_resumes_to_identical_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = config(tmp.path());
+    let whole = tmp.path().join("whole");
+    let cut = tmp.path().join("cut");
+    let args = |d: &Path| -> Vec<String> {
+        ["evolve", "--type", "1R", "--seed", "5", "--generations", "12", "--config", &cfg, "--out", d.to_str().unwrap()].iter().map(|s| s.to_string()).collect()
+    };
+    let out = gaswalk(&args(&whole).iter().map(String::as_str).collect::<Vec<_>>(), 2);
+    assert!(out.status.success());
+    // Start the same run, kill it once a few generations are checkpointed, then resume.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gaswalk")).args(args(&cut)).stderr(std::process::Stdio::null()).spawn().unwrap();
+    let started = std::time::Instant::now();
+    loop {
+        let lines = std::fs::read_to_string(cut.join("generations.csv")).map(|s| s.lines().count()).unwrap_or(0);
+        if lines >= 4 || started.elapsed().as_secs() > 60 {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let killed_early = !cut.join("final_best.json").exists();
+    let out = gaswalk(&args(&cut).iter().map(String::as_str).collect::<Vec<_>>(), 2);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in RESULT_FILES {
+        assert_eq!(read(&whole, f), read(&cut, f), "{f} after resume");
+    }
+    assert!(killed_early, "the run was killed before it finished (make it longer if this fails)");
+    // A finished run is not rerun; other settings are refused with the setting named.
+    let again = gaswalk(&args(&cut).iter().map(String::as_str).collect::<Vec<_>>(), 2);
+    assert!(again.status.success());
+    assert!(String::from_utf8_lossy(&again.stderr).contains("already finished"));
+    std::fs::remove_file(cut.join("final_best.json")).unwrap();
+    let mut other = args(&cut);
+    other[6] = "13".into();
+    let refused = gaswalk(&other.iter().map(String::as_str).collect::<Vec<_>>(), 2);
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("generations"), "{}", String::from_utf8_lossy(&refused.stderr));
+}
+
+#[test]
+fn bad_input_is_rejected_with_exit_code_2() {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = |name: &str, text: &str| {
+        let f = tmp.path().join(name);
+        std::fs::write(&f, text).unwrap();
+        f.display().to_string()
+    };
+    let good = String::from_utf8(gaswalk(&["random-genome", "--type", "6R", "--seed", "1"], 1).stdout).unwrap();
+    let mut wrong_range: serde_json::Value = serde_json::from_str(&good).unwrap();
+    wrong_range["nodes"][3]["bias"] = serde_json::json!(7.5);
+    let mut short: serde_json::Value = serde_json::from_str(&good).unwrap();
+    short["nodes"].as_array_mut().unwrap().pop();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (vec!["inspect".into(), p("g1.json", "{not json")], "not valid JSON"),
+        (vec!["inspect".into(), p("g2.json", &good.replace("\"6R\"", "\"99X\""))], "unknown network type"),
+        (vec!["inspect".into(), p("g3.json", &wrong_range.to_string())], "node 4, gene `bias`"),
+        (vec!["inspect".into(), p("g4.json", &short.to_string())], "has 16 nodes"),
+        (vec!["evolve".into(), "--type".into(), "17Q".into()], "unknown network type"),
+        (vec!["evolve".into(), "--type".into(), "1R".into(), "--config".into(), p("c1.toml", "trial_steps = -3\n")], "trial_steps"),
+        (vec!["evolve".into(), "--type".into(), "1R".into(), "--config".into(), p("c2.toml", "[model]\nthigh_mass = -1.0\n")], "thigh_mass"),
+        (vec!["evolve".into(), "--type".into(), "1R".into(), "--config".into(), p("c3.toml", "colour = 3\n")], "unknown key"),
+        (vec!["evolve".into(), "--type".into(), "1R".into(), "--lane-width".into(), "5".into()], "lane width"),
+        (vec!["study".into(), "--seeds".into(), "3-1".into()], "seed list"),
+        (vec!["study".into(), "--shard".into(), "4/3".into()], "shard"),
+        (vec!["simulate".into(), p("s1.toml", "[initial]\nq = [1.0, 2.0]\n")], "initial.q"),
+        (vec!["simulate".into(), p("s2.toml", "[model]\nshank_mass = nan\n")], "shank_mass"),
+        (vec!["simulate".into(), p("s3.toml", "speed = 1\n")], "unknown key"),
+    ];
+    for (args, needle) in cases {
+        let out = gaswalk(&args.iter().map(String::as_str).collect::<Vec<_>>(), 1);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: message `{err}` should mention `{needle}`");
+        assert!(!err.contains("panicked"), "{args:?}");
+    }
+}
