@@ -3,8 +3,14 @@
 //! pseudo-generation. Run: `cargo bench`, or `cargo bench -- biped` for one group.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use gaswalk::evaluate::{evaluate_genomes, EvalSettings};
+use gaswalk::genome::{types, Genome};
 use gaswalk::kernels::biped::{self, BipedLanes, BipedModel, Consts};
-use gaswalk::kernels::{Lane, SinCos};
+use gaswalk::kernels::nets::{self, GasNetInput};
+use gaswalk::kernels::soa;
+use gaswalk::phenotype::{decode, layout_for};
+use gaswalk::rng::{Purpose, Stream};
+use gaswalk::kernels::SinCos;
 use rayon::prelude::*;
 use std::hint::black_box;
 use wide::{f32x16, f32x8};
@@ -79,5 +85,60 @@ fn biped_group(cr: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, biped_group);
+/// One network step per lane, every type, lane widths 1 and 16 (lane-steps per second).
+fn network_group(cr: &mut Criterion) {
+    let mut g = cr.benchmark_group("network_lane_steps");
+    for net in types::all() {
+        bench_net::<f32>(&mut g, net, "f32");
+        bench_net::<f32x8>(&mut g, net, "f32x8");
+        bench_net::<f32x16>(&mut g, net, "f32x16");
+    }
+    g.finish();
+}
+
+fn bench_net<L: SinCos>(g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>, net: &'static gaswalk::genome::NetType, width: &str) {
+    let lay = layout_for(net, GasNetInput::Paper);
+    let chunks = 64 / L::WIDTH;
+    let mut blocks = vec![L::zero(); chunks * lay.stride];
+    for lane in 0..chunks * L::WIDTH {
+        let genome = Genome::random(net, &mut Stream::new(1, Purpose::InitialPopulation, lane as u64));
+        let mut p = decode(&genome).params(&lay);
+        p.resize(lay.stride, 0.0);
+        lay.reset(&mut p);
+        soa::write_lane(&mut blocks, lay.stride, lane, &p);
+    }
+    let start = blocks.clone();
+    g.throughput(Throughput::Elements((chunks * L::WIDTH) as u64));
+    g.bench_function(BenchmarkId::new(width, net.id), |bench| {
+        let mut state = start.clone();
+        let mut step = 0;
+        bench.iter(|| {
+            for (c, blk) in state.chunks_mut(lay.stride).enumerate() {
+                let contact = if (step + c) % 7 < 3 { [L::one(), L::zero()] } else { [L::zero(), L::one()] };
+                black_box(nets::step(&lay, blk, contact));
+            }
+            step += 1;
+            if step == 800 {
+                state.clone_from(&start);
+                step = 0;
+            }
+        })
+    });
+}
+
+/// A pseudo-generation: 100 evaluations (full 20 s trials for the ones that do not fall) of
+/// each type on both cores, as evaluations per second.
+fn generation_group(cr: &mut Criterion) {
+    let mut g = cr.benchmark_group("pseudo_generation_evaluations");
+    g.sample_size(10);
+    let settings = EvalSettings::default();
+    for net in types::all() {
+        let genomes = gaswalk::ga::initial_population(net, 0);
+        g.throughput(Throughput::Elements(genomes.len() as u64));
+        g.bench_function(BenchmarkId::new("initial_population", net.id), |bench| bench.iter(|| black_box(evaluate_genomes(&genomes, &settings))));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, biped_group, network_group, generation_group);
 criterion_main!(benches);

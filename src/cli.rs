@@ -69,6 +69,39 @@ enum Command {
         #[arg(long, default_value = "results")]
         out: PathBuf,
     },
+    /// Tables 1-3 beside the paper's, curves, tests, gaits, figures, principal results.
+    Report {
+        /// Results folder written by `study` / `reproduce`.
+        results: PathBuf,
+        /// Output folder (default <results>/report).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Tables and statistics only, no figures.
+        #[arg(long)]
+        no_figures: bool,
+    },
+    /// Re-simulate a genome: trajectory CSV, Figure 1, Figure 2 and an animated SVG.
+    Replay {
+        genome: PathBuf,
+        /// Seconds to simulate (default: the trial length, 20 s).
+        #[arg(long)]
+        seconds: Option<f64>,
+        /// Output folder (default: replay-<file stem>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Settings file; default: the run.json beside the genome, else the defaults.
+        #[arg(long)]
+        config: Option<PathBuf>,
+    },
+    /// The whole study then the report, into results/ (the main job).
+    Reproduce {
+        #[command(flatten)]
+        grid: GridArgs,
+        #[command(flatten)]
+        common: CommonArgs,
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+    },
 }
 
 /// The study grid: which types, which seeds, which shard.
@@ -157,6 +190,37 @@ pub fn print_types() -> String {
     s
 }
 
+fn replay_command(genome: &std::path::Path, seconds: Option<f64>, out: Option<PathBuf>, config: Option<PathBuf>) -> Result<()> {
+    let g = read_genome_file(genome)?;
+    let beside = genome.parent().map(|p| p.join("run.json")).filter(|p| p.exists());
+    let eval = match (&config, &beside) {
+        (Some(c), _) => Settings::from_toml(&files::read_to_string(c)?, &c.display().to_string())?.eval,
+        (None, Some(run)) => {
+            let j: serde_json::Value = serde_json::from_str(&files::read_to_string(run)?).map_err(|e| Error::Input(format!("{}: {e}", run.display())))?;
+            crate::report::eval_from_run_json(&j, &run.display().to_string())?
+        }
+        (None, None) => Settings::default().eval,
+    };
+    let seconds = seconds.unwrap_or(eval.steps as f64 * eval.model.network_dt);
+    if !(seconds > 0.0 && seconds <= 3600.0) {
+        return Err(Error::Input(format!("--seconds must be in (0, 3600], got {seconds}")));
+    }
+    let steps = (seconds / eval.model.network_dt).round() as usize;
+    let out = out.unwrap_or_else(|| PathBuf::from(format!("replay-{}", genome.file_stem().and_then(|s| s.to_str()).unwrap_or("genome"))));
+    let rep = crate::replay::replay(&g, &eval, steps);
+    files::write_atomic(&out.join("trajectory.csv"), simulate::to_csv(std::slice::from_ref(&rep.samples)).as_bytes())?;
+    let title = format!("{} ({}): fitness {:.3} m{}", g.net.id, g.net.name, rep.fitness, rep.ended_at.map_or(String::new(), |s| format!(", fell at {:.2} s", s as f64 * eval.model.network_dt)));
+    use crate::report::plots;
+    plots::joint_angles(&out.join("figure1_joint_angles"), &rep.samples, &format!("Joint angles, {title}"))?;
+    let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
+    let frames = crate::report::frame_indices(end + 1, 8);
+    plots::stick_frames(&out.join("figure2_stick_frames"), &rep.samples, &frames, &eval.model, &format!("Stick figures, {title}"))?;
+    files::write_atomic(&out.join("animation.svg"), plots::animation_svg(&rep.samples, &eval.model, 2, &title).as_bytes())?;
+    eprintln!("{title}");
+    eprintln!("wrote {}/trajectory.csv, figure1_joint_angles.png/.svg, figure2_stick_frames.png/.svg, animation.svg", out.display());
+    Ok(())
+}
+
 fn stdout(text: &str) -> Result<()> {
     use std::io::Write;
     std::io::stdout().write_all(text.as_bytes()).map_err(|e| io_err(std::path::Path::new("<stdout>"), e))
@@ -207,6 +271,23 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             let summary = study::run_all(&[plan], common.force, Verbosity::EveryGeneration)?;
             eprintln!("{}", summary.closing_line());
             eprintln!("results in {}", dir.display());
+            Ok(())
+        }
+        Command::Report { results, out, no_figures } => {
+            let out = out.unwrap_or_else(|| results.join("report"));
+            let path = crate::report::write_report(&results, &out, !no_figures)?;
+            eprintln!("report written to {}", path.display());
+            Ok(())
+        }
+        Command::Replay { genome, seconds, out, config } => replay_command(&genome, seconds, out, config),
+        Command::Reproduce { grid, common, out } => {
+            let s = common.settings()?;
+            let plans = study_plans(&grid.types, &grid.seeds, grid.shard.as_deref(), &s, &out)?;
+            eprintln!("gaswalk reproduce: {} runs into {} (finished runs are kept; interrupted ones resume)", plans.len(), out.display());
+            let summary = study::run_all(&plans, common.force, Verbosity::Summary)?;
+            eprintln!("{}", summary.closing_line());
+            let path = crate::report::write_report(&out, &out.join("report"), true)?;
+            eprintln!("report: {}", path.display());
             Ok(())
         }
         Command::Study { grid, common, out } => {

@@ -16,6 +16,7 @@ pub mod files;
 pub mod genome;
 pub mod phenotype;
 pub mod replay;
+pub mod report;
 pub mod rng;
 pub mod run;
 pub mod settings;

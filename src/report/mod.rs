@@ -1,0 +1,390 @@
+//! `gaswalk report`: reads every finished run of a results folder and writes Tables 1-3 with
+//! the paper's values beside ours, fitness curves, Mann-Whitney U tests, Spearman rank
+//! correlations with the paper, gait analysis, Figures 1-2 and the judgement of the paper's
+//! eleven principal results (SPEC 1, 7, 10).
+
+pub mod cyclic;
+pub mod plots;
+pub mod principal;
+pub mod stats;
+
+use crate::error::{Error, Result};
+use crate::evaluate::EvalSettings;
+use crate::files::{read_to_string, write_atomic};
+use crate::genome::{types, NetType};
+use crate::replay::replay;
+use crate::run::{read_champion, Champion};
+use crate::settings::parse_gasnet_input;
+use cyclic::Gait;
+use rayon::prelude::*;
+use serde_json::Value as Json;
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// One finished run, as read from its folder.
+pub struct RunResult {
+    pub seed: u64,
+    pub dir: PathBuf,
+    /// Per generation: (generation, peak so far).
+    pub curve: Vec<(f64, f64)>,
+    pub peak: Champion,
+    pub final_best: Champion,
+    pub settings: Json,
+    pub eval: EvalSettings,
+    pub gait: Option<Gait>,
+}
+
+/// The runs of one type and what the tables need.
+pub struct TypeResult {
+    pub net: &'static NetType,
+    pub runs: Vec<RunResult>,
+}
+
+impl TypeResult {
+    pub fn peaks(&self) -> Vec<f64> {
+        self.runs.iter().map(|r| r.peak.fitness).collect()
+    }
+    pub fn finals(&self) -> Vec<f64> {
+        self.runs.iter().map(|r| r.final_best.fitness).collect()
+    }
+    /// Table 2: the maximum over runs of the run's peak.
+    pub fn peak(&self) -> f64 {
+        self.peaks().into_iter().fold(f64::NEG_INFINITY, f64::max)
+    }
+    /// Table 2: SD over runs of each run's fittest individual (SPEC 1: its peak individual).
+    pub fn sd(&self) -> f64 {
+        stats::sd(&self.peaks())
+    }
+    /// Table 3: mean and median of the final bests.
+    pub fn mean(&self) -> f64 {
+        stats::mean(&self.finals())
+    }
+    pub fn median(&self) -> f64 {
+        stats::median(&self.finals())
+    }
+    pub fn cyclic_runs(&self) -> usize {
+        self.runs.iter().filter(|r| r.gait.as_ref().is_some_and(|g| g.cyclic)).count()
+    }
+    pub fn best_run(&self) -> &RunResult {
+        self.runs.iter().max_by(|a, b| a.peak.fitness.total_cmp(&b.peak.fitness)).expect("a type with runs")
+    }
+}
+
+/// The paper's values for one type.
+#[derive(Clone, Debug, Default)]
+pub struct PaperRow {
+    pub genes: usize,
+    pub peak: f64,
+    pub sd: f64,
+    pub mean: f64,
+    pub median: f64,
+}
+
+pub fn paper_rows() -> std::collections::HashMap<String, PaperRow> {
+    let mut rows: std::collections::HashMap<String, PaperRow> = std::collections::HashMap::new();
+    let tables = [
+        include_str!("../../assets/paper/table1_network_types.csv"),
+        include_str!("../../assets/paper/table2_peak_fitness.csv"),
+        include_str!("../../assets/paper/table3_final_best_fitness.csv"),
+    ];
+    for (k, t) in tables.iter().enumerate() {
+        for line in t.lines().skip(1).filter(|l| !l.trim().is_empty()) {
+            let f: Vec<&str> = line.split(',').collect();
+            let r = rows.entry(f[0].to_string()).or_default();
+            let num = |i: usize| f[i].trim().parse::<f64>().unwrap_or(f64::NAN);
+            match k {
+                0 => r.genes = num(4) as usize,
+                1 => (r.peak, r.sd) = (num(2), num(3)),
+                _ => (r.mean, r.median) = (num(2), num(3)),
+            }
+        }
+    }
+    rows
+}
+
+/// Evaluation settings of a run from its run.json.
+pub fn eval_from_run_json(j: &Json, ctx: &str) -> Result<EvalSettings> {
+    let bad = |what: &str| Error::Input(format!("{ctx}: run.json has no valid `{what}`"));
+    let mut s = EvalSettings::default();
+    s.steps = j.get("trial_steps").and_then(Json::as_u64).ok_or_else(|| bad("trial_steps"))? as usize;
+    s.gasnet_input = j.get("gasnet_input").and_then(Json::as_str).and_then(parse_gasnet_input).ok_or_else(|| bad("gasnet_input"))?;
+    if let Some(m) = j.get("model").and_then(Json::as_object) {
+        for (k, v) in m {
+            let v = v.as_f64().ok_or_else(|| bad(k))?;
+            s.model.set(k, v).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
+        }
+    }
+    Ok(s)
+}
+
+fn read_run(dir: &Path) -> Result<RunResult> {
+    let ctx = dir.display().to_string();
+    let settings: Json = serde_json::from_str(&read_to_string(&dir.join("run.json"))?).map_err(|e| Error::Input(format!("{ctx}/run.json: {e}")))?;
+    let eval = eval_from_run_json(&settings, &ctx)?;
+    let csv = read_to_string(&dir.join("generations.csv"))?;
+    let mut curve = Vec::new();
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let (Some(g), Some(p)) = (f.first().and_then(|v| v.parse().ok()), f.get(5).and_then(|v| v.parse().ok())) else {
+            return Err(Error::Input(format!("{ctx}/generations.csv: malformed line `{line}`")));
+        };
+        curve.push((g, p));
+    }
+    Ok(RunResult {
+        seed: settings.get("seed").and_then(Json::as_u64).unwrap_or(0),
+        dir: dir.to_path_buf(),
+        curve,
+        peak: read_champion(&dir.join("peak.json"))?,
+        final_best: read_champion(&dir.join("final_best.json"))?,
+        settings,
+        eval,
+        gait: None,
+    })
+}
+
+/// Every finished run under `root` (`<root>/<type>/seed<k>`), and complaints about the rest.
+pub fn load(root: &Path) -> Result<(Vec<TypeResult>, Vec<String>)> {
+    if !root.is_dir() {
+        return Err(Error::Input(format!("{}: no such results folder (run `gaswalk study` first)", root.display())));
+    }
+    let mut out = Vec::new();
+    let mut complaints = Vec::new();
+    for net in types::all() {
+        let tdir = root.join(net.id);
+        let Ok(entries) = std::fs::read_dir(&tdir) else { continue };
+        let mut dirs: Vec<PathBuf> = entries.filter_map(|e| e.ok()).map(|e| e.path()).filter(|p| p.is_dir()).collect();
+        dirs.sort_by_key(|p| p.file_name().and_then(|n| n.to_str()).and_then(|n| n.trim_start_matches("seed").parse::<u64>().ok()).unwrap_or(u64::MAX));
+        let mut runs = Vec::new();
+        for d in dirs {
+            if !d.join("final_best.json").exists() {
+                let done = std::fs::read_to_string(d.join("generations.csv")).map(|s| s.lines().count().saturating_sub(1)).unwrap_or(0);
+                complaints.push(format!("{}: partial run ({done} generations done); run `gaswalk study` again to finish it", d.display()));
+                continue;
+            }
+            match read_run(&d) {
+                Ok(r) => runs.push(r),
+                Err(e) => complaints.push(format!("{e}")),
+            }
+        }
+        if !runs.is_empty() {
+            out.push(TypeResult { net, runs });
+        }
+    }
+    if out.is_empty() {
+        return Err(Error::Input(format!("{}: no finished runs found{}", root.display(), if complaints.is_empty() { String::new() } else { format!(" ({})", complaints.join("; ")) })));
+    }
+    Ok((out, complaints))
+}
+
+fn rank_desc(values: &[f64]) -> Vec<usize> {
+    let r = stats::ranks(&values.iter().map(|v| -v).collect::<Vec<_>>());
+    r.iter().map(|x| x.round() as usize).collect()
+}
+
+fn f2(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.2}")
+    } else {
+        "-".into()
+    }
+}
+
+/// Write the whole report; returns the path of report.md.
+pub fn write_report(results_dir: &Path, out: &Path, figures: bool) -> Result<PathBuf> {
+    let (mut types_res, complaints) = load(results_dir)?;
+    for c in &complaints {
+        eprintln!("warning: {c}");
+    }
+    // Gait analysis of every run's peak genome (the replay is the evaluator's trial, scalar).
+    types_res.par_iter_mut().for_each(|t| {
+        t.runs.par_iter_mut().for_each(|r| {
+            let rep = replay(&r.peak.genome, &r.eval, r.eval.steps);
+            let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
+            r.gait = Some(cyclic::analyse(&rep.samples, end));
+        })
+    });
+    let paper = paper_rows();
+    std::fs::create_dir_all(out).map_err(|e| crate::error::io_err(out, e))?;
+    let mut md = String::new();
+    let settings = &types_res[0].runs[0].settings;
+    let modes: std::collections::BTreeSet<String> =
+        types_res.iter().flat_map(|t| t.runs.iter().map(|r| r.settings["batching"].as_str().unwrap_or("?").to_string())).collect();
+    let total_runs: usize = types_res.iter().map(|t| t.runs.len()).sum();
+    let _ = writeln!(md, "# gaswalk report\n");
+    let _ = writeln!(
+        md,
+        "Results folder `{}`: {} finished runs of {} types. Settings of the first run: {} generations, batching `{}`, GasNet input `{}`, {} network steps per trial, gaswalk {}. Batching mode(s) present: {}.\n",
+        results_dir.display(),
+        total_runs,
+        types_res.len(),
+        settings["generations"],
+        settings["batching"].as_str().unwrap_or("?"),
+        settings["gasnet_input"].as_str().unwrap_or("?"),
+        settings["trial_steps"],
+        settings["gaswalk_version"].as_str().unwrap_or("?"),
+        modes.into_iter().collect::<Vec<_>>().join(", ")
+    );
+    if !complaints.is_empty() {
+        let _ = writeln!(md, "**Not included** ({}):\n", complaints.len());
+        for c in &complaints {
+            let _ = writeln!(md, "- {c}");
+        }
+        let _ = writeln!(md);
+    }
+
+    // ---- Table 1 ----
+    let mut t1 = String::from("type,name,sensor_layout,cells,genes_per_node_ours,genes_per_node_paper,note\n");
+    let _ = writeln!(md, "## Table 1: network types\n\n| type | name | layout | cells | genes/node (ours) | genes/node (paper) | note |\n|---|---|---|---|---|---|---|");
+    for net in types::all() {
+        let ours: usize = net.genes.iter().map(|g| if matches!(g.kind, crate::genome::Kind::Weights { .. }) { net.cells } else { 1 }).sum();
+        let _ = writeln!(md, "| {} | {} | {:?} | {} | {} | {} | {} |", net.id, net.name, net.layout, net.cells, ours, net.paper_genes, net.note);
+        let _ = writeln!(t1, "{},{},{:?},{},{},{},\"{}\"", net.id, net.name, net.layout, net.cells, ours, net.paper_genes, net.note);
+    }
+    write_atomic(&out.join("table1.csv"), t1.as_bytes())?;
+
+    // ---- Tables 2 and 3 ----
+    let peaks: Vec<f64> = types_res.iter().map(|t| t.peak()).collect();
+    let sds: Vec<f64> = types_res.iter().map(|t| t.sd()).collect();
+    let means: Vec<f64> = types_res.iter().map(|t| t.mean()).collect();
+    let medians: Vec<f64> = types_res.iter().map(|t| t.median()).collect();
+    let p = |t: &TypeResult| paper.get(t.net.id).cloned().unwrap_or_default();
+    let paper_peaks: Vec<f64> = types_res.iter().map(|t| p(t).peak).collect();
+    let paper_means: Vec<f64> = types_res.iter().map(|t| p(t).mean).collect();
+    let (rp, rpp) = (rank_desc(&peaks), rank_desc(&paper_peaks));
+    let (rm, rmp) = (rank_desc(&means), rank_desc(&paper_means));
+    let mut order: Vec<usize> = (0..types_res.len()).collect();
+    order.sort_by(|&a, &b| peaks[b].total_cmp(&peaks[a]));
+    let _ = writeln!(md, "\n## Table 2: peak fitness (m) and SD of the runs' peak individuals\n\nOurs sorted by peak; rank 1 = highest.\n\n| type | name | runs | peak | rank | paper peak | paper rank | SD | paper SD |\n|---|---|---|---|---|---|---|---|---|");
+    let mut t2 = String::from("type,name,runs,peak_m,rank,paper_peak_m,paper_rank,sd_m,paper_sd_m\n");
+    for &k in &order {
+        let t = &types_res[k];
+        let pr = p(t);
+        let _ = writeln!(md, "| {} | {} | {} | {} | {} | {} | {} | {} | {} |", t.net.id, t.net.name, t.runs.len(), f2(peaks[k]), rp[k], f2(pr.peak), rpp[k], f2(sds[k]), f2(pr.sd));
+        let _ = writeln!(t2, "{},{},{},{},{},{},{},{},{}", t.net.id, t.net.name, t.runs.len(), peaks[k], rp[k], pr.peak, rpp[k], sds[k], pr.sd);
+    }
+    write_atomic(&out.join("table2.csv"), t2.as_bytes())?;
+    order.sort_by(|&a, &b| means[b].total_cmp(&means[a]));
+    let _ = writeln!(md, "\n## Table 3: mean and median over runs of the final best (m)\n\nOurs sorted by mean; rank 1 = highest.\n\n| type | name | runs | mean | rank | paper mean | paper rank | median | paper median |\n|---|---|---|---|---|---|---|---|---|");
+    let mut t3 = String::from("type,name,runs,mean_m,rank,paper_mean_m,paper_rank,median_m,paper_median_m\n");
+    for &k in &order {
+        let t = &types_res[k];
+        let pr = p(t);
+        let _ = writeln!(md, "| {} | {} | {} | {} | {} | {} | {} | {} | {} |", t.net.id, t.net.name, t.runs.len(), f2(means[k]), rm[k], f2(pr.mean), rmp[k], f2(medians[k]), f2(pr.median));
+        let _ = writeln!(t3, "{},{},{},{},{},{},{},{},{}", t.net.id, t.net.name, t.runs.len(), means[k], rm[k], pr.mean, rmp[k], medians[k], pr.median);
+    }
+    write_atomic(&out.join("table3.csv"), t3.as_bytes())?;
+    let rho_peak = stats::spearman(&peaks, &paper_peaks);
+    let rho_mean = stats::spearman(&means, &paper_means);
+    let _ = writeln!(
+        md,
+        "\nSpearman rank correlation with the paper over these {} types: Table 2 peaks rho = {:.3}; Table 3 means rho = {:.3}.\n",
+        types_res.len(),
+        rho_peak,
+        rho_mean
+    );
+
+    // ---- Mann-Whitney U ----
+    let mut mw = String::from("type_a,type_b,u,p,exact\n");
+    let _ = write!(md, "## Mann-Whitney U tests of the final bests (two-sided p)\n\n| |");
+    for t in &types_res {
+        let _ = write!(md, " {} |", t.net.id);
+    }
+    let _ = write!(md, "\n|---|");
+    for _ in &types_res {
+        let _ = write!(md, "---|");
+    }
+    let _ = writeln!(md);
+    for a in &types_res {
+        let _ = write!(md, "| **{}** |", a.net.id);
+        for b in &types_res {
+            if a.net == b.net {
+                let _ = write!(md, " |");
+                continue;
+            }
+            let r = stats::mann_whitney(&a.finals(), &b.finals());
+            let _ = write!(md, " {}{:.3} |", if r.p < 0.05 { "**" } else { "" }, r.p);
+            let _ = writeln!(mw, "{},{},{},{},{}", a.net.id, b.net.id, r.u, r.p, r.exact);
+        }
+        let _ = writeln!(md);
+    }
+    let _ = writeln!(md, "\nBold: p < 0.05.\n");
+    write_atomic(&out.join("mann_whitney.csv"), mw.as_bytes())?;
+
+    // ---- gaits ----
+    let mut gaits = String::from("type,seed,peak_m,cyclic,touchdowns,alternation,forward_strides,mean_stride_m,stride_cv,hip_autocorrelation,verdict\n");
+    let _ = writeln!(md, "## Cyclic gaits of the runs' peak genomes\n\n| type | runs | cyclic runs |\n|---|---|---|");
+    for t in &types_res {
+        let _ = writeln!(md, "| {} | {} | {} |", t.net.id, t.runs.len(), t.cyclic_runs());
+        for r in &t.runs {
+            let g = r.gait.as_ref().expect("analysed");
+            let _ = writeln!(
+                gaits,
+                "{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},\"{}\"",
+                t.net.id, r.seed, r.peak.fitness, g.cyclic, g.touchdowns, g.alternation, g.forward_strides, g.mean_stride_m, g.stride_cv, g.hip_autocorrelation, g.verdict
+            );
+        }
+    }
+    let _ = writeln!(md, "\nPer run: `gaits.csv`. The detector's criteria are in docs/model.md (\"Cyclic gait\").\n");
+    write_atomic(&out.join("gaits.csv"), gaits.as_bytes())?;
+
+    // ---- principal results ----
+    let pr = principal::judge(&types_res);
+    write_atomic(&out.join("principal_results.md"), principal::markdown(&pr).as_bytes())?;
+    let held = pr.iter().filter(|r| r.verdict == principal::Verdict::Holds).count();
+    let _ = writeln!(md, "## The paper's principal results on our data\n\n{held} of {} hold. Details: `principal_results.md`.\n\n| # | result | verdict |\n|---|---|---|", pr.len());
+    for r in &pr {
+        let _ = writeln!(md, "| {} | {} | {} |", r.number, r.statement, r.verdict.text());
+    }
+
+    // ---- figures ----
+    if figures {
+        let curves: Vec<plots::Curve> = types_res.iter().map(curve_of).collect();
+        plots::fitness_curves(&out.join("fitness_curves"), &curves)?;
+        let _ = writeln!(md, "\n## Figures\n\n![fitness curves](fitness_curves.png)\n\nFitness curves: mean over runs of the best fitness so far (line) and its range over runs (band).\n");
+        let gasnets: Vec<&TypeResult> = types_res.iter().filter(|t| ["6R", "10I", "11I"].contains(&t.net.id)).collect();
+        let mut figure_runs: Vec<(String, &TypeResult)> = Vec::new();
+        if let Some(best) = gasnets.iter().max_by(|a, b| a.peak().total_cmp(&b.peak())) {
+            figure_runs.push(("best_gasnet".into(), best));
+        }
+        for t in &types_res {
+            figure_runs.push((t.net.id.to_string(), t));
+        }
+        figure_runs.par_iter().map(|(name, t)| figures_for(out, name, t)).collect::<Result<Vec<()>>>()?;
+        if figure_runs.first().is_some_and(|f| f.0 == "best_gasnet") {
+            let _ = writeln!(md, "Figure 1 (joint angles) and Figure 2 (stick figures) of the best conventional GasNet:\n\n![Figure 1](figures/best_gasnet_figure1.png)\n\n![Figure 2](figures/best_gasnet_figure2.png)\n\nThe same for the best run of every type: `figures/<type>_figure1.png`, `figures/<type>_figure2.png` (and SVG).\n");
+        }
+    }
+    let path = out.join("report.md");
+    write_atomic(&path, md.as_bytes())?;
+    Ok(path)
+}
+
+/// Mean, min and max over runs of the best-so-far, per generation.
+fn curve_of(t: &TypeResult) -> plots::Curve {
+    let len = t.runs.iter().map(|r| r.curve.len()).min().unwrap_or(0);
+    let points = (0..len)
+        .map(|g| {
+            let v: Vec<f64> = t.runs.iter().map(|r| r.curve[g].1).collect();
+            (t.runs[0].curve[g].0, stats::mean(&v), v.iter().cloned().fold(f64::INFINITY, f64::min), v.iter().cloned().fold(f64::NEG_INFINITY, f64::max))
+        })
+        .collect();
+    plots::Curve { label: format!("{} {}", t.net.id, t.net.name), points }
+}
+
+/// Figure 1 and Figure 2 of a type's best run (its highest-peak genome).
+fn figures_for(out: &Path, name: &str, t: &TypeResult) -> Result<()> {
+    let r = t.best_run();
+    let rep = replay(&r.peak.genome, &r.eval, r.eval.steps);
+    let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
+    let samples = &rep.samples[..=end];
+    let title = format!("{} ({}), seed {}: fitness {:.2} m", t.net.id, t.net.name, r.seed, r.peak.fitness);
+    plots::joint_angles(&out.join("figures").join(format!("{name}_figure1")), samples, &format!("Joint angles, {title}"))?;
+    let frames = frame_indices(samples.len(), 8);
+    plots::stick_frames(&out.join("figures").join(format!("{name}_figure2")), samples, &frames, &r.eval.model, &format!("Stick figures, {title}"))
+}
+
+/// `n` frames evenly spread over the first min(len, 4 s) of samples (25 ms apart).
+pub fn frame_indices(len: usize, n: usize) -> Vec<usize> {
+    let span = len.min(161).max(2) - 1;
+    (0..n).map(|k| k * span / (n - 1).max(1)).collect()
+}
