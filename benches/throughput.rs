@@ -8,9 +8,9 @@ use gaswalk::genome::{types, Genome};
 use gaswalk::kernels::biped::{self, BipedLanes, BipedModel, Consts};
 use gaswalk::kernels::nets::{self, GasNetInput};
 use gaswalk::kernels::soa;
+use gaswalk::kernels::SinCos;
 use gaswalk::phenotype::{decode, layout_for};
 use gaswalk::rng::{Purpose, Stream};
-use gaswalk::kernels::SinCos;
 use rayon::prelude::*;
 use std::hint::black_box;
 use wide::{f32x16, f32x8};
@@ -36,12 +36,17 @@ fn chunks<L: SinCos>(model: &BipedModel, n: usize) -> Vec<BipedLanes<L>> {
 
 const SUBSTEPS: usize = 25;
 
-fn bench_width<L: SinCos>(g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>, name: &str) {
+fn bench_width<L: SinCos>(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+) {
     let model = BipedModel::default();
     let c = Consts::<L>::new(&model, true);
     let n_chunks = 64 / L::WIDTH.min(64);
     let start = chunks::<L>(&model, n_chunks.max(1));
-    g.throughput(Throughput::Elements((start.len() * L::WIDTH * SUBSTEPS) as u64));
+    g.throughput(Throughput::Elements(
+        (start.len() * L::WIDTH * SUBSTEPS) as u64,
+    ));
     g.bench_function(BenchmarkId::new("one_thread", name), |bench| {
         let mut state = start.clone();
         let mut t = 0.0;
@@ -68,20 +73,23 @@ fn biped_group(cr: &mut Criterion) {
     let c = Consts::<f32x16>::new(&model, true);
     let start = chunks::<f32x16>(&model, 1000 / 16 + 1);
     g.throughput(Throughput::Elements((start.len() * 16 * SUBSTEPS) as u64));
-    g.bench_function(BenchmarkId::new("all_cores_1000_lanes", "f32x16"), |bench| {
-        let mut state = start.clone();
-        let mut t = 0.0;
-        bench.iter(|| {
-            state.par_iter_mut().for_each(|b| {
-                biped::substeps(&c, b, SUBSTEPS);
-            });
-            t += 0.025;
-            if t > 2.0 {
-                state.clone_from(&start);
-                t = 0.0;
-            }
-        })
-    });
+    g.bench_function(
+        BenchmarkId::new("all_cores_1000_lanes", "f32x16"),
+        |bench| {
+            let mut state = start.clone();
+            let mut t = 0.0;
+            bench.iter(|| {
+                state.par_iter_mut().for_each(|b| {
+                    biped::substeps(&c, b, SUBSTEPS);
+                });
+                t += 0.025;
+                if t > 2.0 {
+                    state.clone_from(&start);
+                    t = 0.0;
+                }
+            })
+        },
+    );
     g.finish();
 }
 
@@ -96,12 +104,19 @@ fn network_group(cr: &mut Criterion) {
     g.finish();
 }
 
-fn bench_net<L: SinCos>(g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>, net: &'static gaswalk::genome::NetType, width: &str) {
+fn bench_net<L: SinCos>(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    net: &'static gaswalk::genome::NetType,
+    width: &str,
+) {
     let lay = layout_for(net, GasNetInput::Paper);
     let chunks = 64 / L::WIDTH;
     let mut blocks = vec![L::zero(); chunks * lay.stride];
     for lane in 0..chunks * L::WIDTH {
-        let genome = Genome::random(net, &mut Stream::new(1, Purpose::InitialPopulation, lane as u64));
+        let genome = Genome::random(
+            net,
+            &mut Stream::new(1, Purpose::InitialPopulation, lane as u64),
+        );
         let mut p = decode(&genome).params(&lay);
         p.resize(lay.stride, 0.0);
         lay.reset(&mut p);
@@ -114,7 +129,11 @@ fn bench_net<L: SinCos>(g: &mut criterion::BenchmarkGroup<'_, criterion::measure
         let mut step = 0;
         bench.iter(|| {
             for (c, blk) in state.chunks_mut(lay.stride).enumerate() {
-                let contact = if (step + c) % 7 < 3 { [L::one(), L::zero()] } else { [L::zero(), L::one()] };
+                let contact = if (step + c) % 7 < 3 {
+                    [L::one(), L::zero()]
+                } else {
+                    [L::zero(), L::one()]
+                };
                 black_box(nets::step(&lay, blk, contact));
             }
             step += 1;
@@ -135,7 +154,9 @@ fn generation_group(cr: &mut Criterion) {
     for net in types::all() {
         let genomes = gaswalk::ga::initial_population(net, 0);
         g.throughput(Throughput::Elements(genomes.len() as u64));
-        g.bench_function(BenchmarkId::new("initial_population", net.id), |bench| bench.iter(|| black_box(evaluate_genomes(&genomes, &settings))));
+        g.bench_function(BenchmarkId::new("initial_population", net.id), |bench| {
+            bench.iter(|| black_box(evaluate_genomes(&genomes, &settings)))
+        });
     }
     g.finish();
 }

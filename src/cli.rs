@@ -17,7 +17,11 @@ use std::ffi::OsString;
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
-#[command(name = "gaswalk", version, about = "Evolve neural controllers for a planar biped (McHale & Husbands reproduction)")]
+#[command(
+    name = "gaswalk",
+    version,
+    about = "Evolve neural controllers for a planar biped (McHale & Husbands reproduction)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -148,7 +152,9 @@ impl CommonArgs {
             s.generations = settings::check_generations(g)?;
         }
         if let Some(b) = &self.batching {
-            s.batching = Batching::parse(b).ok_or_else(|| Error::Input(format!("--batching must be exact or generation, got `{b}`")))?;
+            s.batching = Batching::parse(b).ok_or_else(|| {
+                Error::Input(format!("--batching must be exact or generation, got `{b}`"))
+            })?;
         }
         if let Some(w) = self.lane_width {
             s.eval.lane_width = settings::check_lane_width(w)?;
@@ -158,15 +164,31 @@ impl CommonArgs {
 }
 
 fn net_type(id: &str) -> Result<&'static NetType> {
-    types::by_id(id).ok_or_else(|| Error::Input(format!("unknown network type `{id}` (run `gaswalk types` for the list)")))
+    types::by_id(id).ok_or_else(|| {
+        Error::Input(format!(
+            "unknown network type `{id}` (run `gaswalk types` for the list)"
+        ))
+    })
 }
 
 fn spec(net: &'static NetType, seed: u64, s: &Settings) -> RunSpec {
-    RunSpec { net, seed, generations: s.generations, batching: s.batching, eval: s.eval.clone() }
+    RunSpec {
+        net,
+        seed,
+        generations: s.generations,
+        batching: s.batching,
+        eval: s.eval.clone(),
+    }
 }
 
 /// The validated plan of a study: every run and its folder.
-pub fn study_plans(types_arg: &str, seeds_arg: &str, shard_arg: Option<&str>, s: &Settings, out: &std::path::Path) -> Result<Vec<RunPlan>> {
+pub fn study_plans(
+    types_arg: &str,
+    seeds_arg: &str,
+    shard_arg: Option<&str>,
+    s: &Settings,
+    out: &std::path::Path,
+) -> Result<Vec<RunPlan>> {
     let nets = settings::parse_types(types_arg)?;
     let seeds = settings::parse_seeds(seeds_arg)?;
     let shard = match shard_arg {
@@ -176,46 +198,117 @@ pub fn study_plans(types_arg: &str, seeds_arg: &str, shard_arg: Option<&str>, s:
     let all: Vec<RunPlan> = nets
         .iter()
         .flat_map(|net| seeds.iter().map(move |&seed| (*net, seed)))
-        .map(|(net, seed)| RunPlan { spec: spec(net, seed, s), dir: out.join(net.id).join(format!("seed{seed}")) })
+        .map(|(net, seed)| RunPlan {
+            spec: spec(net, seed, s),
+            dir: out.join(net.id).join(format!("seed{seed}")),
+        })
         .collect();
     Ok(settings::shard_select(&all, shard))
 }
 
 pub fn print_types() -> String {
-    let mut s = format!("{:<5} {:<30} {:<6} {:>5} {:>10} {:>12}  {}\n", "type", "name", "layout", "cells", "genes/node", "paper genes", "note");
+    let mut s = format!(
+        "{:<5} {:<30} {:<6} {:>5} {:>10} {:>12}  {}\n",
+        "type", "name", "layout", "cells", "genes/node", "paper genes", "note"
+    );
     for t in types::all() {
-        let ours: usize = t.genes.iter().map(|g| if matches!(g.kind, crate::genome::Kind::Weights { .. }) { t.cells } else { 1 }).sum();
-        s.push_str(&format!("{:<5} {:<30} {:<6} {:>5} {:>10} {:>12}  {}\n", t.id, t.name, format!("{:?}", t.layout), t.cells, ours, t.paper_genes, t.note));
+        let ours: usize = t
+            .genes
+            .iter()
+            .map(|g| {
+                if matches!(g.kind, crate::genome::Kind::Weights { .. }) {
+                    t.cells
+                } else {
+                    1
+                }
+            })
+            .sum();
+        s.push_str(&format!(
+            "{:<5} {:<30} {:<6} {:>5} {:>10} {:>12}  {}\n",
+            t.id,
+            t.name,
+            format!("{:?}", t.layout),
+            t.cells,
+            ours,
+            t.paper_genes,
+            t.note
+        ));
     }
     s
 }
 
-fn replay_command(genome: &std::path::Path, seconds: Option<f64>, out: Option<PathBuf>, config: Option<PathBuf>) -> Result<()> {
+fn replay_command(
+    genome: &std::path::Path,
+    seconds: Option<f64>,
+    out: Option<PathBuf>,
+    config: Option<PathBuf>,
+) -> Result<()> {
     let g = read_genome_file(genome)?;
-    let beside = genome.parent().map(|p| p.join("run.json")).filter(|p| p.exists());
+    let beside = genome
+        .parent()
+        .map(|p| p.join("run.json"))
+        .filter(|p| p.exists());
     let eval = match (&config, &beside) {
-        (Some(c), _) => Settings::from_toml(&files::read_to_string(c)?, &c.display().to_string())?.eval,
+        (Some(c), _) => {
+            Settings::from_toml(&files::read_to_string(c)?, &c.display().to_string())?.eval
+        }
         (None, Some(run)) => {
-            let j: serde_json::Value = serde_json::from_str(&files::read_to_string(run)?).map_err(|e| Error::Input(format!("{}: {e}", run.display())))?;
+            let j: serde_json::Value = serde_json::from_str(&files::read_to_string(run)?)
+                .map_err(|e| Error::Input(format!("{}: {e}", run.display())))?;
             crate::report::eval_from_run_json(&j, &run.display().to_string())?
         }
         (None, None) => Settings::default().eval,
     };
     let seconds = seconds.unwrap_or(eval.steps as f64 * eval.model.network_dt);
     if !(seconds > 0.0 && seconds <= 3600.0) {
-        return Err(Error::Input(format!("--seconds must be in (0, 3600], got {seconds}")));
+        return Err(Error::Input(format!(
+            "--seconds must be in (0, 3600], got {seconds}"
+        )));
     }
     let steps = (seconds / eval.model.network_dt).round() as usize;
-    let out = out.unwrap_or_else(|| PathBuf::from(format!("replay-{}", genome.file_stem().and_then(|s| s.to_str()).unwrap_or("genome"))));
+    let out = out.unwrap_or_else(|| {
+        PathBuf::from(format!(
+            "replay-{}",
+            genome
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("genome")
+        ))
+    });
     let rep = crate::replay::replay(&g, &eval, steps);
-    files::write_atomic(&out.join("trajectory.csv"), simulate::to_csv(std::slice::from_ref(&rep.samples)).as_bytes())?;
-    let title = format!("{} ({}): fitness {:.3} m{}", g.net.id, g.net.name, rep.fitness, rep.ended_at.map_or(String::new(), |s| format!(", fell at {:.2} s", s as f64 * eval.model.network_dt)));
+    files::write_atomic(
+        &out.join("trajectory.csv"),
+        simulate::to_csv(std::slice::from_ref(&rep.samples)).as_bytes(),
+    )?;
+    let title = format!(
+        "{} ({}): fitness {:.3} m{}",
+        g.net.id,
+        g.net.name,
+        rep.fitness,
+        rep.ended_at.map_or(String::new(), |s| format!(
+            ", fell at {:.2} s",
+            s as f64 * eval.model.network_dt
+        ))
+    );
     use crate::report::plots;
-    plots::joint_angles(&out.join("figure1_joint_angles"), &rep.samples, &format!("Joint angles, {title}"))?;
+    plots::joint_angles(
+        &out.join("figure1_joint_angles"),
+        &rep.samples,
+        &format!("Joint angles, {title}"),
+    )?;
     let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
     let frames = crate::report::frame_indices(end + 1, 8);
-    plots::stick_frames(&out.join("figure2_stick_frames"), &rep.samples, &frames, &eval.model, &format!("Stick figures, {title}"))?;
-    files::write_atomic(&out.join("animation.svg"), plots::animation_svg(&rep.samples, &eval.model, 2, &title).as_bytes())?;
+    plots::stick_frames(
+        &out.join("figure2_stick_frames"),
+        &rep.samples,
+        &frames,
+        &eval.model,
+        &format!("Stick figures, {title}"),
+    )?;
+    files::write_atomic(
+        &out.join("animation.svg"),
+        plots::animation_svg(&rep.samples, &eval.model, 2, &title).as_bytes(),
+    )?;
     eprintln!("{title}");
     eprintln!("wrote {}/trajectory.csv, figure1_joint_angles.png/.svg, figure2_stick_frames.png/.svg, animation.svg", out.display());
     Ok(())
@@ -223,7 +316,9 @@ fn replay_command(genome: &std::path::Path, seconds: Option<f64>, out: Option<Pa
 
 fn stdout(text: &str) -> Result<()> {
     use std::io::Write;
-    std::io::stdout().write_all(text.as_bytes()).map_err(|e| io_err(std::path::Path::new("<stdout>"), e))
+    std::io::stdout()
+        .write_all(text.as_bytes())
+        .map_err(|e| io_err(std::path::Path::new("<stdout>"), e))
 }
 
 pub fn main(args: Vec<OsString>) -> Result<()> {
@@ -231,15 +326,28 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
         Ok(c) => c,
         Err(e) => {
             use clap::error::ErrorKind::*;
-            if matches!(e.kind(), DisplayHelp | DisplayVersion | DisplayHelpOnMissingArgumentOrSubcommand) {
+            if matches!(
+                e.kind(),
+                DisplayHelp | DisplayVersion | DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
                 let _ = e.print();
                 return Ok(());
             }
-            return Err(Error::Input(e.render().to_string().trim_start_matches("error: ").trim_end().to_string()));
+            return Err(Error::Input(
+                e.render()
+                    .to_string()
+                    .trim_start_matches("error: ")
+                    .trim_end()
+                    .to_string(),
+            ));
         }
     };
     match cli.command {
-        Command::Simulate { scenario, out, every_substep } => {
+        Command::Simulate {
+            scenario,
+            out,
+            every_substep,
+        } => {
             let text = files::read_to_string(&scenario)?;
             let sc = simulate::Scenario::parse(&text, &scenario.display().to_string())?;
             let traj = simulate::run::<Widest>(&sc, &simulate::initial_states(&sc), every_substep);
@@ -259,13 +367,28 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             let g = read_genome_file(&genome)?;
             stdout(&decode(&g).describe())
         }
-        Command::Evolve { net_type: id, seed, common, out } => {
+        Command::Evolve {
+            net_type: id,
+            seed,
+            common,
+            out,
+        } => {
             let net = net_type(&id)?;
             let s = common.settings()?;
-            let dir = out.unwrap_or_else(|| PathBuf::from("runs").join(net.id).join(format!("seed{seed}")));
-            let plan = RunPlan { spec: spec(net, seed, &s), dir: dir.clone() };
+            let dir = out.unwrap_or_else(|| {
+                PathBuf::from("runs")
+                    .join(net.id)
+                    .join(format!("seed{seed}"))
+            });
+            let plan = RunPlan {
+                spec: spec(net, seed, &s),
+                dir: dir.clone(),
+            };
             if RunDir::new(&dir).is_finished() && !common.force {
-                eprintln!("{}: run already finished (use --force to run it again)", dir.display());
+                eprintln!(
+                    "{}: run already finished (use --force to run it again)",
+                    dir.display()
+                );
                 return Ok(());
             }
             let summary = study::run_all(&[plan], common.force, Verbosity::EveryGeneration)?;
@@ -273,13 +396,22 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             eprintln!("results in {}", dir.display());
             Ok(())
         }
-        Command::Report { results, out, no_figures } => {
+        Command::Report {
+            results,
+            out,
+            no_figures,
+        } => {
             let out = out.unwrap_or_else(|| results.join("report"));
             let path = crate::report::write_report(&results, &out, !no_figures)?;
             eprintln!("report written to {}", path.display());
             Ok(())
         }
-        Command::Replay { genome, seconds, out, config } => replay_command(&genome, seconds, out, config),
+        Command::Replay {
+            genome,
+            seconds,
+            out,
+            config,
+        } => replay_command(&genome, seconds, out, config),
         Command::Reproduce { grid, common, out } => {
             let s = common.settings()?;
             let plans = study_plans(&grid.types, &grid.seeds, grid.shard.as_deref(), &s, &out)?;

@@ -11,13 +11,19 @@ pub fn apply_model_table(model: &mut BipedModel, table: &toml::Table, context: &
         let v = match value {
             toml::Value::Float(f) => *f,
             toml::Value::Integer(i) => *i as f64,
-            other => return input(format!("{context}: [model].{key} must be a number, got {other}")),
+            other => {
+                return input(format!(
+                    "{context}: [model].{key} must be a number, got {other}"
+                ))
+            }
         };
         if let Err(e) = model.set(key, v) {
             return input(format!("{context}: [model].{key}: {e}"));
         }
     }
-    model.validate().or_else(|e| input(format!("{context}: [model]: {e}")))
+    model
+        .validate()
+        .or_else(|e| input(format!("{context}: [model]: {e}")))
 }
 
 /// A number from a TOML value, or an error naming the field.
@@ -25,7 +31,11 @@ pub fn number(v: &toml::Value, field: &str, context: &str) -> Result<f64> {
     let x = match v {
         toml::Value::Float(f) => *f,
         toml::Value::Integer(i) => *i as f64,
-        other => return input(format!("{context}: `{field}` must be a number, got {other}")),
+        other => {
+            return input(format!(
+                "{context}: `{field}` must be a number, got {other}"
+            ))
+        }
     };
     if !x.is_finite() {
         return input(format!("{context}: `{field}` must be finite, got {x}"));
@@ -36,10 +46,15 @@ pub fn number(v: &toml::Value, field: &str, context: &str) -> Result<f64> {
 /// A fixed-length list of numbers, or an error naming the field.
 pub fn numbers<const N: usize>(v: &toml::Value, field: &str, context: &str) -> Result<[f64; N]> {
     let arr = v.as_array().ok_or_else(|| {
-        crate::error::Error::Input(format!("{context}: `{field}` must be a list of {N} numbers"))
+        crate::error::Error::Input(format!(
+            "{context}: `{field}` must be a list of {N} numbers"
+        ))
     })?;
     if arr.len() != N {
-        return input(format!("{context}: `{field}` must have {N} entries, got {}", arr.len()));
+        return input(format!(
+            "{context}: `{field}` must have {N} entries, got {}",
+            arr.len()
+        ));
     }
     let mut out = [0.0; N];
     for (i, x) in arr.iter().enumerate() {

@@ -30,12 +30,12 @@ pub struct Engine<L: SinCos, T> {
     lay: Layout,
     model: TrialModel<L>,
     steps: usize,
-    fresh_body: Vec<f32>,         // [lanes_per_chunk] the start of every trial, as scalars
-    blank: BipedLanes<L>,         // a chunk of standing bipeds, for new chunks
-    bodies: Vec<BipedLanes<L>>,   // [chunk] biped state
-    nets: Vec<L>,                 // [chunk * lay.stride] network parameters and state
-    owner: Vec<Option<T>>,        // [lane] whose genome the lane holds
-    steps_done: Vec<usize>,       // [lane] network steps of the lane's current trial
+    fresh_body: Vec<f32>, // [lanes_per_chunk] the start of every trial, as scalars
+    blank: BipedLanes<L>, // a chunk of standing bipeds, for new chunks
+    bodies: Vec<BipedLanes<L>>, // [chunk] biped state
+    nets: Vec<L>,         // [chunk * lay.stride] network parameters and state
+    owner: Vec<Option<T>>, // [lane] whose genome the lane holds
+    steps_done: Vec<usize>, // [lane] network steps of the lane's current trial
     queue: VecDeque<(T, Vec<f32>)>, // genomes waiting: tag and parameter block
     pub usage: Usage,
 }
@@ -86,7 +86,12 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
         match self.queue.pop_front() {
             Some((tag, block)) => {
                 soa::write_lane(&mut self.nets, self.lay.stride, l, &block);
-                soa::write_lane(biped::flat_mut(&mut self.bodies), biped::lanes_per_chunk::<L>(), l, &self.fresh_body);
+                soa::write_lane(
+                    biped::flat_mut(&mut self.bodies),
+                    biped::lanes_per_chunk::<L>(),
+                    l,
+                    &self.fresh_body,
+                );
                 self.owner[l] = Some(tag);
                 self.steps_done[l] = 0;
             }
@@ -111,7 +116,8 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
         }
         while waiting > 0 && self.bodies.len() < MAX_CHUNKS {
             self.bodies.push(self.blank);
-            self.nets.extend(std::iter::repeat_n(L::zero(), self.lay.stride));
+            self.nets
+                .extend(std::iter::repeat_n(L::zero(), self.lay.stride));
             self.owner.extend(std::iter::repeat_n(None, w));
             self.steps_done.extend(std::iter::repeat_n(0, w));
             let c = self.bodies.len() - 1;
@@ -146,7 +152,9 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
         let mut finished = Vec::new();
         for c in 0..self.bodies.len() {
             // A lane that ran its full length gets its last check (idempotent for the others).
-            let full = (0..w).any(|i| self.owner[c * w + i].is_some() && self.steps_done[c * w + i] + 1 == self.steps);
+            let full = (0..w).any(|i| {
+                self.owner[c * w + i].is_some() && self.steps_done[c * w + i] + 1 == self.steps
+            });
             if full {
                 biped::observe(&self.model.body, &mut self.bodies[c]);
             }
@@ -206,5 +214,13 @@ fn outcome<L: Lane>(b: &BipedLanes<L>, i: usize) -> Outcome {
         Ending::Completed
     };
     let fitness = b.progress.extract(i);
-    Outcome { fitness: if fitness.is_finite() && ending != Ending::Exploded { fitness } else { 0.0 }, ending, t_end: b.t_end.extract(i) }
+    Outcome {
+        fitness: if fitness.is_finite() && ending != Ending::Exploded {
+            fitness
+        } else {
+            0.0
+        },
+        ending,
+        t_end: b.t_end.extract(i),
+    }
 }

@@ -1,8 +1,8 @@
 //! Evaluation (SPEC 3-4): its settings, its outcomes, and the one-batch entry point. The
 //! lockstep lane pool that does the work is [`crate::engine`].
 
-use crate::genome::{Genome, NetType};
 use crate::engine::Engine;
+use crate::genome::{Genome, NetType};
 use crate::phenotype::{decode, Phenotype};
 use gaswalk_kernels::biped::BipedModel;
 use gaswalk_kernels::nets::GasNetInput;
@@ -27,7 +27,11 @@ impl Default for EvalSettings {
             model: BipedModel::default(),
             gasnet_input: GasNetInput::Paper,
             steps: 800,
-            lane_width: if cfg!(target_feature = "avx512f") { 16 } else { 8 },
+            lane_width: if cfg!(target_feature = "avx512f") {
+                16
+            } else {
+                8
+            },
         }
     }
 }
@@ -77,7 +81,11 @@ impl Usage {
 
 /// Evaluate genomes of one type in one lane pool (both cores once it holds four chunks or
 /// more). Results in input order.
-pub fn evaluate(net: &'static NetType, phenotypes: &[Phenotype], s: &EvalSettings) -> (Vec<Outcome>, Usage) {
+pub fn evaluate(
+    net: &'static NetType,
+    phenotypes: &[Phenotype],
+    s: &EvalSettings,
+) -> (Vec<Outcome>, Usage) {
     match s.lane_width {
         1 => evaluate_with::<f32>(net, phenotypes, s),
         8 => evaluate_with::<f32x8>(net, phenotypes, s),
@@ -88,12 +96,18 @@ pub fn evaluate(net: &'static NetType, phenotypes: &[Phenotype], s: &EvalSetting
 
 /// Decode and evaluate genomes of one type.
 pub fn evaluate_genomes(genomes: &[Genome], s: &EvalSettings) -> (Vec<Outcome>, Usage) {
-    let Some(first) = genomes.first() else { return (Vec::new(), Usage::default()) };
+    let Some(first) = genomes.first() else {
+        return (Vec::new(), Usage::default());
+    };
     let phenotypes: Vec<Phenotype> = genomes.par_iter().map(decode).collect();
     evaluate(first.net, &phenotypes, s)
 }
 
-fn evaluate_with<L: SinCos>(net: &'static NetType, phenotypes: &[Phenotype], s: &EvalSettings) -> (Vec<Outcome>, Usage) {
+fn evaluate_with<L: SinCos>(
+    net: &'static NetType,
+    phenotypes: &[Phenotype],
+    s: &EvalSettings,
+) -> (Vec<Outcome>, Usage) {
     let mut engine = Engine::<L, usize>::new(net, s);
     for (i, p) in phenotypes.iter().enumerate() {
         engine.submit(i, p);
@@ -104,5 +118,10 @@ fn evaluate_with<L: SinCos>(net: &'static NetType, phenotypes: &[Phenotype], s: 
             out[i] = Some(o);
         }
     }
-    (out.into_iter().map(|o| o.expect("every genome evaluated")).collect(), engine.usage)
+    (
+        out.into_iter()
+            .map(|o| o.expect("every genome evaluated"))
+            .collect(),
+        engine.usage,
+    )
 }

@@ -43,7 +43,16 @@ pub struct Members {
 
 /// One of the 8 neighbours of `cell` on the torus, chosen uniformly.
 fn neighbour(cell: usize, rng: &mut Stream) -> usize {
-    const STEPS: [(isize, isize); 8] = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)];
+    const STEPS: [(isize, isize); 8] = [
+        (-1, -1),
+        (-1, 0),
+        (-1, 1),
+        (0, -1),
+        (0, 1),
+        (1, -1),
+        (1, 0),
+        (1, 1),
+    ];
     let (dr, dc) = STEPS[rng.below(8)];
     let g = GRID as isize;
     let (r, c) = ((cell / GRID) as isize, (cell % GRID) as isize);
@@ -72,7 +81,10 @@ pub fn draw_members(rng: &mut Stream) -> Members {
             break c;
         }
     };
-    Members { principal, others: [a, b] }
+    Members {
+        principal,
+        others: [a, b],
+    }
 }
 
 /// Torus distance in moves (king moves) between two cells.
@@ -122,10 +134,19 @@ pub fn tournament(seed: u64, n: u64, population: &[Genome], fitness: &[f64]) -> 
         (true, population[members.principal].clone())
     } else {
         let fittest: Vec<usize> = (0..3).filter(|&k| k != weakest).map(|k| order[k]).collect();
-        (false, crossover(&population[fittest[0]], &population[fittest[1]], &mut rng))
+        (
+            false,
+            crossover(&population[fittest[0]], &population[fittest[1]], &mut rng),
+        )
     };
     mutate(&mut child, net, &mut rng);
-    Offspring { tournament: n, members, target, from_principal, child }
+    Offspring {
+        tournament: n,
+        members,
+        target,
+        from_principal,
+        child,
+    }
 }
 
 /// Single-point crossover between nodes: a cut uniform over the N-1 inner points; nodes
@@ -158,13 +179,20 @@ pub fn mutate(g: &mut Genome, net: &NetType, rng: &mut Stream) -> Vec<usize> {
         let j = i + rng.below(n - i);
         idx.swap(i, j);
     }
-    let params: Vec<usize> = (0..net.genes.len()).filter(|&i| !matches!(net.genes[i].kind, Kind::Weights { .. })).collect();
-    let weight_gene = net.genes.iter().position(|s| matches!(s.kind, Kind::Weights { .. }));
+    let params: Vec<usize> = (0..net.genes.len())
+        .filter(|&i| !matches!(net.genes[i].kind, Kind::Weights { .. }))
+        .collect();
+    let weight_gene = net
+        .genes
+        .iter()
+        .position(|s| matches!(s.kind, Kind::Weights { .. }));
     for &node in &idx[..k] {
         let gi = params[rng.below(params.len())];
         mutate_gene(&net.genes[gi].kind, &mut g.nodes[node][gi], rng);
         if let Some(wi) = weight_gene {
-            if let (Kind::Weights { lo, hi }, Value::Weights(w)) = (&net.genes[wi].kind, &mut g.nodes[node][wi]) {
+            if let (Kind::Weights { lo, hi }, Value::Weights(w)) =
+                (&net.genes[wi].kind, &mut g.nodes[node][wi])
+            {
                 for x in w.iter_mut() {
                     *x = (*x + real_step(hi - lo, rng)).clamp(*lo, *hi);
                 }
@@ -178,12 +206,18 @@ pub fn mutate(g: &mut Genome, net: &NetType, rng: &mut Stream) -> Vec<usize> {
 /// Mutate one gene by its kind.
 pub fn mutate_gene(kind: &Kind, v: &mut Value, rng: &mut Stream) {
     match (kind, v) {
-        (Kind::Real { lo, hi, step_range }, Value::Real(x)) => *x = (*x + real_step(*step_range, rng)).clamp(*lo, *hi),
+        (Kind::Real { lo, hi, step_range }, Value::Real(x)) => {
+            *x = (*x + real_step(*step_range, rng)).clamp(*lo, *hi)
+        }
         (Kind::Angle, Value::Real(x)) => *x = (*x + real_step(TAU, rng)).rem_euclid(TAU),
         (Kind::Ordered { values }, Value::Index(i)) => {
             let count = values.len();
             if rng.chance(0.8) {
-                *i = if rng.chance(0.5) { (*i + 1).min(count - 1) } else { i.saturating_sub(1) };
+                *i = if rng.chance(0.5) {
+                    (*i + 1).min(count - 1)
+                } else {
+                    i.saturating_sub(1)
+                };
             } else {
                 *i = redraw_other(*i, count, rng);
             }
@@ -191,7 +225,11 @@ pub fn mutate_gene(kind: &Kind, v: &mut Value, rng: &mut Stream) {
         (Kind::Nominal { labels }, Value::Index(i)) => {
             let count = labels.len();
             if rng.chance(0.8) {
-                *i = if rng.chance(0.5) { (*i + 1) % count } else { (*i + count - 1) % count };
+                *i = if rng.chance(0.5) {
+                    (*i + 1) % count
+                } else {
+                    (*i + count - 1) % count
+                };
             } else {
                 *i = redraw_other(*i, count, rng);
             }
@@ -219,13 +257,22 @@ fn redraw_other(current: usize, count: usize, rng: &mut Stream) -> usize {
 
 /// The initial population: genome i from its own stream (seed, initial population, i).
 pub fn initial_population(net: &'static NetType, seed: u64) -> Vec<Genome> {
-    (0..POPULATION as u64).map(|i| Genome::random(net, &mut Stream::new(seed, Purpose::InitialPopulation, i))).collect()
+    (0..POPULATION as u64)
+        .map(|i| Genome::random(net, &mut Stream::new(seed, Purpose::InitialPopulation, i)))
+        .collect()
 }
 
 /// Draw the next batch of tournaments starting at tournament `first` (SPEC 5), at most
 /// `limit` of them (the rest of the generation). Exact: stop before the first tournament
 /// that reads a cell an earlier tournament of the batch replaces.
-pub fn next_batch(seed: u64, first: u64, limit: u64, batching: Batching, population: &[Genome], fitness: &[f64]) -> Vec<Offspring> {
+pub fn next_batch(
+    seed: u64,
+    first: u64,
+    limit: u64,
+    batching: Batching,
+    population: &[Genome],
+    fitness: &[f64],
+) -> Vec<Offspring> {
     let mut batch: Vec<Offspring> = Vec::new();
     let mut written = [false; POPULATION];
     for n in first..first + limit {
@@ -255,6 +302,14 @@ pub fn stats(fitness: &[f64]) -> Stats {
     let mut s = fitness.to_vec();
     s.sort_by(f64::total_cmp);
     let n = s.len();
-    let median = if n % 2 == 0 { 0.5 * (s[n / 2 - 1] + s[n / 2]) } else { s[n / 2] };
-    Stats { best: s[n - 1], mean: s.iter().sum::<f64>() / n as f64, median }
+    let median = if n % 2 == 0 {
+        0.5 * (s[n / 2 - 1] + s[n / 2])
+    } else {
+        s[n / 2]
+    };
+    Stats {
+        best: s[n - 1],
+        mean: s.iter().sum::<f64>() / n as f64,
+        median,
+    }
 }

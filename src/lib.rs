@@ -11,8 +11,8 @@ pub mod config;
 pub mod engine;
 pub mod error;
 pub mod evaluate;
-pub mod ga;
 pub mod files;
+pub mod ga;
 pub mod genome;
 pub mod phenotype;
 pub mod replay;
@@ -20,7 +20,7 @@ pub mod report;
 pub mod rng;
 pub mod run;
 pub mod settings;
-pub mod study;
 pub mod simulate;
+pub mod study;
 
 pub use gaswalk_kernels as kernels;

@@ -2,7 +2,7 @@
 //! readable description (for `gaswalk inspect`) and the flat parameter block a kernel lane
 //! is loaded from.
 
-use crate::genome::types::{GAINS, ETAS};
+use crate::genome::types::{ETAS, GAINS};
 use crate::genome::{Genome, NetType};
 use crate::rng::{Purpose, Stream};
 use gaswalk_kernels::nets::{Family, GasNetInput, Layout, NONE};
@@ -188,8 +188,15 @@ pub fn decode(g: &Genome) -> Phenotype {
             } else {
                 let arcs: Vec<[f64; 6]> = (0..n)
                     .map(|i| {
-                        ["exc_radius", "exc_extent", "exc_orientation", "inh_radius", "inh_extent", "inh_orientation"]
-                            .map(|name| real(i, name))
+                        [
+                            "exc_radius",
+                            "exc_extent",
+                            "exc_orientation",
+                            "inh_radius",
+                            "inh_extent",
+                            "inh_orientation",
+                        ]
+                        .map(|name| real(i, name))
                     })
                     .collect();
                 let rec: Vec<usize> = (0..n).map(|i| index(i, "rec")).collect();
@@ -218,17 +225,41 @@ impl Phenotype {
         put(lay.theta, &mut self.bias.iter().copied());
         put(lay.inv_tau, &mut self.tau.iter().map(|t| 1.0 / t));
         put(lay.sign, &mut self.sign.iter().copied());
-        put(lay.rule_post, &mut self.rule.iter().map(|&r| (r == 1) as u8 as f64));
-        put(lay.rule_pre, &mut self.rule.iter().map(|&r| (r == 2) as u8 as f64));
-        put(lay.rule_cov, &mut self.rule.iter().map(|&r| (r == 3) as u8 as f64));
+        put(
+            lay.rule_post,
+            &mut self.rule.iter().map(|&r| (r == 1) as u8 as f64),
+        );
+        put(
+            lay.rule_pre,
+            &mut self.rule.iter().map(|&r| (r == 2) as u8 as f64),
+        );
+        put(
+            lay.rule_cov,
+            &mut self.rule.iter().map(|&r| (r == 3) as u8 as f64),
+        );
         put(lay.eta, &mut self.eta.iter().copied());
         put(lay.gain0, &mut self.gain_index.iter().map(|&k| k as f64));
         put(lay.falloff, &mut self.falloff.iter().copied());
-        put(lay.gas1, &mut self.emitters.iter().map(|e| (e.gas == 0) as u8 as f64));
-        put(lay.trig_elec, &mut self.emitters.iter().map(|e| (e.trigger == 1) as u8 as f64));
-        put(lay.trig_gas1, &mut self.emitters.iter().map(|e| (e.trigger == 2) as u8 as f64));
-        put(lay.trig_gas2, &mut self.emitters.iter().map(|e| (e.trigger == 3) as u8 as f64));
-        put(lay.inv_s, &mut self.emitters.iter().map(|e| 1.0 / e.build_up));
+        put(
+            lay.gas1,
+            &mut self.emitters.iter().map(|e| (e.gas == 0) as u8 as f64),
+        );
+        put(
+            lay.trig_elec,
+            &mut self.emitters.iter().map(|e| (e.trigger == 1) as u8 as f64),
+        );
+        put(
+            lay.trig_gas1,
+            &mut self.emitters.iter().map(|e| (e.trigger == 2) as u8 as f64),
+        );
+        put(
+            lay.trig_gas2,
+            &mut self.emitters.iter().map(|e| (e.trigger == 3) as u8 as f64),
+        );
+        put(
+            lay.inv_s,
+            &mut self.emitters.iter().map(|e| 1.0 / e.build_up),
+        );
         put(lay.plastic0, &mut self.plastic0.iter().copied());
         out
     }
@@ -240,7 +271,11 @@ impl Phenotype {
         let n = self.n;
         let net = self.net;
         let mut s = String::new();
-        let _ = writeln!(s, "type {} ({}), {} nodes, sensor layout {:?}", net.id, net.name, n, net.layout);
+        let _ = writeln!(
+            s,
+            "type {} ({}), {} nodes, sensor layout {:?}",
+            net.id, net.name, n, net.layout
+        );
         let sensors = net.layout.sensors();
         let role = |i: usize| -> String {
             let mut r = Vec::new();
@@ -262,15 +297,30 @@ impl Phenotype {
         for i in 0..n {
             let _ = write!(s, "\nnode {:>2}  {}\n", i + 1, role(i));
             if net.family.has_tau() {
-                let _ = writeln!(s, "  tau = {:.6e}, bias = {:+.4}", self.tau[i], self.bias[i]);
+                let _ = writeln!(
+                    s,
+                    "  tau = {:.6e}, bias = {:+.4}",
+                    self.tau[i], self.bias[i]
+                );
             } else if gasnet {
                 let _ = writeln!(s, "  bias = {:+.4}", self.bias[i]);
             }
             if gasnet {
-                let _ = writeln!(s, "  position ({:.3}, {:.3}), gain k0 = {} (index {})", self.positions[i].x, self.positions[i].y, GAINS[self.gain_index[i]], self.gain_index[i]);
+                let _ = writeln!(
+                    s,
+                    "  position ({:.3}, {:.3}), gain k0 = {} (index {})",
+                    self.positions[i].x,
+                    self.positions[i].y,
+                    GAINS[self.gain_index[i]],
+                    self.gain_index[i]
+                );
             }
             if net.family.is_plastic() {
-                let _ = writeln!(s, "  incoming synapses: rule {}, eta {}", RULES[self.rule[i]], self.eta[i]);
+                let _ = writeln!(
+                    s,
+                    "  incoming synapses: rule {}, eta {}",
+                    RULES[self.rule[i]], self.eta[i]
+                );
             }
             if matches!(net.family, Family::Pnn { .. }) {
                 let _ = writeln!(s, "  outgoing sign {:+}", self.sign[i]);
@@ -280,22 +330,47 @@ impl Phenotype {
                 .map(|j| {
                     let w = self.weights[j * n + i];
                     match net.family {
-                        Family::CtrnnPnn => format!("{}({:+}, m0 {:.3})", j + 1, w.signum(), self.plastic0[j * n + i]),
+                        Family::CtrnnPnn => format!(
+                            "{}({:+}, m0 {:.3})",
+                            j + 1,
+                            w.signum(),
+                            self.plastic0[j * n + i]
+                        ),
                         _ => format!("{}({:+.3})", j + 1, w),
                     }
                 })
                 .collect();
             if !matches!(net.family, Family::Pnn { .. }) {
-                let _ = writeln!(s, "  inputs from {}: {}", inputs.len(), if inputs.is_empty() { "none".into() } else { inputs.join(" ") });
+                let _ = writeln!(
+                    s,
+                    "  inputs from {}: {}",
+                    inputs.len(),
+                    if inputs.is_empty() {
+                        "none".into()
+                    } else {
+                        inputs.join(" ")
+                    }
+                );
             } else {
-                let _ = writeln!(s, "  fully connected; initial incoming weights in [0, 0.1] (genome-keyed)");
+                let _ = writeln!(
+                    s,
+                    "  fully connected; initial incoming weights in [0, 0.1] (genome-keyed)"
+                );
             }
             if let Some(e) = self.emitters.get(i) {
                 if e.trigger == 0 {
                     let _ = writeln!(s, "  emits no gas");
                 } else {
                     let reached = (0..n).filter(|&k| self.falloff[i * n + k] > 0.0).count();
-                    let _ = writeln!(s, "  emits {} ({}), radius {:.3} reaching {} nodes, build-up {:.2} steps", CE[e.gas], TE[e.trigger], e.radius, reached, e.build_up);
+                    let when = match e.trigger {
+                        1 => "while its output > 0.5".to_string(),
+                        t => format!("while {} at the node > 0.1", TE[t]),
+                    };
+                    let _ = writeln!(
+                        s,
+                        "  emits {} {when}; radius {:.3} reaching {} nodes; build-up {:.2} steps",
+                        CE[e.gas], e.radius, reached, e.build_up
+                    );
                 }
             }
         }

@@ -43,11 +43,25 @@ pub fn replay(g: &Genome, s: &EvalSettings, steps: usize) -> Replay {
             ended_at = Some(step);
         }
         if fitness.is_none() && (ended_at.is_some() || step == s.steps) {
-            fitness = Some(if body.status == EXPLODED as f32 { 0.0 } else { body.progress as f64 });
+            fitness = Some(if body.status == EXPLODED as f32 {
+                0.0
+            } else {
+                body.progress as f64
+            });
         }
         if step <= steps {
-            samples.push(sample(&m.body, &body, 0, 0, step as f64 * s.model.network_dt));
+            samples.push(sample(
+                &m.body,
+                &body,
+                0,
+                0,
+                step as f64 * s.model.network_dt,
+            ));
         }
     }
-    Replay { samples, ended_at, fitness: fitness.unwrap_or(0.0) }
+    Replay {
+        samples,
+        ended_at,
+        fitness: fitness.unwrap_or(0.0),
+    }
 }

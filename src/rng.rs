@@ -35,7 +35,11 @@ pub struct Stream(Xoshiro256PlusPlus);
 
 impl Stream {
     pub fn new(seed: u64, purpose: Purpose, index: u64) -> Stream {
-        Stream(Xoshiro256PlusPlus::seed_from_u64(fold([seed, purpose as u64, index])))
+        Stream(Xoshiro256PlusPlus::seed_from_u64(fold([
+            seed,
+            purpose as u64,
+            index,
+        ])))
     }
     /// Uniform in [0, 1) with 53 random bits.
     pub fn uniform(&mut self) -> f64 {

@@ -155,7 +155,14 @@ impl RunState {
         }
         let n = self.evaluations - POPULATION as u64; // next tournament
         let left_in_generation = POPULATION as u64 - n % POPULATION as u64;
-        Pending::Offspring(ga::next_batch(self.spec.seed, n, left_in_generation, self.spec.batching, &self.population, &self.fitness))
+        Pending::Offspring(ga::next_batch(
+            self.spec.seed,
+            n,
+            left_in_generation,
+            self.spec.batching,
+            &self.population,
+            &self.fitness,
+        ))
     }
 
     /// Insert evaluated genomes (in tournament order); returns true if a generation ended.
@@ -167,7 +174,11 @@ impl RunState {
                 state.warnings += 1;
             }
             if state.peak.as_ref().is_none_or(|p| o.fitness > p.fitness) {
-                state.peak = Some(Champion { fitness: o.fitness, genome: genome.clone(), evaluation: e });
+                state.peak = Some(Champion {
+                    fitness: o.fitness,
+                    genome: genome.clone(),
+                    evaluation: e,
+                });
             }
             state.evaluations += 1;
             e
@@ -212,7 +223,11 @@ impl RunState {
                 best = i;
             }
         }
-        Champion { fitness: self.fitness[best], genome: self.population[best].clone(), evaluation: self.born[best] }
+        Champion {
+            fitness: self.fitness[best],
+            genome: self.population[best].clone(),
+            evaluation: self.born[best],
+        }
     }
 
     fn checkpoint_json(&self) -> Json {
@@ -229,9 +244,18 @@ impl RunState {
     }
 
     fn from_checkpoint(spec: RunSpec, j: &Json, ctx: &str) -> Result<RunState> {
-        let bad = |what: &str| Error::Input(format!("{ctx}: malformed checkpoint ({what}); delete it to start the run afresh"));
+        let bad = |what: &str| {
+            Error::Input(format!(
+                "{ctx}: malformed checkpoint ({what}); delete it to start the run afresh"
+            ))
+        };
         let nums = |key: &str| -> Result<Vec<f64>> {
-            j.get(key).and_then(Json::as_array).ok_or_else(|| bad(key))?.iter().map(|v| v.as_f64().ok_or_else(|| bad(key))).collect()
+            j.get(key)
+                .and_then(Json::as_array)
+                .ok_or_else(|| bad(key))?
+                .iter()
+                .map(|v| v.as_f64().ok_or_else(|| bad(key)))
+                .collect()
         };
         let population = j
             .get("population")
@@ -239,25 +263,42 @@ impl RunState {
             .ok_or_else(|| bad("population"))?
             .iter()
             .map(|g| {
-                let flat: Option<Vec<f64>> = g.as_array().and_then(|a| a.iter().map(Json::as_f64).collect());
-                Genome::from_flat(spec.net, &flat.ok_or_else(|| bad("population"))?).map_err(|e| bad(&format!("population: {e}")))
+                let flat: Option<Vec<f64>> = g
+                    .as_array()
+                    .and_then(|a| a.iter().map(Json::as_f64).collect());
+                Genome::from_flat(spec.net, &flat.ok_or_else(|| bad("population"))?)
+                    .map_err(|e| bad(&format!("population: {e}")))
             })
             .collect::<Result<Vec<_>>>()?;
         let fitness = nums("fitness")?;
         let born: Vec<u64> = nums("born")?.into_iter().map(|v| v as u64).collect();
-        if population.len() != POPULATION || fitness.len() != POPULATION || born.len() != POPULATION {
+        if population.len() != POPULATION || fitness.len() != POPULATION || born.len() != POPULATION
+        {
             return Err(bad("population size"));
         }
         let mut history = Vec::new();
-        for h in j.get("history").and_then(Json::as_array).ok_or_else(|| bad("history"))? {
-            let a: Vec<f64> = h.as_array().ok_or_else(|| bad("history"))?.iter().map(|v| v.as_f64().unwrap_or(f64::NAN)).collect();
+        for h in j
+            .get("history")
+            .and_then(Json::as_array)
+            .ok_or_else(|| bad("history"))?
+        {
+            let a: Vec<f64> = h
+                .as_array()
+                .ok_or_else(|| bad("history"))?
+                .iter()
+                .map(|v| v.as_f64().unwrap_or(f64::NAN))
+                .collect();
             if a.len() != 7 {
                 return Err(bad("history"));
             }
             history.push(GenerationRecord {
                 generation: a[0] as u64,
                 evaluations: a[1] as u64,
-                stats: Stats { best: a[2], mean: a[3], median: a[4] },
+                stats: Stats {
+                    best: a[2],
+                    mean: a[3],
+                    median: a[4],
+                },
                 peak: a[5],
                 warnings: a[6] as u64,
             });
@@ -271,10 +312,16 @@ impl RunState {
             population,
             fitness,
             born,
-            evaluations: j.get("evaluations").and_then(Json::as_u64).ok_or_else(|| bad("evaluations"))?,
+            evaluations: j
+                .get("evaluations")
+                .and_then(Json::as_u64)
+                .ok_or_else(|| bad("evaluations"))?,
             history,
             peak,
-            warnings: j.get("warnings").and_then(Json::as_u64).ok_or_else(|| bad("warnings"))?,
+            warnings: j
+                .get("warnings")
+                .and_then(Json::as_u64)
+                .ok_or_else(|| bad("warnings"))?,
         })
     }
 }
@@ -298,7 +345,10 @@ fn differing_settings(a: &Json, b: &Json, prefix: &str, out: &mut Vec<String>) {
                 out.push(format!("{prefix}{k}"));
             }
         }
-        _ if a != b => out.push(format!("{} (checkpoint: {a}, now: {b})", prefix.trim_end_matches('.'))),
+        _ if a != b => out.push(format!(
+            "{} (checkpoint: {a}, now: {b})",
+            prefix.trim_end_matches('.')
+        )),
         _ => {}
     }
 }
@@ -325,8 +375,11 @@ impl RunDir {
             return Ok(RunState::new(spec));
         }
         let ctx = cp.display().to_string();
-        let j: Json = serde_json::from_str(&read_to_string(&cp)?)
-            .map_err(|e| Error::Input(format!("{ctx}: not valid JSON ({e}); delete it to start the run afresh")))?;
+        let j: Json = serde_json::from_str(&read_to_string(&cp)?).map_err(|e| {
+            Error::Input(format!(
+                "{ctx}: not valid JSON ({e}); delete it to start the run afresh"
+            ))
+        })?;
         let saved = j.get("settings").cloned().unwrap_or(Json::Null);
         let now = spec.to_json();
         if saved != now {
@@ -343,8 +396,14 @@ impl RunDir {
 
     /// Write run.json and machine.json at the start (or restart) of a run.
     pub fn write_start(&self, state: &RunState, threads: usize) -> Result<()> {
-        write_atomic(&self.file("run.json"), pretty(&state.spec.to_json()).as_bytes())?;
-        write_atomic(&self.file("machine.json"), pretty(&machine_json(threads, state.spec.eval.lane_width)).as_bytes())
+        write_atomic(
+            &self.file("run.json"),
+            pretty(&state.spec.to_json()).as_bytes(),
+        )?;
+        write_atomic(
+            &self.file("machine.json"),
+            pretty(&machine_json(threads, state.spec.eval.lane_width)).as_bytes(),
+        )
     }
 
     /// After a generation: the results so far and the checkpoint, each atomically. The
@@ -352,7 +411,16 @@ impl RunDir {
     pub fn write_generation(&self, state: &RunState, timing: &[(u64, f64)]) -> Result<()> {
         let mut csv = String::from("generation,evaluations,best,mean,median,peak,warnings\n");
         for h in &state.history {
-            csv.push_str(&format!("{},{},{},{},{},{},{}\n", h.generation, h.evaluations, h.stats.best, h.stats.mean, h.stats.median, h.peak, h.warnings));
+            csv.push_str(&format!(
+                "{},{},{},{},{},{},{}\n",
+                h.generation,
+                h.evaluations,
+                h.stats.best,
+                h.stats.mean,
+                h.stats.median,
+                h.peak,
+                h.warnings
+            ));
         }
         write_atomic(&self.file("generations.csv"), csv.as_bytes())?;
         let mut t = String::from("generation,seconds\n");
@@ -364,14 +432,22 @@ impl RunDir {
             write_atomic(&self.file("peak.json"), pretty(&p.to_json()).as_bytes())?;
         }
         if state.finished() {
-            write_atomic(&self.file("final_best.json"), pretty(&state.final_best().to_json()).as_bytes())?;
+            write_atomic(
+                &self.file("final_best.json"),
+                pretty(&state.final_best().to_json()).as_bytes(),
+            )?;
         }
-        write_atomic(&self.checkpoint_path(), state.checkpoint_json().to_string().as_bytes())
+        write_atomic(
+            &self.checkpoint_path(),
+            state.checkpoint_json().to_string().as_bytes(),
+        )
     }
 
     /// timing.csv lines of generations up to `done` (kept on resume).
     pub fn read_timing(&self, done: u64) -> Vec<(u64, f64)> {
-        let Ok(text) = std::fs::read_to_string(self.file("timing.csv")) else { return Vec::new() };
+        let Ok(text) = std::fs::read_to_string(self.file("timing.csv")) else {
+            return Vec::new();
+        };
         text.lines()
             .skip(1)
             .filter_map(|l| {
@@ -393,7 +469,11 @@ pub fn pretty(j: &Json) -> String {
 pub fn machine_json(threads: usize, lane_width: usize) -> Json {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|c| c.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+        .and_then(|c| {
+            c.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
         .unwrap_or_else(|| "unknown".into());
     let mut features = Vec::new();
     if cfg!(target_feature = "sse4.2") {
@@ -422,6 +502,7 @@ pub fn machine_json(threads: usize, lane_width: usize) -> Json {
 /// Read a run folder's results (for the report).
 pub fn read_champion(path: &Path) -> Result<Champion> {
     let ctx = path.display().to_string();
-    let j: Json = serde_json::from_str(&read_to_string(path)?).map_err(|e| Error::Input(format!("{ctx}: not valid JSON: {e}")))?;
+    let j: Json = serde_json::from_str(&read_to_string(path)?)
+        .map_err(|e| Error::Input(format!("{ctx}: not valid JSON: {e}")))?;
     Champion::from_json(&j, &ctx)
 }

@@ -16,11 +16,22 @@ pub struct Settings {
 
 impl Default for Settings {
     fn default() -> Self {
-        Settings { generations: 200, batching: Batching::Exact, eval: EvalSettings::default() }
+        Settings {
+            generations: 200,
+            batching: Batching::Exact,
+            eval: EvalSettings::default(),
+        }
     }
 }
 
-const KEYS: [&str; 6] = ["generations", "batching", "gasnet_input", "trial_steps", "lane_width", "model"];
+const KEYS: [&str; 6] = [
+    "generations",
+    "batching",
+    "gasnet_input",
+    "trial_steps",
+    "lane_width",
+    "model",
+];
 
 pub fn parse_gasnet_input(s: &str) -> Option<GasNetInput> {
     match s {
@@ -48,33 +59,56 @@ pub fn check_generations(g: u64) -> Result<u64> {
 
 impl Settings {
     pub fn from_toml(text: &str, ctx: &str) -> Result<Settings> {
-        let t: toml::Table = text.parse().map_err(|e| Error::Input(format!("{ctx}: not valid TOML: {e}")))?;
+        let t: toml::Table = text
+            .parse()
+            .map_err(|e| Error::Input(format!("{ctx}: not valid TOML: {e}")))?;
         let mut s = Settings::default();
         for k in t.keys() {
             if !KEYS.contains(&k.as_str()) {
-                return input(format!("{ctx}: unknown key `{k}` (allowed: {})", KEYS.join(", ")));
+                return input(format!(
+                    "{ctx}: unknown key `{k}` (allowed: {})",
+                    KEYS.join(", ")
+                ));
             }
         }
         let int = |k: &str| -> Result<Option<u64>> {
             match t.get(k) {
                 None => Ok(None),
-                Some(v) => v.as_integer().filter(|i| *i >= 0).map(|i| Some(i as u64)).ok_or_else(|| Error::Input(format!("{ctx}: `{k}` must be a non-negative integer"))),
+                Some(v) => v
+                    .as_integer()
+                    .filter(|i| *i >= 0)
+                    .map(|i| Some(i as u64))
+                    .ok_or_else(|| {
+                        Error::Input(format!("{ctx}: `{k}` must be a non-negative integer"))
+                    }),
             }
         };
         let string = |k: &str| -> Result<Option<String>> {
             match t.get(k) {
                 None => Ok(None),
-                Some(v) => v.as_str().map(|s| Some(s.to_string())).ok_or_else(|| Error::Input(format!("{ctx}: `{k}` must be a string"))),
+                Some(v) => v
+                    .as_str()
+                    .map(|s| Some(s.to_string()))
+                    .ok_or_else(|| Error::Input(format!("{ctx}: `{k}` must be a string"))),
             }
         };
         if let Some(g) = int("generations")? {
-            s.generations = check_generations(g).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
+            s.generations =
+                check_generations(g).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
         }
         if let Some(b) = string("batching")? {
-            s.batching = Batching::parse(&b).ok_or_else(|| Error::Input(format!("{ctx}: batching must be \"exact\" or \"generation\", got \"{b}\"")))?;
+            s.batching = Batching::parse(&b).ok_or_else(|| {
+                Error::Input(format!(
+                    "{ctx}: batching must be \"exact\" or \"generation\", got \"{b}\""
+                ))
+            })?;
         }
         if let Some(g) = string("gasnet_input")? {
-            s.eval.gasnet_input = parse_gasnet_input(&g).ok_or_else(|| Error::Input(format!("{ctx}: gasnet_input must be \"paper\" or \"original\", got \"{g}\"")))?;
+            s.eval.gasnet_input = parse_gasnet_input(&g).ok_or_else(|| {
+                Error::Input(format!(
+                    "{ctx}: gasnet_input must be \"paper\" or \"original\", got \"{g}\""
+                ))
+            })?;
         }
         if let Some(n) = int("trial_steps")? {
             if !(1..=100_000).contains(&n) {
@@ -83,10 +117,13 @@ impl Settings {
             s.eval.steps = n as usize;
         }
         if let Some(w) = int("lane_width")? {
-            s.eval.lane_width = check_lane_width(w as usize).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
+            s.eval.lane_width =
+                check_lane_width(w as usize).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
         }
         if let Some(m) = t.get("model") {
-            let m = m.as_table().ok_or_else(|| Error::Input(format!("{ctx}: [model] must be a table")))?;
+            let m = m
+                .as_table()
+                .ok_or_else(|| Error::Input(format!("{ctx}: [model] must be a table")))?;
             apply_model_table(&mut s.eval.model, m, ctx)?;
         }
         Ok(s)
@@ -97,10 +134,17 @@ impl Settings {
 pub fn parse_seeds(s: &str) -> Result<Vec<u64>> {
     let mut out = Vec::new();
     for part in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-        let bad = || Error::Input(format!("bad seed list `{s}`: use numbers, inclusive ranges and commas, e.g. 0-4,7"));
+        let bad = || {
+            Error::Input(format!(
+                "bad seed list `{s}`: use numbers, inclusive ranges and commas, e.g. 0-4,7"
+            ))
+        };
         match part.split_once('-') {
             Some((a, b)) => {
-                let (a, b): (u64, u64) = (a.trim().parse().map_err(|_| bad())?, b.trim().parse().map_err(|_| bad())?);
+                let (a, b): (u64, u64) = (
+                    a.trim().parse().map_err(|_| bad())?,
+                    b.trim().parse().map_err(|_| bad())?,
+                );
                 if a > b || b - a > 100_000 {
                     return Err(bad());
                 }
@@ -124,7 +168,11 @@ pub fn parse_types(s: &str) -> Result<Vec<&'static crate::genome::NetType>> {
     }
     let mut out = Vec::new();
     for id in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-        let t = crate::genome::types::by_id(id).ok_or_else(|| Error::Input(format!("unknown network type `{id}` (run `gaswalk types` for the list)")))?;
+        let t = crate::genome::types::by_id(id).ok_or_else(|| {
+            Error::Input(format!(
+                "unknown network type `{id}` (run `gaswalk types` for the list)"
+            ))
+        })?;
         if !out.contains(&t) {
             out.push(t);
         }
@@ -137,9 +185,16 @@ pub fn parse_types(s: &str) -> Result<Vec<&'static crate::genome::NetType>> {
 
 /// A shard "K/N" (1 <= K <= N).
 pub fn parse_shard(s: &str) -> Result<(usize, usize)> {
-    let bad = || Error::Input(format!("bad shard `{s}`: use K/N with 1 <= K <= N, e.g. 2/8"));
+    let bad = || {
+        Error::Input(format!(
+            "bad shard `{s}`: use K/N with 1 <= K <= N, e.g. 2/8"
+        ))
+    };
     let (k, n) = s.split_once('/').ok_or_else(bad)?;
-    let (k, n): (usize, usize) = (k.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
     if k == 0 || n == 0 || k > n {
         return Err(bad());
     }
@@ -148,12 +203,25 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize)> {
 
 /// The shard from Slurm's job-array variables, when present.
 pub fn shard_from_slurm(env: impl Fn(&str) -> Option<String>) -> Result<Option<(usize, usize)>> {
-    let (Some(id), Some(count)) = (env("SLURM_ARRAY_TASK_ID"), env("SLURM_ARRAY_TASK_COUNT")) else { return Ok(None) };
+    let (Some(id), Some(count)) = (env("SLURM_ARRAY_TASK_ID"), env("SLURM_ARRAY_TASK_COUNT"))
+    else {
+        return Ok(None);
+    };
     let min = env("SLURM_ARRAY_TASK_MIN").unwrap_or_else(|| "0".into());
-    let p = |v: &str, name: &str| v.trim().parse::<usize>().map_err(|_| Error::Input(format!("{name}={v} is not a number")));
-    let (id, count, min) = (p(&id, "SLURM_ARRAY_TASK_ID")?, p(&count, "SLURM_ARRAY_TASK_COUNT")?, p(&min, "SLURM_ARRAY_TASK_MIN")?);
+    let p = |v: &str, name: &str| {
+        v.trim()
+            .parse::<usize>()
+            .map_err(|_| Error::Input(format!("{name}={v} is not a number")))
+    };
+    let (id, count, min) = (
+        p(&id, "SLURM_ARRAY_TASK_ID")?,
+        p(&count, "SLURM_ARRAY_TASK_COUNT")?,
+        p(&min, "SLURM_ARRAY_TASK_MIN")?,
+    );
     if id < min || id - min + 1 > count {
-        return input(format!("Slurm array task {id} is outside min {min}, count {count}"));
+        return input(format!(
+            "Slurm array task {id} is outside min {min}, count {count}"
+        ));
     }
     Ok(Some((id - min + 1, count)))
 }
@@ -162,6 +230,11 @@ pub fn shard_from_slurm(env: impl Fn(&str) -> Option<String>) -> Result<Option<(
 pub fn shard_select<T: Clone>(items: &[T], shard: Option<(usize, usize)>) -> Vec<T> {
     match shard {
         None => items.to_vec(),
-        Some((k, n)) => items.iter().enumerate().filter(|(i, _)| i % n == k - 1).map(|(_, x)| x.clone()).collect(),
+        Some((k, n)) => items
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| i % n == k - 1)
+            .map(|(_, x)| x.clone())
+            .collect(),
     }
 }

@@ -21,11 +21,26 @@ pub struct Scenario {
 
 impl Default for Scenario {
     fn default() -> Self {
-        Scenario { duration_s: 2.0, lanes: 1, ground: true, model: BipedModel::default(), initial: None, schedule: vec![] }
+        Scenario {
+            duration_s: 2.0,
+            lanes: 1,
+            ground: true,
+            model: BipedModel::default(),
+            initial: None,
+            schedule: vec![],
+        }
     }
 }
 
-const TOP_KEYS: [&str; 7] = ["duration_s", "lanes", "ground", "gravity", "model", "initial", "schedule"];
+const TOP_KEYS: [&str; 7] = [
+    "duration_s",
+    "lanes",
+    "ground",
+    "gravity",
+    "model",
+    "initial",
+    "schedule",
+];
 
 impl Scenario {
     pub fn parse(text: &str, context: &str) -> Result<Scenario> {
@@ -35,60 +50,108 @@ impl Scenario {
         let mut sc = Scenario::default();
         for key in table.keys() {
             if !TOP_KEYS.contains(&key.as_str()) {
-                return input(format!("{context}: unknown key `{key}` (allowed: {})", TOP_KEYS.join(", ")));
+                return input(format!(
+                    "{context}: unknown key `{key}` (allowed: {})",
+                    TOP_KEYS.join(", ")
+                ));
             }
         }
         if let Some(v) = table.get("duration_s") {
             sc.duration_s = number(v, "duration_s", context)?;
             if sc.duration_s <= 0.0 || sc.duration_s > 3600.0 {
-                return input(format!("{context}: `duration_s` must be in (0, 3600], got {}", sc.duration_s));
+                return input(format!(
+                    "{context}: `duration_s` must be in (0, 3600], got {}",
+                    sc.duration_s
+                ));
             }
         }
         if let Some(v) = table.get("lanes") {
             let n = v.as_integer().filter(|n| (1..=100_000).contains(n));
-            sc.lanes = n.ok_or_else(|| crate::error::Error::Input(format!("{context}: `lanes` must be an integer in 1..=100000")))? as usize;
+            sc.lanes = n.ok_or_else(|| {
+                crate::error::Error::Input(format!(
+                    "{context}: `lanes` must be an integer in 1..=100000"
+                ))
+            })? as usize;
         }
         if let Some(v) = table.get("ground") {
-            sc.ground = v.as_bool().ok_or_else(|| crate::error::Error::Input(format!("{context}: `ground` must be true or false")))?;
+            sc.ground = v.as_bool().ok_or_else(|| {
+                crate::error::Error::Input(format!("{context}: `ground` must be true or false"))
+            })?;
         }
         if let Some(v) = table.get("model") {
-            let t = v.as_table().ok_or_else(|| crate::error::Error::Input(format!("{context}: [model] must be a table")))?;
+            let t = v.as_table().ok_or_else(|| {
+                crate::error::Error::Input(format!("{context}: [model] must be a table"))
+            })?;
             apply_model_table(&mut sc.model, t, context)?;
         }
         if let Some(v) = table.get("gravity") {
             let g = number(v, "gravity", context)?;
-            sc.model.set("gravity", g).or_else(|e| input(format!("{context}: {e}")))?;
+            sc.model
+                .set("gravity", g)
+                .or_else(|e| input(format!("{context}: {e}")))?;
         }
         if let Some(v) = table.get("initial") {
-            let t = v.as_table().ok_or_else(|| crate::error::Error::Input(format!("{context}: [initial] must be a table")))?;
+            let t = v.as_table().ok_or_else(|| {
+                crate::error::Error::Input(format!("{context}: [initial] must be a table"))
+            })?;
             for key in t.keys() {
                 if key != "q" && key != "qdot" {
-                    return input(format!("{context}: unknown key `initial.{key}` (allowed: q, qdot)"));
+                    return input(format!(
+                        "{context}: unknown key `initial.{key}` (allowed: q, qdot)"
+                    ));
                 }
             }
             let standing = BipedLanes::<f64>::standing(&sc.model);
-            let q = match t.get("q") { Some(v) => numbers::<7>(v, "initial.q", context)?, None => standing.q };
-            let qd = match t.get("qdot") { Some(v) => numbers::<7>(v, "initial.qdot", context)?, None => [0.0; 7] };
+            let q = match t.get("q") {
+                Some(v) => numbers::<7>(v, "initial.q", context)?,
+                None => standing.q,
+            };
+            let qd = match t.get("qdot") {
+                Some(v) => numbers::<7>(v, "initial.qdot", context)?,
+                None => [0.0; 7],
+            };
             sc.initial = Some((q, qd));
         }
         if let Some(v) = table.get("schedule") {
-            let arr = v.as_array().ok_or_else(|| crate::error::Error::Input(format!("{context}: `schedule` must be an array of tables ([[schedule]])")))?;
+            let arr = v.as_array().ok_or_else(|| {
+                crate::error::Error::Input(format!(
+                    "{context}: `schedule` must be an array of tables ([[schedule]])"
+                ))
+            })?;
             for (i, e) in arr.iter().enumerate() {
-                let e = e.as_table().ok_or_else(|| crate::error::Error::Input(format!("{context}: schedule[{i}] must be a table")))?;
+                let e = e.as_table().ok_or_else(|| {
+                    crate::error::Error::Input(format!("{context}: schedule[{i}] must be a table"))
+                })?;
                 for key in e.keys() {
                     if key != "t" && key != "rest" {
-                        return input(format!("{context}: unknown key `schedule[{i}].{key}` (allowed: t, rest)"));
+                        return input(format!(
+                            "{context}: unknown key `schedule[{i}].{key}` (allowed: t, rest)"
+                        ));
                     }
                 }
-                let t = number(e.get("t").ok_or_else(|| crate::error::Error::Input(format!("{context}: schedule[{i}] needs `t`")))?, &format!("schedule[{i}].t"), context)?;
-                let rest = numbers::<4>(e.get("rest").ok_or_else(|| crate::error::Error::Input(format!("{context}: schedule[{i}] needs `rest`")))?, &format!("schedule[{i}].rest"), context)?;
+                let t = number(
+                    e.get("t").ok_or_else(|| {
+                        crate::error::Error::Input(format!("{context}: schedule[{i}] needs `t`"))
+                    })?,
+                    &format!("schedule[{i}].t"),
+                    context,
+                )?;
+                let rest = numbers::<4>(
+                    e.get("rest").ok_or_else(|| {
+                        crate::error::Error::Input(format!("{context}: schedule[{i}] needs `rest`"))
+                    })?,
+                    &format!("schedule[{i}].rest"),
+                    context,
+                )?;
                 if t < 0.0 {
                     return input(format!("{context}: schedule[{i}].t must be >= 0"));
                 }
                 sc.schedule.push((t, rest));
             }
             if sc.schedule.windows(2).any(|w| w[1].0 < w[0].0) {
-                return input(format!("{context}: schedule entries must be in increasing order of t"));
+                return input(format!(
+                    "{context}: schedule entries must be in increasing order of t"
+                ));
             }
         }
         Ok(sc)
@@ -124,16 +187,33 @@ pub struct Sample {
 pub const CSV_HEADER: &str = "lane,t,x,z,pitch,hip_l,hip_r,knee_l,knee_r,x_dot,z_dot,pitch_dot,hip_l_dot,hip_r_dot,knee_l_dot,knee_r_dot,foot_l_x,foot_l_z,foot_r_x,foot_r_z,contact_l,contact_r,energy";
 
 /// Read sub-lane `i` of a chunk as a sample.
-pub fn sample<L: SinCos>(c: &Consts<L>, b: &BipedLanes<L>, i: usize, lane: usize, t: f64) -> Sample {
+pub fn sample<L: SinCos>(
+    c: &Consts<L>,
+    b: &BipedLanes<L>,
+    i: usize,
+    lane: usize,
+    t: f64,
+) -> Sample {
     let k = biped::kinematics(c, b);
     let (ke, pe) = biped::energy(c, b);
-    let touching = |z: L| if c.ground && z.extract(i) < 0.0 { 1.0 } else { 0.0 };
+    let touching = |z: L| {
+        if c.ground && z.extract(i) < 0.0 {
+            1.0
+        } else {
+            0.0
+        }
+    };
     Sample {
         lane,
         t,
         q: b.q.map(|v| v.extract(i)),
         qd: b.qd.map(|v| v.extract(i)),
-        foot: [k.foot_x[0].extract(i), k.foot_z[0].extract(i), k.foot_x[1].extract(i), k.foot_z[1].extract(i)],
+        foot: [
+            k.foot_x[0].extract(i),
+            k.foot_z[0].extract(i),
+            k.foot_x[1].extract(i),
+            k.foot_z[1].extract(i),
+        ],
         contact: [touching(k.foot_z[0]), touching(k.foot_z[1])],
         energy: ke.extract(i) + pe.extract(i),
         status: b.status.extract(i),
@@ -143,7 +223,11 @@ pub fn sample<L: SinCos>(c: &Consts<L>, b: &BipedLanes<L>, i: usize, lane: usize
 /// Simulate `initial.len()` lanes (each its own start state) under the scenario's model,
 /// ground and schedule. Returns one trajectory per lane: t = 0, then every network step (or
 /// every substep).
-pub fn run<L: SinCos>(sc: &Scenario, initial: &[([f64; 7], [f64; 7])], every_substep: bool) -> Vec<Vec<Sample>> {
+pub fn run<L: SinCos>(
+    sc: &Scenario,
+    initial: &[([f64; 7], [f64; 7])],
+    every_substep: bool,
+) -> Vec<Vec<Sample>> {
     let c = Consts::<L>::new(&sc.model, sc.ground);
     let n_lanes = initial.len();
     let mut chunks: Vec<BipedLanes<L>> = (0..n_lanes.div_ceil(L::WIDTH))
@@ -162,11 +246,21 @@ pub fn run<L: SinCos>(sc: &Scenario, initial: &[([f64; 7], [f64; 7])], every_sub
         })
         .collect();
     let steps = (sc.duration_s / sc.model.dt).round() as usize;
-    let every = if every_substep { 1 } else { sc.model.substeps() };
+    let every = if every_substep {
+        1
+    } else {
+        sc.model.substeps()
+    };
     let mut out: Vec<Vec<Sample>> = vec![Vec::new(); n_lanes];
     let record = |chunks: &[BipedLanes<L>], out: &mut Vec<Vec<Sample>>, t: f64| {
         for (lane, traj) in out.iter_mut().enumerate() {
-            traj.push(sample(&c, &chunks[lane / L::WIDTH], lane % L::WIDTH, lane, t));
+            traj.push(sample(
+                &c,
+                &chunks[lane / L::WIDTH],
+                lane % L::WIDTH,
+                lane,
+                t,
+            ));
         }
     };
     record(&chunks, &mut out, 0.0);
@@ -191,7 +285,8 @@ pub fn initial_states(sc: &Scenario) -> Vec<([f64; 7], [f64; 7])> {
 
 pub fn to_csv(trajectories: &[Vec<Sample>]) -> String {
     use std::fmt::Write;
-    let mut s = String::with_capacity(64 + trajectories.iter().map(|t| t.len()).sum::<usize>() * 200);
+    let mut s =
+        String::with_capacity(64 + trajectories.iter().map(|t| t.len()).sum::<usize>() * 200);
     s.push_str(CSV_HEADER);
     s.push('\n');
     for traj in trajectories {

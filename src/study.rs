@@ -12,12 +12,12 @@ use crate::run::{Pending, RunDir, RunSpec, RunState};
 use gaswalk_kernels::SinCos;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
-use std::sync::Mutex;
-use wide::{f32x16, f32x8};
 use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
+use wide::{f32x16, f32x8};
 
 /// One run to do: what and where.
 #[derive(Clone, Debug)]
@@ -90,11 +90,25 @@ pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<S
         dir.write_start(&state, rayon::current_num_threads())?;
         let timing = dir.read_timing(state.generations_done());
         if verbosity == Verbosity::EveryGeneration && state.evaluations > 0 {
-            eprintln!("{} seed {}: resuming after generation {}", plan.spec.net.id, plan.spec.seed, state.generations_done() - 1);
+            eprintln!(
+                "{} seed {}: resuming after generation {}",
+                plan.spec.net.id,
+                plan.spec.seed,
+                state.generations_done() - 1
+            );
         }
-        active.push(Active { plan: plan.clone(), dir, state, timing, generation_started: Instant::now() });
+        active.push(Active {
+            plan: plan.clone(),
+            dir,
+            state,
+            timing,
+            generation_started: Instant::now(),
+        });
     }
-    let total: u64 = active.iter().map(|a| a.state.total_evaluations() - a.state.evaluations).sum();
+    let total: u64 = active
+        .iter()
+        .map(|a| a.state.total_evaluations() - a.state.evaluations)
+        .sum();
     let bar = (verbosity == Verbosity::Summary && std::io::stderr().is_terminal()).then(|| {
         let b = ProgressBar::new(total);
         b.set_style(
@@ -115,7 +129,10 @@ pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<S
         last_line: Mutex::new(Instant::now()),
     };
     let groups = partition(active, 2 * rayon::current_num_threads());
-    let outcomes: Vec<Result<GroupSummary>> = groups.into_par_iter().map(|g| run_group(g, &progress)).collect();
+    let outcomes: Vec<Result<GroupSummary>> = groups
+        .into_par_iter()
+        .map(|g| run_group(g, &progress))
+        .collect();
     if let Some(b) = &progress.bar {
         b.finish_and_clear();
     }
@@ -185,13 +202,20 @@ struct GroupSummary {
 fn partition(active: Vec<Active>, want: usize) -> Vec<Vec<Active>> {
     let mut groups: Vec<Vec<Active>> = Vec::new();
     for a in active {
-        match groups.iter_mut().find(|g| g[0].plan.spec.net == a.plan.spec.net && g[0].plan.spec.eval == a.plan.spec.eval) {
+        match groups.iter_mut().find(|g| {
+            g[0].plan.spec.net == a.plan.spec.net && g[0].plan.spec.eval == a.plan.spec.eval
+        }) {
             Some(g) => g.push(a),
             None => groups.push(vec![a]),
         }
     }
     while groups.len() < want {
-        let (k, len) = groups.iter().enumerate().map(|(k, g)| (k, g.len())).max_by_key(|x| x.1).unwrap_or((0, 0));
+        let (k, len) = groups
+            .iter()
+            .enumerate()
+            .map(|(k, g)| (k, g.len()))
+            .max_by_key(|x| x.1)
+            .unwrap_or((0, 0));
         if len < 2 {
             break;
         }
@@ -231,7 +255,11 @@ fn run_group_with<L: SinCos>(mut runs: Vec<Active>, progress: &Progress) -> Resu
                     engine.submit((r, i), &decode(g));
                 }
                 let n = genomes.len();
-                flying[r] = Some(InFlight { pending, outcomes: vec![None; n], waiting: n });
+                flying[r] = Some(InFlight {
+                    pending,
+                    outcomes: vec![None; n],
+                    waiting: n,
+                });
             }
         }
         if engine.in_flight() == 0 {
@@ -245,7 +273,11 @@ fn run_group_with<L: SinCos>(mut runs: Vec<Active>, progress: &Progress) -> Resu
                 continue;
             }
             let f = flying[r].take().expect("batch in flight");
-            let outcomes: Vec<Outcome> = f.outcomes.into_iter().map(|o| o.expect("all outcomes in")).collect();
+            let outcomes: Vec<Outcome> = f
+                .outcomes
+                .into_iter()
+                .map(|o| o.expect("all outcomes in"))
+                .collect();
             summary.evaluations += outcomes.len() as u64;
             progress.evaluated(outcomes.len() as u64);
             let a = &mut runs[r];
@@ -253,7 +285,8 @@ fn run_group_with<L: SinCos>(mut runs: Vec<Active>, progress: &Progress) -> Resu
                 continue;
             }
             let g = a.state.generations_done() - 1;
-            a.timing.push((g, a.generation_started.elapsed().as_secs_f64()));
+            a.timing
+                .push((g, a.generation_started.elapsed().as_secs_f64()));
             a.generation_started = Instant::now();
             a.dir.write_generation(&a.state, &a.timing)?;
             let h = a.state.history.last().expect("a generation ended");

@@ -10,7 +10,11 @@ use std::path::Path;
 use std::process::Command;
 
 fn short_eval(width: usize) -> EvalSettings {
-    EvalSettings { steps: 120, lane_width: width, ..EvalSettings::default() }
+    EvalSettings {
+        steps: 120,
+        lane_width: width,
+        ..EvalSettings::default()
+    }
 }
 
 #[test]
@@ -19,7 +23,10 @@ fn tournament_members_are_distinct_and_within_four_moves() {
     for n in 0..20_000 {
         let m = ga::draw_members(&mut ga::tournament_stream(5, n));
         let [a, b] = m.others;
-        assert!(a != m.principal && b != m.principal && a != b, "tournament {n}: {m:?}");
+        assert!(
+            a != m.principal && b != m.principal && a != b,
+            "tournament {n}: {m:?}"
+        );
         for c in [a, b] {
             let d = ga::torus_moves(m.principal, c);
             assert!((1..=4).contains(&d), "tournament {n}: {d} moves");
@@ -41,7 +48,11 @@ fn principal_fittest_rule_and_weakest_replacement() {
     let (mut copies, mut crosses) = (0, 0);
     for n in 0..2000 {
         let o = ga::tournament(1, n, &pop, &fitness);
-        let order = [o.members.principal, o.members.others[0], o.members.others[1]];
+        let order = [
+            o.members.principal,
+            o.members.others[0],
+            o.members.others[1],
+        ];
         let f = order.map(|c| fitness[c]);
         let principal_fittest = f[0] >= f[1] && f[0] >= f[2];
         assert_eq!(o.from_principal, principal_fittest, "tournament {n}");
@@ -52,13 +63,18 @@ fn principal_fittest_rule_and_weakest_replacement() {
             copies += 1;
             assert_ne!(o.target, o.members.principal);
             // a mutated copy: differs from the principal in at most round(0.2 N) nodes
-            let diff = (0..16).filter(|&i| o.child.nodes[i] != pop[o.members.principal].nodes[i]).count();
+            let diff = (0..16)
+                .filter(|&i| o.child.nodes[i] != pop[o.members.principal].nodes[i])
+                .count();
             assert!(diff <= net.mutated_nodes());
         } else {
             crosses += 1;
         }
     }
-    assert!(copies > 100 && crosses > 100, "both branches happen ({copies}, {crosses})");
+    assert!(
+        copies > 100 && crosses > 100,
+        "both branches happen ({copies}, {crosses})"
+    );
 }
 
 #[test]
@@ -78,7 +94,11 @@ fn mutation_touches_exactly_round_of_a_fifth_of_the_nodes_and_stays_in_range() {
             assert_eq!(sorted.len(), k, "{}: distinct nodes", net.id);
             for i in 0..net.cells {
                 if !touched.contains(&i) {
-                    assert_eq!(g.nodes[i], before.nodes[i], "{}: node {i} untouched", net.id);
+                    assert_eq!(
+                        g.nodes[i], before.nodes[i],
+                        "{}: node {i} untouched",
+                        net.id
+                    );
                 }
             }
             assert!(g.validate().is_ok(), "{}: {:?}", net.id, g.validate());
@@ -97,17 +117,34 @@ fn crossover_cuts_between_nodes() {
         let c = ga::crossover(&a, &b, &mut rng);
         let from_a: Vec<bool> = (0..16).map(|i| c.nodes[i] == a.nodes[i]).collect();
         for i in 0..16 {
-            assert!(c.nodes[i] == a.nodes[i] || c.nodes[i] == b.nodes[i], "node {i} comes whole from a parent");
+            assert!(
+                c.nodes[i] == a.nodes[i] || c.nodes[i] == b.nodes[i],
+                "node {i} comes whole from a parent"
+            );
         }
-        let cut = (1..16).find(|&i| from_a[i] != from_a[0]).expect("both parents contribute");
-        assert!(from_a[cut..].iter().all(|&x| x == from_a[cut]), "one cut point");
+        let cut = (1..16)
+            .find(|&i| from_a[i] != from_a[0])
+            .expect("both parents contribute");
+        assert!(
+            from_a[cut..].iter().all(|&x| x == from_a[cut]),
+            "one cut point"
+        );
         cuts.insert((cut, from_a[0]));
     }
-    assert_eq!(cuts.len(), 30, "all 15 inner cut points, either parent first");
+    assert_eq!(
+        cuts.len(),
+        30,
+        "all 15 inner cut points, either parent first"
+    );
 }
 
 /// The paper's algorithm, one child at a time: play a tournament, evaluate, insert.
-fn sequential_reference(net: &'static gaswalk::genome::NetType, seed: u64, generations: u64, eval: &EvalSettings) -> (Vec<f64>, Vec<Genome>) {
+fn sequential_reference(
+    net: &'static gaswalk::genome::NetType,
+    seed: u64,
+    generations: u64,
+    eval: &EvalSettings,
+) -> (Vec<f64>, Vec<Genome>) {
     let mut pop = ga::initial_population(net, seed);
     let (o, _) = evaluate_genomes(&pop, eval);
     let mut fitness: Vec<f64> = o.iter().map(|x| x.fitness).collect();
@@ -120,8 +157,20 @@ fn sequential_reference(net: &'static gaswalk::genome::NetType, seed: u64, gener
     (fitness, pop)
 }
 
-fn run_in_memory(net: &'static gaswalk::genome::NetType, seed: u64, generations: u64, batching: Batching, eval: &EvalSettings) -> RunState {
-    let mut st = RunState::new(RunSpec { net, seed, generations, batching, eval: eval.clone() });
+fn run_in_memory(
+    net: &'static gaswalk::genome::NetType,
+    seed: u64,
+    generations: u64,
+    batching: Batching,
+    eval: &EvalSettings,
+) -> RunState {
+    let mut st = RunState::new(RunSpec {
+        net,
+        seed,
+        generations,
+        batching,
+        eval: eval.clone(),
+    });
     let mut batch_sizes = Vec::new();
     while !st.finished() {
         let p = st.pending();
@@ -132,7 +181,10 @@ fn run_in_memory(net: &'static gaswalk::genome::NetType, seed: u64, generations:
     }
     if batching == Batching::Exact {
         let mean = batch_sizes[1..].iter().sum::<usize>() as f64 / (batch_sizes.len() - 1) as f64;
-        assert!(mean > 3.0 && mean < 20.0, "exact batches hold several tournaments ({mean:.1})");
+        assert!(
+            mean > 3.0 && mean < 20.0,
+            "exact batches hold several tournaments ({mean:.1})"
+        );
     }
     st
 }
@@ -156,7 +208,13 @@ fn exact_batching_reproduces_the_sequential_algorithm() {
 fn initial_population_fitness_is_identical_at_lane_widths_1_8_16() {
     for id in ["2R", "4R", "9R", "11I"] {
         let pop = ga::initial_population(types::by_id(id).unwrap(), 3);
-        let f = |w| evaluate_genomes(&pop, &short_eval(w)).0.iter().map(|o| o.fitness.to_bits()).collect::<Vec<_>>();
+        let f = |w| {
+            evaluate_genomes(&pop, &short_eval(w))
+                .0
+                .iter()
+                .map(|o| o.fitness.to_bits())
+                .collect::<Vec<_>>()
+        };
         let scalar = f(1);
         assert_eq!(scalar, f(8), "{id}");
         assert_eq!(scalar, f(16), "{id}");
@@ -172,8 +230,17 @@ fn an_exploding_genome_gets_a_finite_fitness_and_a_warning() {
     let (o, _) = evaluate_genomes(&pop[..20], &eval);
     assert!(o.iter().any(|x| x.ending == Ending::Exploded), "{o:?}");
     assert!(o.iter().all(|x| x.fitness.is_finite()));
-    assert!(o.iter().filter(|x| x.ending == Ending::Exploded).all(|x| x.fitness == 0.0));
-    let mut st = RunState::new(RunSpec { net: pop[0].net, seed: 0, generations: 1, batching: Batching::Exact, eval: eval.clone() });
+    assert!(o
+        .iter()
+        .filter(|x| x.ending == Ending::Exploded)
+        .all(|x| x.fitness == 0.0));
+    let mut st = RunState::new(RunSpec {
+        net: pop[0].net,
+        seed: 0,
+        generations: 1,
+        batching: Batching::Exact,
+        eval: eval.clone(),
+    });
     let p = st.pending();
     let genomes: Vec<Genome> = p.genomes().into_iter().cloned().collect();
     let (o, _) = evaluate_genomes(&genomes, &eval);
@@ -184,10 +251,19 @@ fn an_exploding_genome_gets_a_finite_fitness_and_a_warning() {
 
 // ---- the binary: result files, threads, resume ----
 
-const RESULT_FILES: [&str; 4] = ["run.json", "generations.csv", "final_best.json", "peak.json"];
+const RESULT_FILES: [&str; 4] = [
+    "run.json",
+    "generations.csv",
+    "final_best.json",
+    "peak.json",
+];
 
 fn gaswalk(args: &[&str], threads: usize) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gaswalk")).args(args).env("RAYON_NUM_THREADS", threads.to_string()).output().expect("gaswalk runs")
+    Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        .args(args)
+        .env("RAYON_NUM_THREADS", threads.to_string())
+        .output()
+        .expect("gaswalk runs")
 }
 
 fn config(dir: &Path) -> String {
@@ -204,11 +280,40 @@ fn read(dir: &Path, f: &str) -> Vec<u8> {
 fn same_seed_same_files_whatever_the_thread_count_and_lane_width() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = config(tmp.path());
-    let dirs: Vec<_> = ["a", "b", "c", "d"].iter().map(|d| tmp.path().join(d)).collect();
-    let runs = [(&dirs[0], 1, "16"), (&dirs[1], 2, "16"), (&dirs[2], 2, "16"), (&dirs[3], 2, "8")];
+    let dirs: Vec<_> = ["a", "b", "c", "d"]
+        .iter()
+        .map(|d| tmp.path().join(d))
+        .collect();
+    let runs = [
+        (&dirs[0], 1, "16"),
+        (&dirs[1], 2, "16"),
+        (&dirs[2], 2, "16"),
+        (&dirs[3], 2, "8"),
+    ];
     for (dir, threads, width) in runs {
-        let out = gaswalk(&["evolve", "--type", "9R", "--seed", "2", "--generations", "3", "--config", &cfg, "--lane-width", width, "--out", dir.to_str().unwrap()], threads);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let out = gaswalk(
+            &[
+                "evolve",
+                "--type",
+                "9R",
+                "--seed",
+                "2",
+                "--generations",
+                "3",
+                "--config",
+                &cfg,
+                "--lane-width",
+                width,
+                "--out",
+                dir.to_str().unwrap(),
+            ],
+            threads,
+        );
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
     }
     for f in RESULT_FILES {
         let a = read(&dirs[0], f);
@@ -227,15 +332,39 @@ fn a_killed_run_resumes_to_identical_files() {
     let whole = tmp.path().join("whole");
     let cut = tmp.path().join("cut");
     let args = |d: &Path| -> Vec<String> {
-        ["evolve", "--type", "1R", "--seed", "5", "--generations", "12", "--config", &cfg, "--out", d.to_str().unwrap()].iter().map(|s| s.to_string()).collect()
+        [
+            "evolve",
+            "--type",
+            "1R",
+            "--seed",
+            "5",
+            "--generations",
+            "12",
+            "--config",
+            &cfg,
+            "--out",
+            d.to_str().unwrap(),
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
     };
-    let out = gaswalk(&args(&whole).iter().map(String::as_str).collect::<Vec<_>>(), 2);
+    let out = gaswalk(
+        &args(&whole).iter().map(String::as_str).collect::<Vec<_>>(),
+        2,
+    );
     assert!(out.status.success());
     // Start the same run, kill it once a few generations are checkpointed, then resume.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_gaswalk")).args(args(&cut)).stderr(std::process::Stdio::null()).spawn().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        .args(args(&cut))
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
     let started = std::time::Instant::now();
     loop {
-        let lines = std::fs::read_to_string(cut.join("generations.csv")).map(|s| s.lines().count()).unwrap_or(0);
+        let lines = std::fs::read_to_string(cut.join("generations.csv"))
+            .map(|s| s.lines().count())
+            .unwrap_or(0);
         if lines >= 4 || started.elapsed().as_secs() > 60 {
             break;
         }
@@ -244,14 +373,27 @@ fn a_killed_run_resumes_to_identical_files() {
     child.kill().unwrap();
     child.wait().unwrap();
     let killed_early = !cut.join("final_best.json").exists();
-    let out = gaswalk(&args(&cut).iter().map(String::as_str).collect::<Vec<_>>(), 2);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = gaswalk(
+        &args(&cut).iter().map(String::as_str).collect::<Vec<_>>(),
+        2,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     for f in RESULT_FILES {
         assert_eq!(read(&whole, f), read(&cut, f), "{f} after resume");
     }
-    assert!(killed_early, "the run was killed before it finished (make it longer if this fails)");
+    assert!(
+        killed_early,
+        "the run was killed before it finished (make it longer if this fails)"
+    );
     // A finished run is not rerun; other settings are refused with the setting named.
-    let again = gaswalk(&args(&cut).iter().map(String::as_str).collect::<Vec<_>>(), 2);
+    let again = gaswalk(
+        &args(&cut).iter().map(String::as_str).collect::<Vec<_>>(),
+        2,
+    );
     assert!(again.status.success());
     assert!(String::from_utf8_lossy(&again.stderr).contains("already finished"));
     std::fs::remove_file(cut.join("final_best.json")).unwrap();
@@ -259,7 +401,11 @@ fn a_killed_run_resumes_to_identical_files() {
     other[6] = "13".into();
     let refused = gaswalk(&other.iter().map(String::as_str).collect::<Vec<_>>(), 2);
     assert_eq!(refused.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&refused.stderr).contains("generations"), "{}", String::from_utf8_lossy(&refused.stderr));
+    assert!(
+        String::from_utf8_lossy(&refused.stderr).contains("generations"),
+        "{}",
+        String::from_utf8_lossy(&refused.stderr)
+    );
 }
 
 #[test]
@@ -270,32 +416,112 @@ fn bad_input_is_rejected_with_exit_code_2() {
         std::fs::write(&f, text).unwrap();
         f.display().to_string()
     };
-    let good = String::from_utf8(gaswalk(&["random-genome", "--type", "6R", "--seed", "1"], 1).stdout).unwrap();
+    let good =
+        String::from_utf8(gaswalk(&["random-genome", "--type", "6R", "--seed", "1"], 1).stdout)
+            .unwrap();
     let mut wrong_range: serde_json::Value = serde_json::from_str(&good).unwrap();
     wrong_range["nodes"][3]["bias"] = serde_json::json!(7.5);
     let mut short: serde_json::Value = serde_json::from_str(&good).unwrap();
     short["nodes"].as_array_mut().unwrap().pop();
     let cases: Vec<(Vec<String>, &str)> = vec![
-        (vec!["inspect".into(), p("g1.json", "{not json")], "not valid JSON"),
-        (vec!["inspect".into(), p("g2.json", &good.replace("\"6R\"", "\"99X\""))], "unknown network type"),
-        (vec!["inspect".into(), p("g3.json", &wrong_range.to_string())], "node 4, gene `bias`"),
-        (vec!["inspect".into(), p("g4.json", &short.to_string())], "has 16 nodes"),
-        (vec!["evolve".into(), "--type".into(), "17Q".into()], "unknown network type"),
-        (vec!["evolve".into(), "--type".into(), "1R".into(), "--config".into(), p("c1.toml", "trial_steps = -3\n")], "trial_steps"),
-        (vec!["evolve".into(), "--type".into(), "1R".into(), "--config".into(), p("c2.toml", "[model]\nthigh_mass = -1.0\n")], "thigh_mass"),
-        (vec!["evolve".into(), "--type".into(), "1R".into(), "--config".into(), p("c3.toml", "colour = 3\n")], "unknown key"),
-        (vec!["evolve".into(), "--type".into(), "1R".into(), "--lane-width".into(), "5".into()], "lane width"),
-        (vec!["study".into(), "--seeds".into(), "3-1".into()], "seed list"),
-        (vec!["study".into(), "--shard".into(), "4/3".into()], "shard"),
-        (vec!["simulate".into(), p("s1.toml", "[initial]\nq = [1.0, 2.0]\n")], "initial.q"),
-        (vec!["simulate".into(), p("s2.toml", "[model]\nshank_mass = nan\n")], "shank_mass"),
-        (vec!["simulate".into(), p("s3.toml", "speed = 1\n")], "unknown key"),
+        (
+            vec!["inspect".into(), p("g1.json", "{not json")],
+            "not valid JSON",
+        ),
+        (
+            vec![
+                "inspect".into(),
+                p("g2.json", &good.replace("\"6R\"", "\"99X\"")),
+            ],
+            "unknown network type",
+        ),
+        (
+            vec!["inspect".into(), p("g3.json", &wrong_range.to_string())],
+            "node 4, gene `bias`",
+        ),
+        (
+            vec!["inspect".into(), p("g4.json", &short.to_string())],
+            "has 16 nodes",
+        ),
+        (
+            vec!["evolve".into(), "--type".into(), "17Q".into()],
+            "unknown network type",
+        ),
+        (
+            vec![
+                "evolve".into(),
+                "--type".into(),
+                "1R".into(),
+                "--config".into(),
+                p("c1.toml", "trial_steps = -3\n"),
+            ],
+            "trial_steps",
+        ),
+        (
+            vec![
+                "evolve".into(),
+                "--type".into(),
+                "1R".into(),
+                "--config".into(),
+                p("c2.toml", "[model]\nthigh_mass = -1.0\n"),
+            ],
+            "thigh_mass",
+        ),
+        (
+            vec![
+                "evolve".into(),
+                "--type".into(),
+                "1R".into(),
+                "--config".into(),
+                p("c3.toml", "colour = 3\n"),
+            ],
+            "unknown key",
+        ),
+        (
+            vec![
+                "evolve".into(),
+                "--type".into(),
+                "1R".into(),
+                "--lane-width".into(),
+                "5".into(),
+            ],
+            "lane width",
+        ),
+        (
+            vec!["study".into(), "--seeds".into(), "3-1".into()],
+            "seed list",
+        ),
+        (
+            vec!["study".into(), "--shard".into(), "4/3".into()],
+            "shard",
+        ),
+        (
+            vec![
+                "simulate".into(),
+                p("s1.toml", "[initial]\nq = [1.0, 2.0]\n"),
+            ],
+            "initial.q",
+        ),
+        (
+            vec![
+                "simulate".into(),
+                p("s2.toml", "[model]\nshank_mass = nan\n"),
+            ],
+            "shank_mass",
+        ),
+        (
+            vec!["simulate".into(), p("s3.toml", "speed = 1\n")],
+            "unknown key",
+        ),
     ];
     for (args, needle) in cases {
         let out = gaswalk(&args.iter().map(String::as_str).collect::<Vec<_>>(), 1);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: message `{err}` should mention `{needle}`");
+        assert!(
+            err.contains(needle),
+            "{args:?}: message `{err}` should mention `{needle}`"
+        );
         assert!(!err.contains("panicked"), "{args:?}");
     }
 }

@@ -4,12 +4,12 @@
 use gaswalk::evaluate::{evaluate, EvalSettings};
 use gaswalk::genome::types::{self, SensorLayout, GAINS};
 use gaswalk::genome::{Genome, Kind, Value};
-use gaswalk::phenotype::{arc_connections, decode};
-use gaswalk::rng::{Purpose, Stream};
 use gaswalk::kernels::nets::gasnet::{gain_from_index, modulated_index};
 use gaswalk::kernels::nets::plasticity::{delta, Rule};
 use gaswalk::kernels::nets::pnn::gas_factor;
 use gaswalk::kernels::nets::{self, Family, GasNetInput, Layout};
+use gaswalk::phenotype::{arc_connections, decode};
+use gaswalk::rng::{Purpose, Stream};
 use glam::DVec2;
 use proptest::prelude::*;
 use std::f64::consts::PI;
@@ -26,7 +26,12 @@ fn sigma(x: f64) -> f64 {
 fn ctrnn_two_nodes_one_step_by_hand() {
     // Nodes 1 and 2 of a 16-node CTRNN; every other weight 0. Node 2 is a right-foot
     // sensor in the R layout, so I_2 = 1 with the right foot down.
-    let lay = Layout::new(Family::Ctrnn, 16, SensorLayout::R.sensors(), GasNetInput::Paper);
+    let lay = Layout::new(
+        Family::Ctrnn,
+        16,
+        SensorLayout::R.sensors(),
+        GasNetInput::Paper,
+    );
     let n = 16;
     let mut blk = vec![0.0f32; lay.stride];
     for i in 0..n {
@@ -46,18 +51,38 @@ fn ctrnn_two_nodes_one_step_by_hand() {
     // By hand: sigma(0.6) = 0.645656, sigma(-0.5) = 0.377541
     // y1 = 0.5 + (1/2)(-0.5 + 1 * 0.645656 - 2 * 0.377541 + 0) = 0.195287
     // y2 = -0.3 + (1/4)(0.3 + 0.5 * 0.645656 + 1.5 * 0.377541 + 1) = 0.247285
-    assert!(close(blk[lay.y] as f64, 0.195287, 2e-6), "y1 = {}", blk[lay.y]);
-    assert!(close(blk[lay.y + 1] as f64, 0.247285, 2e-6), "y2 = {}", blk[lay.y + 1]);
+    assert!(
+        close(blk[lay.y] as f64, 0.195287, 2e-6),
+        "y1 = {}",
+        blk[lay.y]
+    );
+    assert!(
+        close(blk[lay.y + 1] as f64, 0.247285, 2e-6),
+        "y2 = {}",
+        blk[lay.y + 1]
+    );
     // same by the formula in f64
     let (s1, s2) = (sigma(0.6), sigma(-0.5));
-    assert!(close(blk[lay.y] as f64, 0.5 + 0.5 * (-0.5 + s1 - 2.0 * s2), 1e-6));
+    assert!(close(
+        blk[lay.y] as f64,
+        0.5 + 0.5 * (-0.5 + s1 - 2.0 * s2),
+        1e-6
+    ));
     // a node with no inputs decays toward 0 (y = 0 stays 0; node 3 has I = 1 from the left foot)
     assert!(close(blk[lay.y + 2] as f64, 0.0, 0.0));
 }
 
 #[test]
 fn gas_emitter_builds_up_and_decays_as_eqs_16_to_18() {
-    let lay = Layout::new(Family::GasNet { leaky: false, gas: true }, 16, SensorLayout::R.sensors(), GasNetInput::Paper);
+    let lay = Layout::new(
+        Family::GasNet {
+            leaky: false,
+            gas: true,
+        },
+        16,
+        SensorLayout::R.sensors(),
+        GasNetInput::Paper,
+    );
     let n = 16;
     let mut blk = vec![0.0f32; lay.stride];
     for j in 0..n {
@@ -83,7 +108,10 @@ fn gas_emitter_builds_up_and_decays_as_eqs_16_to_18() {
     // T(t): 0 at t=0; H(t/4) while emitting (t = 1, 2, 3); then H(H(3/4) - H((t-3)/4)).
     let expected = [0.0, 0.125, 0.25, 0.375, 0.25, 0.125, 0.0, 0.0];
     for (t, (got, want)) in c.iter().zip(expected).enumerate() {
-        assert!(close(*got, want, 1e-7), "step {t}: concentration {got}, by hand {want}");
+        assert!(
+            close(*got, want, 1e-7),
+            "step {t}: concentration {got}, by hand {want}"
+        );
     }
 }
 
@@ -93,23 +121,33 @@ fn gain_index_at_chosen_concentrations() {
         assert_eq!(gain_from_index(p as f32) as f64, *k, "P[{p}]");
     }
     let cases = [
-        (6.0, 0.5, 0.0, 9.0),  // floor(6 + 0.5 * 6) = 9 -> 0.5
-        (3.0, 0.0, 0.5, 1.0),  // floor(3 - 1.5) = 1 -> -2
+        (6.0, 0.5, 0.0, 9.0),   // floor(6 + 0.5 * 6) = 9 -> 0.5
+        (3.0, 0.0, 0.5, 1.0),   // floor(3 - 1.5) = 1 -> -2
         (10.0, 1.0, 0.0, 12.0), // full gas 1 drives the index to 12 (k = 4)
-        (2.0, 0.0, 1.0, 0.0),  // full gas 2 to 0 (k = -4)
+        (2.0, 0.0, 1.0, 0.0),   // full gas 2 to 0 (k = -4)
         (6.0, 0.25, 0.25, 6.0), // floor(6 + 1.5 - 1.5) = 6 -> 0
-        (5.0, 0.1, 0.0, 5.0),  // floor(5.7) = 5
+        (5.0, 0.1, 0.0, 5.0),   // floor(5.7) = 5
         (12.0, 0.0, 0.0, 12.0),
     ];
     for (p0, c1, c2, want) in cases {
-        assert_eq!(modulated_index(p0 as f32, c1 as f32, c2 as f32) as f64, want, "p0 {p0}, c1 {c1}, c2 {c2}");
+        assert_eq!(
+            modulated_index(p0 as f32, c1 as f32, c2 as f32) as f64,
+            want,
+            "p0 {p0}, c1 {c1}, c2 {c2}"
+        );
     }
     assert_eq!(gain_from_index(modulated_index(6.0f32, 0.5, 0.0)), 0.5);
 }
 
 #[test]
 fn hebbian_rules_one_step_by_hand() {
-    let rule = |k: usize| Rule::<f32>::load((k == 1) as u8 as f32, (k == 2) as u8 as f32, (k == 3) as u8 as f32);
+    let rule = |k: usize| {
+        Rule::<f32>::load(
+            (k == 1) as u8 as f32,
+            (k == 2) as u8 as f32,
+            (k == 3) as u8 as f32,
+        )
+    };
     let (w, x, y) = (0.3f32, 0.8f32, 0.6f32);
     // plain Hebb (1-w) x y = 0.7 * 0.48 = 0.336
     assert!(close(delta(&rule(0), w, x, y) as f64, 0.336, 1e-6));
@@ -125,19 +163,50 @@ fn hebbian_rules_one_step_by_hand() {
 
 #[test]
 fn gas_ratio_factor_of_eqs_12_13() {
-    let rule = |k: usize| Rule::<f32>::load((k == 1) as u8 as f32, (k == 2) as u8 as f32, (k == 3) as u8 as f32);
-    assert!(close(gas_factor(&rule(0), 0.3, 0.1) as f64, 0.75, 1e-7), "plain Hebb: c1/(c1+c2)");
-    assert!(close(gas_factor(&rule(1), 0.3, 0.1) as f64, 0.25, 1e-7), "postsynaptic: c2/(c1+c2)");
-    assert_eq!(gas_factor(&rule(2), 0.3, 0.1), 1.0, "presynaptic is not modulated");
-    assert_eq!(gas_factor(&rule(3), 0.3, 0.1), 1.0, "covariance is not modulated");
-    assert_eq!(gas_factor(&rule(0), 0.0, 0.0), 0.0, "no gas: no plain-Hebb learning");
-    assert_eq!(gas_factor(&rule(1), 0.0, 0.0), 0.0, "no gas: no postsynaptic learning");
+    let rule = |k: usize| {
+        Rule::<f32>::load(
+            (k == 1) as u8 as f32,
+            (k == 2) as u8 as f32,
+            (k == 3) as u8 as f32,
+        )
+    };
+    assert!(
+        close(gas_factor(&rule(0), 0.3, 0.1) as f64, 0.75, 1e-7),
+        "plain Hebb: c1/(c1+c2)"
+    );
+    assert!(
+        close(gas_factor(&rule(1), 0.3, 0.1) as f64, 0.25, 1e-7),
+        "postsynaptic: c2/(c1+c2)"
+    );
+    assert_eq!(
+        gas_factor(&rule(2), 0.3, 0.1),
+        1.0,
+        "presynaptic is not modulated"
+    );
+    assert_eq!(
+        gas_factor(&rule(3), 0.3, 0.1),
+        1.0,
+        "covariance is not modulated"
+    );
+    assert_eq!(
+        gas_factor(&rule(0), 0.0, 0.0),
+        0.0,
+        "no gas: no plain-Hebb learning"
+    );
+    assert_eq!(
+        gas_factor(&rule(1), 0.0, 0.0),
+        0.0,
+        "no gas: no postsynaptic learning"
+    );
 }
 
 #[test]
 fn pnn_weights_adapt_without_gas_in_3r_but_not_in_4r() {
     // Every node plain Hebb, eta 0.9, no emitters: 3R learns, 4R (no gas anywhere) does not.
-    for (family, learns) in [(Family::Pnn { gas: false }, true), (Family::Pnn { gas: true }, false)] {
+    for (family, learns) in [
+        (Family::Pnn { gas: false }, true),
+        (Family::Pnn { gas: true }, false),
+    ] {
         let lay = Layout::new(family, 16, SensorLayout::R.sensors(), GasNetInput::Paper);
         let mut blk = vec![0.0f32; lay.stride];
         for i in 0..16 {
@@ -162,7 +231,12 @@ fn pnn_weights_adapt_without_gas_in_3r_but_not_in_4r() {
 
 #[test]
 fn arcs_on_hand_placed_nodes() {
-    let pos = [DVec2::new(0.5, 0.5), DVec2::new(0.7, 0.6), DVec2::new(0.3, 0.5), DVec2::new(0.5, 0.9)];
+    let pos = [
+        DVec2::new(0.5, 0.5),
+        DVec2::new(0.7, 0.6),
+        DVec2::new(0.3, 0.5),
+        DVec2::new(0.5, 0.9),
+    ];
     // node 1: excitatory arc r 0.3 over bearings [0, 90 deg]; inhibitory r 0.25 over [90, 270]
     // node 2: no arcs; node 3: excitatory arc wrapping through 0 ([315, 405] deg), radius 0.5
     // node 4: both arcs covering node 1 (distance 0.4, bearing 270 deg): the weights cancel
@@ -170,43 +244,89 @@ fn arcs_on_hand_placed_nodes() {
         [0.3, PI / 2.0, 0.0, 0.25, PI, PI / 2.0],
         [0.0; 6],
         [0.5, PI / 2.0, 7.0 * PI / 4.0, 0.0, 0.0, 0.0],
-        [0.45, 0.2, 3.0 * PI / 2.0 - 0.1, 0.45, 0.2, 3.0 * PI / 2.0 - 0.1],
+        [
+            0.45,
+            0.2,
+            3.0 * PI / 2.0 - 0.1,
+            0.45,
+            0.2,
+            3.0 * PI / 2.0 - 0.1,
+        ],
     ];
     let rec = [1, 0, 2, 0];
     let w = arc_connections(&pos, &arcs, &rec);
     let n = 4;
     let input = |j: usize, i: usize| w[j * n + i];
-    assert_eq!(input(1, 0), 1.0, "node 2 at bearing 26.6 deg, distance 0.224: excitatory input of node 1");
-    assert_eq!(input(2, 0), -1.0, "node 3 at bearing 180 deg, distance 0.2: inhibitory input of node 1");
-    assert_eq!(input(3, 0), 0.0, "node 4 at distance 0.4: beyond both radii of node 1");
+    assert_eq!(
+        input(1, 0),
+        1.0,
+        "node 2 at bearing 26.6 deg, distance 0.224: excitatory input of node 1"
+    );
+    assert_eq!(
+        input(2, 0),
+        -1.0,
+        "node 3 at bearing 180 deg, distance 0.2: inhibitory input of node 1"
+    );
+    assert_eq!(
+        input(3, 0),
+        0.0,
+        "node 4 at distance 0.4: beyond both radii of node 1"
+    );
     assert_eq!(input(0, 0), 1.0, "rec = +1");
     assert_eq!(input(2, 2), -1.0, "rec = -1");
     assert_eq!(input(0, 1), 0.0, "node 2 has no arcs");
-    assert_eq!(input(0, 2), 1.0, "bearing 0 from node 3 to node 1 lies inside a wrapping arc");
-    assert_eq!(input(1, 2), 1.0, "bearing 14 deg from node 3 to node 2 lies inside it too");
+    assert_eq!(
+        input(0, 2),
+        1.0,
+        "bearing 0 from node 3 to node 1 lies inside a wrapping arc"
+    );
+    assert_eq!(
+        input(1, 2),
+        1.0,
+        "bearing 14 deg from node 3 to node 2 lies inside it too"
+    );
     assert_eq!(input(0, 3), 0.0, "both arcs: +1 - 1 = 0");
 }
 
 fn short_settings(width: usize) -> EvalSettings {
-    EvalSettings { steps: 240, lane_width: width, ..EvalSettings::default() }
+    EvalSettings {
+        steps: 240,
+        lane_width: width,
+        ..EvalSettings::default()
+    }
 }
 
 #[test]
 fn every_type_gives_bit_identical_fitness_at_lane_widths_1_8_16() {
     for net in types::all() {
-        let genomes: Vec<Genome> = (0..21).map(|i| Genome::random(net, &mut Stream::new(7, Purpose::InitialPopulation, i))).collect();
+        let genomes: Vec<Genome> = (0..21)
+            .map(|i| Genome::random(net, &mut Stream::new(7, Purpose::InitialPopulation, i)))
+            .collect();
         let ph: Vec<_> = genomes.iter().map(decode).collect();
         let (scalar, _) = evaluate(net, &ph, &short_settings(1));
         let (w8, _) = evaluate(net, &ph, &short_settings(8));
         let (w16, _) = evaluate(net, &ph, &short_settings(16));
-        let bits = |o: &[gaswalk::evaluate::Outcome]| o.iter().map(|x| (x.fitness.to_bits(), x.t_end.to_bits())).collect::<Vec<_>>();
+        let bits = |o: &[gaswalk::evaluate::Outcome]| {
+            o.iter()
+                .map(|x| (x.fitness.to_bits(), x.t_end.to_bits()))
+                .collect::<Vec<_>>()
+        };
         assert_eq!(bits(&scalar), bits(&w8), "{}: f32 vs f32x8", net.id);
         assert_eq!(bits(&scalar), bits(&w16), "{}: f32 vs f32x16", net.id);
         // the trials are not all identical (the networks really act)
-        assert!(scalar.iter().any(|o| o.fitness != scalar[0].fitness), "{}", net.id);
+        assert!(
+            scalar.iter().any(|o| o.fitness != scalar[0].fitness),
+            "{}",
+            net.id
+        );
         // and the outcome of a genome does not depend on the batch it is in
         let (alone, _) = evaluate(net, &ph[5..6], &short_settings(16));
-        assert_eq!(bits(&alone), bits(&scalar[5..6]), "{}: alone vs in a batch", net.id);
+        assert_eq!(
+            bits(&alone),
+            bits(&scalar[5..6]),
+            "{}: alone vs in a batch",
+            net.id
+        );
     }
 }
 
@@ -254,10 +374,19 @@ fn extreme_genome(net: &'static gaswalk::genome::NetType, high: bool) -> Genome 
                 .map(|s| match &s.kind {
                     Kind::Real { lo, hi, .. } => Value::Real(if high { *hi } else { *lo }),
                     Kind::Angle => Value::Real(if high { 6.283 } else { 0.0 }),
-                    Kind::Ordered { values } => Value::Index(if high { values.len() - 1 } else { 0 }),
-                    Kind::Nominal { labels } => Value::Index(if high { labels.len() - 1 } else { 0 }),
-                    Kind::TimeConstant => Value::Tau { f: if high { 10 } else { -10 }, r: if high { 1.0 } else { 0.0 } },
-                    Kind::Weights { lo, hi } => Value::Weights(vec![if high { *hi } else { *lo }; net.cells]),
+                    Kind::Ordered { values } => {
+                        Value::Index(if high { values.len() - 1 } else { 0 })
+                    }
+                    Kind::Nominal { labels } => {
+                        Value::Index(if high { labels.len() - 1 } else { 0 })
+                    }
+                    Kind::TimeConstant => Value::Tau {
+                        f: if high { 10 } else { -10 },
+                        r: if high { 1.0 } else { 0.0 },
+                    },
+                    Kind::Weights { lo, hi } => {
+                        Value::Weights(vec![if high { *hi } else { *lo }; net.cells])
+                    }
                 })
                 .collect()
         })
@@ -270,7 +399,11 @@ fn extreme_genomes_decode_and_evaluate_to_finite_fitness() {
     for net in types::all() {
         for high in [false, true] {
             let g = extreme_genome(net, high);
-            assert!(g.validate().is_ok(), "{} at its range ends is valid", net.id);
+            assert!(
+                g.validate().is_ok(),
+                "{} at its range ends is valid",
+                net.id
+            );
             let p = decode(&g);
             let lay = gaswalk::phenotype::layout_for(net, GasNetInput::Paper);
             assert!(p.params(&lay).iter().all(|v| v.is_finite()), "{}", net.id);

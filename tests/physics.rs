@@ -7,7 +7,11 @@ use gaswalk::simulate::{run, Sample, Scenario};
 use wide::{f32x16, f32x8};
 
 fn flight_scenario(dt: f64) -> Scenario {
-    let mut sc = Scenario { duration_s: 1.0, ground: false, ..Scenario::default() };
+    let mut sc = Scenario {
+        duration_s: 1.0,
+        ground: false,
+        ..Scenario::default()
+    };
     sc.model.dt = dt;
     sc.schedule = vec![
         (0.0, [0.5, -0.5, -1.0, -0.2]),
@@ -18,12 +22,18 @@ fn flight_scenario(dt: f64) -> Scenario {
     sc
 }
 
-const FLIGHT_START: ([f64; 7], [f64; 7]) =
-    ([0.0, 2.0, 0.1, 0.3, -0.2, -0.5, -0.1], [0.3, 0.0, -0.5, 1.0, -1.0, 0.5, 0.0]);
+const FLIGHT_START: ([f64; 7], [f64; 7]) = (
+    [0.0, 2.0, 0.1, 0.3, -0.2, -0.5, -0.1],
+    [0.3, 0.0, -0.5, 1.0, -1.0, 0.5, 0.0],
+);
 
 /// Hip and both feet, as points in the plane.
 fn points(s: &Sample) -> [(f64, f64); 3] {
-    [(s.q[0], s.q[1]), (s.foot[0], s.foot[1]), (s.foot[2], s.foot[3])]
+    [
+        (s.q[0], s.q[1]),
+        (s.foot[0], s.foot[1]),
+        (s.foot[2], s.foot[3]),
+    ]
 }
 
 /// Largest distance of any of the three points from the reference, over the samples that
@@ -42,18 +52,40 @@ fn max_position_error(traj: &[Sample], reference: &[Sample]) -> f64 {
 
 #[test]
 fn kinetic_energy_is_conserved_without_forces() {
-    let mut sc = Scenario { duration_s: 2.0, ground: false, ..Scenario::default() };
-    for name in ["gravity", "hip_stiffness", "hip_damping", "knee_stiffness", "knee_damping", "stop_stiffness", "stop_damping"] {
+    let mut sc = Scenario {
+        duration_s: 2.0,
+        ground: false,
+        ..Scenario::default()
+    };
+    for name in [
+        "gravity",
+        "hip_stiffness",
+        "hip_damping",
+        "knee_stiffness",
+        "knee_damping",
+        "stop_stiffness",
+        "stop_damping",
+    ] {
         sc.model.set(name, 0.0).unwrap();
     }
     sc.model.dt = 1e-4;
     sc.model.network_dt = 1e-4 * 250.0;
-    let start = ([0.0, 1.0, 0.2, 0.4, -0.3, -0.6, -0.2], [0.5, -0.3, 2.0, -3.0, 4.0, 3.5, -2.5]);
+    let start = (
+        [0.0, 1.0, 0.2, 0.4, -0.3, -0.6, -0.2],
+        [0.5, -0.3, 2.0, -3.0, 4.0, 3.5, -2.5],
+    );
     let traj = run::<f32>(&sc, &[start], false).remove(0);
     let e0 = traj[0].energy;
     assert!(e0 > 10.0, "the flailing start has kinetic energy ({e0} J)");
-    let worst = traj.iter().map(|s| ((s.energy - e0) / e0).abs()).fold(0.0, f64::max);
-    assert!(worst < 1e-3, "kinetic energy drifted by {:.4} % (limit 0.1 %)", worst * 100.0);
+    let worst = traj
+        .iter()
+        .map(|s| ((s.energy - e0) / e0).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 1e-3,
+        "kinetic energy drifted by {:.4} % (limit 0.1 %)",
+        worst * 100.0
+    );
     // The motion is not trivial: the joints really moved.
     let last = traj.last().unwrap();
     assert!((last.q[3] - start.0[3]).abs() > 0.5);
@@ -61,42 +93,76 @@ fn kinetic_energy_is_conserved_without_forces() {
 
 #[test]
 fn free_fall_matches_g() {
-    let mut sc = Scenario { duration_s: 0.5, ground: false, ..Scenario::default() };
+    let mut sc = Scenario {
+        duration_s: 0.5,
+        ground: false,
+        ..Scenario::default()
+    };
     sc.initial = Some(([0.0, 3.0, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0; 7]));
     let traj = run::<f32>(&sc, &[sc.initial.unwrap()], true).remove(0);
     let dt = sc.model.dt;
     for (n, s) in traj.iter().enumerate() {
         // Semi-implicit Euler under constant g: z_n = z_0 - g dt^2 n (n + 1) / 2.
         let expected = 3.0 - 9.81 * dt * dt * (n * (n + 1)) as f64 / 2.0;
-        assert!((s.q[1] - expected).abs() < 2e-5, "z at step {n}: {} vs {expected}", s.q[1]);
+        assert!(
+            (s.q[1] - expected).abs() < 2e-5,
+            "z at step {n}: {} vs {expected}",
+            s.q[1]
+        );
         assert_eq!(s.q[0], 0.0);
         assert_eq!(s.q[2], 0.0);
     }
     let last = traj.last().unwrap();
-    assert!((last.qd[1] + 9.81 * 0.5).abs() < 1e-4, "velocity after 0.5 s: {}", last.qd[1]);
+    assert!(
+        (last.qd[1] + 9.81 * 0.5).abs() < 1e-4,
+        "velocity after 0.5 s: {}",
+        last.qd[1]
+    );
 }
 
 #[test]
 fn flight_converges_at_first_order_to_an_f64_reference() {
     let reference = run::<f64>(&flight_scenario(1e-5), &[FLIGHT_START], false).remove(0);
-    let err = |dt: f64| max_position_error(&run::<f32>(&flight_scenario(dt), &[FLIGHT_START], false)[0], &reference);
+    let err = |dt: f64| {
+        max_position_error(
+            &run::<f32>(&flight_scenario(dt), &[FLIGHT_START], false)[0],
+            &reference,
+        )
+    };
     // Steps that divide the 25 ms network step, so every run samples the same times.
     let (e1, e05, e025) = (err(0.001), err(0.0005), err(0.00025));
     let (r1, r2) = (e1 / e05, e05 / e025);
     eprintln!("position error: 1 ms {e1:.3e} m, 0.5 ms {e05:.3e} m, 0.25 ms {e025:.3e} m; ratios {r1:.2}, {r2:.2}");
-    assert!((1.6..=2.5).contains(&r1), "halving 1 ms -> 0.5 ms: ratio {r1}");
-    assert!((1.6..=2.5).contains(&r2), "halving 0.5 ms -> 0.25 ms: ratio {r2}");
-    assert!(e1 < 0.01, "error at the default 1 ms step: {e1} m (limit 1 cm)");
+    assert!(
+        (1.6..=2.5).contains(&r1),
+        "halving 1 ms -> 0.5 ms: ratio {r1}"
+    );
+    assert!(
+        (1.6..=2.5).contains(&r2),
+        "halving 0.5 ms -> 0.25 ms: ratio {r2}"
+    );
+    assert!(
+        e1 < 0.01,
+        "error at the default 1 ms step: {e1} m (limit 1 cm)"
+    );
     // The flight really moves the legs (the reference is not trivially still).
     let last = reference.last().unwrap();
     assert!(last.q[1] < 0.0, "fell under gravity");
-    let moved = (3..7).map(|i| (last.q[i] - FLIGHT_START.0[i]).abs()).fold(0.0, f64::max);
-    assert!(moved > 0.2, "joints followed the schedule (largest change {moved} rad)");
+    let moved = (3..7)
+        .map(|i| (last.q[i] - FLIGHT_START.0[i]).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        moved > 0.2,
+        "joints followed the schedule (largest change {moved} rad)"
+    );
 }
 
 #[test]
 fn standing_state_is_an_equilibrium() {
-    let sc = Scenario { duration_s: 2.0, ..Scenario::default() };
+    let sc = Scenario {
+        duration_s: 2.0,
+        ..Scenario::default()
+    };
     let traj = run::<f32>(&sc, &gaswalk::simulate::initial_states(&sc), true).remove(0);
     let s0 = points(&traj[0]);
     for s in &traj {
@@ -112,7 +178,10 @@ fn standing_state_is_an_equilibrium() {
 #[test]
 fn tilted_biped_falls_and_is_flagged() {
     let model = BipedModel::default();
-    let mut sc = Scenario { duration_s: 5.0, ..Scenario::default() };
+    let mut sc = Scenario {
+        duration_s: 5.0,
+        ..Scenario::default()
+    };
     let mut q = BipedLanes::<f64>::standing(&model).q;
     q[2] = 0.01; // the whole body tilted backwards about the feet, joints at their rest angles
     sc.initial = Some((q, [0.0; 7]));
@@ -121,7 +190,10 @@ fn tilted_biped_falls_and_is_flagged() {
     let t = fell_at.expect("the tilted biped never fell in 5 s");
     assert!(t > 0.5 && t < 4.0, "fell at {t} s");
     // Before that, it was running and upright enough.
-    assert!(traj.iter().take_while(|s| s.t < t - 0.3).all(|s| s.status == RUNNING));
+    assert!(traj
+        .iter()
+        .take_while(|s| s.t < t - 0.3)
+        .all(|s| s.status == RUNNING));
 }
 
 /// Distinct start states for 16 lanes.
@@ -135,7 +207,15 @@ fn varied_starts() -> Vec<([f64; 7], [f64; 7])> {
             q[3] = 0.1 * (f * 0.7).sin();
             q[4] = -0.1 * (f * 0.3).cos();
             q[5] = -0.05 * f / 16.0;
-            let qd = [0.1 * (f * 1.3).sin(), 0.0, 0.2 * (f * 0.9).cos(), 0.5, -0.5, 0.3 * f / 16.0, 0.0];
+            let qd = [
+                0.1 * (f * 1.3).sin(),
+                0.0,
+                0.2 * (f * 0.9).cos(),
+                0.5,
+                -0.5,
+                0.3 * f / 16.0,
+                0.0,
+            ];
             (q, qd)
         })
         .collect()
@@ -143,8 +223,14 @@ fn varied_starts() -> Vec<([f64; 7], [f64; 7])> {
 
 #[test]
 fn lane_widths_give_bit_identical_trajectories() {
-    let mut sc = Scenario { duration_s: 1.5, ..Scenario::default() };
-    sc.schedule = vec![(0.0, [0.4, -0.3, -0.8, -0.1]), (0.6, [-0.3, 0.5, -0.1, -0.9])];
+    let mut sc = Scenario {
+        duration_s: 1.5,
+        ..Scenario::default()
+    };
+    sc.schedule = vec![
+        (0.0, [0.4, -0.3, -0.8, -0.1]),
+        (0.6, [-0.3, 0.5, -0.1, -0.9]),
+    ];
     let starts = varied_starts();
     let scalar = run::<f32>(&sc, &starts, false);
     let w8 = run::<f32x8>(&sc, &starts, false);
@@ -177,12 +263,21 @@ fn com_positions(md: &BipedModel, q: &[f64; 7]) -> [(f64, f64); 5] {
         let a2 = a1 + k;
         (
             (x + md.thigh_com * a1.sin(), z - md.thigh_com * a1.cos()),
-            (x + md.thigh_length * a1.sin() + md.shank_com * a2.sin(), z - md.thigh_length * a1.cos() - md.shank_com * a2.cos()),
+            (
+                x + md.thigh_length * a1.sin() + md.shank_com * a2.sin(),
+                z - md.thigh_length * a1.cos() - md.shank_com * a2.cos(),
+            ),
         )
     };
     let (tl, sl) = leg(q[3], q[5]);
     let (tr, sr) = leg(q[4], q[6]);
-    [(x - md.trunk_com * p.sin(), z + md.trunk_com * p.cos()), tl, sl, tr, sr]
+    [
+        (x - md.trunk_com * p.sin(), z + md.trunk_com * p.cos()),
+        tl,
+        sl,
+        tr,
+        sr,
+    ]
 }
 
 /// d(angle_b)/dq: constant.
@@ -211,7 +306,8 @@ fn mass_matrix(md: &BipedModel, b: &Bodies, q: &[f64; 7]) -> [[f64; 7]; 7] {
     for i in 0..7 {
         for j in 0..7 {
             for body in 0..5 {
-                m[i][j] += b.m[body] * (jac[body][0][i] * jac[body][0][j] + jac[body][1][i] * jac[body][1][j])
+                m[i][j] += b.m[body]
+                    * (jac[body][0][i] * jac[body][0][j] + jac[body][1][i] * jac[body][1][j])
                     + b.inertia[body] * ANGLE_JAC[body][i] * ANGLE_JAC[body][j];
             }
         }
@@ -219,10 +315,27 @@ fn mass_matrix(md: &BipedModel, b: &Bodies, q: &[f64; 7]) -> [[f64; 7]; 7] {
     m
 }
 
-fn independent_accelerations(md: &BipedModel, q: &[f64; 7], qd: &[f64; 7], rest: &[f64; 4]) -> [f64; 7] {
+fn independent_accelerations(
+    md: &BipedModel,
+    q: &[f64; 7],
+    qd: &[f64; 7],
+    rest: &[f64; 4],
+) -> [f64; 7] {
     let b = Bodies {
-        m: [md.trunk_mass, md.thigh_mass, md.shank_mass, md.thigh_mass, md.shank_mass],
-        inertia: [md.trunk_inertia, md.thigh_inertia, md.shank_inertia, md.thigh_inertia, md.shank_inertia],
+        m: [
+            md.trunk_mass,
+            md.thigh_mass,
+            md.shank_mass,
+            md.thigh_mass,
+            md.shank_mass,
+        ],
+        inertia: [
+            md.trunk_inertia,
+            md.thigh_inertia,
+            md.shank_inertia,
+            md.thigh_inertia,
+            md.shank_inertia,
+        ],
     };
     let m = mass_matrix(md, &b, q);
     // dM/dq_k by central differences
@@ -240,7 +353,11 @@ fn independent_accelerations(md: &BipedModel, q: &[f64; 7], qd: &[f64; 7], rest:
         }
     }
     let potential = |q: &[f64; 7]| -> f64 {
-        com_positions(md, q).iter().zip(b.m).map(|(p, m)| m * md.gravity * p.1).sum()
+        com_positions(md, q)
+            .iter()
+            .zip(b.m)
+            .map(|(p, m)| m * md.gravity * p.1)
+            .sum()
     };
     let mut rhs = [0.0; 7];
     for i in 0..7 {
@@ -274,11 +391,15 @@ fn independent_accelerations(md: &BipedModel, q: &[f64; 7], qd: &[f64; 7], rest:
         } else {
             (md.knee_stiffness, md.knee_damping, md.knee_min, md.knee_max)
         };
-        rhs[*coord] += k * (rest[j] - q[*coord]) - c * qd[*coord] + stop(q[*coord], qd[*coord], lo, hi);
+        rhs[*coord] +=
+            k * (rest[j] - q[*coord]) - c * qd[*coord] + stop(q[*coord], qd[*coord], lo, hi);
     }
     let mat = faer::Mat::<f64>::from_fn(7, 7, |i, j| m[i][j]);
     let col = faer::Mat::<f64>::from_fn(7, 1, |i, _| rhs[i]);
-    let sol = mat.cholesky(faer::Side::Lower).expect("M is positive definite").solve(&col);
+    let sol = mat
+        .cholesky(faer::Side::Lower)
+        .expect("M is positive definite")
+        .solve(&col);
     std::array::from_fn(|i| sol.read(i, 0))
 }
 
@@ -306,14 +427,27 @@ fn accelerations_agree_with_an_independent_lagrangian_formulation() {
     };
     for case in 0..50 {
         // Some states beyond the joint stops, to exercise them too.
-        let q = [uniform(-1., 1.), uniform(0.5, 2.), uniform(-1., 1.), uniform(-2.3, 2.3), uniform(-2.3, 2.3), uniform(-2.0, 0.3), uniform(-2.0, 0.3)];
+        let q = [
+            uniform(-1., 1.),
+            uniform(0.5, 2.),
+            uniform(-1., 1.),
+            uniform(-2.3, 2.3),
+            uniform(-2.3, 2.3),
+            uniform(-2.0, 0.3),
+            uniform(-2.0, 0.3),
+        ];
         let qd: [f64; 7] = std::array::from_fn(|_| uniform(-3., 3.));
         let rest: [f64; 4] = std::array::from_fn(|_| uniform(-1.5, 1.5));
         let a = kernel_accelerations(&md, &q, &qd, &rest);
         let b = independent_accelerations(&md, &q, &qd, &rest);
         let scale = b.iter().map(|v| v.abs()).fold(1.0, f64::max);
         for i in 0..7 {
-            assert!((a[i] - b[i]).abs() < 1e-6 * scale, "case {case}, coordinate {i}: kernel {} vs Lagrangian {}", a[i], b[i]);
+            assert!(
+                (a[i] - b[i]).abs() < 1e-6 * scale,
+                "case {case}, coordinate {i}: kernel {} vs Lagrangian {}",
+                a[i],
+                b[i]
+            );
         }
     }
 }

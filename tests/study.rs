@@ -11,7 +11,10 @@ use std::path::Path;
 use std::process::Command;
 
 fn gaswalk(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gaswalk")).args(args).output().expect("gaswalk runs")
+    Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        .args(args)
+        .output()
+        .expect("gaswalk runs")
 }
 
 #[test]
@@ -22,7 +25,15 @@ fn shards_partition_the_runs_exactly_once() {
     for n in [1, 2, 3, 7, 140, 200] {
         let mut seen = std::collections::HashMap::new();
         for k in 1..=n {
-            for p in gaswalk::cli::study_plans("all", "0-9", Some(&format!("{k}/{n}")), &s, Path::new("r")).unwrap() {
+            for p in gaswalk::cli::study_plans(
+                "all",
+                "0-9",
+                Some(&format!("{k}/{n}")),
+                &s,
+                Path::new("r"),
+            )
+            .unwrap()
+            {
                 *seen.entry(p.dir.clone()).or_insert(0) += 1;
             }
         }
@@ -30,17 +41,33 @@ fn shards_partition_the_runs_exactly_once() {
         assert!(seen.values().all(|&c| c == 1), "{n} shards: every run once");
     }
     let env = |vars: &[(&str, &str)]| {
-        let v: Vec<(String, String)> = vars.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect();
+        let v: Vec<(String, String)> = vars
+            .iter()
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+            .collect();
         move |k: &str| v.iter().find(|(a, _)| a == k).map(|(_, b)| b.clone())
     };
     assert_eq!(shard_from_slurm(env(&[])).unwrap(), None);
-    let slurm = [("SLURM_ARRAY_TASK_ID", "7"), ("SLURM_ARRAY_TASK_MIN", "5"), ("SLURM_ARRAY_TASK_COUNT", "4")];
+    let slurm = [
+        ("SLURM_ARRAY_TASK_ID", "7"),
+        ("SLURM_ARRAY_TASK_MIN", "5"),
+        ("SLURM_ARRAY_TASK_COUNT", "4"),
+    ];
     assert_eq!(shard_from_slurm(env(&slurm)).unwrap(), Some((3, 4)));
-    let bad = [("SLURM_ARRAY_TASK_ID", "9"), ("SLURM_ARRAY_TASK_MIN", "5"), ("SLURM_ARRAY_TASK_COUNT", "4")];
+    let bad = [
+        ("SLURM_ARRAY_TASK_ID", "9"),
+        ("SLURM_ARRAY_TASK_MIN", "5"),
+        ("SLURM_ARRAY_TASK_COUNT", "4"),
+    ];
     assert!(shard_from_slurm(env(&bad)).is_err());
 }
 
-const RESULT_FILES: [&str; 4] = ["run.json", "generations.csv", "final_best.json", "peak.json"];
+const RESULT_FILES: [&str; 4] = [
+    "run.json",
+    "generations.csv",
+    "final_best.json",
+    "peak.json",
+];
 
 #[test]
 fn runs_batched_together_equal_runs_alone() {
@@ -49,11 +76,35 @@ fn runs_batched_together_equal_runs_alone() {
     std::fs::write(&cfg, "trial_steps = 160\ngenerations = 3\n").unwrap();
     let cfg = cfg.to_str().unwrap();
     let study = tmp.path().join("study");
-    let out = gaswalk(&["study", "--types", "6R,3R,11I", "--seeds", "0-3", "--config", cfg, "--out", study.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = gaswalk(&[
+        "study",
+        "--types",
+        "6R,3R,11I",
+        "--seeds",
+        "0-3",
+        "--config",
+        cfg,
+        "--out",
+        study.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     for (id, seed) in [("6R", 2), ("3R", 0), ("11I", 3)] {
         let alone = tmp.path().join(format!("alone-{id}"));
-        let out = gaswalk(&["evolve", "--type", id, "--seed", &seed.to_string(), "--config", cfg, "--out", alone.to_str().unwrap()]);
+        let out = gaswalk(&[
+            "evolve",
+            "--type",
+            id,
+            "--seed",
+            &seed.to_string(),
+            "--config",
+            cfg,
+            "--out",
+            alone.to_str().unwrap(),
+        ]);
         assert!(out.status.success());
         for f in RESULT_FILES {
             let a = std::fs::read(alone.join(f)).unwrap();
@@ -62,8 +113,22 @@ fn runs_batched_together_equal_runs_alone() {
         }
     }
     // Running the study again does nothing: every run is finished.
-    let again = gaswalk(&["study", "--types", "6R,3R,11I", "--seeds", "0-3", "--config", cfg, "--out", study.to_str().unwrap()]);
-    assert!(String::from_utf8_lossy(&again.stderr).contains("0 run(s) done, 12 already finished"), "{}", String::from_utf8_lossy(&again.stderr));
+    let again = gaswalk(&[
+        "study",
+        "--types",
+        "6R,3R,11I",
+        "--seeds",
+        "0-3",
+        "--config",
+        cfg,
+        "--out",
+        study.to_str().unwrap(),
+    ]);
+    assert!(
+        String::from_utf8_lossy(&again.stderr).contains("0 run(s) done, 12 already finished"),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
 }
 
 /// A results folder whose fitness values are chosen: type k (Table 1 order) seed s has peak
@@ -76,9 +141,20 @@ fn write_fixture(root: &Path) {
             std::fs::create_dir_all(&dir).unwrap();
             let base = if net.id == "3R" { 0.05 } else { (k + 1) as f64 };
             let (peak, fin) = (base + s as f64 / 10.0, base + s as f64 / 20.0);
-            let g = Genome::random(net, &mut Stream::new(s, Purpose::InitialPopulation, k as u64));
-            let champ = |f: f64| serde_json::json!({"fitness": f, "generation": 2, "evaluation": 250, "genome": g.to_json()}).to_string();
-            std::fs::write(dir.join("run.json"), settings.replace("\"6R\"", &format!("\"{}\"", net.id)).replace("\"seed\": 0", &format!("\"seed\": {s}"))).unwrap();
+            let g = Genome::random(
+                net,
+                &mut Stream::new(s, Purpose::InitialPopulation, k as u64),
+            );
+            let champ = |f: f64| {
+                serde_json::json!({"fitness": f, "generation": 2, "evaluation": 250, "genome": g.to_json()}).to_string()
+            };
+            std::fs::write(
+                dir.join("run.json"),
+                settings
+                    .replace("\"6R\"", &format!("\"{}\"", net.id))
+                    .replace("\"seed\": 0", &format!("\"seed\": {s}")),
+            )
+            .unwrap();
             std::fs::write(dir.join("generations.csv"), format!("generation,evaluations,best,mean,median,peak,warnings\n0,100,{fin},0,0,{},0\n1,200,{fin},0,0,{peak},0\n", peak / 2.0)).unwrap();
             std::fs::write(dir.join("peak.json"), champ(peak)).unwrap();
             std::fs::write(dir.join("final_best.json"), champ(fin)).unwrap();
@@ -94,24 +170,64 @@ fn report_of_a_fixture_results_folder() {
     let cfg = tmp.path().join("fast.toml");
     std::fs::write(&cfg, "trial_steps = 80\ngenerations = 1\n").unwrap();
     let one = tmp.path().join("one");
-    assert!(gaswalk(&["evolve", "--type", "6R", "--config", cfg.to_str().unwrap(), "--out", one.to_str().unwrap()]).status.success());
+    assert!(gaswalk(&[
+        "evolve",
+        "--type",
+        "6R",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        one.to_str().unwrap()
+    ])
+    .status
+    .success());
     std::fs::create_dir_all(&root).unwrap();
     std::fs::copy(one.join("run.json"), root.join("run.json.template")).unwrap();
     write_fixture(&root);
     // one partial run: must be reported as such, not counted
     let partial = root.join("1R").join("seed7");
     std::fs::create_dir_all(&partial).unwrap();
-    std::fs::write(partial.join("generations.csv"), "generation,evaluations,best,mean,median,peak,warnings\n0,100,1,1,1,1,0\n").unwrap();
+    std::fs::write(
+        partial.join("generations.csv"),
+        "generation,evaluations,best,mean,median,peak,warnings\n0,100,1,1,1,1,0\n",
+    )
+    .unwrap();
     let out = gaswalk(&["report", root.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(String::from_utf8_lossy(&out.stderr).contains("partial run"));
     let rep = root.join("report");
-    for f in ["report.md", "table1.csv", "table2.csv", "table3.csv", "mann_whitney.csv", "gaits.csv", "principal_results.md", "fitness_curves.png", "fitness_curves.svg", "figures/best_gasnet_figure1.png", "figures/best_gasnet_figure2.svg", "figures/3R_figure1.png"] {
-        let len = std::fs::metadata(rep.join(f)).unwrap_or_else(|_| panic!("{f} written")).len();
+    for f in [
+        "report.md",
+        "table1.csv",
+        "table2.csv",
+        "table3.csv",
+        "mann_whitney.csv",
+        "gaits.csv",
+        "principal_results.md",
+        "fitness_curves.png",
+        "fitness_curves.svg",
+        "figures/best_gasnet_figure1.png",
+        "figures/best_gasnet_figure2.svg",
+        "figures/3R_figure1.png",
+    ] {
+        let len = std::fs::metadata(rep.join(f))
+            .unwrap_or_else(|_| panic!("{f} written"))
+            .len();
         assert!(len > 100, "{f} is not empty");
     }
     let t2 = std::fs::read_to_string(rep.join("table2.csv")).unwrap();
-    let row = |id: &str| -> Vec<String> { t2.lines().find(|l| l.starts_with(&format!("{id},"))).unwrap().split(',').map(String::from).collect() };
+    let row = |id: &str| -> Vec<String> {
+        t2.lines()
+            .find(|l| l.starts_with(&format!("{id},")))
+            .unwrap()
+            .split(',')
+            .map(String::from)
+            .collect()
+    };
     // 14I is type 14: peaks 14.0, 14.1, 14.2: peak 14.2, rank 1; SD of (14.0, 14.1, 14.2) = 0.1
     let r = row("14I");
     assert_eq!(r[2], "3");
@@ -120,15 +236,29 @@ fn report_of_a_fixture_results_folder() {
     assert!((r[7].parse::<f64>().unwrap() - 0.1).abs() < 1e-9);
     assert_eq!(row("3R")[4], "14");
     let t3 = std::fs::read_to_string(rep.join("table3.csv")).unwrap();
-    let r1 = t3.lines().find(|l| l.starts_with("1R,")).unwrap().split(',').map(String::from).collect::<Vec<_>>();
-    assert!((r1[3].parse::<f64>().unwrap() - 1.05).abs() < 1e-12, "mean of 1.0, 1.05, 1.1");
-    assert!((r1[7].parse::<f64>().unwrap() - 1.05).abs() < 1e-12, "median");
+    let r1 = t3
+        .lines()
+        .find(|l| l.starts_with("1R,"))
+        .unwrap()
+        .split(',')
+        .map(String::from)
+        .collect::<Vec<_>>();
+    assert!(
+        (r1[3].parse::<f64>().unwrap() - 1.05).abs() < 1e-12,
+        "mean of 1.0, 1.05, 1.1"
+    );
+    assert!(
+        (r1[7].parse::<f64>().unwrap() - 1.05).abs() < 1e-12,
+        "median"
+    );
     let pr = std::fs::read_to_string(rep.join("principal_results.md")).unwrap();
     assert_eq!(pr.matches("\n## ").count(), 11);
     assert!(pr.contains("## 5. 3R is the worst\n\n**holds.**"), "{pr}");
     assert!(pr.contains("## 3. 2R and 1R have the two highest Table 3 means\n\n**does not hold.**"));
     // the Spearman line is there
-    assert!(std::fs::read_to_string(rep.join("report.md")).unwrap().contains("Spearman rank correlation"));
+    assert!(std::fs::read_to_string(rep.join("report.md"))
+        .unwrap()
+        .contains("Spearman rank correlation"));
 }
 
 #[test]
@@ -137,7 +267,17 @@ fn reproduce_with_a_reduced_setting_makes_the_whole_report() {
     let cfg = tmp.path().join("ci.toml");
     std::fs::write(&cfg, "trial_steps = 80\n").unwrap();
     let out = tmp.path().join("results");
-    let o = gaswalk(&["reproduce", "--seeds", "0-1", "--generations", "2", "--config", cfg.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = gaswalk(&[
+        "reproduce",
+        "--seeds",
+        "0-1",
+        "--generations",
+        "2",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let md = std::fs::read_to_string(out.join("report").join("report.md")).unwrap();
     assert!(md.contains("28 finished runs of 14 types"), "{md}");
@@ -151,7 +291,11 @@ fn mann_whitney_and_spearman_on_known_cases() {
     let r = mann_whitney(&a, &b);
     assert_eq!(r.u, 0.0);
     assert!(r.exact);
-    assert!((r.p - 2.0 / 184_756.0).abs() < 1e-15, "p = 2 / C(20, 10), got {}", r.p);
+    assert!(
+        (r.p - 2.0 / 184_756.0).abs() < 1e-15,
+        "p = 2 / C(20, 10), got {}",
+        r.p
+    );
     let r = mann_whitney(&[1.0, 2.0, 3.0], &[4.0, 5.0, 6.0]);
     assert!((r.p - 0.1).abs() < 1e-12, "2 / C(6, 3)");
     let r = mann_whitney(&[1.0, 4.0, 5.0], &[2.0, 3.0, 6.0]);
@@ -194,13 +338,18 @@ fn cyclic_gait_detector() {
     let walk = synthetic(400, 10, 0.02, true);
     let g = analyse(&walk, 399);
     assert!(g.cyclic, "{g:?}");
-    assert!((g.mean_stride_m - 0.4).abs() < 1e-9, "stride = 20 samples x 0.02 m");
+    assert!(
+        (g.mean_stride_m - 0.4).abs() < 1e-9,
+        "stride = 20 samples x 0.02 m"
+    );
     // one foot only: no alternation
     let hop = synthetic(400, 10, 0.02, false);
     assert!(!analyse(&hop, 399).cyclic);
     // walking on the spot: no progress
     let still = synthetic(400, 10, 0.0, true);
-    assert!(analyse(&still, 399).verdict.contains("strides move forward"));
+    assert!(analyse(&still, 399)
+        .verdict
+        .contains("strides move forward"));
     // a trial that ends after two steps is not sustained
     assert!(analyse(&walk, 45).verdict.contains("touchdowns"));
     // backwards

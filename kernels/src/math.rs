@@ -65,29 +65,29 @@ impl SinCos for f64 {
 fn poly_sin_cos<L: Lane>(x: L) -> (L, L) {
     // Quadrant k = round(x / (pi/2)); r = x - k pi/2 in three parts (Cephes DP1..DP3).
     let k = round(x * L::splat(std::f64::consts::FRAC_2_PI));
-    let r = x - k * L::splat(1.570_312_5) - k * L::splat(4.837_512_969_970_703e-4)
+    let r = x
+        - k * L::splat(1.570_312_5)
+        - k * L::splat(4.837_512_969_970_703e-4)
         - k * L::splat(7.549_789_948_768_648e-8);
     let z = r * r;
     // sin r = r + r^3 (s1 + z (s2 + z s3)) on [-pi/4, pi/4]
-    let s = r
-        + r * z
-            * (L::splat(-1.666_665_461_1e-1)
-                + z * (L::splat(8.332_160_873_6e-3) + z * L::splat(-1.951_529_589_1e-4)));
+    let s = r + r
+        * z
+        * (L::splat(-1.666_665_461_1e-1)
+            + z * (L::splat(8.332_160_873_6e-3) + z * L::splat(-1.951_529_589_1e-4)));
     // cos r = 1 - z/2 + z^2 (c1 + z (c2 + z c3))
     let c = L::one() - z * L::splat(0.5)
         + z * z
             * (L::splat(4.166_664_568_298_827e-2)
-                + z * (L::splat(-1.388_731_625_493_765e-3) + z * L::splat(2.443_315_711_809_948e-5)));
+                + z * (L::splat(-1.388_731_625_493_765e-3)
+                    + z * L::splat(2.443_315_711_809_948e-5)));
     // quadrant q = k mod 4 in {0,1,2,3}: (sin, cos) = (s,c), (c,-s), (-s,-c), (-c,s)
     let q = k - L::splat(4.0) * floor(k * L::splat(0.25));
     let odd = L::gt(q - L::splat(2.0) * floor(q * L::splat(0.5)), L::splat(0.5));
     let (s1, c1) = (L::select(odd, c, s), L::select(odd, s, c));
     let sin_neg = q.gt(L::splat(1.5));
     let cos_neg = L::and(q.gt(L::splat(0.5)), q.lt(L::splat(2.5)));
-    (
-        L::select(sin_neg, -s1, s1),
-        L::select(cos_neg, -c1, c1),
-    )
+    (L::select(sin_neg, -s1, s1), L::select(cos_neg, -c1, c1))
 }
 
 /// e^x for f32 lanes; x is clamped to [-87, 88] (results stay normal and finite).

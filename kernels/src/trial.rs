@@ -10,18 +10,28 @@ use crate::nets::{self, Layout};
 #[derive(Clone, Copy, Debug)]
 pub struct TrialModel<L> {
     pub body: Consts<L>,
-    pub substeps: usize,   // physics substeps per network step
-    pub dt: f64,           // s, physics substep
-    motor_low: [L; 4],     // rad, rest angle at the bottom of the output range
-    motor_span: [L; 4],    // rad, top minus bottom
-    output_low: L,         // bottom of the network's nominal output range
-    output_inv_span: L,    // 1 / (top - bottom)
+    pub substeps: usize, // physics substeps per network step
+    pub dt: f64,         // s, physics substep
+    motor_low: [L; 4],   // rad, rest angle at the bottom of the output range
+    motor_span: [L; 4],  // rad, top minus bottom
+    output_low: L,       // bottom of the network's nominal output range
+    output_inv_span: L,  // 1 / (top - bottom)
 }
 
 impl<L: Lane> TrialModel<L> {
     pub fn new(m: &BipedModel, output_range: (f64, f64)) -> Self {
-        let lows = [m.hip_motor_min, m.hip_motor_min, m.knee_motor_min, m.knee_motor_min];
-        let highs = [m.hip_motor_max, m.hip_motor_max, m.knee_motor_max, m.knee_motor_max];
+        let lows = [
+            m.hip_motor_min,
+            m.hip_motor_min,
+            m.knee_motor_min,
+            m.knee_motor_min,
+        ];
+        let highs = [
+            m.hip_motor_max,
+            m.hip_motor_max,
+            m.knee_motor_max,
+            m.knee_motor_max,
+        ];
         TrialModel {
             body: Consts::new(m, true),
             substeps: m.substeps(),
@@ -38,7 +48,8 @@ impl<L: Lane> TrialModel<L> {
     #[inline(always)]
     pub fn rest_angles(&self, out: [L; 4]) -> [L; 4] {
         std::array::from_fn(|k| {
-            let frac = ((out[k] - self.output_low) * self.output_inv_span).clamp(L::zero(), L::one());
+            let frac =
+                ((out[k] - self.output_low) * self.output_inv_span).clamp(L::zero(), L::one());
             self.motor_low[k] + frac * self.motor_span[k]
         })
     }
@@ -53,7 +64,12 @@ pub fn contact_sensors<L: SinCos>(m: &TrialModel<L>, body: &BipedLanes<L>) -> [L
 
 /// Advance one chunk by one network step.
 #[inline(always)]
-pub fn network_step<L: SinCos>(m: &TrialModel<L>, lay: &Layout, body: &mut BipedLanes<L>, net: &mut [L]) {
+pub fn network_step<L: SinCos>(
+    m: &TrialModel<L>,
+    lay: &Layout,
+    body: &mut BipedLanes<L>,
+    net: &mut [L],
+) {
     let contact = contact_sensors(m, body);
     let out = nets::step(lay, net, contact);
     body.rest = m.rest_angles(out);

@@ -127,10 +127,20 @@ impl Kind {
             }
             (Kind::Weights { lo, hi }, Value::Weights(w)) => {
                 if w.len() != n {
-                    return Err(format!("has {} weights, the network has {n} nodes", w.len()));
+                    return Err(format!(
+                        "has {} weights, the network has {n} nodes",
+                        w.len()
+                    ));
                 }
-                match w.iter().position(|x| !(x.is_finite() && x >= lo && x <= hi)) {
-                    Some(k) => Err(format!("weight {} = {} is outside [{lo}, {hi}]", k + 1, w[k])),
+                match w
+                    .iter()
+                    .position(|x| !(x.is_finite() && x >= lo && x <= hi))
+                {
+                    Some(k) => Err(format!(
+                        "weight {} = {} is outside [{lo}, {hi}]",
+                        k + 1,
+                        w[k]
+                    )),
                     None => Ok(()),
                 }
             }

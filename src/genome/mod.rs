@@ -28,7 +28,10 @@ pub fn random_value(kind: &Kind, n: usize, rng: &mut Stream) -> Value {
         Kind::Nominal { labels } => Value::Index(rng.below(labels.len())),
         Kind::TimeConstant => {
             let f = gene::TAU_EXPONENTS[rng.below(gene::TAU_EXPONENTS.len())];
-            Value::Tau { f, r: rng.uniform() }
+            Value::Tau {
+                f,
+                r: rng.uniform(),
+            }
         }
         Kind::Weights { lo, hi } => Value::Weights((0..n).map(|_| rng.range(*lo, *hi)).collect()),
     }
@@ -39,10 +42,19 @@ impl Genome {
     /// weights are drawn.
     pub fn random(net: &'static NetType, rng: &mut Stream) -> Genome {
         let n = net.cells;
-        let mut nodes: Vec<Vec<Value>> =
-            (0..n).map(|_| net.genes.iter().map(|g| random_value(&g.kind, n, rng)).collect()).collect();
+        let mut nodes: Vec<Vec<Value>> = (0..n)
+            .map(|_| {
+                net.genes
+                    .iter()
+                    .map(|g| random_value(&g.kind, n, rng))
+                    .collect()
+            })
+            .collect();
         if net.center_crossing {
-            let (w, b) = (net.gene_index("weights").unwrap(), net.gene_index("bias").unwrap());
+            let (w, b) = (
+                net.gene_index("weights").unwrap(),
+                net.gene_index("bias").unwrap(),
+            );
             for node in nodes.iter_mut() {
                 // eq. 4: theta_i = -(sum_j w_ji) / 2, over node i's incoming weights
                 let sum: f64 = node[w].weights().iter().sum();
@@ -53,20 +65,36 @@ impl Genome {
     }
 
     pub fn gene(&self, node: usize, name: &str) -> &Value {
-        &self.nodes[node][self.net.gene_index(name).unwrap_or_else(|| panic!("{} has no gene {name}", self.net.id))]
+        &self.nodes[node][self
+            .net
+            .gene_index(name)
+            .unwrap_or_else(|| panic!("{} has no gene {name}", self.net.id))]
     }
 
     /// Every gene within its kind's range; Err names the first that is not.
     pub fn validate(&self) -> std::result::Result<(), String> {
         if self.nodes.len() != self.net.cells {
-            return Err(format!("type {} has {} nodes, the genome has {}", self.net.id, self.net.cells, self.nodes.len()));
+            return Err(format!(
+                "type {} has {} nodes, the genome has {}",
+                self.net.id,
+                self.net.cells,
+                self.nodes.len()
+            ));
         }
         for (i, node) in self.nodes.iter().enumerate() {
             if node.len() != self.net.genes.len() {
-                return Err(format!("node {} has {} genes, type {} needs {}", i + 1, node.len(), self.net.id, self.net.genes.len()));
+                return Err(format!(
+                    "node {} has {} genes, type {} needs {}",
+                    i + 1,
+                    node.len(),
+                    self.net.id,
+                    self.net.genes.len()
+                ));
             }
             for (spec, v) in self.net.genes.iter().zip(node) {
-                spec.kind.check(v, self.net.cells).map_err(|e| format!("node {}, gene `{}`: {e}", i + 1, spec.name))?;
+                spec.kind
+                    .check(v, self.net.cells)
+                    .map_err(|e| format!("node {}, gene `{}`: {e}", i + 1, spec.name))?;
             }
         }
         Ok(())
@@ -124,8 +152,15 @@ impl Genome {
                 node.push(match spec.kind {
                     Kind::Real { .. } | Kind::Angle => Value::Real(next()?),
                     Kind::Ordered { .. } | Kind::Nominal { .. } => Value::Index(next()? as usize),
-                    Kind::TimeConstant => Value::Tau { f: next()? as i32, r: next()? },
-                    Kind::Weights { .. } => Value::Weights((0..net.cells).map(|_| next()).collect::<std::result::Result<_, _>>()?),
+                    Kind::TimeConstant => Value::Tau {
+                        f: next()? as i32,
+                        r: next()?,
+                    },
+                    Kind::Weights { .. } => Value::Weights(
+                        (0..net.cells)
+                            .map(|_| next())
+                            .collect::<std::result::Result<_, _>>()?,
+                    ),
                 });
             }
             nodes.push(node);
@@ -165,38 +200,85 @@ impl Genome {
     /// Parse and validate a genome object (as written by [`Genome::to_json`]).
     pub fn from_json(j: &Json, context: &str) -> Result<Genome> {
         let bad = |m: String| Error::Input(format!("{context}: {m}"));
-        let id = j.get("type").and_then(Json::as_str).ok_or_else(|| bad("missing \"type\" (e.g. \"6R\")".into()))?;
-        let net = types::by_id(id).ok_or_else(|| bad(format!("unknown network type `{id}` (run `gaswalk types` for the list)")))?;
-        let nodes_j = j.get("nodes").and_then(Json::as_array).ok_or_else(|| bad("missing \"nodes\" list".into()))?;
+        let id = j
+            .get("type")
+            .and_then(Json::as_str)
+            .ok_or_else(|| bad("missing \"type\" (e.g. \"6R\")".into()))?;
+        let net = types::by_id(id).ok_or_else(|| {
+            bad(format!(
+                "unknown network type `{id}` (run `gaswalk types` for the list)"
+            ))
+        })?;
+        let nodes_j = j
+            .get("nodes")
+            .and_then(Json::as_array)
+            .ok_or_else(|| bad("missing \"nodes\" list".into()))?;
         if nodes_j.len() != net.cells {
-            return input(format!("{context}: type {} has {} nodes, the file has {}", net.id, net.cells, nodes_j.len()));
+            return input(format!(
+                "{context}: type {} has {} nodes, the file has {}",
+                net.id,
+                net.cells,
+                nodes_j.len()
+            ));
         }
         let mut nodes = Vec::with_capacity(net.cells);
         for (i, nj) in nodes_j.iter().enumerate() {
-            let obj = nj.as_object().ok_or_else(|| bad(format!("node {} is not an object", i + 1)))?;
+            let obj = nj
+                .as_object()
+                .ok_or_else(|| bad(format!("node {} is not an object", i + 1)))?;
             for key in obj.keys() {
                 if key != "node" && net.gene_index(key).is_none() {
-                    return input(format!("{context}: node {}: unknown gene `{key}` for type {}", i + 1, net.id));
+                    return input(format!(
+                        "{context}: node {}: unknown gene `{key}` for type {}",
+                        i + 1,
+                        net.id
+                    ));
                 }
             }
             let mut node = Vec::with_capacity(net.genes.len());
             for spec in &net.genes {
-                let v = obj.get(spec.name).ok_or_else(|| bad(format!("node {}: missing gene `{}`", i + 1, spec.name)))?;
+                let v = obj
+                    .get(spec.name)
+                    .ok_or_else(|| bad(format!("node {}: missing gene `{}`", i + 1, spec.name)))?;
                 let here = |m: &str| bad(format!("node {}, gene `{}`: {m}", i + 1, spec.name));
                 let value = match &spec.kind {
-                    Kind::Real { .. } | Kind::Angle => Value::Real(v.as_f64().ok_or_else(|| here("must be a number"))?),
-                    Kind::Ordered { .. } => Value::Index(v.as_u64().ok_or_else(|| here("must be a non-negative integer index"))? as usize),
+                    Kind::Real { .. } | Kind::Angle => {
+                        Value::Real(v.as_f64().ok_or_else(|| here("must be a number"))?)
+                    }
+                    Kind::Ordered { .. } => Value::Index(
+                        v.as_u64()
+                            .ok_or_else(|| here("must be a non-negative integer index"))?
+                            as usize,
+                    ),
                     Kind::Nominal { labels } => {
-                        let s = v.as_str().ok_or_else(|| here(&format!("must be one of {labels:?}")))?;
-                        Value::Index(labels.iter().position(|l| *l == s).ok_or_else(|| here(&format!("`{s}` is not one of {labels:?}")))?)
+                        let s = v
+                            .as_str()
+                            .ok_or_else(|| here(&format!("must be one of {labels:?}")))?;
+                        Value::Index(
+                            labels
+                                .iter()
+                                .position(|l| *l == s)
+                                .ok_or_else(|| here(&format!("`{s}` is not one of {labels:?}")))?,
+                        )
                     }
                     Kind::TimeConstant => {
-                        let f = v.get("f").and_then(Json::as_i64).ok_or_else(|| here("needs integer \"f\""))?;
-                        let r = v.get("r").and_then(Json::as_f64).ok_or_else(|| here("needs number \"r\""))?;
-                        Value::Tau { f: f.clamp(-1000, 1000) as i32, r }
+                        let f = v
+                            .get("f")
+                            .and_then(Json::as_i64)
+                            .ok_or_else(|| here("needs integer \"f\""))?;
+                        let r = v
+                            .get("r")
+                            .and_then(Json::as_f64)
+                            .ok_or_else(|| here("needs number \"r\""))?;
+                        Value::Tau {
+                            f: f.clamp(-1000, 1000) as i32,
+                            r,
+                        }
                     }
                     Kind::Weights { .. } => {
-                        let arr = v.as_array().ok_or_else(|| here("must be a list of numbers"))?;
+                        let arr = v
+                            .as_array()
+                            .ok_or_else(|| here("must be a list of numbers"))?;
                         let w: Option<Vec<f64>> = arr.iter().map(Json::as_f64).collect();
                         Value::Weights(w.ok_or_else(|| here("must be a list of numbers"))?)
                     }
@@ -215,7 +297,8 @@ impl Genome {
 pub fn read_genome_file(path: &std::path::Path) -> Result<Genome> {
     let text = crate::files::read_to_string(path)?;
     let ctx = path.display().to_string();
-    let j: Json = serde_json::from_str(&text).map_err(|e| Error::Input(format!("{ctx}: not valid JSON: {e}")))?;
+    let j: Json = serde_json::from_str(&text)
+        .map_err(|e| Error::Input(format!("{ctx}: not valid JSON: {e}")))?;
     // A result file wraps the genome under "genome".
     let g = j.get("genome").unwrap_or(&j);
     Genome::from_json(g, &ctx)

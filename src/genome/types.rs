@@ -72,28 +72,64 @@ pub const RULES: &[&str] = &["plain_hebb", "postsynaptic", "presynaptic", "covar
 pub const ETAS: &[f64] = &[0.0, 0.3, 0.6, 0.9];
 pub const SIGNS: &[&str] = &["+1", "-1"];
 /// The GasNet gain set P of SPEC 6.6.
-pub const GAINS: &[f64] = &[-4.0, -2.0, -1.0, -0.5, -0.25, -0.125, 0.0, 0.125, 0.25, 0.5, 1.0, 2.0, 4.0];
+pub const GAINS: &[f64] = &[
+    -4.0, -2.0, -1.0, -0.5, -0.25, -0.125, 0.0, 0.125, 0.25, 0.5, 1.0, 2.0, 4.0,
+];
 pub const REC: &[&str] = &["none", "+1", "-1"];
 pub const TE: &[&str] = &["never", "electrical", "gas1", "gas2"];
 pub const CE: &[&str] = &["gas1", "gas2"];
 
 fn real(name: &'static str, lo: f64, hi: f64, doc: &'static str) -> GeneSpec {
-    GeneSpec { name, kind: Kind::Real { lo, hi, step_range: hi - lo }, expressed: true, doc }
+    GeneSpec {
+        name,
+        kind: Kind::Real {
+            lo,
+            hi,
+            step_range: hi - lo,
+        },
+        expressed: true,
+        doc,
+    }
 }
 fn angle(name: &'static str, doc: &'static str) -> GeneSpec {
-    GeneSpec { name, kind: Kind::Angle, expressed: true, doc }
+    GeneSpec {
+        name,
+        kind: Kind::Angle,
+        expressed: true,
+        doc,
+    }
 }
 fn ordered(name: &'static str, values: &'static [f64], doc: &'static str) -> GeneSpec {
-    GeneSpec { name, kind: Kind::Ordered { values }, expressed: true, doc }
+    GeneSpec {
+        name,
+        kind: Kind::Ordered { values },
+        expressed: true,
+        doc,
+    }
 }
 fn nominal(name: &'static str, labels: &'static [&'static str], doc: &'static str) -> GeneSpec {
-    GeneSpec { name, kind: Kind::Nominal { labels }, expressed: true, doc }
+    GeneSpec {
+        name,
+        kind: Kind::Nominal { labels },
+        expressed: true,
+        doc,
+    }
 }
 fn tau() -> GeneSpec {
-    GeneSpec { name: "tau", kind: Kind::TimeConstant, expressed: true, doc: "time constant tau = 1 + r 10^f (eq. 1)" }
+    GeneSpec {
+        name: "tau",
+        kind: Kind::TimeConstant,
+        expressed: true,
+        doc: "time constant tau = 1 + r 10^f (eq. 1)",
+    }
 }
 fn weights(name: &'static str, doc: &'static str) -> GeneSpec {
-    GeneSpec { name, kind: Kind::Weights { lo: -4.0, hi: 4.0 }, expressed: true, doc }
+    GeneSpec {
+        name,
+        kind: Kind::Weights { lo: -4.0, hi: 4.0 },
+        expressed: true,
+        doc,
+    }
 }
 fn unexpressed(mut g: GeneSpec) -> GeneSpec {
     g.expressed = false;
@@ -106,11 +142,27 @@ fn gasnet_geometry() -> Vec<GeneSpec> {
         real("x", 0.0, 1.0, "position on the unit plane"),
         real("y", 0.0, 1.0, "position on the unit plane"),
         real("exc_radius", 0.0, 0.5, "excitatory input arc radius R+"),
-        real("exc_extent", 0.0, TAU, "excitatory arc extent E+ (rad, clamped)"),
-        angle("exc_orientation", "excitatory arc orientation O+ (rad, wraps)"),
+        real(
+            "exc_extent",
+            0.0,
+            TAU,
+            "excitatory arc extent E+ (rad, clamped)",
+        ),
+        angle(
+            "exc_orientation",
+            "excitatory arc orientation O+ (rad, wraps)",
+        ),
         real("inh_radius", 0.0, 0.5, "inhibitory input arc radius R-"),
-        real("inh_extent", 0.0, TAU, "inhibitory arc extent E- (rad, clamped)"),
-        angle("inh_orientation", "inhibitory arc orientation O- (rad, wraps)"),
+        real(
+            "inh_extent",
+            0.0,
+            TAU,
+            "inhibitory arc extent E- (rad, clamped)",
+        ),
+        angle(
+            "inh_orientation",
+            "inhibitory arc orientation O- (rad, wraps)",
+        ),
         nominal("rec", REC, "self-connection: none, +1 or -1"),
     ]
 }
@@ -118,7 +170,11 @@ fn gasnet_geometry() -> Vec<GeneSpec> {
 /// TE, CE, s, emission radius of SPEC 6.6.
 fn gasnet_emission() -> Vec<GeneSpec> {
     vec![
-        nominal("te", TE, "when the node emits: never, electrically (output > 0.5), or when gas 1 / gas 2 > 0.1"),
+        nominal(
+            "te",
+            TE,
+            "when the node emits: never, electrically (output > 0.5), or when gas 1 / gas 2 > 0.1",
+        ),
         nominal("ce", CE, "which gas it emits"),
         real("s", 1.0, 11.0, "build-up / decay time in network steps"),
         real("emission_radius", 0.1, 0.6, "radius r of its gas cloud"),
@@ -133,14 +189,27 @@ fn ctrnn_genes(bias_lo: f64, bias_hi: f64, step: f64) -> Vec<GeneSpec> {
     vec![
         weights("weights", "incoming weights w_1i..w_Ni"),
         tau(),
-        GeneSpec { name: "bias", kind: Kind::Real { lo: bias_lo, hi: bias_hi, step_range: step }, expressed: true, doc: "bias theta_i" },
+        GeneSpec {
+            name: "bias",
+            kind: Kind::Real {
+                lo: bias_lo,
+                hi: bias_hi,
+                step_range: step,
+            },
+            expressed: true,
+            doc: "bias theta_i",
+        },
     ]
 }
 
 fn pnn_genes() -> Vec<GeneSpec> {
     vec![
         nominal("sign", SIGNS, "sign of all the node's outgoing synapses"),
-        nominal("rule", RULES, "Hebbian rule of the node's incoming synapses"),
+        nominal(
+            "rule",
+            RULES,
+            "Hebbian rule of the node's incoming synapses",
+        ),
         ordered("eta", ETAS, "learning rate of the node's incoming synapses"),
     ]
 }
@@ -176,10 +245,27 @@ pub fn by_id(id: &str) -> Option<&'static NetType> {
 
 fn build() -> Vec<NetType> {
     use SensorLayout::{I, R};
-    let gas_leaky = Family::GasNet { leaky: true, gas: true };
-    let nogas_leaky = Family::GasNet { leaky: true, gas: false };
-    let gasnet = Family::GasNet { leaky: false, gas: true };
-    let t = |id, name, layout, cells, family, fully_recurrent, genes: Vec<GeneSpec>, paper_genes, note| NetType {
+    let gas_leaky = Family::GasNet {
+        leaky: true,
+        gas: true,
+    };
+    let nogas_leaky = Family::GasNet {
+        leaky: true,
+        gas: false,
+    };
+    let gasnet = Family::GasNet {
+        leaky: false,
+        gas: true,
+    };
+    let t = |id,
+             name,
+             layout,
+             cells,
+             family,
+             fully_recurrent,
+             genes: Vec<GeneSpec>,
+             paper_genes,
+             note| NetType {
         id,
         name,
         layout,
@@ -200,10 +286,24 @@ fn build() -> Vec<NetType> {
     }
     pnn4.extend(gasnet_emission());
     pnn4.push(unexpressed(k_index()));
-    let mut hybrid5 = vec![weights("weights", "initial incoming weights w0_1i..w0_Ni (sign kept, magnitude adapts)"), tau()];
+    let mut hybrid5 = vec![
+        weights(
+            "weights",
+            "initial incoming weights w0_1i..w0_Ni (sign kept, magnitude adapts)",
+        ),
+        tau(),
+    ];
     hybrid5.push(real("bias", -2.0, 2.0, "bias theta_i"));
-    hybrid5.push(nominal("rule", RULES, "Hebbian rule of the node's incoming synapses"));
-    hybrid5.push(ordered("eta", ETAS, "learning rate of the node's incoming synapses"));
+    hybrid5.push(nominal(
+        "rule",
+        RULES,
+        "Hebbian rule of the node's incoming synapses",
+    ));
+    hybrid5.push(ordered(
+        "eta",
+        ETAS,
+        "learning rate of the node's incoming synapses",
+    ));
     vec![
         t("1R", "Conventional CTRNN", R, 16, Family::Ctrnn, false, ctrnn_genes(-2.0, 2.0, 4.0), 18, ""),
         t("2R", "Center-Crossing CTRNN", R, 16, Family::Ctrnn, false, ctrnn_genes(-32.0, 32.0, 4.0), 18,

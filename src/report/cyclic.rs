@@ -53,14 +53,26 @@ pub fn analyse(samples: &[Sample], end: usize) -> Gait {
     let mut durations = Vec::new();
     let mut lengths = Vec::new();
     for foot in 0..2 {
-        let own: Vec<usize> = touchdowns.iter().filter(|t| t.1 == foot).map(|t| t.0).collect();
+        let own: Vec<usize> = touchdowns
+            .iter()
+            .filter(|t| t.1 == foot)
+            .map(|t| t.0)
+            .collect();
         for w in own.windows(2) {
             durations.push((w[1] - w[0]) as f64);
             lengths.push(s[w[1]].q[0] - s[w[0]].q[0]);
         }
     }
-    let forward = if lengths.is_empty() { 0.0 } else { lengths.iter().filter(|l| **l > 0.0).count() as f64 / lengths.len() as f64 };
-    let mean_stride = if lengths.is_empty() { 0.0 } else { lengths.iter().sum::<f64>() / lengths.len() as f64 };
+    let forward = if lengths.is_empty() {
+        0.0
+    } else {
+        lengths.iter().filter(|l| **l > 0.0).count() as f64 / lengths.len() as f64
+    };
+    let mean_stride = if lengths.is_empty() {
+        0.0
+    } else {
+        lengths.iter().sum::<f64>() / lengths.len() as f64
+    };
     let cv = if durations.len() < 2 {
         f64::INFINITY
     } else {
@@ -76,11 +88,35 @@ pub fn analyse(samples: &[Sample], end: usize) -> Gait {
     };
     let checks = [
         (n >= 6, format!("only {n} touchdowns (needs 6)")),
-        (alternation >= 0.8, format!("feet alternate in {:.0} % of touchdowns (needs 80 %)", 100.0 * alternation)),
-        (forward >= 0.8, format!("{:.0} % of strides move forward (needs 80 %)", 100.0 * forward)),
-        (mean_stride >= 0.1, format!("mean stride {mean_stride:.3} m (needs 0.1 m)")),
-        (cv <= 0.3, format!("stride durations vary by {:.0} % (needs at most 30 %)", 100.0 * cv)),
-        (autocorr >= 0.5, format!("hip pattern autocorrelation {autocorr:.2} at the stride period (needs 0.5)")),
+        (
+            alternation >= 0.8,
+            format!(
+                "feet alternate in {:.0} % of touchdowns (needs 80 %)",
+                100.0 * alternation
+            ),
+        ),
+        (
+            forward >= 0.8,
+            format!(
+                "{:.0} % of strides move forward (needs 80 %)",
+                100.0 * forward
+            ),
+        ),
+        (
+            mean_stride >= 0.1,
+            format!("mean stride {mean_stride:.3} m (needs 0.1 m)"),
+        ),
+        (
+            cv <= 0.3,
+            format!(
+                "stride durations vary by {:.0} % (needs at most 30 %)",
+                100.0 * cv
+            ),
+        ),
+        (
+            autocorr >= 0.5,
+            format!("hip pattern autocorrelation {autocorr:.2} at the stride period (needs 0.5)"),
+        ),
     ];
     let failed = checks.iter().find(|c| !c.0);
     Gait {

@@ -63,10 +63,16 @@ impl TypeResult {
         stats::median(&self.finals())
     }
     pub fn cyclic_runs(&self) -> usize {
-        self.runs.iter().filter(|r| r.gait.as_ref().is_some_and(|g| g.cyclic)).count()
+        self.runs
+            .iter()
+            .filter(|r| r.gait.as_ref().is_some_and(|g| g.cyclic))
+            .count()
     }
     pub fn best_run(&self) -> &RunResult {
-        self.runs.iter().max_by(|a, b| a.peak.fitness.total_cmp(&b.peak.fitness)).expect("a type with runs")
+        self.runs
+            .iter()
+            .max_by(|a, b| a.peak.fitness.total_cmp(&b.peak.fitness))
+            .expect("a type with runs")
     }
 }
 
@@ -106,12 +112,21 @@ pub fn paper_rows() -> std::collections::HashMap<String, PaperRow> {
 pub fn eval_from_run_json(j: &Json, ctx: &str) -> Result<EvalSettings> {
     let bad = |what: &str| Error::Input(format!("{ctx}: run.json has no valid `{what}`"));
     let mut s = EvalSettings::default();
-    s.steps = j.get("trial_steps").and_then(Json::as_u64).ok_or_else(|| bad("trial_steps"))? as usize;
-    s.gasnet_input = j.get("gasnet_input").and_then(Json::as_str).and_then(parse_gasnet_input).ok_or_else(|| bad("gasnet_input"))?;
+    s.steps = j
+        .get("trial_steps")
+        .and_then(Json::as_u64)
+        .ok_or_else(|| bad("trial_steps"))? as usize;
+    s.gasnet_input = j
+        .get("gasnet_input")
+        .and_then(Json::as_str)
+        .and_then(parse_gasnet_input)
+        .ok_or_else(|| bad("gasnet_input"))?;
     if let Some(m) = j.get("model").and_then(Json::as_object) {
         for (k, v) in m {
             let v = v.as_f64().ok_or_else(|| bad(k))?;
-            s.model.set(k, v).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
+            s.model
+                .set(k, v)
+                .map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
         }
     }
     Ok(s)
@@ -119,14 +134,20 @@ pub fn eval_from_run_json(j: &Json, ctx: &str) -> Result<EvalSettings> {
 
 fn read_run(dir: &Path) -> Result<RunResult> {
     let ctx = dir.display().to_string();
-    let settings: Json = serde_json::from_str(&read_to_string(&dir.join("run.json"))?).map_err(|e| Error::Input(format!("{ctx}/run.json: {e}")))?;
+    let settings: Json = serde_json::from_str(&read_to_string(&dir.join("run.json"))?)
+        .map_err(|e| Error::Input(format!("{ctx}/run.json: {e}")))?;
     let eval = eval_from_run_json(&settings, &ctx)?;
     let csv = read_to_string(&dir.join("generations.csv"))?;
     let mut curve = Vec::new();
     for line in csv.lines().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
-        let (Some(g), Some(p)) = (f.first().and_then(|v| v.parse().ok()), f.get(5).and_then(|v| v.parse().ok())) else {
-            return Err(Error::Input(format!("{ctx}/generations.csv: malformed line `{line}`")));
+        let (Some(g), Some(p)) = (
+            f.first().and_then(|v| v.parse().ok()),
+            f.get(5).and_then(|v| v.parse().ok()),
+        ) else {
+            return Err(Error::Input(format!(
+                "{ctx}/generations.csv: malformed line `{line}`"
+            )));
         };
         curve.push((g, p));
     }
@@ -145,19 +166,35 @@ fn read_run(dir: &Path) -> Result<RunResult> {
 /// Every finished run under `root` (`<root>/<type>/seed<k>`), and complaints about the rest.
 pub fn load(root: &Path) -> Result<(Vec<TypeResult>, Vec<String>)> {
     if !root.is_dir() {
-        return Err(Error::Input(format!("{}: no such results folder (run `gaswalk study` first)", root.display())));
+        return Err(Error::Input(format!(
+            "{}: no such results folder (run `gaswalk study` first)",
+            root.display()
+        )));
     }
     let mut out = Vec::new();
     let mut complaints = Vec::new();
     for net in types::all() {
         let tdir = root.join(net.id);
-        let Ok(entries) = std::fs::read_dir(&tdir) else { continue };
-        let mut dirs: Vec<PathBuf> = entries.filter_map(|e| e.ok()).map(|e| e.path()).filter(|p| p.is_dir()).collect();
-        dirs.sort_by_key(|p| p.file_name().and_then(|n| n.to_str()).and_then(|n| n.trim_start_matches("seed").parse::<u64>().ok()).unwrap_or(u64::MAX));
+        let Ok(entries) = std::fs::read_dir(&tdir) else {
+            continue;
+        };
+        let mut dirs: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok())
+            .map(|e| e.path())
+            .filter(|p| p.is_dir())
+            .collect();
+        dirs.sort_by_key(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .and_then(|n| n.trim_start_matches("seed").parse::<u64>().ok())
+                .unwrap_or(u64::MAX)
+        });
         let mut runs = Vec::new();
         for d in dirs {
             if !d.join("final_best.json").exists() {
-                let done = std::fs::read_to_string(d.join("generations.csv")).map(|s| s.lines().count().saturating_sub(1)).unwrap_or(0);
+                let done = std::fs::read_to_string(d.join("generations.csv"))
+                    .map(|s| s.lines().count().saturating_sub(1))
+                    .unwrap_or(0);
                 complaints.push(format!("{}: partial run ({done} generations done); run `gaswalk study` again to finish it", d.display()));
                 continue;
             }
@@ -171,7 +208,15 @@ pub fn load(root: &Path) -> Result<(Vec<TypeResult>, Vec<String>)> {
         }
     }
     if out.is_empty() {
-        return Err(Error::Input(format!("{}: no finished runs found{}", root.display(), if complaints.is_empty() { String::new() } else { format!(" ({})", complaints.join("; ")) })));
+        return Err(Error::Input(format!(
+            "{}: no finished runs found{}",
+            root.display(),
+            if complaints.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", complaints.join("; "))
+            }
+        )));
     }
     Ok((out, complaints))
 }
@@ -207,8 +252,14 @@ pub fn write_report(results_dir: &Path, out: &Path, figures: bool) -> Result<Pat
     std::fs::create_dir_all(out).map_err(|e| crate::error::io_err(out, e))?;
     let mut md = String::new();
     let settings = &types_res[0].runs[0].settings;
-    let modes: std::collections::BTreeSet<String> =
-        types_res.iter().flat_map(|t| t.runs.iter().map(|r| r.settings["batching"].as_str().unwrap_or("?").to_string())).collect();
+    let modes: std::collections::BTreeSet<String> = types_res
+        .iter()
+        .flat_map(|t| {
+            t.runs
+                .iter()
+                .map(|r| r.settings["batching"].as_str().unwrap_or("?").to_string())
+        })
+        .collect();
     let total_runs: usize = types_res.iter().map(|t| t.runs.len()).sum();
     let _ = writeln!(md, "# gaswalk report\n");
     let _ = writeln!(
@@ -233,12 +284,32 @@ pub fn write_report(results_dir: &Path, out: &Path, figures: bool) -> Result<Pat
     }
 
     // ---- Table 1 ----
-    let mut t1 = String::from("type,name,sensor_layout,cells,genes_per_node_ours,genes_per_node_paper,note\n");
+    let mut t1 = String::from(
+        "type,name,sensor_layout,cells,genes_per_node_ours,genes_per_node_paper,note\n",
+    );
     let _ = writeln!(md, "## Table 1: network types\n\n| type | name | layout | cells | genes/node (ours) | genes/node (paper) | note |\n|---|---|---|---|---|---|---|");
     for net in types::all() {
-        let ours: usize = net.genes.iter().map(|g| if matches!(g.kind, crate::genome::Kind::Weights { .. }) { net.cells } else { 1 }).sum();
-        let _ = writeln!(md, "| {} | {} | {:?} | {} | {} | {} | {} |", net.id, net.name, net.layout, net.cells, ours, net.paper_genes, net.note);
-        let _ = writeln!(t1, "{},{},{:?},{},{},{},\"{}\"", net.id, net.name, net.layout, net.cells, ours, net.paper_genes, net.note);
+        let ours: usize = net
+            .genes
+            .iter()
+            .map(|g| {
+                if matches!(g.kind, crate::genome::Kind::Weights { .. }) {
+                    net.cells
+                } else {
+                    1
+                }
+            })
+            .sum();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {:?} | {} | {} | {} | {} |",
+            net.id, net.name, net.layout, net.cells, ours, net.paper_genes, net.note
+        );
+        let _ = writeln!(
+            t1,
+            "{},{},{:?},{},{},{},\"{}\"",
+            net.id, net.name, net.layout, net.cells, ours, net.paper_genes, net.note
+        );
     }
     write_atomic(&out.join("table1.csv"), t1.as_bytes())?;
 
@@ -255,22 +326,73 @@ pub fn write_report(results_dir: &Path, out: &Path, figures: bool) -> Result<Pat
     let mut order: Vec<usize> = (0..types_res.len()).collect();
     order.sort_by(|&a, &b| peaks[b].total_cmp(&peaks[a]));
     let _ = writeln!(md, "\n## Table 2: peak fitness (m) and SD of the runs' peak individuals\n\nOurs sorted by peak; rank 1 = highest.\n\n| type | name | runs | peak | rank | paper peak | paper rank | SD | paper SD |\n|---|---|---|---|---|---|---|---|---|");
-    let mut t2 = String::from("type,name,runs,peak_m,rank,paper_peak_m,paper_rank,sd_m,paper_sd_m\n");
+    let mut t2 =
+        String::from("type,name,runs,peak_m,rank,paper_peak_m,paper_rank,sd_m,paper_sd_m\n");
     for &k in &order {
         let t = &types_res[k];
         let pr = p(t);
-        let _ = writeln!(md, "| {} | {} | {} | {} | {} | {} | {} | {} | {} |", t.net.id, t.net.name, t.runs.len(), f2(peaks[k]), rp[k], f2(pr.peak), rpp[k], f2(sds[k]), f2(pr.sd));
-        let _ = writeln!(t2, "{},{},{},{},{},{},{},{},{}", t.net.id, t.net.name, t.runs.len(), peaks[k], rp[k], pr.peak, rpp[k], sds[k], pr.sd);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            t.net.id,
+            t.net.name,
+            t.runs.len(),
+            f2(peaks[k]),
+            rp[k],
+            f2(pr.peak),
+            rpp[k],
+            f2(sds[k]),
+            f2(pr.sd)
+        );
+        let _ = writeln!(
+            t2,
+            "{},{},{},{},{},{},{},{},{}",
+            t.net.id,
+            t.net.name,
+            t.runs.len(),
+            peaks[k],
+            rp[k],
+            pr.peak,
+            rpp[k],
+            sds[k],
+            pr.sd
+        );
     }
     write_atomic(&out.join("table2.csv"), t2.as_bytes())?;
     order.sort_by(|&a, &b| means[b].total_cmp(&means[a]));
     let _ = writeln!(md, "\n## Table 3: mean and median over runs of the final best (m)\n\nOurs sorted by mean; rank 1 = highest.\n\n| type | name | runs | mean | rank | paper mean | paper rank | median | paper median |\n|---|---|---|---|---|---|---|---|---|");
-    let mut t3 = String::from("type,name,runs,mean_m,rank,paper_mean_m,paper_rank,median_m,paper_median_m\n");
+    let mut t3 = String::from(
+        "type,name,runs,mean_m,rank,paper_mean_m,paper_rank,median_m,paper_median_m\n",
+    );
     for &k in &order {
         let t = &types_res[k];
         let pr = p(t);
-        let _ = writeln!(md, "| {} | {} | {} | {} | {} | {} | {} | {} | {} |", t.net.id, t.net.name, t.runs.len(), f2(means[k]), rm[k], f2(pr.mean), rmp[k], f2(medians[k]), f2(pr.median));
-        let _ = writeln!(t3, "{},{},{},{},{},{},{},{},{}", t.net.id, t.net.name, t.runs.len(), means[k], rm[k], pr.mean, rmp[k], medians[k], pr.median);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            t.net.id,
+            t.net.name,
+            t.runs.len(),
+            f2(means[k]),
+            rm[k],
+            f2(pr.mean),
+            rmp[k],
+            f2(medians[k]),
+            f2(pr.median)
+        );
+        let _ = writeln!(
+            t3,
+            "{},{},{},{},{},{},{},{},{}",
+            t.net.id,
+            t.net.name,
+            t.runs.len(),
+            means[k],
+            rm[k],
+            pr.mean,
+            rmp[k],
+            medians[k],
+            pr.median
+        );
     }
     write_atomic(&out.join("table3.csv"), t3.as_bytes())?;
     let rho_peak = stats::spearman(&peaks, &paper_peaks);
@@ -285,7 +407,10 @@ pub fn write_report(results_dir: &Path, out: &Path, figures: bool) -> Result<Pat
 
     // ---- Mann-Whitney U ----
     let mut mw = String::from("type_a,type_b,u,p,exact\n");
-    let _ = write!(md, "## Mann-Whitney U tests of the final bests (two-sided p)\n\n| |");
+    let _ = write!(
+        md,
+        "## Mann-Whitney U tests of the final bests (two-sided p)\n\n| |"
+    );
     for t in &types_res {
         let _ = write!(md, " {} |", t.net.id);
     }
@@ -312,28 +437,62 @@ pub fn write_report(results_dir: &Path, out: &Path, figures: bool) -> Result<Pat
 
     // ---- gaits ----
     let mut gaits = String::from("type,seed,peak_m,cyclic,touchdowns,alternation,forward_strides,mean_stride_m,stride_cv,hip_autocorrelation,verdict\n");
-    let _ = writeln!(md, "## Cyclic gaits of the runs' peak genomes\n\n| type | runs | cyclic runs |\n|---|---|---|");
+    let _ = writeln!(
+        md,
+        "## Cyclic gaits of the runs' peak genomes\n\n| type | runs | cyclic runs |\n|---|---|---|"
+    );
     for t in &types_res {
-        let _ = writeln!(md, "| {} | {} | {} |", t.net.id, t.runs.len(), t.cyclic_runs());
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} |",
+            t.net.id,
+            t.runs.len(),
+            t.cyclic_runs()
+        );
         for r in &t.runs {
             let g = r.gait.as_ref().expect("analysed");
             let _ = writeln!(
                 gaits,
                 "{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},\"{}\"",
-                t.net.id, r.seed, r.peak.fitness, g.cyclic, g.touchdowns, g.alternation, g.forward_strides, g.mean_stride_m, g.stride_cv, g.hip_autocorrelation, g.verdict
+                t.net.id,
+                r.seed,
+                r.peak.fitness,
+                g.cyclic,
+                g.touchdowns,
+                g.alternation,
+                g.forward_strides,
+                g.mean_stride_m,
+                g.stride_cv,
+                g.hip_autocorrelation,
+                g.verdict
             );
         }
     }
-    let _ = writeln!(md, "\nPer run: `gaits.csv`. The detector's criteria are in docs/model.md (\"Cyclic gait\").\n");
+    let _ = writeln!(
+        md,
+        "\nPer run: `gaits.csv`. The detector's criteria are in docs/model.md (\"Cyclic gait\").\n"
+    );
     write_atomic(&out.join("gaits.csv"), gaits.as_bytes())?;
 
     // ---- principal results ----
     let pr = principal::judge(&types_res);
-    write_atomic(&out.join("principal_results.md"), principal::markdown(&pr).as_bytes())?;
-    let held = pr.iter().filter(|r| r.verdict == principal::Verdict::Holds).count();
+    write_atomic(
+        &out.join("principal_results.md"),
+        principal::markdown(&pr).as_bytes(),
+    )?;
+    let held = pr
+        .iter()
+        .filter(|r| r.verdict == principal::Verdict::Holds)
+        .count();
     let _ = writeln!(md, "## The paper's principal results on our data\n\n{held} of {} hold. Details: `principal_results.md`.\n\n| # | result | verdict |\n|---|---|---|", pr.len());
     for r in &pr {
-        let _ = writeln!(md, "| {} | {} | {} |", r.number, r.statement, r.verdict.text());
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} |",
+            r.number,
+            r.statement,
+            r.verdict.text()
+        );
     }
 
     // ---- figures ----
@@ -341,7 +500,10 @@ pub fn write_report(results_dir: &Path, out: &Path, figures: bool) -> Result<Pat
         let curves: Vec<plots::Curve> = types_res.iter().map(curve_of).collect();
         plots::fitness_curves(&out.join("fitness_curves"), &curves)?;
         let _ = writeln!(md, "\n## Figures\n\n![fitness curves](fitness_curves.png)\n\nFitness curves: mean over runs of the best fitness so far (line) and its range over runs (band).\n");
-        let gasnets: Vec<&TypeResult> = types_res.iter().filter(|t| ["6R", "10I", "11I"].contains(&t.net.id)).collect();
+        let gasnets: Vec<&TypeResult> = types_res
+            .iter()
+            .filter(|t| ["6R", "10I", "11I"].contains(&t.net.id))
+            .collect();
         let mut figure_runs: Vec<(String, &TypeResult)> = Vec::new();
         if let Some(best) = gasnets.iter().max_by(|a, b| a.peak().total_cmp(&b.peak())) {
             figure_runs.push(("best_gasnet".into(), best));
@@ -349,7 +511,10 @@ pub fn write_report(results_dir: &Path, out: &Path, figures: bool) -> Result<Pat
         for t in &types_res {
             figure_runs.push((t.net.id.to_string(), t));
         }
-        figure_runs.par_iter().map(|(name, t)| figures_for(out, name, t)).collect::<Result<Vec<()>>>()?;
+        figure_runs
+            .par_iter()
+            .map(|(name, t)| figures_for(out, name, t))
+            .collect::<Result<Vec<()>>>()?;
         if figure_runs.first().is_some_and(|f| f.0 == "best_gasnet") {
             let _ = writeln!(md, "Figure 1 (joint angles) and Figure 2 (stick figures) of the best conventional GasNet:\n\n![Figure 1](figures/best_gasnet_figure1.png)\n\n![Figure 2](figures/best_gasnet_figure2.png)\n\nThe same for the best run of every type: `figures/<type>_figure1.png`, `figures/<type>_figure2.png` (and SVG).\n");
         }
@@ -365,10 +530,18 @@ fn curve_of(t: &TypeResult) -> plots::Curve {
     let points = (0..len)
         .map(|g| {
             let v: Vec<f64> = t.runs.iter().map(|r| r.curve[g].1).collect();
-            (t.runs[0].curve[g].0, stats::mean(&v), v.iter().cloned().fold(f64::INFINITY, f64::min), v.iter().cloned().fold(f64::NEG_INFINITY, f64::max))
+            (
+                t.runs[0].curve[g].0,
+                stats::mean(&v),
+                v.iter().cloned().fold(f64::INFINITY, f64::min),
+                v.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+            )
         })
         .collect();
-    plots::Curve { label: format!("{} {}", t.net.id, t.net.name), points }
+    plots::Curve {
+        label: format!("{} {}", t.net.id, t.net.name),
+        points,
+    }
 }
 
 /// Figure 1 and Figure 2 of a type's best run (its highest-peak genome).
@@ -377,10 +550,23 @@ fn figures_for(out: &Path, name: &str, t: &TypeResult) -> Result<()> {
     let rep = replay(&r.peak.genome, &r.eval, r.eval.steps);
     let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
     let samples = &rep.samples[..=end];
-    let title = format!("{} ({}), seed {}: fitness {:.2} m", t.net.id, t.net.name, r.seed, r.peak.fitness);
-    plots::joint_angles(&out.join("figures").join(format!("{name}_figure1")), samples, &format!("Joint angles, {title}"))?;
+    let title = format!(
+        "{} ({}), seed {}: fitness {:.2} m",
+        t.net.id, t.net.name, r.seed, r.peak.fitness
+    );
+    plots::joint_angles(
+        &out.join("figures").join(format!("{name}_figure1")),
+        samples,
+        &format!("Joint angles, {title}"),
+    )?;
     let frames = frame_indices(samples.len(), 8);
-    plots::stick_frames(&out.join("figures").join(format!("{name}_figure2")), samples, &frames, &r.eval.model, &format!("Stick figures, {title}"))
+    plots::stick_frames(
+        &out.join("figures").join(format!("{name}_figure2")),
+        samples,
+        &frames,
+        &r.eval.model,
+        &format!("Stick figures, {title}"),
+    )
 }
 
 /// `n` frames evenly spread over the first min(len, 4 s) of samples (25 ms apart).

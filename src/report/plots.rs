@@ -16,7 +16,11 @@ const FONT: &str = "sans-serif";
 fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
-        let _ = plotters::style::register_font(FONT, FontStyle::Normal, include_bytes!("../../assets/DejaVuSans.ttf"));
+        let _ = plotters::style::register_font(
+            FONT,
+            FontStyle::Normal,
+            include_bytes!("../../assets/DejaVuSans.ttf"),
+        );
     });
 }
 
@@ -26,7 +30,10 @@ fn err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> Error + '_ {
 
 /// A figure that can be drawn on any plotters backend.
 trait Figure {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>>;
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>>;
 }
 
 /// Draw the same figure as `<stem>.png` and `<stem>.svg`.
@@ -67,12 +74,22 @@ pub fn fitness_curves(stem: &Path, curves: &[Curve]) -> Result<()> {
 }
 
 impl Figure for Curves<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         let curves = self.0;
         let rows = curves.len().div_ceil(4);
         let panels = root.split_evenly((rows, 4));
-        let ymax = curves.iter().flat_map(|c| c.points.iter().map(|p| p.3)).fold(0.5, f64::max) * 1.05;
-        let ymin = curves.iter().flat_map(|c| c.points.iter().map(|p| p.2)).fold(0.0, f64::min);
+        let ymax = curves
+            .iter()
+            .flat_map(|c| c.points.iter().map(|p| p.3))
+            .fold(0.5, f64::max)
+            * 1.05;
+        let ymin = curves
+            .iter()
+            .flat_map(|c| c.points.iter().map(|p| p.2))
+            .fold(0.0, f64::min);
         for (panel, c) in panels.iter().zip(curves) {
             let gmax = c.points.last().map_or(1.0, |p| p.0.max(1.0));
             let mut chart = ChartBuilder::on(panel)
@@ -81,11 +98,19 @@ impl Figure for Curves<'_> {
                 .x_label_area_size(38)
                 .y_label_area_size(52)
                 .build_cartesian_2d(0.0..gmax, ymin..ymax)?;
-            chart.configure_mesh().x_desc("generation").y_desc("best so far (m)").label_style((FONT, 13)).draw()?;
+            chart
+                .configure_mesh()
+                .x_desc("generation")
+                .y_desc("best so far (m)")
+                .label_style((FONT, 13))
+                .draw()?;
             let mut band: Vec<(f64, f64)> = c.points.iter().map(|p| (p.0, p.3)).collect();
             band.extend(c.points.iter().rev().map(|p| (p.0, p.2)));
             chart.draw_series(std::iter::once(Polygon::new(band, BLUE.mix(0.18))))?;
-            chart.draw_series(LineSeries::new(c.points.iter().map(|p| (p.0, p.1)), BLUE.stroke_width(2)))?;
+            chart.draw_series(LineSeries::new(
+                c.points.iter().map(|p| (p.0, p.1)),
+                BLUE.stroke_width(2),
+            ))?;
         }
         Ok(())
     }
@@ -99,11 +124,16 @@ pub fn joint_angles(stem: &Path, samples: &[Sample], title: &str) -> Result<()> 
 }
 
 impl Figure for Angles<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         let (samples, title) = (self.0, self.1);
         let tmax = samples.last().map_or(1.0, |s| s.t.max(0.1));
         let deg = 180.0 / std::f64::consts::PI;
-        let all = samples.iter().flat_map(|s| s.q[3..7].iter().map(move |v| v * deg));
+        let all = samples
+            .iter()
+            .flat_map(|s| s.q[3..7].iter().map(move |v| v * deg));
         let (lo, hi) = all.fold((0.0f64, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
         let mut chart = ChartBuilder::on(root)
             .caption(title, (FONT, 20))
@@ -111,13 +141,28 @@ impl Figure for Angles<'_> {
             .x_label_area_size(42)
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..tmax, (lo - 5.0)..(hi + 5.0))?;
-        chart.configure_mesh().x_desc("time (s)").y_desc("joint angle (deg)").label_style((FONT, 14)).draw()?;
-        let series = [("left hip", 3, RED), ("right hip", 4, BLUE), ("left knee", 5, RGBColor(230, 140, 0)), ("right knee", 6, RGBColor(0, 150, 60))];
+        chart
+            .configure_mesh()
+            .x_desc("time (s)")
+            .y_desc("joint angle (deg)")
+            .label_style((FONT, 14))
+            .draw()?;
+        let series = [
+            ("left hip", 3, RED),
+            ("right hip", 4, BLUE),
+            ("left knee", 5, RGBColor(230, 140, 0)),
+            ("right knee", 6, RGBColor(0, 150, 60)),
+        ];
         for (name, k, color) in series {
             chart
-                .draw_series(LineSeries::new(samples.iter().map(|s| (s.t, s.q[k] * deg)), color.stroke_width(2)))?
+                .draw_series(LineSeries::new(
+                    samples.iter().map(|s| (s.t, s.q[k] * deg)),
+                    color.stroke_width(2),
+                ))?
                 .label(name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
         }
         chart
             .configure_series_labels()
@@ -135,20 +180,45 @@ pub fn stick(s: &Sample, m: &BipedModel) -> [(f64, f64); 6] {
     let (x, z, p) = (s.q[0], s.q[1], s.q[2]);
     let trunk = 2.0 * m.trunk_com;
     let head = (x - trunk * p.sin(), z + trunk * p.cos());
-    let knee = |h: f64| (x + m.thigh_length * (p + h).sin(), z - m.thigh_length * (p + h).cos());
-    [head, (x, z), knee(s.q[3]), (s.foot[0], s.foot[1]), knee(s.q[4]), (s.foot[2], s.foot[3])]
+    let knee = |h: f64| {
+        (
+            x + m.thigh_length * (p + h).sin(),
+            z - m.thigh_length * (p + h).cos(),
+        )
+    };
+    [
+        head,
+        (x, z),
+        knee(s.q[3]),
+        (s.foot[0], s.foot[1]),
+        knee(s.q[4]),
+        (s.foot[2], s.foot[3]),
+    ]
 }
 
 struct Frames<'a>(&'a [Sample], &'a [usize], &'a BipedModel, &'a str);
 
 /// Figure 2: stick-figure frames at the chosen sample indices, one panel each, with the
 /// ground line and the feet marked (filled: in contact).
-pub fn stick_frames(stem: &Path, samples: &[Sample], frames: &[usize], m: &BipedModel, title: &str) -> Result<()> {
-    both(stem, (200 * frames.len().max(1) as u32, 420), &Frames(samples, frames, m, title))
+pub fn stick_frames(
+    stem: &Path,
+    samples: &[Sample],
+    frames: &[usize],
+    m: &BipedModel,
+    title: &str,
+) -> Result<()> {
+    both(
+        stem,
+        (200 * frames.len().max(1) as u32, 420),
+        &Frames(samples, frames, m, title),
+    )
 }
 
 impl Figure for Frames<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         let (samples, frames, m, title) = (self.0, self.1, self.2, self.3);
         let root = root.titled(title, (FONT, 18))?;
         let panels = root.split_evenly((1, frames.len().max(1)));
@@ -169,12 +239,27 @@ impl Figure for Frames<'_> {
                 .x_label_formatter(&|v| format!("{v:.1}"))
                 .label_style((FONT, 11))
                 .draw()?;
-            chart.draw_series(LineSeries::new([(x0 - 0.7, 0.0), (x0 + 0.7, 0.0)], BLACK.stroke_width(2)))?;
+            chart.draw_series(LineSeries::new(
+                [(x0 - 0.7, 0.0), (x0 + 0.7, 0.0)],
+                BLACK.stroke_width(2),
+            ))?;
             let p = stick(s, m);
-            let line = |a: (f64, f64), b: (f64, f64), c: RGBColor| PathElement::new(vec![a, b], c.stroke_width(3));
-            chart.draw_series([line(p[0], p[1], BLACK), line(p[1], p[2], RED), line(p[2], p[3], RED), line(p[1], p[4], BLUE), line(p[4], p[5], BLUE)])?;
+            let line = |a: (f64, f64), b: (f64, f64), c: RGBColor| {
+                PathElement::new(vec![a, b], c.stroke_width(3))
+            };
+            chart.draw_series([
+                line(p[0], p[1], BLACK),
+                line(p[1], p[2], RED),
+                line(p[2], p[3], RED),
+                line(p[1], p[4], BLUE),
+                line(p[4], p[5], BLUE),
+            ])?;
             for (foot, at, c) in [(0, p[3], RED), (1, p[5], BLUE)] {
-                let style = if s.contact[foot] > 0.5 { c.filled() } else { c.stroke_width(2) };
+                let style = if s.contact[foot] > 0.5 {
+                    c.filled()
+                } else {
+                    c.stroke_width(2)
+                };
                 chart.draw_series(std::iter::once(Circle::new(at, 5, style)))?;
             }
             chart.draw_series(std::iter::once(Circle::new(p[0], 7, BLACK.filled())))?;
@@ -191,29 +276,62 @@ pub fn animation_svg(samples: &[Sample], m: &BipedModel, every: usize, title: &s
     let duration = samples.last().map_or(1.0, |s| s.t.max(0.1));
     let (w, h, scale) = (800.0, 400.0, 220.0);
     let mut svg = String::new();
-    let _ = write!(svg, r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}"><rect width="100%" height="100%" fill="white"/><text x="10" y="22" font-family="sans-serif" font-size="16">{title}</text>"#);
+    let _ = write!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}"><rect width="100%" height="100%" fill="white"/><text x="10" y="22" font-family="sans-serif" font-size="16">{title}</text>"#
+    );
     let ground = h - 40.0;
-    let _ = write!(svg, r#"<line x1="0" y1="{ground}" x2="{w}" y2="{ground}" stroke="black" stroke-width="2"/>"#);
+    let _ = write!(
+        svg,
+        r#"<line x1="0" y1="{ground}" x2="{w}" y2="{ground}" stroke="black" stroke-width="2"/>"#
+    );
     let n = frames.len();
     for (k, s) in frames.iter().enumerate() {
         let p = stick(s, m);
         let x0 = s.q[0];
         let tx = |pt: (f64, f64)| (w / 2.0 + (pt.0 - x0) * scale, ground - pt.1 * scale);
         let (a, b) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
-        let _ = write!(svg, r#"<g visibility="hidden"><animate attributeName="visibility" values="hidden;visible;hidden" keyTimes="0;{a:.5};{b:.5}" dur="{duration:.2}s" repeatCount="indefinite" calcMode="discrete"/>"#);
+        let _ = write!(
+            svg,
+            r#"<g visibility="hidden"><animate attributeName="visibility" values="hidden;visible;hidden" keyTimes="0;{a:.5};{b:.5}" dur="{duration:.2}s" repeatCount="indefinite" calcMode="discrete"/>"#
+        );
         // ground ticks every 0.5 m, moving with the camera
         let first = ((x0 - 2.0) / 0.5).floor() as i64;
         for t in first..first + 9 {
             let gx = w / 2.0 + (t as f64 * 0.5 - x0) * scale;
-            let _ = write!(svg, r#"<line x1="{gx:.1}" y1="{ground}" x2="{gx:.1}" y2="{:.1}" stroke="gray"/><text x="{gx:.1}" y="{:.1}" font-family="sans-serif" font-size="11" fill="gray">{:.1} m</text>"#, ground + 8.0, ground + 22.0, t as f64 * 0.5);
+            let _ = write!(
+                svg,
+                r#"<line x1="{gx:.1}" y1="{ground}" x2="{gx:.1}" y2="{:.1}" stroke="gray"/><text x="{gx:.1}" y="{:.1}" font-family="sans-serif" font-size="11" fill="gray">{:.1} m</text>"#,
+                ground + 8.0,
+                ground + 22.0,
+                t as f64 * 0.5
+            );
         }
-        for (i, j, c) in [(0, 1, "black"), (1, 2, "red"), (2, 3, "red"), (1, 4, "blue"), (4, 5, "blue")] {
+        for (i, j, c) in [
+            (0, 1, "black"),
+            (1, 2, "red"),
+            (2, 3, "red"),
+            (1, 4, "blue"),
+            (4, 5, "blue"),
+        ] {
             let (u, v) = (tx(p[i]), tx(p[j]));
-            let _ = write!(svg, r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{c}" stroke-width="4" stroke-linecap="round"/>"#, u.0, u.1, v.0, v.1);
+            let _ = write!(
+                svg,
+                r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{c}" stroke-width="4" stroke-linecap="round"/>"#,
+                u.0, u.1, v.0, v.1
+            );
         }
         let hd = tx(p[0]);
-        let _ = write!(svg, r#"<circle cx="{:.1}" cy="{:.1}" r="8" fill="black"/>"#, hd.0, hd.1);
-        let _ = write!(svg, r#"<text x="10" y="44" font-family="sans-serif" font-size="14">t = {:.2} s, x = {:.2} m</text></g>"#, s.t, x0);
+        let _ = write!(
+            svg,
+            r#"<circle cx="{:.1}" cy="{:.1}" r="8" fill="black"/>"#,
+            hd.0, hd.1
+        );
+        let _ = write!(
+            svg,
+            r#"<text x="10" y="44" font-family="sans-serif" font-size="14">t = {:.2} s, x = {:.2} m</text></g>"#,
+            s.t, x0
+        );
     }
     svg.push_str("</svg>\n");
     svg

@@ -56,43 +56,75 @@ pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
     let d = Data { types };
     let mut out = Vec::new();
     let missing = |ids: &[&str]| -> Option<String> {
-        let m: Vec<&str> = ids.iter().copied().filter(|id| d.get(id).is_none()).collect();
+        let m: Vec<&str> = ids
+            .iter()
+            .copied()
+            .filter(|id| d.get(id).is_none())
+            .collect();
         (!m.is_empty()).then(|| format!("no finished runs of {}", m.join(", ")))
     };
-    let mut push = |number, statement, need: &[&str], needs_all: bool, f: &dyn Fn() -> (bool, String)| {
-        let (verdict_, evidence) = if let Some(m) = missing(need) {
-            (Verdict::CannotBeJudged, m)
-        } else if needs_all && !d.all_present() {
-            (Verdict::CannotBeJudged, format!("needs all 14 types; {} have finished runs", d.types.len()))
-        } else {
-            let (ok, e) = f();
-            (verdict(ok), e)
+    let mut push =
+        |number, statement, need: &[&str], needs_all: bool, f: &dyn Fn() -> (bool, String)| {
+            let (verdict_, evidence) = if let Some(m) = missing(need) {
+                (Verdict::CannotBeJudged, m)
+            } else if needs_all && !d.all_present() {
+                (
+                    Verdict::CannotBeJudged,
+                    format!("needs all 14 types; {} have finished runs", d.types.len()),
+                )
+            } else {
+                let (ok, e) = f();
+                (verdict(ok), e)
+            };
+            out.push(Judgement {
+                number,
+                statement,
+                verdict: verdict_,
+                evidence,
+            });
         };
-        out.push(Judgement { number, statement, verdict: verdict_, evidence });
-    };
     let pk = |id: &str| d.get(id).map_or(f64::NAN, |t| t.peak());
     let mn = |id: &str| d.get(id).map_or(f64::NAN, |t| t.mean());
 
-    push(1, "Only conventional GasNets walk cyclically", &["6R", "10I", "11I"], true, &|| {
-        let gas: usize = ["6R", "10I", "11I"].iter().map(|id| d.get(id).map_or(0, |t| t.cyclic_runs())).sum();
-        let others: Vec<String> = d
-            .types
-            .iter()
-            .filter(|t| !["6R", "10I", "11I"].contains(&t.net.id) && t.cyclic_runs() > 0)
-            .map(|t| format!("{} ({} of {})", t.net.id, t.cyclic_runs(), t.runs.len()))
-            .collect();
-        (
+    push(
+        1,
+        "Only conventional GasNets walk cyclically",
+        &["6R", "10I", "11I"],
+        true,
+        &|| {
+            let gas: usize = ["6R", "10I", "11I"]
+                .iter()
+                .map(|id| d.get(id).map_or(0, |t| t.cyclic_runs()))
+                .sum();
+            let others: Vec<String> = d
+                .types
+                .iter()
+                .filter(|t| !["6R", "10I", "11I"].contains(&t.net.id) && t.cyclic_runs() > 0)
+                .map(|t| format!("{} ({} of {})", t.net.id, t.cyclic_runs(), t.runs.len()))
+                .collect();
+            (
             gas > 0 && others.is_empty(),
             format!(
                 "cyclic peak gaits: {gas} run(s) among 6R, 10I, 11I; other types with cyclic runs: {}",
                 if others.is_empty() { "none".to_string() } else { others.join(", ") }
             ),
         )
-    });
-    push(2, "2R has the highest peak after the conventional GasNets", &["2R", "6R", "10I"], true, &|| {
-        let beats: Vec<&str> = d.types.iter().filter(|t| !["2R", "6R", "10I"].contains(&t.net.id) && t.peak() >= pk("2R")).map(|t| t.net.id).collect();
-        let below = pk("2R") < pk("6R").max(pk("10I"));
-        (
+        },
+    );
+    push(
+        2,
+        "2R has the highest peak after the conventional GasNets",
+        &["2R", "6R", "10I"],
+        true,
+        &|| {
+            let beats: Vec<&str> = d
+                .types
+                .iter()
+                .filter(|t| !["2R", "6R", "10I"].contains(&t.net.id) && t.peak() >= pk("2R"))
+                .map(|t| t.net.id)
+                .collect();
+            let below = pk("2R") < pk("6R").max(pk("10I"));
+            (
             beats.is_empty() && below,
             format!(
                 "2R peak {:.2} m; types other than 6R, 10I at or above it: {}; max(6R, 10I) = {:.2} m",
@@ -101,22 +133,50 @@ pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
                 pk("6R").max(pk("10I"))
             ),
         )
-    });
-    push(3, "2R and 1R have the two highest Table 3 means", &["1R", "2R"], true, &|| {
-        let mut order: Vec<(&str, f64)> = d.types.iter().map(|t| (t.net.id, t.mean())).collect();
-        order.sort_by(|a, b| b.1.total_cmp(&a.1));
-        let top: Vec<&str> = order.iter().take(2).map(|x| x.0).collect();
-        (top.contains(&"1R") && top.contains(&"2R"), format!("highest means: {} ({:.2} m), {} ({:.2} m)", order[0].0, order[0].1, order[1].0, order[1].1))
-    });
+        },
+    );
+    push(
+        3,
+        "2R and 1R have the two highest Table 3 means",
+        &["1R", "2R"],
+        true,
+        &|| {
+            let mut order: Vec<(&str, f64)> =
+                d.types.iter().map(|t| (t.net.id, t.mean())).collect();
+            order.sort_by(|a, b| b.1.total_cmp(&a.1));
+            let top: Vec<&str> = order.iter().take(2).map(|x| x.0).collect();
+            (
+                top.contains(&"1R") && top.contains(&"2R"),
+                format!(
+                    "highest means: {} ({:.2} m), {} ({:.2} m)",
+                    order[0].0, order[0].1, order[1].0, order[1].1
+                ),
+            )
+        },
+    );
     push(4, "2R beats 1R marginally", &["1R", "2R"], false, &|| {
         (
             pk("2R") > pk("1R") && mn("2R") > mn("1R"),
-            format!("peak 2R {:.2} vs 1R {:.2} m; mean 2R {:.2} vs 1R {:.2} m", pk("2R"), pk("1R"), mn("2R"), mn("1R")),
+            format!(
+                "peak 2R {:.2} vs 1R {:.2} m; mean 2R {:.2} vs 1R {:.2} m",
+                pk("2R"),
+                pk("1R"),
+                mn("2R"),
+                mn("1R")
+            ),
         )
     });
     push(5, "3R is the worst", &["3R"], true, &|| {
-        let lowest_peak = d.types.iter().min_by(|a, b| a.peak().total_cmp(&b.peak())).unwrap();
-        let lowest_mean = d.types.iter().min_by(|a, b| a.mean().total_cmp(&b.mean())).unwrap();
+        let lowest_peak = d
+            .types
+            .iter()
+            .min_by(|a, b| a.peak().total_cmp(&b.peak()))
+            .unwrap();
+        let lowest_mean = d
+            .types
+            .iter()
+            .min_by(|a, b| a.mean().total_cmp(&b.mean()))
+            .unwrap();
         (
             lowest_peak.net.id == "3R" && lowest_mean.net.id == "3R",
             format!(
@@ -130,17 +190,55 @@ pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
             ),
         )
     });
-    push(6, "5R and 4R both improve on 3R", &["3R", "4R", "5R"], false, &|| {
-        let ok = ["4R", "5R"].iter().all(|id| pk(id) > pk("3R") && mn(id) > mn("3R"));
-        (ok, format!("peak 3R {:.2}, 4R {:.2}, 5R {:.2} m; mean 3R {:.2}, 4R {:.2}, 5R {:.2} m", pk("3R"), pk("4R"), pk("5R"), mn("3R"), mn("4R"), mn("5R")))
-    });
+    push(
+        6,
+        "5R and 4R both improve on 3R",
+        &["3R", "4R", "5R"],
+        false,
+        &|| {
+            let ok = ["4R", "5R"]
+                .iter()
+                .all(|id| pk(id) > pk("3R") && mn(id) > mn("3R"));
+            (
+                ok,
+                format!(
+                    "peak 3R {:.2}, 4R {:.2}, 5R {:.2} m; mean 3R {:.2}, 4R {:.2}, 5R {:.2} m",
+                    pk("3R"),
+                    pk("4R"),
+                    pk("5R"),
+                    mn("3R"),
+                    mn("4R"),
+                    mn("5R")
+                ),
+            )
+        },
+    );
     push(7, "5R is comparable to 1R", &["1R", "5R"], false, &|| {
-        let r = mann_whitney(&d.get("5R").unwrap().finals(), &d.get("1R").unwrap().finals());
-        (r.p >= 0.05, format!("Mann-Whitney U = {:.1}, p = {:.3} (final bests, two-sided)", r.u, r.p))
-    });
-    push(8, "Full connectivity hurts GasNets", &["6R", "7R", "10I", "11I", "12I"], false, &|| {
-        let ok = pk("7R") < pk("6R") && mn("7R") < mn("6R") && pk("12I") < pk("10I") && mn("12I") < mn("10I") && pk("11I") < pk("10I") && pk("11I") < pk("6R");
+        let r = mann_whitney(
+            &d.get("5R").unwrap().finals(),
+            &d.get("1R").unwrap().finals(),
+        );
         (
+            r.p >= 0.05,
+            format!(
+                "Mann-Whitney U = {:.1}, p = {:.3} (final bests, two-sided)",
+                r.u, r.p
+            ),
+        )
+    });
+    push(
+        8,
+        "Full connectivity hurts GasNets",
+        &["6R", "7R", "10I", "11I", "12I"],
+        false,
+        &|| {
+            let ok = pk("7R") < pk("6R")
+                && mn("7R") < mn("6R")
+                && pk("12I") < pk("10I")
+                && mn("12I") < mn("10I")
+                && pk("11I") < pk("10I")
+                && pk("11I") < pk("6R");
+            (
             ok,
             format!(
                 "peak 7R {:.2} vs 6R {:.2}, 12I {:.2} vs 10I {:.2}, 11I {:.2}; mean 7R {:.2} vs 6R {:.2}, 12I {:.2} vs 10I {:.2} m",
@@ -155,34 +253,75 @@ pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
                 mn("10I")
             ),
         )
-    });
-    push(9, "Conventional GasNets vary most", &["6R", "10I", "1R"], true, &|| {
-        let mut order: Vec<(&str, f64)> = d.types.iter().map(|t| (t.net.id, t.sd())).collect();
-        order.sort_by(|a, b| b.1.total_cmp(&a.1));
-        let top: Vec<&str> = order.iter().take(2).map(|x| x.0).collect();
-        let rank_1r = order.iter().position(|x| x.0 == "1R").unwrap() + 1;
-        (
-            top.contains(&"6R") && top.contains(&"10I") && rank_1r > order.len() / 2,
-            format!("largest SDs: {} ({:.2}), {} ({:.2}); 1R's SD ({:.2}) ranks {rank_1r} of {}", order[0].0, order[0].1, order[1].0, order[1].1, d.get("1R").unwrap().sd(), order.len()),
-        )
-    });
+        },
+    );
+    push(
+        9,
+        "Conventional GasNets vary most",
+        &["6R", "10I", "1R"],
+        true,
+        &|| {
+            let mut order: Vec<(&str, f64)> = d.types.iter().map(|t| (t.net.id, t.sd())).collect();
+            order.sort_by(|a, b| b.1.total_cmp(&a.1));
+            let top: Vec<&str> = order.iter().take(2).map(|x| x.0).collect();
+            let rank_1r = order.iter().position(|x| x.0 == "1R").unwrap() + 1;
+            (
+                top.contains(&"6R") && top.contains(&"10I") && rank_1r > order.len() / 2,
+                format!(
+                    "largest SDs: {} ({:.2}), {} ({:.2}); 1R's SD ({:.2}) ranks {rank_1r} of {}",
+                    order[0].0,
+                    order[0].1,
+                    order[1].0,
+                    order[1].1,
+                    d.get("1R").unwrap().sd(),
+                    order.len()
+                ),
+            )
+        },
+    );
     push(10, "Gas helps", &["8R", "9R", "13I", "14I"], false, &|| {
-        let ok = pk("9R") > pk("8R") && mn("9R") > mn("8R") && pk("14I") > pk("13I") && mn("14I") > mn("13I");
+        let ok = pk("9R") > pk("8R")
+            && mn("9R") > mn("8R")
+            && pk("14I") > pk("13I")
+            && mn("14I") > mn("13I");
         (ok, format!("peak 9R {:.2} vs 8R {:.2}, 14I {:.2} vs 13I {:.2}; mean 9R {:.2} vs 8R {:.2}, 14I {:.2} vs 13I {:.2} m", pk("9R"), pk("8R"), pk("14I"), pk("13I"), mn("9R"), mn("8R"), mn("14I"), mn("13I")))
     });
-    push(11, "R vs I barely matters for GasNets", &["6R", "10I"], false, &|| {
-        let r = mann_whitney(&d.get("6R").unwrap().finals(), &d.get("10I").unwrap().finals());
-        let (a, b) = (pk("6R"), pk("10I"));
-        let rel = (a - b).abs() / a.max(b);
-        (r.p >= 0.05 && rel < 0.2, format!("Mann-Whitney p = {:.3}; peaks 6R {a:.2}, 10I {b:.2} m differ by {:.0} %", r.p, 100.0 * rel))
-    });
+    push(
+        11,
+        "R vs I barely matters for GasNets",
+        &["6R", "10I"],
+        false,
+        &|| {
+            let r = mann_whitney(
+                &d.get("6R").unwrap().finals(),
+                &d.get("10I").unwrap().finals(),
+            );
+            let (a, b) = (pk("6R"), pk("10I"));
+            let rel = (a - b).abs() / a.max(b);
+            (
+                r.p >= 0.05 && rel < 0.2,
+                format!(
+                    "Mann-Whitney p = {:.3}; peaks 6R {a:.2}, 10I {b:.2} m differ by {:.0} %",
+                    r.p,
+                    100.0 * rel
+                ),
+            )
+        },
+    );
     out
 }
 
 pub fn markdown(j: &[Judgement]) -> String {
     let mut s = String::from("# The paper's principal results, judged on our data\n\nCriteria: SPEC section 10 (peak = Table 2 peak; mean = Table 3 mean; MWU = two-sided Mann-Whitney U on the runs' final bests, alpha 0.05; cyclic = the detector of docs/model.md on each run's peak genome). \"Holds\" needs every part true.\n\n");
     for r in j {
-        let _ = writeln!(s, "## {}. {}\n\n**{}.** {}\n", r.number, r.statement, r.verdict.text(), r.evidence);
+        let _ = writeln!(
+            s,
+            "## {}. {}\n\n**{}.** {}\n",
+            r.number,
+            r.statement,
+            r.verdict.text(),
+            r.evidence
+        );
     }
     s
 }

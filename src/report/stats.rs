@@ -70,7 +70,11 @@ pub fn mann_whitney(a: &[f64], b: &[f64]) -> MannWhitney {
         let k = u.round() as usize;
         let lower: f64 = dist[..=k].iter().sum::<f64>() / total;
         let upper: f64 = dist[k..].iter().sum::<f64>() / total;
-        return MannWhitney { u, p: (2.0 * lower.min(upper)).min(1.0), exact: true };
+        return MannWhitney {
+            u,
+            p: (2.0 * lower.min(upper)).min(1.0),
+            exact: true,
+        };
     }
     // Normal approximation with tie correction and continuity correction.
     let n = (n1 + n2) as f64;
@@ -90,10 +94,18 @@ pub fn mann_whitney(a: &[f64], b: &[f64]) -> MannWhitney {
     let mean = (n1 * n2) as f64 / 2.0;
     let var = (n1 * n2) as f64 / 12.0 * ((n + 1.0) - tie_term / (n * (n - 1.0)));
     if var <= 0.0 {
-        return MannWhitney { u, p: 1.0, exact: false };
+        return MannWhitney {
+            u,
+            p: 1.0,
+            exact: false,
+        };
     }
     let z = ((u - mean).abs() - 0.5).max(0.0) / var.sqrt();
-    MannWhitney { u, p: (2.0 * (1.0 - normal_cdf(z))).min(1.0), exact: false }
+    MannWhitney {
+        u,
+        p: (2.0 * (1.0 - normal_cdf(z))).min(1.0),
+        exact: false,
+    }
 }
 
 /// Number of arrangements with each U value, for sample sizes n1, n2 (no ties).
@@ -122,7 +134,10 @@ fn u_distribution(n1: usize, n2: usize) -> Vec<f64> {
 pub fn normal_cdf(z: f64) -> f64 {
     let x = z.abs() / std::f64::consts::SQRT_2;
     let t = 1.0 / (1.0 + 0.327_591_1 * x);
-    let poly = t * (0.254_829_592 + t * (-0.284_496_736 + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
+    let poly = t
+        * (0.254_829_592
+            + t * (-0.284_496_736
+                + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
     let erf = 1.0 - poly * (-x * x).exp();
     if z >= 0.0 {
         0.5 * (1.0 + erf)

@@ -35,43 +35,43 @@ pub const EXPLODED: f64 = 2.0;
 /// The model constants splatted into lanes, plus derived quantities; built once per batch.
 #[derive(Clone, Copy, Debug)]
 pub struct Consts<L> {
-    pub m_trunk: L,      // kg
-    pub c_trunk: L,      // m, trunk COM above hip
-    pub i_trunk: L,      // kg m^2
-    pub len_thigh: L,    // m
-    pub m_thigh: L,      // kg
-    pub c_thigh: L,      // m
-    pub i_thigh: L,      // kg m^2
-    pub len_shank: L,    // m
-    pub m_shank: L,      // kg
-    pub c_shank: L,      // m
-    pub i_shank: L,      // kg m^2
-    pub m_total: L,      // kg
-    pub k_hip: L,        // N m/rad
-    pub b_hip: L,        // N m s/rad
-    pub k_knee: L,       // N m/rad
-    pub b_knee: L,       // N m s/rad
-    pub k_stop: L,       // N m/rad
-    pub b_stop: L,       // N m s/rad
-    pub hip_min: L,      // rad
-    pub hip_max: L,      // rad
-    pub knee_min: L,     // rad
-    pub knee_max: L,     // rad
-    pub k_ground: L,     // N/m
-    pub b_ground: L,     // N s/m
-    pub k_fric: L,       // N/m
-    pub b_fric: L,       // N s/m
-    pub inv_k_fric: L,   // m/N
-    pub mu: L,           // 1
-    pub gravity: L,      // m/s^2
-    pub dt: L,           // s
-    pub fall_z: L,       // m, COM height below which the biped has fallen (fall_fraction h0)
-    pub max_speed: L,    // m/s or rad/s
+    pub m_trunk: L,    // kg
+    pub c_trunk: L,    // m, trunk COM above hip
+    pub i_trunk: L,    // kg m^2
+    pub len_thigh: L,  // m
+    pub m_thigh: L,    // kg
+    pub c_thigh: L,    // m
+    pub i_thigh: L,    // kg m^2
+    pub len_shank: L,  // m
+    pub m_shank: L,    // kg
+    pub c_shank: L,    // m
+    pub i_shank: L,    // kg m^2
+    pub m_total: L,    // kg
+    pub k_hip: L,      // N m/rad
+    pub b_hip: L,      // N m s/rad
+    pub k_knee: L,     // N m/rad
+    pub b_knee: L,     // N m s/rad
+    pub k_stop: L,     // N m/rad
+    pub b_stop: L,     // N m s/rad
+    pub hip_min: L,    // rad
+    pub hip_max: L,    // rad
+    pub knee_min: L,   // rad
+    pub knee_max: L,   // rad
+    pub k_ground: L,   // N/m
+    pub b_ground: L,   // N s/m
+    pub k_fric: L,     // N/m
+    pub b_fric: L,     // N s/m
+    pub inv_k_fric: L, // m/N
+    pub mu: L,         // 1
+    pub gravity: L,    // m/s^2
+    pub dt: L,         // s
+    pub fall_z: L,     // m, COM height below which the biped has fallen (fall_fraction h0)
+    pub max_speed: L,  // m/s or rad/s
     /// Constant parts of the leg blocks of M: m1 c1^2 + I1 + I2 + m2 (L1^2 + c2^2), etc.
     pub leg_hh_const: L, // kg m^2
-    pub m2_l1_c2: L,     // kg m^2 (m2 L1 c2)
-    pub leg_kk: L,       // kg m^2 (m2 c2^2 + I2)
-    pub trunk_pp: L,     // kg m^2 (mt ct^2 + It)
+    pub m2_l1_c2: L,   // kg m^2 (m2 L1 c2)
+    pub leg_kk: L,     // kg m^2 (m2 c2^2 + I2)
+    pub trunk_pp: L,   // kg m^2 (mt ct^2 + It)
     /// false: no contact forces at all (flight tests).
     pub ground: bool,
 }
@@ -130,16 +130,16 @@ impl<L: Lane> Consts<L> {
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
 pub struct BipedLanes<L> {
-    pub q: [L; 7],         // [coord]: m (x, z of the hip joint), rad (pitch, hips, knees)
-    pub qd: [L; 7],        // [coord]: m/s, rad/s
-    pub anchor: [L; 2],    // [foot l, r]: m, x of the friction anchor on the ground
-    pub touching: [L; 2],  // [foot l, r]: 1 if in contact at the last substep, else 0
-    pub rest: [L; 4],      // [hip l, hip r, knee l, knee r]: rad, spring rest angles
-    pub origin: [L; 3],    // [hip, foot l, foot r]: m, x at the start of the trial
-    pub status: L,         // RUNNING / FELL / EXPLODED, latched at the first end
-    pub progress: L,       // m, min forward displacement (SPEC 4), frozen once ended
-    pub t_end: L,          // s, trial time of the end (or of the last check while running)
-    pub clock: L,          // s, trial time of this lane (lanes of a chunk may start at different times)
+    pub q: [L; 7],        // [coord]: m (x, z of the hip joint), rad (pitch, hips, knees)
+    pub qd: [L; 7],       // [coord]: m/s, rad/s
+    pub anchor: [L; 2],   // [foot l, r]: m, x of the friction anchor on the ground
+    pub touching: [L; 2], // [foot l, r]: 1 if in contact at the last substep, else 0
+    pub rest: [L; 4],     // [hip l, hip r, knee l, knee r]: rad, spring rest angles
+    pub origin: [L; 3],   // [hip, foot l, foot r]: m, x at the start of the trial
+    pub status: L,        // RUNNING / FELL / EXPLODED, latched at the first end
+    pub progress: L,      // m, min forward displacement (SPEC 4), frozen once ended
+    pub t_end: L,         // s, trial time of the end (or of the last check while running)
+    pub clock: L, // s, trial time of this lane (lanes of a chunk may start at different times)
 }
 
 /// Positions of the points a user or a sensor needs, for one chunk.
@@ -153,7 +153,7 @@ pub struct Kinematics<L> {
 /// Sines and cosines of the five absolute segment angles.
 #[derive(Clone, Copy)]
 struct Trig<L> {
-    trunk: (L, L),    // (sin, cos) of pitch
+    trunk: (L, L), // (sin, cos) of pitch
     thigh: [(L, L); 2],
     shank: [(L, L); 2],
 }
@@ -181,9 +181,14 @@ fn kinematics_from<L: Lane>(c: &Consts<L>, q: &[L; 7], t: &Trig<L>) -> Kinematic
         let (s2, c2) = t.shank[leg];
         foot_x[leg] = x + c.len_thigh * s1 + c.len_shank * s2;
         foot_z[leg] = z - c.len_thigh * c1 - c.len_shank * c2;
-        mz += c.m_thigh * (z - c.c_thigh * c1) + c.m_shank * (z - c.len_thigh * c1 - c.c_shank * c2);
+        mz +=
+            c.m_thigh * (z - c.c_thigh * c1) + c.m_shank * (z - c.len_thigh * c1 - c.c_shank * c2);
     }
-    Kinematics { foot_x, foot_z, com_z: mz / c.m_total }
+    Kinematics {
+        foot_x,
+        foot_z,
+        com_z: mz / c.m_total,
+    }
 }
 
 /// Feet and COM of a chunk (outside the hot loop: sensors, output, checks).
@@ -216,9 +221,17 @@ fn check<L: Lane>(c: &Consts<L>, b: &mut BipedLanes<L>, k: &Kinematics<L>) {
         .min(k.foot_x[1] - b.origin[2])
         .min(b.q[X] - b.origin[0]);
     let running = b.status.lt(L::splat(0.5));
-    b.progress = L::select(running, L::select(exploded, L::zero(), progress), b.progress);
+    b.progress = L::select(
+        running,
+        L::select(exploded, L::zero(), progress),
+        b.progress,
+    );
     b.t_end = L::select(running, b.clock, b.t_end);
-    let new_status = L::select(exploded, L::splat(EXPLODED), L::select(fell, L::splat(FELL), L::zero()));
+    let new_status = L::select(
+        exploded,
+        L::splat(EXPLODED),
+        L::select(fell, L::splat(FELL), L::zero()),
+    );
     b.status = L::select(running, new_status, b.status);
 }
 
@@ -243,7 +256,10 @@ pub fn substep<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>) {
 
     // Trunk: COM at hip - c_t d(p); force = m_t (gravity - centripetal c_t d(p) wp^2).
     let trunk_cen = c.c_trunk * wp * wp;
-    let f_trunk = (c.m_trunk * (-(trunk_cen * sp)), c.m_trunk * (trunk_cen * cp - g));
+    let f_trunk = (
+        c.m_trunk * (-(trunk_cen * sp)),
+        c.m_trunk * (trunk_cen * cp - g),
+    );
     // Jacobian of the trunk COM w.r.t. pitch: -c_t e(p).
     let jp_trunk = (-(c.c_trunk * cp), -(c.c_trunk * sp));
 
@@ -299,9 +315,25 @@ pub fn substep<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>) {
         }
 
         // --- joint torques: torsional springs toward the rest angles, plus stops ---
-        let tau_hip = joint_torque(c, c.k_hip, c.b_hip, b.rest[leg], b.q[hip], b.qd[hip], c.hip_min, c.hip_max);
+        let tau_hip = joint_torque(
+            c,
+            c.k_hip,
+            c.b_hip,
+            b.rest[leg],
+            b.q[hip],
+            b.qd[hip],
+            c.hip_min,
+            c.hip_max,
+        );
         let tau_knee = joint_torque(
-            c, c.k_knee, c.b_knee, b.rest[2 + leg], b.q[knee], b.qd[knee], c.knee_min, c.knee_max,
+            c,
+            c.k_knee,
+            c.b_knee,
+            b.rest[2 + leg],
+            b.q[knee],
+            b.qd[knee],
+            c.knee_min,
+            c.knee_max,
         );
 
         // --- body forces: gravity minus the centripetal (velocity-product) accelerations ---
@@ -318,15 +350,22 @@ pub fn substep<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>) {
 
         // --- Jacobians: d(point)/d(pitch) = d(point)/d(hip); d/d(knee) ---
         let j1 = (c.c_thigh * e1.0, c.c_thigh * e1.1); // thigh COM
-        let u = (c.len_thigh * e1.0 + c.c_shank * e2.0, c.len_thigh * e1.1 + c.c_shank * e2.1); // shank COM
+        let u = (
+            c.len_thigh * e1.0 + c.c_shank * e2.0,
+            c.len_thigh * e1.1 + c.c_shank * e2.1,
+        ); // shank COM
         let w = (c.c_shank * e2.0, c.c_shank * e2.1); // shank COM, knee
-        let uf = (c.len_thigh * e1.0 + c.len_shank * e2.0, c.len_thigh * e1.1 + c.len_shank * e2.1); // foot
+        let uf = (
+            c.len_thigh * e1.0 + c.len_shank * e2.0,
+            c.len_thigh * e1.1 + c.len_shank * e2.1,
+        ); // foot
         let wf = (c.len_shank * e2.0, c.len_shank * e2.1); // foot, knee
 
         // --- generalised forces Q = sum_b J_b^T F_b + joint torques ---
         let leg_base_x = f1.0 + f2.0 + f_fx;
         let leg_base_z = f1.1 + f2.1 + f_fz;
-        let q_leg_p = j1.0 * f1.0 + j1.1 * f1.1 + u.0 * f2.0 + u.1 * f2.1 + uf.0 * f_fx + uf.1 * f_fz;
+        let q_leg_p =
+            j1.0 * f1.0 + j1.1 * f1.1 + u.0 * f2.0 + u.1 * f2.1 + uf.0 * f_fx + uf.1 * f_fz;
         let q_h = q_leg_p + tau_hip; // hip torque is internal to pitch (acts on trunk and thigh)
         let q_k = w.0 * f2.0 + w.1 * f2.1 + wf.0 * f_fx + wf.1 * f_fz + tau_knee;
         q_x += leg_base_x;
@@ -426,7 +465,11 @@ impl<L: Lane> BipedLanes<L> {
         let z = L::zero();
         let mut q = [z; 7];
         q[Z] = L::splat(m.standing_hip_height());
-        let ground_contact = if m.static_compression() > 0.0 { L::one() } else { z };
+        let ground_contact = if m.static_compression() > 0.0 {
+            L::one()
+        } else {
+            z
+        };
         BipedLanes {
             q,
             qd: [z; 7],
@@ -496,7 +539,8 @@ pub fn energy<L: SinCos>(c: &Consts<L>, b: &BipedLanes<L>) -> (L, L) {
         ke += half * (c.m_thigh * (v1x * v1x + v1z * v1z) + c.i_thigh * w1 * w1);
         ke += half * (c.m_shank * (v2x * v2x + v2z * v2z) + c.i_shank * w2 * w2);
         pe += c.gravity
-            * (c.m_thigh * (b.q[Z] - c.c_thigh * c1) + c.m_shank * (b.q[Z] - c.len_thigh * c1 - c.c_shank * c2));
+            * (c.m_thigh * (b.q[Z] - c.c_thigh * c1)
+                + c.m_shank * (b.q[Z] - c.len_thigh * c1 - c.c_shank * c2));
     }
     (ke, pe)
 }

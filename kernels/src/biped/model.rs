@@ -5,41 +5,41 @@
 /// say `_deg` and are given in degrees.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BipedModel {
-    pub trunk_mass: f64,          // kg
-    pub trunk_com: f64,           // m above the hip joint
-    pub trunk_inertia: f64,       // kg m^2 about its centre of mass
-    pub thigh_length: f64,        // m
-    pub thigh_mass: f64,          // kg
-    pub thigh_com: f64,           // m below the hip
-    pub thigh_inertia: f64,       // kg m^2
-    pub shank_length: f64,        // m, hip... knee to point foot
-    pub shank_mass: f64,          // kg (foot included)
-    pub shank_com: f64,           // m below the knee
-    pub shank_inertia: f64,       // kg m^2
-    pub hip_stiffness: f64,       // N m / rad
-    pub hip_damping: f64,         // N m s / rad
-    pub knee_stiffness: f64,      // N m / rad
-    pub knee_damping: f64,        // N m s / rad
-    pub stop_stiffness: f64,      // N m / rad
-    pub stop_damping: f64,        // N m s / rad
-    pub hip_min: f64,             // rad
-    pub hip_max: f64,             // rad
-    pub knee_min: f64,            // rad (full flexion)
-    pub knee_max: f64,            // rad (no hyperextension)
-    pub ground_stiffness: f64,    // N / m
-    pub ground_damping: f64,      // N s / m
-    pub friction_stiffness: f64,  // N / m
-    pub friction_damping: f64,    // N s / m
-    pub friction_mu: f64,         // 1
-    pub gravity: f64,             // m / s^2, along -z
-    pub dt: f64,                  // s, physics substep
-    pub network_dt: f64,          // s, one network update
-    pub fall_fraction: f64,       // 1, trial ends when COM z < fall_fraction * h0
-    pub max_speed: f64,           // m/s or rad/s, any velocity above it = exploded
-    pub hip_motor_min: f64,       // rad, rest angle at the bottom of the motor output range
-    pub hip_motor_max: f64,       // rad, at the top
-    pub knee_motor_min: f64,      // rad
-    pub knee_motor_max: f64,      // rad
+    pub trunk_mass: f64,         // kg
+    pub trunk_com: f64,          // m above the hip joint
+    pub trunk_inertia: f64,      // kg m^2 about its centre of mass
+    pub thigh_length: f64,       // m
+    pub thigh_mass: f64,         // kg
+    pub thigh_com: f64,          // m below the hip
+    pub thigh_inertia: f64,      // kg m^2
+    pub shank_length: f64,       // m, hip... knee to point foot
+    pub shank_mass: f64,         // kg (foot included)
+    pub shank_com: f64,          // m below the knee
+    pub shank_inertia: f64,      // kg m^2
+    pub hip_stiffness: f64,      // N m / rad
+    pub hip_damping: f64,        // N m s / rad
+    pub knee_stiffness: f64,     // N m / rad
+    pub knee_damping: f64,       // N m s / rad
+    pub stop_stiffness: f64,     // N m / rad
+    pub stop_damping: f64,       // N m s / rad
+    pub hip_min: f64,            // rad
+    pub hip_max: f64,            // rad
+    pub knee_min: f64,           // rad (full flexion)
+    pub knee_max: f64,           // rad (no hyperextension)
+    pub ground_stiffness: f64,   // N / m
+    pub ground_damping: f64,     // N s / m
+    pub friction_stiffness: f64, // N / m
+    pub friction_damping: f64,   // N s / m
+    pub friction_mu: f64,        // 1
+    pub gravity: f64,            // m / s^2, along -z
+    pub dt: f64,                 // s, physics substep
+    pub network_dt: f64,         // s, one network update
+    pub fall_fraction: f64,      // 1, trial ends when COM z < fall_fraction * h0
+    pub max_speed: f64,          // m/s or rad/s, any velocity above it = exploded
+    pub hip_motor_min: f64,      // rad, rest angle at the bottom of the motor output range
+    pub hip_motor_max: f64,      // rad, at the top
+    pub knee_motor_min: f64,     // rad
+    pub knee_motor_max: f64,     // rad
 }
 
 impl Default for BipedModel {
@@ -154,12 +154,13 @@ params! {
 impl BipedModel {
     /// Override one constant by its documented name. The value is in the unit of the table.
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), String> {
-        let p = PARAMS
-            .iter()
-            .find(|p| p.name == name)
-            .ok_or_else(|| format!("unknown model constant `{name}` (see docs/model.md for the list)"))?;
+        let p = PARAMS.iter().find(|p| p.name == name).ok_or_else(|| {
+            format!("unknown model constant `{name}` (see docs/model.md for the list)")
+        })?;
         if !value.is_finite() {
-            return Err(format!("model constant `{name}` must be finite, got {value}"));
+            return Err(format!(
+                "model constant `{name}` must be finite, got {value}"
+            ));
         }
         let stored = match p.kind {
             Positive if value <= 0.0 => {

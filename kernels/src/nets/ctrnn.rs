@@ -26,5 +26,6 @@ pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES]) -> [L;
         blk[lay.y + i] = y + blk[lay.inv_tau + i] * (acc[i] - y + input[i]); // eq. 2
     }
     // motor output sigma(y_i + theta_i) in [0, 1]
-    lay.motor_nodes.map(|i| logistic(blk[lay.y + i] + blk[lay.theta + i]))
+    lay.motor_nodes
+        .map(|i| logistic(blk[lay.y + i] + blk[lay.theta + i]))
 }

@@ -30,7 +30,11 @@ pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES]) -> [L;
         let y_new = y + blk[lay.inv_tau + i] * (acc[i] - y + input[i]); // eq. 14
         blk[lay.y + i] = y_new;
         post[i] = logistic(y_new + blk[lay.theta + i]);
-        rules[i] = Rule::load(blk[lay.rule_post + i], blk[lay.rule_pre + i], blk[lay.rule_cov + i]);
+        rules[i] = Rule::load(
+            blk[lay.rule_post + i],
+            blk[lay.rule_pre + i],
+            blk[lay.rule_cov + i],
+        );
     }
     for j in 0..n {
         for i in 0..n {

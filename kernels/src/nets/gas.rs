@@ -50,8 +50,14 @@ pub fn update_emission<L: Lane>(lay: &Layout, blk: &mut [L], output: &[L]) {
     let threshold = L::splat(0.1);
     for j in 0..lay.n {
         let elec = L::and(blk[lay.trig_elec + j].gt(half), output[j].gt(half));
-        let g1 = L::and(blk[lay.trig_gas1 + j].gt(half), blk[lay.c1 + j].gt(threshold));
-        let g2 = L::and(blk[lay.trig_gas2 + j].gt(half), blk[lay.c2 + j].gt(threshold));
+        let g1 = L::and(
+            blk[lay.trig_gas1 + j].gt(half),
+            blk[lay.c1 + j].gt(threshold),
+        );
+        let g2 = L::and(
+            blk[lay.trig_gas2 + j].gt(half),
+            blk[lay.c2 + j].gt(threshold),
+        );
         let on = L::or(elec, L::or(g1, g2));
         let was = blk[lay.emitting + j].gt(half);
         blk[lay.t_on + j] = L::select(L::and(on, L::not(was)), t, blk[lay.t_on + j]);

@@ -15,7 +15,11 @@ use crate::math::{floor, logistic, tanh};
 pub fn gain_from_index<L: Lane>(p: L) -> L {
     let m = p - L::splat(6.0);
     let magnitude = L::pow2i(m.abs() - L::splat(4.0));
-    L::select(m.gt(L::splat(0.5)), magnitude, L::select(m.lt(L::splat(-0.5)), -magnitude, L::zero()))
+    L::select(
+        m.gt(L::splat(0.5)),
+        magnitude,
+        L::select(m.lt(L::splat(-0.5)), -magnitude, L::zero()),
+    )
 }
 
 /// p = floor(p0 + c1 (12 - p0) - c2 p0), clamped to 0..=12: full gas 1 drives k to 4,
@@ -26,7 +30,13 @@ pub fn modulated_index<L: Lane>(p0: L, c1: L, c2: L) -> L {
 }
 
 #[inline(always)]
-pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES], leaky: bool, gas_on: bool) -> [L; 4] {
+pub fn step<L: Lane>(
+    lay: &Layout,
+    blk: &mut [L],
+    input: &[L; MAX_NODES],
+    leaky: bool,
+    gas_on: bool,
+) -> [L; 4] {
     let n = lay.n;
     if gas_on {
         gas::concentrations(lay, blk);
@@ -34,7 +44,11 @@ pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES], leaky:
     let mut gain = [L::zero(); MAX_NODES];
     for i in 0..n {
         let p0 = blk[lay.gain0 + i];
-        let p = if gas_on { modulated_index(p0, blk[lay.c1 + i], blk[lay.c2 + i]) } else { p0 };
+        let p = if gas_on {
+            modulated_index(p0, blk[lay.c1 + i], blk[lay.c2 + i])
+        } else {
+            p0
+        };
         gain[i] = gain_from_index(p);
     }
     let mut acc = [L::zero(); MAX_NODES];

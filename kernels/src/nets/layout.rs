@@ -25,13 +25,19 @@ pub enum Family {
 
 impl Family {
     pub fn has_gas(self) -> bool {
-        matches!(self, Family::Pnn { gas: true } | Family::GasNet { gas: true, .. })
+        matches!(
+            self,
+            Family::Pnn { gas: true } | Family::GasNet { gas: true, .. }
+        )
     }
     pub fn is_plastic(self) -> bool {
         matches!(self, Family::Pnn { .. } | Family::CtrnnPnn)
     }
     pub fn has_tau(self) -> bool {
-        matches!(self, Family::Ctrnn | Family::CtrnnPnn | Family::GasNet { leaky: true, .. })
+        matches!(
+            self,
+            Family::Ctrnn | Family::CtrnnPnn | Family::GasNet { leaky: true, .. }
+        )
     }
 }
 
@@ -60,21 +66,21 @@ pub struct Layout {
     pub sensor: [Sensor; MAX_NODES], // per node
     pub motor_nodes: [usize; 4],     // 0-based: left hip, right hip, left knee, right knee
     // --- parameters (per genome, fixed during a trial) ---
-    pub w: usize,        // [N*N] at j*N+i: weight j -> i (CTRNN weight; GasNet connection 0/+-1; 5R sign(w0)*4)
-    pub theta: usize,    // [N] CTRNN bias theta_i, GasNet bias b_i
-    pub inv_tau: usize,  // [N] 1/tau_i, 1/steps
-    pub sign: usize,     // [N] PNN sign s_j of node j's outgoing synapses (+-1)
+    pub w: usize, // [N*N] at j*N+i: weight j -> i (CTRNN weight; GasNet connection 0/+-1; 5R sign(w0)*4)
+    pub theta: usize, // [N] CTRNN bias theta_i, GasNet bias b_i
+    pub inv_tau: usize, // [N] 1/tau_i, 1/steps
+    pub sign: usize, // [N] PNN sign s_j of node j's outgoing synapses (+-1)
     pub rule_post: usize, // [N] 1 if node i's incoming synapses use the postsynaptic rule
     pub rule_pre: usize, // [N] 1 for the presynaptic rule
     pub rule_cov: usize, // [N] 1 for the covariance rule (all three 0: plain Hebb)
-    pub eta: usize,      // [N] learning rate of node i's incoming synapses
-    pub gain0: usize,    // [N] GasNet gain index p0_i (0..12, as a float)
-    pub falloff: usize,  // [N*N] at j*N+i: e^(-2 d_ji / r_j) if d_ji < r_j and j != i, else 0
-    pub gas1: usize,     // [N] 1 if node j emits gas 1, 0 if gas 2
+    pub eta: usize, // [N] learning rate of node i's incoming synapses
+    pub gain0: usize, // [N] GasNet gain index p0_i (0..12, as a float)
+    pub falloff: usize, // [N*N] at j*N+i: e^(-2 d_ji / r_j) if d_ji < r_j and j != i, else 0
+    pub gas1: usize, // [N] 1 if node j emits gas 1, 0 if gas 2
     pub trig_elec: usize, // [N] 1 if node j emits while its output > 0.5
     pub trig_gas1: usize, // [N] 1 if node j emits while gas 1 at j > 0.1
     pub trig_gas2: usize, // [N] 1 if node j emits while gas 2 at j > 0.1
-    pub inv_s: usize,    // [N] 1/s_j, 1/steps (build-up and decay rate)
+    pub inv_s: usize, // [N] 1/s_j, 1/steps (build-up and decay rate)
     pub plastic0: usize, // [N*N] initial plastic weights (3R/4R: w_ji; 5R: m_ji)
     // --- state (cleared at the start of every trial) ---
     pub state_start: usize,
@@ -90,8 +96,16 @@ pub struct Layout {
 }
 
 impl Layout {
-    pub fn new(family: Family, n: usize, sensor: [Sensor; MAX_NODES], gasnet_input: GasNetInput) -> Layout {
-        assert!(n >= 13 && n <= MAX_NODES, "networks need 13..=32 nodes (motor node 13)");
+    pub fn new(
+        family: Family,
+        n: usize,
+        sensor: [Sensor; MAX_NODES],
+        gasnet_input: GasNetInput,
+    ) -> Layout {
+        assert!(
+            n >= 13 && n <= MAX_NODES,
+            "networks need 13..=32 nodes (motor node 13)"
+        );
         let mut next = 0usize;
         let mut take = |present: bool, len: usize| {
             if present {

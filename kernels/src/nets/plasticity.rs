@@ -19,7 +19,12 @@ impl<L: Lane> Rule<L> {
     pub fn load(post: L, pre: L, cov: L) -> Self {
         let half = L::splat(0.5);
         let cov = cov.gt(half);
-        Rule { post: post.gt(half), pre: pre.gt(half), cov, any_cov: L::any(cov) }
+        Rule {
+            post: post.gt(half),
+            pre: pre.gt(half),
+            cov,
+            any_cov: L::any(cov),
+        }
     }
 }
 

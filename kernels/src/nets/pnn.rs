@@ -19,7 +19,11 @@ pub fn gas_factor<L: Lane>(rule: &Rule<L>, c1: L, c2: L) -> L {
     let has_gas = total.gt(L::zero());
     let plain = L::not(L::or(rule.post, L::or(rule.pre, rule.cov)));
     let ratio = L::select(rule.post, c2 / total, c1 / total);
-    L::select(L::or(plain, rule.post), L::select(has_gas, ratio, L::zero()), L::one())
+    L::select(
+        L::or(plain, rule.post),
+        L::select(has_gas, ratio, L::zero()),
+        L::one(),
+    )
 }
 
 #[inline(always)]
@@ -50,9 +54,17 @@ pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES], gas_on
     for i in 0..n {
         y_new[i] = logistic(acc[i]) + input[i]; // eq. 11
         post[i] = y_new[i].min(one);
-        rules[i] = Rule::load(blk[lay.rule_post + i], blk[lay.rule_pre + i], blk[lay.rule_cov + i]);
+        rules[i] = Rule::load(
+            blk[lay.rule_post + i],
+            blk[lay.rule_pre + i],
+            blk[lay.rule_cov + i],
+        );
         let eta = blk[lay.eta + i];
-        rate[i] = if gas_on { eta * gas_factor(&rules[i], blk[lay.c1 + i], blk[lay.c2 + i]) } else { eta };
+        rate[i] = if gas_on {
+            eta * gas_factor(&rules[i], blk[lay.c1 + i], blk[lay.c2 + i])
+        } else {
+            eta
+        };
     }
     for j in 0..n {
         let row = &mut blk[lay.plastic + j * n..lay.plastic + (j + 1) * n];
