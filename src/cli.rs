@@ -212,17 +212,7 @@ pub fn print_types() -> String {
         "type", "name", "layout", "cells", "genes/node", "paper genes", "note"
     );
     for t in types::all() {
-        let ours: usize = t
-            .genes
-            .iter()
-            .map(|g| {
-                if matches!(g.kind, crate::genome::Kind::Weights { .. }) {
-                    t.cells
-                } else {
-                    1
-                }
-            })
-            .sum();
+        let ours = t.genes_per_node();
         s.push_str(&format!(
             "{:<5} {:<30} {:<6} {:>5} {:>10} {:>12}  {}\n",
             t.id,

@@ -81,123 +81,70 @@ pub trait Lane:
     }
 }
 
-impl Lane for f32 {
-    const WIDTH: usize = 1;
-    type Mask = bool;
-    #[inline(always)]
-    fn splat(v: f64) -> Self {
-        v as f32
-    }
-    fn extract(self, _i: usize) -> f64 {
-        self as f64
-    }
-    fn replace(self, _i: usize, v: f64) -> Self {
-        v as f32
-    }
-    #[inline(always)]
-    fn lt(self, o: Self) -> bool {
-        self < o
-    }
-    #[inline(always)]
-    fn gt(self, o: Self) -> bool {
-        self > o
-    }
-    #[inline(always)]
-    fn and(a: bool, b: bool) -> bool {
-        a & b
-    }
-    #[inline(always)]
-    fn or(a: bool, b: bool) -> bool {
-        a | b
-    }
-    #[inline(always)]
-    fn not(a: bool) -> bool {
-        !a
-    }
-    #[inline(always)]
-    fn any(a: bool) -> bool {
-        a
-    }
-    #[inline(always)]
-    fn select(m: bool, a: Self, b: Self) -> Self {
-        if m {
-            a
-        } else {
-            b
+macro_rules! impl_scalar {
+    ($t:ty, $bits:ty, $bias:expr, $shift:expr) => {
+        impl Lane for $t {
+            const WIDTH: usize = 1;
+            type Mask = bool;
+            #[inline(always)]
+            fn splat(v: f64) -> Self {
+                v as $t
+            }
+            fn extract(self, _i: usize) -> f64 {
+                self as f64
+            }
+            fn replace(self, _i: usize, v: f64) -> Self {
+                v as $t
+            }
+            #[inline(always)]
+            fn lt(self, o: Self) -> bool {
+                self < o
+            }
+            #[inline(always)]
+            fn gt(self, o: Self) -> bool {
+                self > o
+            }
+            #[inline(always)]
+            fn and(a: bool, b: bool) -> bool {
+                a & b
+            }
+            #[inline(always)]
+            fn or(a: bool, b: bool) -> bool {
+                a | b
+            }
+            #[inline(always)]
+            fn not(a: bool) -> bool {
+                !a
+            }
+            #[inline(always)]
+            fn any(a: bool) -> bool {
+                a
+            }
+            #[inline(always)]
+            fn select(m: bool, a: Self, b: Self) -> Self {
+                if m {
+                    a
+                } else {
+                    b
+                }
+            }
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                <$t>::sqrt(self)
+            }
+            #[inline(always)]
+            fn pow2i(k: Self) -> Self {
+                <$t>::from_bits(((k as i64 + $bias) as $bits) << $shift)
+            }
+            #[inline(always)]
+            fn is_finite(self) -> bool {
+                <$t>::is_finite(self)
+            }
         }
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        f32::sqrt(self)
-    }
-    #[inline(always)]
-    fn pow2i(k: Self) -> Self {
-        f32::from_bits(((k as i32 + 127) as u32) << 23)
-    }
-    #[inline(always)]
-    fn is_finite(self) -> bool {
-        f32::is_finite(self)
-    }
+    };
 }
-
-impl Lane for f64 {
-    const WIDTH: usize = 1;
-    type Mask = bool;
-    #[inline(always)]
-    fn splat(v: f64) -> Self {
-        v
-    }
-    fn extract(self, _i: usize) -> f64 {
-        self
-    }
-    fn replace(self, _i: usize, v: f64) -> Self {
-        v
-    }
-    #[inline(always)]
-    fn lt(self, o: Self) -> bool {
-        self < o
-    }
-    #[inline(always)]
-    fn gt(self, o: Self) -> bool {
-        self > o
-    }
-    #[inline(always)]
-    fn and(a: bool, b: bool) -> bool {
-        a & b
-    }
-    #[inline(always)]
-    fn or(a: bool, b: bool) -> bool {
-        a | b
-    }
-    #[inline(always)]
-    fn not(a: bool) -> bool {
-        !a
-    }
-    #[inline(always)]
-    fn any(a: bool) -> bool {
-        a
-    }
-    #[inline(always)]
-    fn select(m: bool, a: Self, b: Self) -> Self {
-        if m {
-            a
-        } else {
-            b
-        }
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        f64::sqrt(self)
-    }
-    #[inline(always)]
-    fn pow2i(k: Self) -> Self {
-        f64::from_bits(((k as i64 + 1023) as u64) << 52)
-    }
-    #[inline(always)]
-    fn is_finite(self) -> bool {
-        f64::is_finite(self)
-    }
-}
+impl_scalar!(f32, u32, 127, 23);
+impl_scalar!(f64, u64, 1023, 52);
 
 macro_rules! impl_wide {
     ($t:ty, $n:expr, $i:ty) => {

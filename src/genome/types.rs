@@ -55,6 +55,19 @@ impl NetType {
     pub fn gene_index(&self, name: &str) -> Option<usize> {
         self.genes.iter().position(|g| g.name == name)
     }
+    /// Genes per node as Table 1 counts them: a weight vector counts one gene per weight.
+    pub fn genes_per_node(&self) -> usize {
+        self.genes
+            .iter()
+            .map(|g| {
+                if matches!(g.kind, Kind::Weights { .. }) {
+                    self.cells
+                } else {
+                    1
+                }
+            })
+            .sum()
+    }
     /// Nodes mutated per mutation event: round(0.2 N) (SPEC 5).
     pub fn mutated_nodes(&self) -> usize {
         (0.2 * self.cells as f64).round() as usize

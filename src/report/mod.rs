@@ -289,17 +289,7 @@ pub fn write_report(results_dir: &Path, out: &Path, figures: bool) -> Result<Pat
     );
     let _ = writeln!(md, "## Table 1: network types\n\n| type | name | layout | cells | genes/node (ours) | genes/node (paper) | note |\n|---|---|---|---|---|---|---|");
     for net in types::all() {
-        let ours: usize = net
-            .genes
-            .iter()
-            .map(|g| {
-                if matches!(g.kind, crate::genome::Kind::Weights { .. }) {
-                    net.cells
-                } else {
-                    1
-                }
-            })
-            .sum();
+        let ours = net.genes_per_node();
         let _ = writeln!(
             md,
             "| {} | {} | {:?} | {} | {} | {} | {} |",
@@ -321,80 +311,26 @@ pub fn write_report(results_dir: &Path, out: &Path, figures: bool) -> Result<Pat
     let p = |t: &TypeResult| paper.get(t.net.id).cloned().unwrap_or_default();
     let paper_peaks: Vec<f64> = types_res.iter().map(|t| p(t).peak).collect();
     let paper_means: Vec<f64> = types_res.iter().map(|t| p(t).mean).collect();
-    let (rp, rpp) = (rank_desc(&peaks), rank_desc(&paper_peaks));
-    let (rm, rmp) = (rank_desc(&means), rank_desc(&paper_means));
-    let mut order: Vec<usize> = (0..types_res.len()).collect();
-    order.sort_by(|&a, &b| peaks[b].total_cmp(&peaks[a]));
-    let _ = writeln!(md, "\n## Table 2: peak fitness (m) and SD of the runs' peak individuals\n\nOurs sorted by peak; rank 1 = highest.\n\n| type | name | runs | peak | rank | paper peak | paper rank | SD | paper SD |\n|---|---|---|---|---|---|---|---|---|");
-    let mut t2 =
-        String::from("type,name,runs,peak_m,rank,paper_peak_m,paper_rank,sd_m,paper_sd_m\n");
-    for &k in &order {
-        let t = &types_res[k];
-        let pr = p(t);
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            t.net.id,
-            t.net.name,
-            t.runs.len(),
-            f2(peaks[k]),
-            rp[k],
-            f2(pr.peak),
-            rpp[k],
-            f2(sds[k]),
-            f2(pr.sd)
-        );
-        let _ = writeln!(
-            t2,
-            "{},{},{},{},{},{},{},{},{}",
-            t.net.id,
-            t.net.name,
-            t.runs.len(),
-            peaks[k],
-            rp[k],
-            pr.peak,
-            rpp[k],
-            sds[k],
-            pr.sd
-        );
-    }
-    write_atomic(&out.join("table2.csv"), t2.as_bytes())?;
-    order.sort_by(|&a, &b| means[b].total_cmp(&means[a]));
-    let _ = writeln!(md, "\n## Table 3: mean and median over runs of the final best (m)\n\nOurs sorted by mean; rank 1 = highest.\n\n| type | name | runs | mean | rank | paper mean | paper rank | median | paper median |\n|---|---|---|---|---|---|---|---|---|");
-    let mut t3 = String::from(
-        "type,name,runs,mean_m,rank,paper_mean_m,paper_rank,median_m,paper_median_m\n",
-    );
-    for &k in &order {
-        let t = &types_res[k];
-        let pr = p(t);
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            t.net.id,
-            t.net.name,
-            t.runs.len(),
-            f2(means[k]),
-            rm[k],
-            f2(pr.mean),
-            rmp[k],
-            f2(medians[k]),
-            f2(pr.median)
-        );
-        let _ = writeln!(
-            t3,
-            "{},{},{},{},{},{},{},{},{}",
-            t.net.id,
-            t.net.name,
-            t.runs.len(),
-            means[k],
-            rm[k],
-            pr.mean,
-            rmp[k],
-            medians[k],
-            pr.median
-        );
-    }
-    write_atomic(&out.join("table3.csv"), t3.as_bytes())?;
+    let paper_sds: Vec<f64> = types_res.iter().map(|t| p(t).sd).collect();
+    let paper_medians: Vec<f64> = types_res.iter().map(|t| p(t).median).collect();
+    ranked_table(
+        &mut md,
+        &out.join("table2.csv"),
+        "Table 2: peak fitness (m) and SD of the runs' peak individuals",
+        ["peak", "SD"],
+        &types_res,
+        [&peaks, &sds],
+        [&paper_peaks, &paper_sds],
+    )?;
+    ranked_table(
+        &mut md,
+        &out.join("table3.csv"),
+        "Table 3: mean and median over runs of the final best (m)",
+        ["mean", "median"],
+        &types_res,
+        [&means, &medians],
+        [&paper_means, &paper_medians],
+    )?;
     let rho_peak = stats::spearman(&peaks, &paper_peaks);
     let rho_mean = stats::spearman(&means, &paper_means);
     let _ = writeln!(
@@ -522,6 +458,50 @@ pub fn write_report(results_dir: &Path, out: &Path, figures: bool) -> Result<Pat
     let path = out.join("report.md");
     write_atomic(&path, md.as_bytes())?;
     Ok(path)
+}
+
+/// A table of two columns per type, ours beside the paper's, sorted by our first column
+/// (rank 1 = highest), as Markdown into `md` and as CSV into `path`.
+fn ranked_table(
+    md: &mut String,
+    path: &Path,
+    heading: &str,
+    cols: [&str; 2],
+    types_res: &[TypeResult],
+    ours: [&[f64]; 2],
+    paper: [&[f64]; 2],
+) -> Result<()> {
+    let (rank, paper_rank) = (rank_desc(ours[0]), rank_desc(paper[0]));
+    let mut order: Vec<usize> = (0..types_res.len()).collect();
+    order.sort_by(|&a, &b| ours[0][b].total_cmp(&ours[0][a]));
+    let [c0, c1] = cols;
+    let _ = writeln!(
+        md,
+        "\n## {heading}\n\nOurs sorted by {c0}; rank 1 = highest.\n\n| type | name | runs | {c0} | rank | paper {c0} | paper rank | {c1} | paper {c1} |\n|---|---|---|---|---|---|---|---|---|"
+    );
+    let mut csv =
+        format!("type,name,runs,{c0}_m,rank,paper_{c0}_m,paper_rank,{c1}_m,paper_{c1}_m\n")
+            .to_lowercase();
+    for &k in &order {
+        let t = &types_res[k];
+        let (id, name, runs) = (t.net.id, t.net.name, t.runs.len());
+        let _ = writeln!(
+            md,
+            "| {id} | {name} | {runs} | {} | {} | {} | {} | {} | {} |",
+            f2(ours[0][k]),
+            rank[k],
+            f2(paper[0][k]),
+            paper_rank[k],
+            f2(ours[1][k]),
+            f2(paper[1][k])
+        );
+        let _ = writeln!(
+            csv,
+            "{id},{name},{runs},{},{},{},{},{},{}",
+            ours[0][k], rank[k], paper[0][k], paper_rank[k], ours[1][k], paper[1][k]
+        );
+    }
+    write_atomic(path, csv.as_bytes())
 }
 
 /// Mean, min and max over runs of the best-so-far, per generation.
