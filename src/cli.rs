@@ -83,6 +83,9 @@ enum Command {
         /// Tables and statistics only, no figures.
         #[arg(long)]
         no_figures: bool,
+        /// Another results folder (e.g. a `--batching generation` study) to compare with.
+        #[arg(long)]
+        compare: Option<PathBuf>,
     },
     /// Re-simulate a genome: trajectory CSV, Figure 1, Figure 2 and an animated SVG.
     Replay {
@@ -96,6 +99,9 @@ enum Command {
         /// Settings file; default: the run.json beside the genome, else the defaults.
         #[arg(long)]
         config: Option<PathBuf>,
+        /// Times (s) of the Figure 2 frames, e.g. 0.5,1,1.5 (default: 8 frames over the first 4 s).
+        #[arg(long, value_delimiter = ',')]
+        frames: Option<Vec<f64>>,
     },
     /// The whole study then the report, into results/ (the main job).
     Reproduce {
@@ -232,6 +238,7 @@ fn replay_command(
     seconds: Option<f64>,
     out: Option<PathBuf>,
     config: Option<PathBuf>,
+    frame_times: Option<Vec<f64>>,
 ) -> Result<()> {
     let g = read_genome_file(genome)?;
     let beside = genome
@@ -287,7 +294,24 @@ fn replay_command(
         &format!("Joint angles, {title}"),
     )?;
     let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
-    let frames = crate::report::frame_indices(end + 1, 8);
+    let frames = match frame_times {
+        Some(times) => {
+            let last = (rep.samples.len() - 1) as f64 * eval.model.network_dt;
+            if let Some(t) = times.iter().find(|t| !(**t >= 0.0 && **t <= last)) {
+                return Err(Error::Input(format!(
+                    "--frames: time {t} s is outside the replay (0 to {last} s)"
+                )));
+            }
+            if times.is_empty() || times.len() > 24 {
+                return Err(Error::Input("--frames: give 1 to 24 times".into()));
+            }
+            times
+                .iter()
+                .map(|t| (t / eval.model.network_dt).round() as usize)
+                .collect()
+        }
+        None => crate::report::frame_indices(end + 1, 8),
+    };
     plots::stick_frames(
         &out.join("figure2_stick_frames"),
         &rep.samples,
@@ -390,9 +414,11 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             results,
             out,
             no_figures,
+            compare,
         } => {
             let out = out.unwrap_or_else(|| results.join("report"));
-            let path = crate::report::write_report(&results, &out, !no_figures)?;
+            let path =
+                crate::report::write_report(&results, &out, !no_figures, compare.as_deref())?;
             eprintln!("report written to {}", path.display());
             Ok(())
         }
@@ -401,14 +427,15 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             seconds,
             out,
             config,
-        } => replay_command(&genome, seconds, out, config),
+            frames,
+        } => replay_command(&genome, seconds, out, config, frames),
         Command::Reproduce { grid, common, out } => {
             let s = common.settings()?;
             let plans = study_plans(&grid.types, &grid.seeds, grid.shard.as_deref(), &s, &out)?;
             eprintln!("gaswalk reproduce: {} runs into {} (finished runs are kept; interrupted ones resume)", plans.len(), out.display());
             let summary = study::run_all(&plans, common.force, Verbosity::Summary)?;
             eprintln!("{}", summary.closing_line());
-            let path = crate::report::write_report(&out, &out.join("report"), true)?;
+            let path = crate::report::write_report(&out, &out.join("report"), true, None)?;
             eprintln!("report: {}", path.display());
             Ok(())
         }

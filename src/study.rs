@@ -300,6 +300,9 @@ fn run_group_with<L: SinCos>(mut runs: Vec<Active>, progress: &Progress) -> Resu
                 summary.runs_done += 1;
                 summary.warnings += a.state.warnings;
                 let n = progress.runs_done.fetch_add(1, Ordering::Relaxed) + 1;
+                if let Some(b) = &progress.bar {
+                    b.set_message(format!("{n}/{} runs done", progress.runs_total));
+                }
                 progress.line(format!(
                     "finished {} seed {} ({n}/{} runs): peak {:.4} m, final best {:.4} m",
                     a.plan.spec.net.id,

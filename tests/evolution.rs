@@ -525,3 +525,22 @@ fn bad_input_is_rejected_with_exit_code_2() {
         assert!(!err.contains("panicked"), "{args:?}");
     }
 }
+
+#[test]
+fn replay_reproduces_the_evaluators_fitness() {
+    let eval = short_eval(16);
+    for id in ["1R", "4R", "6R", "13I"] {
+        let pop = ga::initial_population(types::by_id(id).unwrap(), 11);
+        let (o, _) = evaluate_genomes(&pop[..12], &eval);
+        for (g, out) in pop[..12].iter().zip(&o) {
+            let r = gaswalk::replay::replay(g, &eval, eval.steps);
+            assert_eq!(r.fitness.to_bits(), out.fitness.to_bits(), "{id}");
+            assert_eq!(
+                r.ended_at.is_some(),
+                out.ending != Ending::Completed,
+                "{id}"
+            );
+            assert_eq!(r.samples.len(), eval.steps + 1);
+        }
+    }
+}

@@ -235,7 +235,12 @@ fn f2(v: f64) -> String {
 }
 
 /// Write the whole report; returns the path of report.md.
-pub fn write_report(results_dir: &Path, out: &Path, figures: bool) -> Result<PathBuf> {
+pub fn write_report(
+    results_dir: &Path,
+    out: &Path,
+    figures: bool,
+    compare: Option<&Path>,
+) -> Result<PathBuf> {
     let (mut types_res, complaints) = load(results_dir)?;
     for c in &complaints {
         eprintln!("warning: {c}");
@@ -431,6 +436,22 @@ pub fn write_report(results_dir: &Path, out: &Path, figures: bool) -> Result<Pat
         );
     }
 
+    // ---- another results folder (e.g. the other batching mode) ----
+    if let Some(other_dir) = compare {
+        let (other, other_complaints) = load(other_dir)?;
+        for c in &other_complaints {
+            eprintln!("warning: {c}");
+        }
+        compare_section(
+            &mut md,
+            &out.join("comparison.csv"),
+            results_dir,
+            &types_res,
+            other_dir,
+            &other,
+        )?;
+    }
+
     // ---- figures ----
     if figures {
         let curves: Vec<plots::Curve> = types_res.iter().map(curve_of).collect();
@@ -458,6 +479,65 @@ pub fn write_report(results_dir: &Path, out: &Path, figures: bool) -> Result<Pat
     let path = out.join("report.md");
     write_atomic(&path, md.as_bytes())?;
     Ok(path)
+}
+
+fn batching_of(t: &[TypeResult]) -> String {
+    let modes: std::collections::BTreeSet<&str> = t
+        .iter()
+        .flat_map(|t| {
+            t.runs
+                .iter()
+                .map(|r| r.settings["batching"].as_str().unwrap_or("?"))
+        })
+        .collect();
+    modes.into_iter().collect::<Vec<_>>().join("+")
+}
+
+/// Per type, peak and mean of two results folders side by side (typically the `exact` and
+/// `generation` batching modes), with a Mann-Whitney U test between their final bests.
+fn compare_section(
+    md: &mut String,
+    path: &Path,
+    a_dir: &Path,
+    a: &[TypeResult],
+    b_dir: &Path,
+    b: &[TypeResult],
+) -> Result<()> {
+    let (ma, mb) = (batching_of(a), batching_of(b));
+    let _ = writeln!(
+        md,
+        "\n## Comparison with `{}` (batching `{mb}`)\n\nOurs (`{}`, batching `{ma}`) beside the other folder's; p: two-sided Mann-Whitney U between the two sets of final bests.\n\n| type | peak ({ma}) | peak ({mb}) | mean ({ma}) | mean ({mb}) | p |\n|---|---|---|---|---|---|",
+        b_dir.display(),
+        a_dir.display()
+    );
+    let mut csv = String::from("type,peak_a,peak_b,mean_a,mean_b,p\n");
+    for t in a {
+        let Some(u) = b.iter().find(|u| u.net == t.net) else {
+            continue;
+        };
+        let p = stats::mann_whitney(&t.finals(), &u.finals()).p;
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {:.3} |",
+            t.net.id,
+            f2(t.peak()),
+            f2(u.peak()),
+            f2(t.mean()),
+            f2(u.mean()),
+            p
+        );
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{}",
+            t.net.id,
+            t.peak(),
+            u.peak(),
+            t.mean(),
+            u.mean(),
+            p
+        );
+    }
+    write_atomic(path, csv.as_bytes())
 }
 
 /// A table of two columns per type, ours beside the paper's, sorted by our first column

@@ -230,7 +230,7 @@ impl Figure for Frames<'_> {
                 .margin(6)
                 .x_label_area_size(28)
                 .y_label_area_size(if i == frames[0] { 36 } else { 8 })
-                .build_cartesian_2d((x0 - 0.7)..(x0 + 0.7), -0.05..1.55)?;
+                .build_cartesian_2d((x0 - 0.9)..(x0 + 0.9), -0.05..1.55)?;
             chart
                 .configure_mesh()
                 .disable_mesh()
@@ -240,7 +240,7 @@ impl Figure for Frames<'_> {
                 .label_style((FONT, 11))
                 .draw()?;
             chart.draw_series(LineSeries::new(
-                [(x0 - 0.7, 0.0), (x0 + 0.7, 0.0)],
+                [(x0 - 0.9, 0.0), (x0 + 0.9, 0.0)],
                 BLACK.stroke_width(2),
             ))?;
             let p = stick(s, m);
