@@ -109,10 +109,15 @@ pub fn exp<L: Lane>(x: L) -> L {
     y * L::pow2i(k)
 }
 
-/// The logistic function sigma(x) = 1 / (1 + e^-x) (the paper's eq. 3).
+/// Below this input the logistic is held at sigma(-40) = 4.2e-18, so that it and the
+/// products the plastic rules form from it never become subnormal (subnormal arithmetic is
+/// up to 100 times slower on x86); the change is below 4.3e-18 in absolute value.
+pub const LOGISTIC_FLOOR: f64 = -40.0;
+
+/// The logistic function sigma(x) = 1 / (1 + e^-x) (the paper's eq. 3), for x >= -40.
 #[inline(always)]
 pub fn logistic<L: Lane>(x: L) -> L {
-    L::one() / (L::one() + exp(-x))
+    L::one() / (L::one() + exp(-x.max(L::splat(LOGISTIC_FLOOR))))
 }
 
 /// tanh x = 1 - 2 / (e^{2x} + 1); saturates exactly to +/-1 for |x| > 44.

@@ -45,8 +45,13 @@ pub fn delta<L: Lane>(rule: &Rule<L>, w: L, x: L, y: L) -> L {
     dw
 }
 
-/// w <- clamp01(w + eta dw) (eq. 5).
+/// Weights that decay below 2^-60 (8.7e-19) are set to 0: a weight decaying geometrically
+/// would otherwise turn subnormal, and subnormal arithmetic is up to 100 times slower.
+pub const WEIGHT_FLOOR: f64 = 8.673_617_379_884_035e-19;
+
+/// w <- clamp01(w + eta dw) (eq. 5), with weights below [`WEIGHT_FLOOR`] flushed to 0.
 #[inline(always)]
 pub fn adapt<L: Lane>(w: L, eta: L, dw: L) -> L {
-    (w + eta * dw).clamp(L::zero(), L::one())
+    let w = (w + eta * dw).clamp(L::zero(), L::one());
+    L::select(w.lt(L::splat(WEIGHT_FLOOR)), L::zero(), w)
 }
