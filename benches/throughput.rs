@@ -117,10 +117,12 @@ fn bench_net<L: SinCos>(
             net,
             &mut Stream::new(1, Purpose::InitialPopulation, lane as u64),
         );
-        let mut p = decode(&genome).params(&lay);
-        p.resize(lay.stride, 0.0);
-        lay.reset(&mut p);
-        soa::write_lane(&mut blocks, lay.stride, lane, &p);
+        soa::write_lane(
+            &mut blocks,
+            lay.stride,
+            lane,
+            &decode(&genome).trial_block(&lay),
+        );
     }
     let start = blocks.clone();
     g.throughput(Throughput::Elements((chunks * L::WIDTH) as u64));

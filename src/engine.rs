@@ -65,10 +65,7 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
     }
 
     pub fn submit(&mut self, tag: T, p: &Phenotype) {
-        let mut block = p.params(&self.lay);
-        block.resize(self.lay.stride, 0.0);
-        self.lay.reset(&mut block);
-        self.queue.push_back((tag, block));
+        self.queue.push_back((tag, p.trial_block(&self.lay)));
     }
 
     /// Genomes queued or in a lane.

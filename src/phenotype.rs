@@ -264,6 +264,15 @@ impl Phenotype {
         out
     }
 
+    /// A whole lane block at the start of a trial: the parameters, then every state at 0
+    /// and the plastic weights at their initial values.
+    pub fn trial_block(&self, lay: &Layout) -> Vec<f32> {
+        let mut block = self.params(lay);
+        block.resize(lay.stride, 0.0);
+        lay.reset(&mut block);
+        block
+    }
+
     /// A person-readable account of the decoded network.
     pub fn describe(&self) -> String {
         use crate::genome::types::{CE, RULES, TE};

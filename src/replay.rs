@@ -6,8 +6,7 @@ use crate::genome::Genome;
 use crate::phenotype::{decode, layout_for};
 use crate::simulate::{sample, Sample};
 use gaswalk_kernels::biped::{self, BipedLanes, EXPLODED, RUNNING};
-use gaswalk_kernels::nets;
-use gaswalk_kernels::trial::{contact_sensors, TrialModel};
+use gaswalk_kernels::trial::{network_step, TrialModel};
 
 /// A recorded trial.
 pub struct Replay {
@@ -25,17 +24,12 @@ pub fn replay(g: &Genome, s: &EvalSettings, steps: usize) -> Replay {
     let m = TrialModel::<f32>::new(&s.model, g.net.output_range());
     let mut body = BipedLanes::<f32>::standing(&s.model);
     body.start_trial(&m.body);
-    let mut blk = decode(g).params(&lay);
-    blk.resize(lay.stride, 0.0);
-    lay.reset(&mut blk);
+    let mut blk = decode(g).trial_block(&lay);
     let mut samples = vec![sample(&m.body, &body, 0, 0, 0.0)];
     let mut ended_at = None;
     let mut fitness = None;
     for step in 1..=steps.max(s.steps) {
-        let contact = contact_sensors(&m, &body);
-        let out = nets::step(&lay, &mut blk, contact);
-        body.rest = m.rest_angles(out);
-        biped::substeps(&m.body, &mut body, m.substeps);
+        network_step(&m, &lay, &mut body, &mut blk);
         if step == s.steps {
             biped::observe(&m.body, &mut body);
         }

@@ -102,6 +102,11 @@ impl Figure for Curves<'_> {
                 .configure_mesh()
                 .x_desc("generation")
                 .y_desc("best so far (m)")
+                .x_labels(6)
+                .y_labels(6)
+                .x_label_formatter(&|v| format!("{v:.0}"))
+                .y_label_formatter(&|v| format!("{v:.0}"))
+                .light_line_style(WHITE)
                 .label_style((FONT, 13))
                 .draw()?;
             let mut band: Vec<(f64, f64)> = c.points.iter().map(|p| (p.0, p.3)).collect();
