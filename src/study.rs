@@ -128,7 +128,7 @@ pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<S
         runs_done: AtomicUsize::new(0),
         last_line: Mutex::new(Instant::now()),
     };
-    let groups = partition(active, 2 * rayon::current_num_threads());
+    let groups = partition(active, rayon::current_num_threads());
     let outcomes: Vec<Result<GroupSummary>> = groups
         .into_par_iter()
         .map(|g| run_group(g, &progress))
