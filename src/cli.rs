@@ -64,15 +64,7 @@ enum Command {
         out: Option<PathBuf>,
     },
     /// Many runs (types x seeds) advancing together; resumable and shardable.
-    Study {
-        #[command(flatten)]
-        grid: GridArgs,
-        #[command(flatten)]
-        common: CommonArgs,
-        /// Results folder: one sub-folder per run, <out>/<type>/seed<seed>.
-        #[arg(long, default_value = "results")]
-        out: PathBuf,
-    },
+    Study(StudyArgs),
     /// Tables 1-3 beside the paper's, curves, tests, gaits, figures, principal results.
     Report {
         /// Results folder written by `study` / `reproduce`.
@@ -104,14 +96,42 @@ enum Command {
         frames: Option<Vec<f64>>,
     },
     /// The whole study then the report, into results/ (the main job).
-    Reproduce {
-        #[command(flatten)]
-        grid: GridArgs,
-        #[command(flatten)]
-        common: CommonArgs,
-        #[arg(long, default_value = "results")]
-        out: PathBuf,
-    },
+    Reproduce(StudyArgs),
+}
+
+/// The arguments of `study` and `reproduce`.
+#[derive(clap::Args, Debug)]
+struct StudyArgs {
+    #[command(flatten)]
+    grid: GridArgs,
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Results folder: one sub-folder per run, <out>/<type>/seed<seed>.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+}
+
+impl StudyArgs {
+    /// Validate into the list of runs, then run them all.
+    fn run(&self) -> Result<()> {
+        let s = self.common.settings()?;
+        let plans = study_plans(
+            &self.grid.types,
+            &self.grid.seeds,
+            self.grid.shard.as_deref(),
+            &s,
+            &self.out,
+        )?;
+        eprintln!(
+            "{} runs into {} (finished runs are kept; interrupted ones resume)",
+            plans.len(),
+            self.out.display()
+        );
+        let summary = study::run_all(&plans, self.common.force, Verbosity::Summary)?;
+        eprintln!("{}", summary.closing_line());
+        eprintln!("results in {}", self.out.display());
+        Ok(())
+    }
 }
 
 /// The study grid: which types, which seeds, which shard.
@@ -429,23 +449,13 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             config,
             frames,
         } => replay_command(&genome, seconds, out, config, frames),
-        Command::Reproduce { grid, common, out } => {
-            let s = common.settings()?;
-            let plans = study_plans(&grid.types, &grid.seeds, grid.shard.as_deref(), &s, &out)?;
-            eprintln!("gaswalk reproduce: {} runs into {} (finished runs are kept; interrupted ones resume)", plans.len(), out.display());
-            let summary = study::run_all(&plans, common.force, Verbosity::Summary)?;
-            eprintln!("{}", summary.closing_line());
-            let path = crate::report::write_report(&out, &out.join("report"), true, None)?;
+        Command::Reproduce(args) => {
+            args.run()?;
+            let path =
+                crate::report::write_report(&args.out, &args.out.join("report"), true, None)?;
             eprintln!("report: {}", path.display());
             Ok(())
         }
-        Command::Study { grid, common, out } => {
-            let s = common.settings()?;
-            let plans = study_plans(&grid.types, &grid.seeds, grid.shard.as_deref(), &s, &out)?;
-            let summary = study::run_all(&plans, common.force, Verbosity::Summary)?;
-            eprintln!("{}", summary.closing_line());
-            eprintln!("results in {}", out.display());
-            Ok(())
-        }
+        Command::Study(args) => args.run(),
     }
 }

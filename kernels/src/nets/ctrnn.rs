@@ -6,14 +6,21 @@ use super::MAX_NODES;
 use crate::lane::Lane;
 use crate::math::logistic;
 
+/// Firing rates sigma(y_j + theta_j) from the previous state (synchronous update); shared
+/// with the CTRNN/PNN hybrid.
+#[inline(always)]
+pub fn firing_rates<L: Lane>(lay: &Layout, blk: &[L]) -> [L; MAX_NODES] {
+    let mut rate = [L::zero(); MAX_NODES];
+    for j in 0..lay.n {
+        rate[j] = logistic(blk[lay.y + j] + blk[lay.theta + j]);
+    }
+    rate
+}
+
 #[inline(always)]
 pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES]) -> [L; 4] {
     let n = lay.n;
-    // firing rates from the previous state (synchronous update)
-    let mut rate = [L::zero(); MAX_NODES];
-    for j in 0..n {
-        rate[j] = logistic(blk[lay.y + j] + blk[lay.theta + j]);
-    }
+    let rate = firing_rates(lay, blk);
     let mut acc = [L::zero(); MAX_NODES];
     for j in 0..n {
         let row = &blk[lay.w + j * n..lay.w + (j + 1) * n];

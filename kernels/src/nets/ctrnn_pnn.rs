@@ -11,10 +11,7 @@ use crate::math::logistic;
 #[inline(always)]
 pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES]) -> [L; 4] {
     let n = lay.n;
-    let mut rate = [L::zero(); MAX_NODES];
-    for j in 0..n {
-        rate[j] = logistic(blk[lay.y + j] + blk[lay.theta + j]);
-    }
+    let rate = super::ctrnn::firing_rates(lay, blk);
     let mut acc = [L::zero(); MAX_NODES];
     for j in 0..n {
         for i in 0..n {
