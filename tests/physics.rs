@@ -81,6 +81,7 @@ fn kinetic_energy_is_conserved_without_forces() {
         .iter()
         .map(|s| ((s.energy - e0) / e0).abs())
         .fold(0.0, f64::max);
+    eprintln!("kinetic energy {e0:.3} J; largest relative drift over 2 s: {worst:.2e}");
     assert!(
         worst < 1e-3,
         "kinetic energy drifted by {:.4} % (limit 0.1 %)",
