@@ -369,7 +369,16 @@ impl RunDir {
     }
 
     /// Resume from the checkpoint if there is one (refusing other settings), else start.
+    /// Temporary files left by a run killed in the middle of a write are removed.
     pub fn load_or_start(&self, spec: RunSpec, force: bool) -> Result<RunState> {
+        if let Ok(entries) = std::fs::read_dir(&self.path) {
+            for e in entries.flatten() {
+                let name = e.file_name().to_string_lossy().to_string();
+                if name.starts_with('.') && name.contains(".tmp") {
+                    let _ = std::fs::remove_file(e.path());
+                }
+            }
+        }
         let cp = self.checkpoint_path();
         if force || !cp.exists() {
             return Ok(RunState::new(spec));
