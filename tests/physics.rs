@@ -291,7 +291,7 @@ const ANGLE_JAC: [[f64; 7]; 5] = [
 ];
 
 fn mass_matrix(md: &BipedModel, b: &Bodies, q: &[f64; 7]) -> [[f64; 7]; 7] {
-    let h = 1e-6;
+    let h = 1e-5;
     let mut jac = [[[0.0; 7]; 2]; 5];
     for k in 0..7 {
         let (mut qp, mut qm) = (*q, *q);
@@ -339,8 +339,8 @@ fn independent_accelerations(
         ],
     };
     let m = mass_matrix(md, &b, q);
-    // dM/dq_k by central differences
-    let h = 1e-5;
+    // dM/dq_k by central differences (a wider step than M's own: M carries rounding noise)
+    let h = 1e-3;
     let mut dm = [[[0.0; 7]; 7]; 7];
     for k in 0..7 {
         let (mut qp, mut qm) = (*q, *q);
@@ -387,13 +387,25 @@ fn independent_accelerations(
         t
     };
     for (j, coord) in [3usize, 4, 5, 6].iter().enumerate() {
-        let (k, c, lo, hi) = if j < 2 {
-            (md.hip_stiffness, md.hip_damping, md.hip_min, md.hip_max)
+        let (k, c, lo, hi, limit) = if j < 2 {
+            (
+                md.hip_stiffness,
+                md.hip_damping,
+                md.hip_min,
+                md.hip_max,
+                md.hip_torque_limit,
+            )
         } else {
-            (md.knee_stiffness, md.knee_damping, md.knee_min, md.knee_max)
+            (
+                md.knee_stiffness,
+                md.knee_damping,
+                md.knee_min,
+                md.knee_max,
+                md.knee_torque_limit,
+            )
         };
-        rhs[*coord] +=
-            k * (rest[j] - q[*coord]) - c * qd[*coord] + stop(q[*coord], qd[*coord], lo, hi);
+        let actuated = (k * (rest[j] - q[*coord]) - c * qd[*coord]).clamp(-limit, limit);
+        rhs[*coord] += actuated + stop(q[*coord], qd[*coord], lo, hi);
     }
     let mat = faer::Mat::<f64>::from_fn(7, 7, |i, j| m[i][j]);
     let col = faer::Mat::<f64>::from_fn(7, 1, |i, _| rhs[i]);
@@ -418,7 +430,17 @@ fn kernel_accelerations(md: &BipedModel, q: &[f64; 7], qd: &[f64; 7], rest: &[f6
 
 #[test]
 fn accelerations_agree_with_an_independent_lagrangian_formulation() {
-    let md = BipedModel::default();
+    let unlimited = BipedModel::default();
+    let mut limited = BipedModel::default();
+    limited.set("hip_torque_limit", 60.0).unwrap();
+    limited.set("knee_torque_limit", 40.0).unwrap();
+    for md in [unlimited, limited] {
+        agree_on_random_states(&md);
+    }
+}
+
+fn agree_on_random_states(md: &BipedModel) {
+    let md = md.clone();
     let mut rng = 0x1234_5678_9abc_def0u64;
     let mut uniform = |lo: f64, hi: f64| {
         rng ^= rng << 13;

@@ -50,6 +50,8 @@ pub struct Consts<L> {
     pub k_hip: L,      // N m/rad
     pub b_hip: L,      // N m s/rad
     pub k_knee: L,     // N m/rad
+    pub hip_limit: L,  // N m, saturation of the hip spring-damper torque
+    pub knee_limit: L, // N m, saturation of the knee spring-damper torque
     pub b_knee: L,     // N m s/rad
     pub k_stop: L,     // N m/rad
     pub b_stop: L,     // N m s/rad
@@ -96,6 +98,8 @@ impl<L: Lane> Consts<L> {
             k_hip: s(m.hip_stiffness),
             b_hip: s(m.hip_damping),
             k_knee: s(m.knee_stiffness),
+            hip_limit: s(m.hip_torque_limit),
+            knee_limit: s(m.knee_torque_limit),
             b_knee: s(m.knee_damping),
             k_stop: s(m.stop_stiffness),
             b_stop: s(m.stop_damping),
@@ -199,8 +203,20 @@ pub fn kinematics<L: SinCos>(c: &Consts<L>, b: &BipedLanes<L>) -> Kinematics<L> 
 /// Spring-damper torque toward `rest`, plus the one-sided stops: tau_stop = max(0, k delta +
 /// c d(delta)/dt) with delta the penetration past a stop (SPEC 2).
 #[inline(always)]
-fn joint_torque<L: Lane>(c: &Consts<L>, k: L, b: L, rest: L, th: L, thd: L, lo: L, hi: L) -> L {
-    let spring = k * (rest - th) - b * thd;
+#[allow(clippy::too_many_arguments)]
+fn joint_torque<L: Lane>(
+    c: &Consts<L>,
+    k: L,
+    b: L,
+    limit: L,
+    rest: L,
+    th: L,
+    thd: L,
+    lo: L,
+    hi: L,
+) -> L {
+    // the actuated spring-damper saturates at +/- limit; the passive stops do not
+    let spring = (k * (rest - th) - b * thd).clamp(-limit, limit);
     let below = (c.k_stop * (lo - th) - c.b_stop * thd).max(L::zero());
     let above = (c.k_stop * (th - hi) + c.b_stop * thd).max(L::zero());
     spring + L::select(th.lt(lo), below, L::zero()) - L::select(th.gt(hi), above, L::zero())
@@ -319,6 +335,7 @@ pub fn substep<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>) {
             c,
             c.k_hip,
             c.b_hip,
+            c.hip_limit,
             b.rest[leg],
             b.q[hip],
             b.qd[hip],
@@ -329,6 +346,7 @@ pub fn substep<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>) {
             c,
             c.k_knee,
             c.b_knee,
+            c.knee_limit,
             b.rest[2 + leg],
             b.q[knee],
             b.qd[knee],

@@ -20,6 +20,8 @@ pub struct BipedModel {
     pub hip_damping: f64,        // N m s / rad
     pub knee_stiffness: f64,     // N m / rad
     pub knee_damping: f64,       // N m s / rad
+    pub hip_torque_limit: f64,   // N m, saturation of the hip spring-damper (1e9: none, SPEC 2)
+    pub knee_torque_limit: f64,  // N m, saturation of the knee spring-damper (1e9: none)
     pub stop_stiffness: f64,     // N m / rad
     pub stop_damping: f64,       // N m s / rad
     pub hip_min: f64,            // rad
@@ -61,6 +63,8 @@ impl Default for BipedModel {
             hip_damping: 20.0,
             knee_stiffness: 300.0,
             knee_damping: 20.0,
+            hip_torque_limit: 1e9,
+            knee_torque_limit: 1e9,
             stop_stiffness: 2000.0,
             stop_damping: 50.0,
             hip_min: -120.0 * deg,
@@ -129,6 +133,8 @@ params! {
     "hip_damping", hip_damping, NonNegative, "N m s/rad", "hip damper";
     "knee_stiffness", knee_stiffness, NonNegative, "N m/rad", "knee torsional spring";
     "knee_damping", knee_damping, NonNegative, "N m s/rad", "knee damper";
+    "hip_torque_limit", hip_torque_limit, Positive, "N m", "saturation of the hip spring-damper torque (default 1e9: none, as SPEC 2)";
+    "knee_torque_limit", knee_torque_limit, Positive, "N m", "saturation of the knee spring-damper torque (default 1e9: none)";
     "stop_stiffness", stop_stiffness, NonNegative, "N m/rad", "joint stop spring (one-sided)";
     "stop_damping", stop_damping, NonNegative, "N m s/rad", "joint stop damper (pushes only)";
     "hip_min_deg", hip_min, Degrees, "deg", "hip stop, backwards";
