@@ -40,8 +40,3 @@ pub fn write_lane<L: Lane>(data: &mut [L], stride: usize, lane: usize, values: &
         }
     }
 }
-
-/// Number of chunks needed for `lanes` lanes.
-pub fn chunks_for<L: Lane>(lanes: usize) -> usize {
-    lanes.div_ceil(L::WIDTH)
-}

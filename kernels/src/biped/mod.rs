@@ -521,15 +521,10 @@ impl<L: Lane> BipedLanes<L> {
         self.clock = L::zero();
     }
 
-    /// All fields as one slice of lane vectors (for moving single lanes between chunks).
-    pub fn as_lanes_mut(&mut self) -> &mut [L] {
-        let n = core::mem::size_of::<Self>() / core::mem::size_of::<L>();
-        // SAFETY: #[repr(C)] struct whose fields are all arrays of L or L: no padding.
-        unsafe { core::slice::from_raw_parts_mut(self as *mut Self as *mut L, n) }
-    }
+    /// All fields as one slice of lane vectors.
     pub fn as_lanes(&self) -> &[L] {
         let n = core::mem::size_of::<Self>() / core::mem::size_of::<L>();
-        // SAFETY: as above.
+        // SAFETY: #[repr(C)] struct whose fields are all arrays of L or L: no padding.
         unsafe { core::slice::from_raw_parts(self as *const Self as *const L, n) }
     }
 }
