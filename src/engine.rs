@@ -8,14 +8,14 @@
 //! its result does not depend on its lane, its chunk, when it entered the pool, or what else
 //! is in the pool.
 
-use crate::evaluate::{Ending, EvalSettings, Outcome, Usage};
+use crate::evaluate::{EvalSettings, Outcome, Usage};
 use crate::genome::NetType;
 use crate::phenotype::{layout_for, Phenotype};
-use gaswalk_kernels::biped::{self, BipedLanes, EXPLODED, FELL, RUNNING};
+use gaswalk_kernels::biped::{self, BipedLanes, RUNNING};
 use gaswalk_kernels::nets::Layout;
 use gaswalk_kernels::soa;
 use gaswalk_kernels::trial::{network_step, TrialModel};
-use gaswalk_kernels::{Lane, SinCos};
+use gaswalk_kernels::SinCos;
 use rayon::prelude::*;
 use std::collections::VecDeque;
 
@@ -160,7 +160,7 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
                 let Some(tag) = self.owner[l] else { continue };
                 self.steps_done[l] += 1;
                 if self.bodies[c].status.extract(i) != RUNNING || self.steps_done[l] == self.steps {
-                    finished.push((tag, outcome(&self.bodies[c], i)));
+                    finished.push((tag, Outcome::of_lane(&self.bodies[c], i)));
                     self.refill(l);
                 }
             }
@@ -198,26 +198,5 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
         self.nets.truncate(chunks * self.lay.stride);
         self.owner.truncate(chunks * w);
         self.steps_done.truncate(chunks * w);
-    }
-}
-
-fn outcome<L: Lane>(b: &BipedLanes<L>, i: usize) -> Outcome {
-    let status = b.status.extract(i);
-    let ending = if status == EXPLODED {
-        Ending::Exploded
-    } else if status == FELL {
-        Ending::Fell
-    } else {
-        Ending::Completed
-    };
-    let fitness = b.progress.extract(i);
-    Outcome {
-        fitness: if fitness.is_finite() && ending != Ending::Exploded {
-            fitness
-        } else {
-            0.0
-        },
-        ending,
-        t_end: b.t_end.extract(i),
     }
 }

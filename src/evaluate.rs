@@ -4,9 +4,9 @@
 use crate::engine::Engine;
 use crate::genome::{Genome, NetType};
 use crate::phenotype::{decode, Phenotype};
-use gaswalk_kernels::biped::BipedModel;
+use gaswalk_kernels::biped::{BipedLanes, BipedModel, EXPLODED, FELL};
 use gaswalk_kernels::nets::GasNetInput;
-use gaswalk_kernels::SinCos;
+use gaswalk_kernels::{Lane, SinCos};
 use rayon::prelude::*;
 use wide::{f32x16, f32x8};
 
@@ -54,6 +54,32 @@ pub struct Outcome {
     pub ending: Ending,
     /// s: when the trial ended.
     pub t_end: f64,
+}
+
+impl Outcome {
+    /// The outcome held by sub-lane `i` of a chunk whose trial has ended (or run its length):
+    /// exploded trials and non-finite values get fitness 0 (SPEC 4).
+    pub fn of_lane<L: Lane>(b: &BipedLanes<L>, i: usize) -> Outcome {
+        let status = b.status.extract(i);
+        let ending = if status == EXPLODED {
+            Ending::Exploded
+        } else if status == FELL {
+            Ending::Fell
+        } else {
+            Ending::Completed
+        };
+        let fitness = b.progress.extract(i);
+        let fitness = if fitness.is_finite() && ending != Ending::Exploded {
+            fitness
+        } else {
+            0.0
+        };
+        Outcome {
+            fitness,
+            ending,
+            t_end: b.t_end.extract(i),
+        }
+    }
 }
 
 /// Lane-step accounting for the utilisation figure.

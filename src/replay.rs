@@ -1,11 +1,11 @@
 //! Re-simulate one genome and record its trajectory (SPEC 7 `replay`): the same trial as the
 //! evaluator computes (a scalar lane gives identical bits), sampled every network step.
 
-use crate::evaluate::EvalSettings;
+use crate::evaluate::{EvalSettings, Outcome};
 use crate::genome::Genome;
 use crate::phenotype::{decode, layout_for};
 use crate::simulate::{sample, Sample};
-use gaswalk_kernels::biped::{self, BipedLanes, EXPLODED, RUNNING};
+use gaswalk_kernels::biped::{self, BipedLanes, RUNNING};
 use gaswalk_kernels::trial::{network_step, TrialModel};
 
 /// A recorded trial.
@@ -37,11 +37,7 @@ pub fn replay(g: &Genome, s: &EvalSettings, steps: usize) -> Replay {
             ended_at = Some(step);
         }
         if fitness.is_none() && (ended_at.is_some() || step == s.steps) {
-            fitness = Some(if body.status == EXPLODED as f32 {
-                0.0
-            } else {
-                body.progress as f64
-            });
+            fitness = Some(Outcome::of_lane(&body, 0).fitness);
         }
         if step <= steps {
             samples.push(sample(

@@ -76,7 +76,7 @@ fn runs_batched_together_equal_runs_alone() {
     std::fs::write(&cfg, "trial_steps = 160\ngenerations = 3\n").unwrap();
     let cfg = cfg.to_str().unwrap();
     let study = tmp.path().join("study");
-    let out = gaswalk(&[
+    let study_args = [
         "study",
         "--types",
         "6R,3R,11I",
@@ -86,7 +86,8 @@ fn runs_batched_together_equal_runs_alone() {
         cfg,
         "--out",
         study.to_str().unwrap(),
-    ]);
+    ];
+    let out = gaswalk(&study_args);
     assert!(
         out.status.success(),
         "{}",
@@ -113,17 +114,7 @@ fn runs_batched_together_equal_runs_alone() {
         }
     }
     // Running the study again does nothing: every run is finished.
-    let again = gaswalk(&[
-        "study",
-        "--types",
-        "6R,3R,11I",
-        "--seeds",
-        "0-3",
-        "--config",
-        cfg,
-        "--out",
-        study.to_str().unwrap(),
-    ]);
+    let again = gaswalk(&study_args);
     assert!(
         String::from_utf8_lossy(&again.stderr).contains("0 run(s) done, 12 already finished"),
         "{}",
