@@ -2,6 +2,9 @@
 //! lane-steps (network updates) per second for the networks, evaluations per second for a
 //! pseudo-generation. Run: `cargo bench`, or `cargo bench -- biped` for one group.
 
+use gaswalk::readings::Readings;
+use gaswalk::phenotype::WeightsKey;
+const KEY0: WeightsKey = WeightsKey { seed: 0, evaluation: 0 };
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use gaswalk::evaluate::{evaluate_genomes, EvalSettings};
 use gaswalk::genome::{types, Genome};
@@ -109,19 +112,19 @@ fn bench_net<L: SinCos>(
     net: &'static gaswalk::genome::NetType,
     width: &str,
 ) {
-    let lay = layout_for(net, GasNetInput::Paper);
+    let lay = layout_for(net, GasNetInput::Paper, &Readings::default());
     let chunks = 64 / L::WIDTH;
     let mut blocks = vec![L::zero(); chunks * lay.stride];
     for lane in 0..chunks * L::WIDTH {
         let genome = Genome::random(
             net,
-            &mut Stream::new(1, Purpose::InitialPopulation, lane as u64),
+            &mut Stream::new(net.id, 1, Purpose::InitialPopulation, lane as u64),
         );
         soa::write_lane(
             &mut blocks,
             lay.stride,
             lane,
-            &decode(&genome).trial_block(&lay),
+            &decode(&genome, &Readings::default(), KEY0).trial_block(&lay),
         );
     }
     let start = blocks.clone();
@@ -154,7 +157,7 @@ fn generation_group(cr: &mut Criterion) {
     g.sample_size(10);
     let settings = EvalSettings::default();
     for net in types::all() {
-        let genomes = gaswalk::ga::initial_population(net, 0);
+        let genomes = gaswalk::ga::initial_population(net, 0, &Readings::default());
         g.throughput(Throughput::Elements(genomes.len() as u64));
         g.bench_function(BenchmarkId::new("initial_population", net.id), |bench| {
             bench.iter(|| black_box(evaluate_genomes(&genomes, &settings)))

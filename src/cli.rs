@@ -5,7 +5,8 @@ use crate::error::{io_err, Error, Result};
 use crate::files;
 use crate::ga::Batching;
 use crate::genome::{read_genome_file, types, Genome, NetType};
-use crate::phenotype::decode;
+use crate::phenotype::{decode, WeightsKey};
+use crate::readings::Readings;
 use crate::rng::{Purpose, Stream};
 use crate::run::{RunDir, RunSpec};
 use crate::settings::{self, Settings};
@@ -94,9 +95,37 @@ enum Command {
         /// Times (s) of the Figure 2 frames, e.g. 0.5,1,1.5 (default: 8 frames over the first 4 s).
         #[arg(long, value_delimiter = ',')]
         frames: Option<Vec<f64>>,
+        /// Key SEED:EVALUATION of the fresh initial PNN weights (3R, 4R). Default: the key
+        /// recorded in a peak.json / final_best.json, else 0:0 for a bare genome.
+        #[arg(long)]
+        weights_key: Option<String>,
     },
     /// The whole study then the report, into results/ (the main job).
     Reproduce(StudyArgs),
+    /// One study per variant of a sweep file (e.g. docs/calibration/sweep.toml), into
+    /// <out>/<variant>/; resumable and shardable like `study`. Then `gaswalk report <out>`.
+    Sweep {
+        /// Sweep TOML file: types, seeds, [base] settings and [[variant]] tables.
+        sweep: PathBuf,
+        /// Sweep folder: one study folder per variant.
+        #[arg(long)]
+        out: PathBuf,
+        /// Take shard K of N of the runs, across variants (default: from SLURM_ARRAY_TASK_*).
+        #[arg(long)]
+        shard: Option<String>,
+        /// SIMD lane width 1, 8 or 16 for every variant (results do not depend on it).
+        #[arg(long)]
+        lane_width: Option<usize>,
+        /// Start over even where runs are finished or have a checkpoint.
+        #[arg(long)]
+        force: bool,
+    },
+    /// List the model presets, or the constants of one (`[model] preset = "..."` in a config).
+    Model {
+        /// A preset's name; without it, every preset is listed.
+        #[arg(long)]
+        preset: Option<String>,
+    },
 }
 
 /// The arguments of `study` and `reproduce`.
@@ -225,7 +254,7 @@ pub fn study_plans(
         .iter()
         .flat_map(|net| seeds.iter().map(move |&seed| (*net, seed)))
         .map(|(net, seed)| RunPlan {
-            spec: spec(net, seed, s),
+            spec: spec(types::under(net, &s.eval.readings), seed, s),
             dir: out.join(net.id).join(format!("seed{seed}")),
         })
         .collect();
@@ -259,8 +288,20 @@ fn replay_command(
     out: Option<PathBuf>,
     config: Option<PathBuf>,
     frame_times: Option<Vec<f64>>,
+    weights_key: Option<String>,
 ) -> Result<()> {
-    let g = read_genome_file(genome)?;
+    let (g, recorded) = read_genome_file(genome)?;
+    let key = match weights_key {
+        Some(k) => WeightsKey::parse(&k).ok_or_else(|| {
+            Error::Input(format!(
+                "--weights-key must be SEED:EVALUATION (two whole numbers), got `{k}`"
+            ))
+        })?,
+        None => recorded.unwrap_or(WeightsKey {
+            seed: 0,
+            evaluation: 0,
+        }),
+    };
     let beside = genome
         .parent()
         .map(|p| p.join("run.json"))
@@ -292,7 +333,7 @@ fn replay_command(
                 .unwrap_or("genome")
         ))
     });
-    let rep = crate::replay::replay(&g, &eval, steps);
+    let rep = crate::replay::replay(&g, key, &eval, steps);
     files::write_atomic(
         &out.join("trajectory.csv"),
         simulate::to_csv(std::slice::from_ref(&rep.samples)).as_bytes(),
@@ -348,6 +389,65 @@ fn replay_command(
     Ok(())
 }
 
+fn sweep_command(
+    file: &std::path::Path,
+    out: &std::path::Path,
+    shard: Option<&str>,
+    lane_width: Option<usize>,
+    force: bool,
+) -> Result<()> {
+    let text = files::read_to_string(file)?;
+    let mut sw = crate::sweep::Sweep::parse(&text, &file.display().to_string())?;
+    if let Some(w) = lane_width {
+        let w = settings::check_lane_width(w)?;
+        for v in &mut sw.variants {
+            v.settings.eval.lane_width = w;
+        }
+    }
+    let shard = match shard {
+        Some(x) => Some(settings::parse_shard(x)?),
+        None => settings::shard_from_slurm(|k| std::env::var(k).ok())?,
+    };
+    let plans = sw.plans(out, shard)?;
+    crate::sweep::claim_folder(out, &text, force)?;
+    eprintln!(
+        "sweep of {} variant(s): {} runs into {}{} (finished runs are kept; interrupted ones resume)",
+        sw.variants.len(),
+        plans.len(),
+        out.display(),
+        shard.map_or(String::new(), |(k, n)| format!(", shard {k}/{n}"))
+    );
+    let summary = study::run_all(&plans, force, Verbosity::Summary)?;
+    eprintln!("{}", summary.closing_line());
+    eprintln!("results in {}; next: gaswalk report {}", out.display(), out.display());
+    Ok(())
+}
+
+/// `gaswalk model`: the presets, or one preset's every constant.
+fn model_listing(preset: Option<&str>) -> Result<String> {
+    use gaswalk_kernels::biped::model::{BipedModel, PARAMS, PRESETS};
+    let Some(name) = preset else {
+        let mut s = String::from("model presets (`[model] preset = \"NAME\"` in a config; explicit keys override):\n");
+        for p in PRESETS {
+            s.push_str(&format!("  {:<12} {}\n", p.name, p.doc));
+        }
+        s.push_str("constants of one: gaswalk model --preset NAME\n");
+        return Ok(s);
+    };
+    let m = BipedModel::preset(name).ok_or_else(|| {
+        Error::Input(format!(
+            "unknown preset `{name}` (presets: {})",
+            PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+        ))
+    })?;
+    let mut s = format!("# preset \"{name}\"\n[model]\n");
+    for p in PARAMS {
+        let v = m.get(p.name).expect("listed parameter");
+        s.push_str(&format!("{:<20} = {:<12} # {}, {}\n", p.name, crate::report::plain_number(v), p.unit, p.doc));
+    }
+    Ok(s)
+}
+
 fn stdout(text: &str) -> Result<()> {
     use std::io::Write;
     std::io::stdout()
@@ -394,12 +494,17 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
         Command::Types => stdout(&print_types()),
         Command::RandomGenome { net_type: id, seed } => {
             let net = net_type(&id)?;
-            let g = Genome::random(net, &mut Stream::new(seed, Purpose::InitialPopulation, 0));
+            let mut rng = Stream::new(net.id, seed, Purpose::InitialPopulation, 0);
+            let g = Genome::random(net, &Readings::default(), &mut rng);
             stdout(&crate::run::pretty(&g.to_json()))
         }
         Command::Inspect { genome } => {
-            let g = read_genome_file(&genome)?;
-            stdout(&decode(&g).describe())
+            let (g, key) = read_genome_file(&genome)?;
+            let key = key.unwrap_or(WeightsKey {
+                seed: 0,
+                evaluation: 0,
+            });
+            stdout(&decode(&g, &Readings::default(), key).describe())
         }
         Command::Evolve {
             net_type: id,
@@ -448,7 +553,8 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             out,
             config,
             frames,
-        } => replay_command(&genome, seconds, out, config, frames),
+            weights_key,
+        } => replay_command(&genome, seconds, out, config, frames, weights_key),
         Command::Reproduce(args) => {
             args.run()?;
             let path =
@@ -457,5 +563,13 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             Ok(())
         }
         Command::Study(args) => args.run(),
+        Command::Sweep {
+            sweep,
+            out,
+            shard,
+            lane_width,
+            force,
+        } => sweep_command(&sweep, &out, shard.as_deref(), lane_width, force),
+        Command::Model { preset } => stdout(&model_listing(preset.as_deref())?),
     }
 }

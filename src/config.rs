@@ -2,12 +2,27 @@
 //! of `gaswalk_kernels::biped::model::PARAMS` (see docs/model.md).
 
 use crate::error::{input, Result};
+use gaswalk_kernels::biped::model::PRESETS;
 use gaswalk_kernels::biped::BipedModel;
 
 /// Apply every key of a `[model]` table to `model`; unknown keys and bad values are errors
 /// naming the field.
 pub fn apply_model_table(model: &mut BipedModel, table: &toml::Table, context: &str) -> Result<()> {
-    for (key, value) in table {
+    // a preset first, so that the explicit keys beside it override its constants
+    if let Some(p) = table.get("preset") {
+        let name = p.as_str().unwrap_or("");
+        *model = BipedModel::preset(name).ok_or_else(|| {
+            crate::error::Error::Input(format!(
+                "{context}: [model].preset must be one of {}, got {p}",
+                PRESETS
+                    .iter()
+                    .map(|p| format!("\"{}\"", p.name))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+        })?;
+    }
+    for (key, value) in table.iter().filter(|(k, _)| k.as_str() != "preset") {
         let v = match value {
             toml::Value::Float(f) => *f,
             toml::Value::Integer(i) => *i as f64,

@@ -51,7 +51,7 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
         blank.status = L::splat(IDLE);
         Engine {
             blank,
-            lay: layout_for(net, s.gasnet_input),
+            lay: layout_for(net, s.gasnet_input, &s.readings),
             model,
             steps: s.steps,
             fresh_body: b.as_lanes().to_vec(),

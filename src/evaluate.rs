@@ -3,7 +3,8 @@
 
 use crate::engine::Engine;
 use crate::genome::{Genome, NetType};
-use crate::phenotype::{decode, Phenotype};
+use crate::phenotype::{decode, Phenotype, WeightsKey};
+use crate::readings::Readings;
 use gaswalk_kernels::biped::{BipedLanes, BipedModel, EXPLODED, FELL};
 use gaswalk_kernels::nets::GasNetInput;
 use gaswalk_kernels::{Lane, SinCos};
@@ -15,6 +16,8 @@ use wide::{f32x16, f32x8};
 pub struct EvalSettings {
     pub model: BipedModel,
     pub gasnet_input: GasNetInput,
+    /// The other contested readings of the paper (the fall height is in `model`).
+    pub readings: Readings,
     /// Network steps per trial (800 = 20 s).
     pub steps: usize,
     /// SIMD lane width: 1, 8 or 16 (results are identical; only speed differs).
@@ -26,6 +29,7 @@ impl Default for EvalSettings {
         EvalSettings {
             model: BipedModel::default(),
             gasnet_input: GasNetInput::Paper,
+            readings: Readings::default(),
             steps: 800,
             lane_width: if cfg!(target_feature = "avx512f") {
                 16
@@ -120,12 +124,28 @@ pub fn evaluate(
     }
 }
 
-/// Decode and evaluate genomes of one type.
-pub fn evaluate_genomes(genomes: &[Genome], s: &EvalSettings) -> (Vec<Outcome>, Usage) {
+/// Decode and evaluate genomes of one type as evaluations `first_evaluation`, +1, ... of
+/// run `seed` (which keys the fresh PNN weights).
+pub fn evaluate_genomes(
+    genomes: &[Genome],
+    seed: u64,
+    first_evaluation: u64,
+    s: &EvalSettings,
+) -> (Vec<Outcome>, Usage) {
     let Some(first) = genomes.first() else {
         return (Vec::new(), Usage::default());
     };
-    let phenotypes: Vec<Phenotype> = genomes.par_iter().map(decode).collect();
+    let phenotypes: Vec<Phenotype> = genomes
+        .par_iter()
+        .enumerate()
+        .map(|(i, g)| {
+            let key = WeightsKey {
+                seed,
+                evaluation: first_evaluation + i as u64,
+            };
+            decode(g, &s.readings, key)
+        })
+        .collect();
     evaluate(first.net, &phenotypes, s)
 }
 

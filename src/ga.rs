@@ -3,6 +3,7 @@
 //! nodes and mutation by gene kind. Pure logic: no I/O, no evaluation.
 
 use crate::genome::{Genome, Kind, NetType, Value};
+use crate::readings::{Readings, RealMutation, WeightMutation};
 use crate::rng::{Purpose, Stream};
 use std::f64::consts::TAU;
 
@@ -110,13 +111,20 @@ pub struct Offspring {
 }
 
 /// The stream of tournament n of a run.
-pub fn tournament_stream(seed: u64, n: u64) -> Stream {
-    Stream::new(seed, Purpose::Tournament, n)
+pub fn tournament_stream(net: &NetType, seed: u64, n: u64) -> Stream {
+    Stream::new(net.id, seed, Purpose::Tournament, n)
 }
 
 /// Play tournament n against the population as given (SPEC 5).
-pub fn tournament(seed: u64, n: u64, population: &[Genome], fitness: &[f64]) -> Offspring {
-    let mut rng = tournament_stream(seed, n);
+pub fn tournament(
+    seed: u64,
+    n: u64,
+    readings: &Readings,
+    population: &[Genome],
+    fitness: &[f64],
+) -> Offspring {
+    let net = population[0].net;
+    let mut rng = tournament_stream(net, seed, n);
     let members = draw_members(&mut rng);
     let order = [members.principal, members.others[0], members.others[1]];
     // weakest: lowest fitness, ties to the later-drawn member
@@ -129,7 +137,6 @@ pub fn tournament(seed: u64, n: u64, population: &[Genome], fitness: &[f64]) -> 
     let fp = fitness[members.principal];
     let principal_fittest = fp >= fitness[order[1]] && fp >= fitness[order[2]];
     let target = order[weakest];
-    let net = population[0].net;
     let (from_principal, mut child) = if principal_fittest {
         (true, population[members.principal].clone())
     } else {
@@ -139,7 +146,7 @@ pub fn tournament(seed: u64, n: u64, population: &[Genome], fitness: &[f64]) -> 
             crossover(&population[fittest[0]], &population[fittest[1]], &mut rng),
         )
     };
-    mutate(&mut child, net, &mut rng);
+    mutate(&mut child, net, readings, &mut rng);
     Offspring {
         tournament: n,
         members,
@@ -160,17 +167,23 @@ pub fn crossover(a: &Genome, b: &Genome, rng: &mut Stream) -> Genome {
     Genome { net: a.net, nodes }
 }
 
-/// +/- 4 % of `range` with probability 0.2, else +/- 1 %; sign uniform.
-fn real_step(range: f64, rng: &mut Stream) -> f64 {
+/// +/- 4 % of `range` with probability 0.2, else +/- 1 %; sign uniform. The Gaussian
+/// reading draws a normal step with that standard deviation instead.
+fn real_step(range: f64, how: RealMutation, rng: &mut Stream) -> f64 {
     let size = if rng.chance(0.2) { 0.04 } else { 0.01 };
-    let sign = if rng.chance(0.5) { 1.0 } else { -1.0 };
-    sign * size * range
+    match how {
+        RealMutation::Fixed => {
+            let sign = if rng.chance(0.5) { 1.0 } else { -1.0 };
+            sign * size * range
+        }
+        RealMutation::Gaussian => rng.normal() * size * range,
+    }
 }
 
 /// Mutation (SPEC 5, the paper's 3.4): round(0.2 N) distinct nodes; in each, one non-weight
 /// gene chosen uniformly is mutated by its kind, and the node's weight vector (if any) has
 /// every weight moved. Returns the mutated nodes.
-pub fn mutate(g: &mut Genome, net: &NetType, rng: &mut Stream) -> Vec<usize> {
+pub fn mutate(g: &mut Genome, net: &NetType, readings: &Readings, rng: &mut Stream) -> Vec<usize> {
     let n = g.nodes.len();
     let k = net.mutated_nodes();
     // k distinct nodes: a partial Fisher-Yates shuffle
@@ -179,37 +192,39 @@ pub fn mutate(g: &mut Genome, net: &NetType, rng: &mut Stream) -> Vec<usize> {
         let j = i + rng.below(n - i);
         idx.swap(i, j);
     }
+    let weights_apart = readings.weight_mutation == WeightMutation::AllWeights;
     let params: Vec<usize> = (0..net.genes.len())
-        .filter(|&i| !matches!(net.genes[i].kind, Kind::Weights { .. }))
+        .filter(|&i| !weights_apart || !matches!(net.genes[i].kind, Kind::Weights { .. }))
         .collect();
     let weight_gene = net
         .genes
         .iter()
-        .position(|s| matches!(s.kind, Kind::Weights { .. }));
+        .position(|s| matches!(s.kind, Kind::Weights { .. }))
+        .filter(|_| weights_apart);
+    let how = readings.real_mutation;
     for &node in &idx[..k] {
         let gi = params[rng.below(params.len())];
-        mutate_gene(&net.genes[gi].kind, &mut g.nodes[node][gi], rng);
+        mutate_gene(&net.genes[gi].kind, &mut g.nodes[node][gi], how, rng);
         if let Some(wi) = weight_gene {
-            if let (Kind::Weights { lo, hi }, Value::Weights(w)) =
-                (&net.genes[wi].kind, &mut g.nodes[node][wi])
-            {
-                for x in w.iter_mut() {
-                    *x = (*x + real_step(hi - lo, rng)).clamp(*lo, *hi);
-                }
-            }
+            mutate_gene(&net.genes[wi].kind, &mut g.nodes[node][wi], how, rng);
         }
     }
     idx.truncate(k);
     idx
 }
 
-/// Mutate one gene by its kind.
-pub fn mutate_gene(kind: &Kind, v: &mut Value, rng: &mut Stream) {
+/// Mutate one gene by its kind (a weight vector: every weight moves).
+pub fn mutate_gene(kind: &Kind, v: &mut Value, how: RealMutation, rng: &mut Stream) {
     match (kind, v) {
         (Kind::Real { lo, hi, step_range }, Value::Real(x)) => {
-            *x = (*x + real_step(*step_range, rng)).clamp(*lo, *hi)
+            *x = (*x + real_step(*step_range, how, rng)).clamp(*lo, *hi)
         }
-        (Kind::Angle, Value::Real(x)) => *x = (*x + real_step(TAU, rng)).rem_euclid(TAU),
+        (Kind::Angle, Value::Real(x)) => *x = (*x + real_step(TAU, how, rng)).rem_euclid(TAU),
+        (Kind::Weights { lo, hi }, Value::Weights(w)) => {
+            for x in w.iter_mut() {
+                *x = (*x + real_step(hi - lo, how, rng)).clamp(*lo, *hi);
+            }
+        }
         (Kind::Ordered { values }, Value::Index(i)) => {
             let count = values.len();
             if rng.chance(0.8) {
@@ -255,10 +270,13 @@ fn redraw_other(current: usize, count: usize, rng: &mut Stream) -> usize {
     }
 }
 
-/// The initial population: genome i from its own stream (seed, initial population, i).
-pub fn initial_population(net: &'static NetType, seed: u64) -> Vec<Genome> {
+/// The initial population: genome i from its own stream (type, seed, initial population, i).
+pub fn initial_population(net: &'static NetType, seed: u64, readings: &Readings) -> Vec<Genome> {
     (0..POPULATION as u64)
-        .map(|i| Genome::random(net, &mut Stream::new(seed, Purpose::InitialPopulation, i)))
+        .map(|i| {
+            let mut rng = Stream::new(net.id, seed, Purpose::InitialPopulation, i);
+            Genome::random(net, readings, &mut rng)
+        })
         .collect()
 }
 
@@ -270,20 +288,22 @@ pub fn next_batch(
     first: u64,
     limit: u64,
     batching: Batching,
+    readings: &Readings,
     population: &[Genome],
     fitness: &[f64],
 ) -> Vec<Offspring> {
+    let net = population[0].net;
     let mut batch: Vec<Offspring> = Vec::new();
     let mut written = [false; POPULATION];
     for n in first..first + limit {
         if batching == Batching::Exact {
             // The members depend only on the stream, so they can be checked before playing.
-            let m = draw_members(&mut tournament_stream(seed, n));
+            let m = draw_members(&mut tournament_stream(net, seed, n));
             if written[m.principal] || m.others.iter().any(|&c| written[c]) {
                 break;
             }
         }
-        let o = tournament(seed, n, population, fitness);
+        let o = tournament(seed, n, readings, population, fitness);
         written[o.target] = true;
         batch.push(o);
     }

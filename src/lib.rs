@@ -15,6 +15,7 @@ pub mod files;
 pub mod ga;
 pub mod genome;
 pub mod phenotype;
+pub mod readings;
 pub mod replay;
 pub mod report;
 pub mod rng;
@@ -22,5 +23,6 @@ pub mod run;
 pub mod settings;
 pub mod simulate;
 pub mod study;
+pub mod sweep;
 
 pub use gaswalk_kernels as kernels;

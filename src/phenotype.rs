@@ -4,6 +4,7 @@
 
 use crate::genome::types::{ETAS, GAINS};
 use crate::genome::{Genome, NetType};
+use crate::readings::{ArcDirection, PnnPresynaptic, PnnSigns, Readings, RecurrentWeights};
 use crate::rng::{Purpose, Stream};
 use gaswalk_kernels::nets::{Family, GasNetInput, Layout, NONE};
 use glam::DVec2;
@@ -40,14 +41,41 @@ pub struct Phenotype {
     pub emitters: Vec<Emitter>,
     /// [j*n+i]: e^(-2 d/r_j) if node i lies within emitter j's radius (j != i), else 0.
     pub falloff: Vec<f64>,
-    /// Initial plastic weights: 3R/4R w_ji uniform in [0, 0.1] keyed by the genome hash;
-    /// 5R m_ji = |w0_ji| / 4.
+    /// Initial plastic weights: 3R/4R w_ji uniform in [0, 0.1], drawn for the evaluation
+    /// (its [`WeightsKey`]); 5R m_ji = |w0_ji| / 4.
     pub plastic0: Vec<f64>,
 }
 
-/// The kernel layout of a network type.
-pub fn layout_for(net: &NetType, input: GasNetInput) -> Layout {
+/// What keys the fresh initial PNN weights of one evaluation (SPEC 5): with the network type,
+/// the run's seed and the evaluation's index in the run. Never a function of the genome.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct WeightsKey {
+    pub seed: u64,
+    /// 0-based evaluation index in the run (0..99: the initial population; 100 + n: tournament n).
+    pub evaluation: u64,
+}
+
+impl WeightsKey {
+    /// Parse "SEED:EVALUATION", e.g. "3:12345".
+    pub fn parse(s: &str) -> Option<WeightsKey> {
+        let (a, b) = s.split_once(':')?;
+        Some(WeightsKey {
+            seed: a.trim().parse().ok()?,
+            evaluation: b.trim().parse().ok()?,
+        })
+    }
+}
+
+impl std::fmt::Display for WeightsKey {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}", self.seed, self.evaluation)
+    }
+}
+
+/// The kernel layout of a network type under the given readings.
+pub fn layout_for(net: &NetType, input: GasNetInput, readings: &Readings) -> Layout {
     Layout::new(net.family, net.cells, net.layout.sensors(), input)
+        .with_raw_presynaptic(readings.pnn_presynaptic == PnnPresynaptic::Raw)
 }
 
 /// Is the bearing from i to j (rad, in [0, 2 pi)) inside the arc [o, o + e] (mod 2 pi)?
@@ -105,7 +133,9 @@ pub fn gas_falloff(positions: &[DVec2], emitters: &[Emitter]) -> Vec<f64> {
     f
 }
 
-pub fn decode(g: &Genome) -> Phenotype {
+/// Decode a genome for one evaluation: `readings` decide the contested details, `key` the
+/// fresh PNN weights (ignored by the other families).
+pub fn decode(g: &Genome, readings: &Readings, key: WeightsKey) -> Phenotype {
     let net = g.net;
     let n = net.cells;
     let real = |i: usize, name: &str| g.gene(i, name).real();
@@ -137,7 +167,7 @@ pub fn decode(g: &Genome) -> Phenotype {
             p.rule[i] = index(i, "rule");
             p.eta[i] = ETAS[index(i, "eta")];
         }
-        if has("sign") {
+        if has("sign") && readings.pnn_signs == PnnSigns::Outgoing {
             p.sign[i] = if index(i, "sign") == 0 { 1.0 } else { -1.0 };
         }
         if has("k") {
@@ -170,23 +200,14 @@ pub fn decode(g: &Genome) -> Phenotype {
             }
         }
         Family::Pnn { .. } => {
-            let mut rng = Stream::new(g.hash(), Purpose::PnnWeights, 0);
+            let mut rng = Stream::new(net.id, key.seed, Purpose::PnnWeights, key.evaluation);
             for v in p.plastic0.iter_mut() {
                 *v = 0.1 * rng.uniform();
             }
         }
         Family::GasNet { .. } => {
-            if net.fully_recurrent {
-                for j in 0..n {
-                    for i in 0..n {
-                        p.weights[j * n + i] = 1.0;
-                    }
-                }
-                for i in 0..n {
-                    p.weights[i * n + i] = [0.0, 1.0, -1.0][index(i, "rec")];
-                }
-            } else {
-                let arcs: Vec<[f64; 6]> = (0..n)
+            let arcs = || -> Vec<[f64; 6]> {
+                (0..n)
                     .map(|i| {
                         [
                             "exc_radius",
@@ -198,10 +219,33 @@ pub fn decode(g: &Genome) -> Phenotype {
                         ]
                         .map(|name| real(i, name))
                     })
-                    .collect();
-                let rec: Vec<usize> = (0..n).map(|i| index(i, "rec")).collect();
-                p.weights = arc_connections(&p.positions, &arcs, &rec);
+                    .collect()
+            };
+            let rec: Vec<usize> = (0..n).map(|i| index(i, "rec")).collect();
+            let mut w = arc_connections(&p.positions, &arcs(), &rec);
+            if readings.arc_direction == ArcDirection::Outputs {
+                // node j's arcs select its outputs: the connection i -> j of the input reading
+                for j in 0..n {
+                    for i in 0..j {
+                        w.swap(j * n + i, i * n + j);
+                    }
+                }
             }
+            if net.fully_recurrent {
+                // eq. 20: every pair connected; the arcs give at most the sign
+                for j in 0..n {
+                    for i in 0..n {
+                        if i != j {
+                            w[j * n + i] = match readings.recurrent_weights {
+                                RecurrentWeights::PlusOne => 1.0,
+                                RecurrentWeights::ArcSign if w[j * n + i] < 0.0 => -1.0,
+                                RecurrentWeights::ArcSign => 1.0,
+                            };
+                        }
+                    }
+                }
+            }
+            p.weights = w;
         }
     }
     if !p.emitters.is_empty() {

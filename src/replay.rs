@@ -3,7 +3,7 @@
 
 use crate::evaluate::{EvalSettings, Outcome};
 use crate::genome::Genome;
-use crate::phenotype::{decode, layout_for};
+use crate::phenotype::{decode, layout_for, WeightsKey};
 use crate::simulate::{sample, Sample};
 use gaswalk_kernels::biped::{self, BipedLanes, RUNNING};
 use gaswalk_kernels::trial::{network_step, TrialModel};
@@ -19,12 +19,13 @@ pub struct Replay {
     pub fitness: f64,
 }
 
-pub fn replay(g: &Genome, s: &EvalSettings, steps: usize) -> Replay {
-    let lay = layout_for(g.net, s.gasnet_input);
+/// Replay `g` as the evaluation `key` (which draws the PNN weights; other types ignore it).
+pub fn replay(g: &Genome, key: WeightsKey, s: &EvalSettings, steps: usize) -> Replay {
+    let lay = layout_for(g.net, s.gasnet_input, &s.readings);
     let m = TrialModel::<f32>::new(&s.model, g.net.output_range());
     let mut body = BipedLanes::<f32>::standing(&s.model);
     body.start_trial(&m.body);
-    let mut blk = decode(g).trial_block(&lay);
+    let mut blk = decode(g, &s.readings, key).trial_block(&lay);
     let mut samples = vec![sample(&m.body, &body, 0, 0, 0.0)];
     let mut ended_at = None;
     let mut fitness = None;

@@ -1,6 +1,6 @@
 //! Random streams (SPEC 5): every consumer draws from its own xoshiro256++ stream, seeded by
-//! SplitMix64 over (seed, purpose, index), so no draw depends on how earlier work came out or
-//! was batched.
+//! SplitMix64 over (network type, seed, purpose, index), so no draw depends on how earlier
+//! work came out or was batched, and runs of different types are independent samples.
 
 use rand_core::{RngCore, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -33,9 +33,16 @@ pub enum Purpose {
 
 pub struct Stream(Xoshiro256PlusPlus);
 
+/// The key of a network type in every stream: its id's bytes folded.
+pub fn type_key(type_id: &str) -> u64 {
+    fold(type_id.bytes().map(u64::from))
+}
+
 impl Stream {
-    pub fn new(seed: u64, purpose: Purpose, index: u64) -> Stream {
+    /// The stream of (network type, seed, purpose, index).
+    pub fn new(type_id: &str, seed: u64, purpose: Purpose, index: u64) -> Stream {
         Stream(Xoshiro256PlusPlus::seed_from_u64(fold([
+            type_key(type_id),
             seed,
             purpose as u64,
             index,
@@ -52,6 +59,12 @@ impl Stream {
     /// Uniform integer in 0..n.
     pub fn below(&mut self, n: usize) -> usize {
         ((self.uniform() * n as f64) as usize).min(n - 1)
+    }
+    /// Standard normal by Box-Muller (one of the pair; f64 ln, sqrt and cos from std).
+    pub fn normal(&mut self) -> f64 {
+        let u1 = 1.0 - self.uniform(); // (0, 1]
+        let u2 = self.uniform();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
     }
     /// True with probability p.
     pub fn chance(&mut self, p: f64) -> bool {

@@ -6,7 +6,9 @@ use crate::evaluate::{Ending, EvalSettings, Outcome};
 use crate::files::{read_to_string, write_atomic};
 use crate::ga::{self, Batching, Offspring, Stats, POPULATION};
 use crate::genome::{Genome, NetType};
+use crate::phenotype::WeightsKey;
 use gaswalk_kernels::biped::model::PARAMS;
+use gaswalk_kernels::biped::FallHeight;
 use gaswalk_kernels::nets::GasNetInput;
 use serde_json::{json, Value as Json};
 use std::path::{Path, PathBuf};
@@ -26,7 +28,15 @@ pub struct RunSpec {
 pub fn gasnet_input_name(g: GasNetInput) -> &'static str {
     match g {
         GasNetInput::Paper => "paper",
+        GasNetInput::SourceInput => "source_input",
         GasNetInput::Original => "original",
+    }
+}
+
+pub fn fall_name(f: FallHeight) -> &'static str {
+    match f {
+        FallHeight::Com => "com",
+        FallHeight::Hip => "hip",
     }
 }
 
@@ -38,6 +48,10 @@ impl RunSpec {
             let v = self.eval.model.get(p.name).expect("listed parameter");
             model.insert(p.name.into(), json!(v));
         }
+        let mut readings = serde_json::Map::new();
+        for (k, v) in self.eval.readings.entries() {
+            readings.insert(k.into(), json!(v));
+        }
         json!({
             "gaswalk_version": VERSION,
             "type": self.net.id,
@@ -45,6 +59,8 @@ impl RunSpec {
             "generations": self.generations,
             "batching": self.batching.name(),
             "gasnet_input": gasnet_input_name(self.eval.gasnet_input),
+            "fall": fall_name(self.eval.model.fall_height),
+            "readings": Json::Object(readings),
             "trial_steps": self.eval.steps,
             "population": POPULATION,
             "model": Json::Object(model),
@@ -57,25 +73,52 @@ impl RunSpec {
 pub struct Champion {
     pub fitness: f64,
     pub genome: Genome,
+    /// The run's seed.
+    pub seed: u64,
     /// Evaluation index (0-based) that produced it; generation = evaluation / 100.
     pub evaluation: u64,
 }
 
 impl Champion {
+    /// The key of the evaluation's fresh PNN weights (SPEC 5): replaying with it gives the
+    /// recorded fitness.
+    pub fn weights_key(&self) -> WeightsKey {
+        WeightsKey {
+            seed: self.seed,
+            evaluation: self.evaluation,
+        }
+    }
     pub fn to_json(&self) -> Json {
         json!({
             "fitness": self.fitness,
             "generation": self.evaluation / POPULATION as u64,
             "evaluation": self.evaluation,
+            "weights_key": {"type": self.genome.net.id, "seed": self.seed, "evaluation": self.evaluation},
             "genome": self.genome.to_json(),
         })
     }
-    fn from_json(j: &Json, ctx: &str) -> Result<Champion> {
+    pub fn from_json(j: &Json, ctx: &str) -> Result<Champion> {
         let bad = || Error::Input(format!("{ctx}: malformed champion record"));
+        let genome = Genome::from_json(j.get("genome").ok_or_else(bad)?, ctx)?;
+        let evaluation = j.get("evaluation").and_then(Json::as_u64).ok_or_else(bad)?;
+        let key = j.get("weights_key").ok_or_else(|| {
+            Error::Input(format!(
+                "{ctx}: no `weights_key` (a file of gaswalk before SPEC version 2); replay the bare genome with --weights-key SEED:EVALUATION"
+            ))
+        })?;
+        let seed = key.get("seed").and_then(Json::as_u64).ok_or_else(bad)?;
+        if key.get("evaluation").and_then(Json::as_u64) != Some(evaluation)
+            || key.get("type").and_then(Json::as_str) != Some(genome.net.id)
+        {
+            return input(format!(
+                "{ctx}: `weights_key` disagrees with the record's evaluation or genome type"
+            ));
+        }
         Ok(Champion {
             fitness: j.get("fitness").and_then(Json::as_f64).ok_or_else(bad)?,
-            evaluation: j.get("evaluation").and_then(Json::as_u64).ok_or_else(bad)?,
-            genome: Genome::from_json(j.get("genome").ok_or_else(bad)?, ctx)?,
+            seed,
+            evaluation,
+            genome,
         })
     }
 }
@@ -122,7 +165,7 @@ impl Pending {
 
 impl RunState {
     pub fn new(spec: RunSpec) -> RunState {
-        let population = ga::initial_population(spec.net, spec.seed);
+        let population = ga::initial_population(spec.net, spec.seed, &spec.eval.readings);
         RunState {
             spec,
             population,
@@ -160,9 +203,18 @@ impl RunState {
             n,
             left_in_generation,
             self.spec.batching,
+            &self.spec.eval.readings,
             &self.population,
             &self.fitness,
         ))
+    }
+
+    /// The PNN weights key of pending genome `i` (it will be evaluation `evaluations + i`).
+    pub fn weights_key(&self, i: usize) -> WeightsKey {
+        WeightsKey {
+            seed: self.spec.seed,
+            evaluation: self.evaluations + i as u64,
+        }
     }
 
     /// Insert evaluated genomes (in tournament order); returns true if a generation ended.
@@ -177,6 +229,7 @@ impl RunState {
                 state.peak = Some(Champion {
                     fitness: o.fitness,
                     genome: genome.clone(),
+                    seed: state.spec.seed,
                     evaluation: e,
                 });
             }
@@ -226,6 +279,7 @@ impl RunState {
         Champion {
             fitness: self.fitness[best],
             genome: self.population[best].clone(),
+            seed: self.spec.seed,
             evaluation: self.born[best],
         }
     }

@@ -5,6 +5,8 @@ use crate::config::apply_model_table;
 use crate::error::{input, Error, Result};
 use crate::evaluate::EvalSettings;
 use crate::ga::Batching;
+use crate::readings;
+use gaswalk_kernels::biped::FallHeight;
 use gaswalk_kernels::nets::GasNetInput;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -24,19 +26,35 @@ impl Default for Settings {
     }
 }
 
-const KEYS: [&str; 6] = [
+/// The keys of a study config besides the readings of [`crate::readings::KEYS`].
+const KEYS: [&str; 7] = [
     "generations",
     "batching",
     "gasnet_input",
+    "fall",
     "trial_steps",
     "lane_width",
     "model",
 ];
 
+/// The values of `gasnet_input`, the default first.
+pub const GASNET_INPUTS: [&str; 3] = ["paper", "source_input", "original"];
+/// The values of `fall`, the default first.
+pub const FALLS: [&str; 2] = ["com", "hip"];
+
 pub fn parse_gasnet_input(s: &str) -> Option<GasNetInput> {
     match s {
         "paper" => Some(GasNetInput::Paper),
+        "source_input" => Some(GasNetInput::SourceInput),
         "original" => Some(GasNetInput::Original),
+        _ => None,
+    }
+}
+
+pub fn parse_fall(s: &str) -> Option<FallHeight> {
+    match s {
+        "com" => Some(FallHeight::Com),
+        "hip" => Some(FallHeight::Hip),
         _ => None,
     }
 }
@@ -64,10 +82,11 @@ impl Settings {
             .map_err(|e| Error::Input(format!("{ctx}: not valid TOML: {e}")))?;
         let mut s = Settings::default();
         for k in t.keys() {
-            if !KEYS.contains(&k.as_str()) {
+            if !KEYS.contains(&k.as_str()) && !readings::KEYS.contains(&k.as_str()) {
                 return input(format!(
-                    "{ctx}: unknown key `{k}` (allowed: {})",
-                    KEYS.join(", ")
+                    "{ctx}: unknown key `{k}` (allowed: {}, {})",
+                    KEYS.join(", "),
+                    readings::KEYS.join(", ")
                 ));
             }
         }
@@ -104,11 +123,13 @@ impl Settings {
             })?;
         }
         if let Some(g) = string("gasnet_input")? {
-            s.eval.gasnet_input = parse_gasnet_input(&g).ok_or_else(|| {
-                Error::Input(format!(
-                    "{ctx}: gasnet_input must be \"paper\" or \"original\", got \"{g}\""
-                ))
-            })?;
+            s.eval.gasnet_input =
+                readings::parse_value(ctx, "gasnet_input", &g, &GASNET_INPUTS, parse_gasnet_input)?;
+        }
+        for key in readings::KEYS {
+            if let Some(v) = string(key)? {
+                s.eval.readings.set(key, &v, ctx)?;
+            }
         }
         if let Some(n) = int("trial_steps")? {
             if !(1..=100_000).contains(&n) {
@@ -125,6 +146,10 @@ impl Settings {
                 .as_table()
                 .ok_or_else(|| Error::Input(format!("{ctx}: [model] must be a table")))?;
             apply_model_table(&mut s.eval.model, m, ctx)?;
+        }
+        // after [model], which may replace the whole model with a preset
+        if let Some(f) = string("fall")? {
+            s.eval.model.fall_height = readings::parse_value(ctx, "fall", &f, &FALLS, parse_fall)?;
         }
         Ok(s)
     }

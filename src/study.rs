@@ -11,7 +11,6 @@ use crate::phenotype::decode;
 use crate::run::{Pending, RunDir, RunSpec, RunState};
 use gaswalk_kernels::SinCos;
 use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
@@ -128,11 +127,23 @@ pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<S
         runs_done: AtomicUsize::new(0),
         last_line: Mutex::new(Instant::now()),
     };
-    let groups = partition(active, rayon::current_num_threads());
-    let outcomes: Vec<Result<GroupSummary>> = groups
-        .into_par_iter()
-        .map(|g| run_group(g, &progress))
-        .collect();
+    let workers = rayon::current_num_threads();
+    let groups = partition(active, workers);
+    // Workers take groups in plan order, so a long sweep finishes its variants in order
+    // (and an interrupted one leaves whole variants done); results do not depend on it.
+    let queue = Mutex::new(groups.into_iter().collect::<std::collections::VecDeque<_>>());
+    let outcomes = Mutex::new(Vec::new());
+    rayon::scope(|scope| {
+        for _ in 0..workers {
+            scope.spawn(|_| loop {
+                let next = queue.lock().expect("queue lock").pop_front();
+                let Some(group) = next else { break };
+                let result = run_group(group, &progress);
+                outcomes.lock().expect("outcome lock").push(result);
+            });
+        }
+    });
+    let outcomes = outcomes.into_inner().expect("outcome lock");
     if let Some(b) = &progress.bar {
         b.finish_and_clear();
     }
@@ -252,7 +263,8 @@ fn run_group_with<L: SinCos>(mut runs: Vec<Active>, progress: &Progress) -> Resu
                 let pending = a.state.pending();
                 let genomes = pending.genomes();
                 for (i, g) in genomes.iter().enumerate() {
-                    engine.submit((r, i), &decode(g));
+                    let key = a.state.weights_key(i);
+                    engine.submit((r, i), &decode(g, &a.plan.spec.eval.readings, key));
                 }
                 let n = genomes.len();
                 flying[r] = Some(InFlight {

@@ -1,6 +1,7 @@
 //! The GA of SPEC 5 and the run files of `gaswalk evolve`: operators, the sequential
 //! algorithm under exact batching, determinism across threads and lane widths, resume.
 
+use gaswalk::readings::Readings;
 use gaswalk::evaluate::{evaluate_genomes, Ending, EvalSettings};
 use gaswalk::ga::{self, Batching, POPULATION};
 use gaswalk::genome::{types, Genome};
@@ -21,7 +22,7 @@ fn short_eval(width: usize) -> EvalSettings {
 fn tournament_members_are_distinct_and_within_four_moves() {
     let mut far = 0;
     for n in 0..20_000 {
-        let m = ga::draw_members(&mut ga::tournament_stream(5, n));
+        let m = ga::draw_members(&mut ga::tournament_stream(types::by_id("1R").unwrap(), 5, n));
         let [a, b] = m.others;
         assert!(
             a != m.principal && b != m.principal && a != b,
@@ -42,12 +43,12 @@ fn tournament_members_are_distinct_and_within_four_moves() {
 #[test]
 fn principal_fittest_rule_and_weakest_replacement() {
     let net = types::by_id("6R").unwrap();
-    let pop = ga::initial_population(net, 1);
+    let pop = ga::initial_population(net, 1, &Readings::default());
     // fitness with many ties, so both branches and the tie rules are exercised
     let fitness: Vec<f64> = (0..POPULATION).map(|i| ((i * 37) % 7) as f64).collect();
     let (mut copies, mut crosses) = (0, 0);
     for n in 0..2000 {
-        let o = ga::tournament(1, n, &pop, &fitness);
+        let o = ga::tournament(1, n, &Readings::default(), &pop, &fitness);
         let order = [
             o.members.principal,
             o.members.others[0],
@@ -80,13 +81,13 @@ fn principal_fittest_rule_and_weakest_replacement() {
 #[test]
 fn mutation_touches_exactly_round_of_a_fifth_of_the_nodes_and_stays_in_range() {
     for net in types::all() {
-        let mut rng = Stream::new(9, Purpose::Tournament, 0);
-        let mut g = Genome::random(net, &mut rng);
+        let mut rng = Stream::new(net.id, 9, Purpose::Tournament, 0);
+        let mut g = Genome::random(net, &Readings::default(), &mut rng);
         let k = (0.2 * net.cells as f64).round() as usize;
         assert_eq!(k, if net.cells == 32 { 6 } else { 3 });
         for _ in 0..200 {
             let before = g.clone();
-            let touched = ga::mutate(&mut g, net, &mut rng);
+            let touched = ga::mutate(&mut g, net, &Readings::default(), &mut rng);
             assert_eq!(touched.len(), k, "{}", net.id);
             let mut sorted = touched.clone();
             sorted.sort();
@@ -109,10 +110,10 @@ fn mutation_touches_exactly_round_of_a_fifth_of_the_nodes_and_stays_in_range() {
 #[test]
 fn crossover_cuts_between_nodes() {
     let net = types::by_id("1R").unwrap();
-    let a = Genome::random(net, &mut Stream::new(1, Purpose::InitialPopulation, 0));
-    let b = Genome::random(net, &mut Stream::new(1, Purpose::InitialPopulation, 1));
+    let a = Genome::random(net, &Readings::default(), &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 0));
+    let b = Genome::random(net, &Readings::default(), &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 1));
     let mut cuts = std::collections::HashSet::new();
-    let mut rng = Stream::new(2, Purpose::Tournament, 0);
+    let mut rng = Stream::new(net.id, 2, Purpose::Tournament, 0);
     for _ in 0..2000 {
         let c = ga::crossover(&a, &b, &mut rng);
         let from_a: Vec<bool> = (0..16).map(|i| c.nodes[i] == a.nodes[i]).collect();
@@ -145,12 +146,13 @@ fn sequential_reference(
     generations: u64,
     eval: &EvalSettings,
 ) -> (Vec<f64>, Vec<Genome>) {
-    let mut pop = ga::initial_population(net, seed);
-    let (o, _) = evaluate_genomes(&pop, eval);
+    let mut pop = ga::initial_population(net, seed, &Readings::default());
+    let (o, _) = evaluate_genomes(&pop, seed, 0, eval);
     let mut fitness: Vec<f64> = o.iter().map(|x| x.fitness).collect();
     for n in 0..generations * POPULATION as u64 {
-        let off = ga::tournament(seed, n, &pop, &fitness);
-        let (o, _) = evaluate_genomes(std::slice::from_ref(&off.child), eval);
+        let off = ga::tournament(seed, n, &Readings::default(), &pop, &fitness);
+        let evaluation = POPULATION as u64 + n;
+        let (o, _) = evaluate_genomes(std::slice::from_ref(&off.child), seed, evaluation, eval);
         pop[off.target] = off.child;
         fitness[off.target] = o[0].fitness;
     }
@@ -176,7 +178,7 @@ fn run_in_memory(
         let p = st.pending();
         let genomes: Vec<Genome> = p.genomes().into_iter().cloned().collect();
         batch_sizes.push(genomes.len());
-        let (o, _) = evaluate_genomes(&genomes, eval);
+        let (o, _) = evaluate_genomes(&genomes, seed, st.evaluations, eval);
         st.complete(p, &o);
     }
     if batching == Batching::Exact {
@@ -207,9 +209,9 @@ fn exact_batching_reproduces_the_sequential_algorithm() {
 #[test]
 fn initial_population_fitness_is_identical_at_lane_widths_1_8_16() {
     for id in ["2R", "4R", "9R", "11I"] {
-        let pop = ga::initial_population(types::by_id(id).unwrap(), 3);
+        let pop = ga::initial_population(types::by_id(id).unwrap(), 3, &Readings::default());
         let f = |w| {
-            evaluate_genomes(&pop, &short_eval(w))
+            evaluate_genomes(&pop, 3, 0, &short_eval(w))
                 .0
                 .iter()
                 .map(|o| o.fitness.to_bits())
@@ -226,8 +228,8 @@ fn an_exploding_genome_gets_a_finite_fitness_and_a_warning() {
     // A contact spring far too stiff for the 1 ms step: the explicit integrator blows up.
     let mut eval = short_eval(16);
     eval.model.set("ground_stiffness", 5e8).unwrap();
-    let pop = ga::initial_population(types::by_id("1R").unwrap(), 0);
-    let (o, _) = evaluate_genomes(&pop[..20], &eval);
+    let pop = ga::initial_population(types::by_id("1R").unwrap(), 0, &Readings::default());
+    let (o, _) = evaluate_genomes(&pop[..20], 0, 0, &eval);
     assert!(o.iter().any(|x| x.ending == Ending::Exploded), "{o:?}");
     assert!(o.iter().all(|x| x.fitness.is_finite()));
     assert!(o
@@ -243,7 +245,7 @@ fn an_exploding_genome_gets_a_finite_fitness_and_a_warning() {
     });
     let p = st.pending();
     let genomes: Vec<Genome> = p.genomes().into_iter().cloned().collect();
-    let (o, _) = evaluate_genomes(&genomes, &eval);
+    let (o, _) = evaluate_genomes(&genomes, 0, 0, &eval);
     st.complete(p, &o);
     assert!(st.warnings > 0);
     assert!(st.history[0].stats.mean.is_finite());
@@ -530,10 +532,14 @@ fn bad_input_is_rejected_with_exit_code_2() {
 fn replay_reproduces_the_evaluators_fitness() {
     let eval = short_eval(16);
     for id in ["1R", "4R", "6R", "13I"] {
-        let pop = ga::initial_population(types::by_id(id).unwrap(), 11);
-        let (o, _) = evaluate_genomes(&pop[..12], &eval);
-        for (g, out) in pop[..12].iter().zip(&o) {
-            let r = gaswalk::replay::replay(g, &eval, eval.steps);
+        let pop = ga::initial_population(types::by_id(id).unwrap(), 11, &Readings::default());
+        let (o, _) = evaluate_genomes(&pop[..12], 11, 0, &eval);
+        for (i, (g, out)) in pop[..12].iter().zip(&o).enumerate() {
+            let key = gaswalk::phenotype::WeightsKey {
+                seed: 11,
+                evaluation: i as u64,
+            };
+            let r = gaswalk::replay::replay(g, key, &eval, eval.steps);
             assert_eq!(r.fitness.to_bits(), out.fitness.to_bits(), "{id}");
             assert_eq!(
                 r.ended_at.is_some(),

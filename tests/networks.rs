@@ -1,6 +1,9 @@
 //! The network equations of SPEC 6 on cases worked by hand, lane-width parity for every
 //! type, the genome file format and the totality of decoding.
 
+use gaswalk::readings::Readings;
+use gaswalk::phenotype::WeightsKey;
+const KEY0: WeightsKey = WeightsKey { seed: 0, evaluation: 0 };
 use gaswalk::evaluate::{evaluate, EvalSettings};
 use gaswalk::genome::types::{self, SensorLayout, GAINS};
 use gaswalk::genome::{Genome, Kind, Value};
@@ -300,9 +303,9 @@ fn short_settings(width: usize) -> EvalSettings {
 fn every_type_gives_bit_identical_fitness_at_lane_widths_1_8_16() {
     for net in types::all() {
         let genomes: Vec<Genome> = (0..21)
-            .map(|i| Genome::random(net, &mut Stream::new(7, Purpose::InitialPopulation, i)))
+            .map(|i| Genome::random(net, &Readings::default(), &mut Stream::new(net.id, 7, Purpose::InitialPopulation, i)))
             .collect();
-        let ph: Vec<_> = genomes.iter().map(decode).collect();
+        let ph: Vec<_> = genomes.iter().map(|g| decode(g, &Readings::default(), KEY0)).collect();
         let (scalar, _) = evaluate(net, &ph, &short_settings(1));
         let (w8, _) = evaluate(net, &ph, &short_settings(8));
         let (w16, _) = evaluate(net, &ph, &short_settings(16));
@@ -333,7 +336,7 @@ fn every_type_gives_bit_identical_fitness_at_lane_widths_1_8_16() {
 #[test]
 fn genome_json_round_trips_for_every_type() {
     for net in types::all() {
-        let g = Genome::random(net, &mut Stream::new(3, Purpose::InitialPopulation, 1));
+        let g = Genome::random(net, &Readings::default(), &mut Stream::new(net.id, 3, Purpose::InitialPopulation, 1));
         let text = serde_json::to_string_pretty(&g.to_json()).unwrap();
         let back = Genome::from_json(&serde_json::from_str(&text).unwrap(), "test").unwrap();
         assert_eq!(g, back, "{}", net.id);
@@ -346,7 +349,7 @@ fn genome_json_round_trips_for_every_type() {
 #[test]
 fn center_crossing_biases_follow_eq_4() {
     let net = types::by_id("2R").unwrap();
-    let g = Genome::random(net, &mut Stream::new(1, Purpose::InitialPopulation, 0));
+    let g = Genome::random(net, &Readings::default(), &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 0));
     for node in &g.nodes {
         let w = node[net.gene_index("weights").unwrap()].weights();
         let b = node[net.gene_index("bias").unwrap()].real();
@@ -356,14 +359,23 @@ fn center_crossing_biases_follow_eq_4() {
 }
 
 #[test]
-fn pnn_initial_weights_are_keyed_by_the_genome() {
+fn pnn_initial_weights_are_drawn_per_evaluation_not_per_genome() {
+    // SPEC 5: keyed by (type, seed, evaluation index), never by the genome
     let net = types::by_id("3R").unwrap();
-    let a = Genome::random(net, &mut Stream::new(1, Purpose::InitialPopulation, 0));
-    let b = Genome::random(net, &mut Stream::new(1, Purpose::InitialPopulation, 1));
-    let (pa, pa2, pb) = (decode(&a), decode(&a.clone()), decode(&b));
-    assert_eq!(pa.plastic0, pa2.plastic0, "same genome, same weights");
-    assert_ne!(pa.plastic0, pb.plastic0, "another genome, other weights");
-    assert!(pa.plastic0.iter().all(|w| (0.0..=0.1).contains(w)));
+    let r = Readings::default();
+    let a = Genome::random(net, &r, &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 0));
+    let b = Genome::random(net, &r, &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 1));
+    let key = |seed, evaluation| WeightsKey { seed, evaluation };
+    let w = |g: &Genome, k| decode(g, &r, k).plastic0;
+    assert_eq!(w(&a, key(1, 7)), w(&a, key(1, 7)), "same evaluation, same weights");
+    assert_ne!(w(&a, key(1, 7)), w(&a, key(1, 8)), "another evaluation, other weights");
+    assert_ne!(w(&a, key(1, 7)), w(&a, key(2, 7)), "another seed, other weights");
+    assert_eq!(w(&a, key(1, 7)), w(&b, key(1, 7)), "the genome does not select them");
+    assert!(w(&a, key(1, 7)).iter().all(|x| (0.0..=0.1).contains(x)));
+    // and 4R draws from its own stream (keyed by the type too)
+    let net4 = types::by_id("4R").unwrap();
+    let g4 = Genome::random(net4, &r, &mut Stream::new(net4.id, 1, Purpose::InitialPopulation, 0));
+    assert_ne!(decode(&g4, &r, key(1, 7)).plastic0, w(&a, key(1, 7)));
 }
 
 fn extreme_genome(net: &'static gaswalk::genome::NetType, high: bool) -> Genome {
@@ -404,8 +416,8 @@ fn extreme_genomes_decode_and_evaluate_to_finite_fitness() {
                 "{} at its range ends is valid",
                 net.id
             );
-            let p = decode(&g);
-            let lay = gaswalk::phenotype::layout_for(net, GasNetInput::Paper);
+            let p = decode(&g, &Readings::default(), KEY0);
+            let lay = gaswalk::phenotype::layout_for(net, GasNetInput::Paper, &Readings::default());
             assert!(p.params(&lay).iter().all(|v| v.is_finite()), "{}", net.id);
             let (o, _) = evaluate(net, &[p], &short_settings(16));
             assert!(o[0].fitness.is_finite());
@@ -418,14 +430,14 @@ proptest! {
     #[test]
     fn decoding_is_total(type_index in 0usize..14, seed in any::<u64>(), mutations in 0usize..20) {
         let net = &types::all()[type_index];
-        let mut rng = Stream::new(seed, Purpose::InitialPopulation, 0);
-        let mut g = Genome::random(net, &mut rng);
+        let mut rng = Stream::new(net.id, seed, Purpose::InitialPopulation, 0);
+        let mut g = Genome::random(net, &Readings::default(), &mut rng);
         for _ in 0..mutations {
-            gaswalk::ga::mutate(&mut g, net, &mut rng);
+            gaswalk::ga::mutate(&mut g, net, &Readings::default(), &mut rng);
         }
         prop_assert!(g.validate().is_ok());
-        let p = decode(&g);
-        let lay = gaswalk::phenotype::layout_for(net, GasNetInput::Paper);
+        let p = decode(&g, &Readings::default(), KEY0);
+        let lay = gaswalk::phenotype::layout_for(net, GasNetInput::Paper, &Readings::default());
         let params = p.params(&lay);
         prop_assert_eq!(params.len(), lay.state_start);
         prop_assert!(params.iter().all(|v| v.is_finite()));

@@ -1,6 +1,7 @@
 //! The study and its report: shards, batched runs equal runs alone, the report's tables on a
 //! fixture whose numbers are known, statistics and the cyclic-gait detector.
 
+use gaswalk::readings::Readings;
 use gaswalk::genome::{types, Genome};
 use gaswalk::report::cyclic::analyse;
 use gaswalk::report::stats::{mann_whitney, ranks, spearman};
@@ -134,10 +135,13 @@ fn write_fixture(root: &Path) {
             let (peak, fin) = (base + s as f64 / 10.0, base + s as f64 / 20.0);
             let g = Genome::random(
                 net,
-                &mut Stream::new(s, Purpose::InitialPopulation, k as u64),
+                &Readings::default(),
+                &mut Stream::new(net.id, s, Purpose::InitialPopulation, k as u64),
             );
             let champ = |f: f64| {
-                serde_json::json!({"fitness": f, "generation": 2, "evaluation": 250, "genome": g.to_json()}).to_string()
+                serde_json::json!({"fitness": f, "generation": 2, "evaluation": 250,
+                    "weights_key": {"type": net.id, "seed": s, "evaluation": 250},
+                    "genome": g.to_json()}).to_string()
             };
             std::fs::write(
                 dir.join("run.json"),

@@ -8,6 +8,7 @@ pub use gene::{GeneSpec, Kind, Value};
 pub use types::{NetType, SensorLayout};
 
 use crate::error::{input, Error, Result};
+use crate::readings::{CenterCrossing, Readings};
 use crate::rng::Stream;
 use serde_json::{json, Map, Value as Json};
 use std::f64::consts::TAU;
@@ -20,14 +21,14 @@ pub struct Genome {
 }
 
 /// A uniformly random value of a gene kind (SPEC 5, initial population).
-pub fn random_value(kind: &Kind, n: usize, rng: &mut Stream) -> Value {
+pub fn random_value(kind: &Kind, n: usize, tau_exponents: &[i32], rng: &mut Stream) -> Value {
     match kind {
         Kind::Real { lo, hi, .. } => Value::Real(rng.range(*lo, *hi)),
         Kind::Angle => Value::Real(rng.uniform() * TAU),
         Kind::Ordered { values } => Value::Index(rng.below(values.len())),
         Kind::Nominal { labels } => Value::Index(rng.below(labels.len())),
         Kind::TimeConstant => {
-            let f = gene::TAU_EXPONENTS[rng.below(gene::TAU_EXPONENTS.len())];
+            let f = tau_exponents[rng.below(tau_exponents.len())];
             Value::Tau {
                 f,
                 r: rng.uniform(),
@@ -39,14 +40,16 @@ pub fn random_value(kind: &Kind, n: usize, rng: &mut Stream) -> Value {
 
 impl Genome {
     /// Every gene uniform in its range; for center-crossing types, biases by eq. 4 after the
-    /// weights are drawn.
-    pub fn random(net: &'static NetType, rng: &mut Stream) -> Genome {
+    /// weights are drawn. `readings` decide the exponent set of eq. 1 and the clipping of
+    /// eq. 4.
+    pub fn random(net: &'static NetType, readings: &Readings, rng: &mut Stream) -> Genome {
         let n = net.cells;
+        let exponents = readings.tau_exponent_set();
         let mut nodes: Vec<Vec<Value>> = (0..n)
             .map(|_| {
                 net.genes
                     .iter()
-                    .map(|g| random_value(&g.kind, n, rng))
+                    .map(|g| random_value(&g.kind, n, exponents, rng))
                     .collect()
             })
             .collect();
@@ -58,7 +61,11 @@ impl Genome {
             for node in nodes.iter_mut() {
                 // eq. 4: theta_i = -(sum_j w_ji) / 2, over node i's incoming weights
                 let sum: f64 = node[w].weights().iter().sum();
-                node[b] = Value::Real(-sum / 2.0);
+                let theta = -sum / 2.0;
+                node[b] = Value::Real(match readings.center_crossing {
+                    CenterCrossing::Unclipped => theta,
+                    CenterCrossing::Clipped => theta.clamp(-2.0, 2.0),
+                });
             }
         }
         Genome { net, nodes }
@@ -213,6 +220,14 @@ impl Genome {
             .get("nodes")
             .and_then(Json::as_array)
             .ok_or_else(|| bad("missing \"nodes\" list".into()))?;
+        // a file of the other gene reading of the same type (docs/model.md, hybrid_genes)
+        let net = match nodes_j.first().and_then(Json::as_object) {
+            Some(first) => first
+                .keys()
+                .filter(|k| k.as_str() != "node")
+                .fold(net, |net, k| types::with_gene(net, k)),
+            None => net,
+        };
         if nodes_j.len() != net.cells {
             return input(format!(
                 "{context}: type {} has {} nodes, the file has {}",
@@ -294,12 +309,22 @@ impl Genome {
 }
 
 /// A genome file: the genome plus optional provenance (fitness, generation, evaluation).
-pub fn read_genome_file(path: &std::path::Path) -> Result<Genome> {
+/// A genome file: a bare genome, or a result record (peak.json, final_best.json) that wraps
+/// it under "genome" beside the `weights_key` of its evaluation (returned when present).
+pub fn read_genome_file(
+    path: &std::path::Path,
+) -> Result<(Genome, Option<crate::phenotype::WeightsKey>)> {
     let text = crate::files::read_to_string(path)?;
     let ctx = path.display().to_string();
     let j: Json = serde_json::from_str(&text)
         .map_err(|e| Error::Input(format!("{ctx}: not valid JSON: {e}")))?;
-    // A result file wraps the genome under "genome".
-    let g = j.get("genome").unwrap_or(&j);
-    Genome::from_json(g, &ctx)
+    match j.get("genome") {
+        Some(_) if j.get("weights_key").is_some() => {
+            let c = crate::run::Champion::from_json(&j, &ctx)?;
+            let key = c.weights_key();
+            Ok((c.genome, Some(key)))
+        }
+        Some(g) => Ok((Genome::from_json(g, &ctx)?, None)),
+        None => Ok((Genome::from_json(&j, &ctx)?, None)),
+    }
 }

@@ -3,6 +3,7 @@
 //! entry to [`all`] (and a kernel in `kernels/src/nets` if its dynamics are new).
 
 use super::gene::{GeneSpec, Kind};
+use crate::readings::{HybridGenes, Readings};
 use gaswalk_kernels::nets::{Family, Sensor, MAX_NODES};
 use std::f64::consts::TAU;
 use std::sync::OnceLock;
@@ -254,6 +255,56 @@ pub fn all() -> &'static [NetType] {
 /// Look a type up by its id ("6R"), case-insensitively.
 pub fn by_id(id: &str) -> Option<&'static NetType> {
     all().iter().find(|t| t.id.eq_ignore_ascii_case(id))
+}
+
+/// The types whose genes change under the reading `hybrid_genes = "gasnet_block"`: 8R and
+/// 13I carry the whole 15-gene GasNet block (its gas genes inert) plus tau, 16 genes.
+fn gasnet_block_hybrids() -> &'static [NetType] {
+    static TYPES: OnceLock<Vec<NetType>> = OnceLock::new();
+    TYPES.get_or_init(|| {
+        build()
+            .into_iter()
+            .filter(|t| t.id == "8R" || t.id == "13I")
+            .map(|mut t| {
+                let bias = if t.id == "8R" { 1.0 } else { 4.0 };
+                t.genes = gasnet_genes(bias, false, true, true)
+                    .into_iter()
+                    .map(|g| {
+                        if ["te", "ce", "s", "emission_radius"].contains(&g.name) {
+                            unexpressed(g)
+                        } else {
+                            g
+                        }
+                    })
+                    .collect();
+                t.note = "16 genes (reading hybrid_genes = gasnet_block): the 15 of 6R, gas genes inert, plus tau";
+                t
+            })
+            .collect()
+    })
+}
+
+/// The type as the readings define it (the same type unless its genes are a reading).
+pub fn under(net: &'static NetType, readings: &Readings) -> &'static NetType {
+    match readings.hybrid_genes {
+        HybridGenes::Compact => all().iter().find(|t| t.id == net.id).unwrap_or(net),
+        HybridGenes::GasnetBlock => gasnet_block_hybrids()
+            .iter()
+            .find(|t| t.id == net.id)
+            .unwrap_or(net),
+    }
+}
+
+/// The form of a type whose genes include `gene` (for genome files of either reading).
+pub fn with_gene(net: &'static NetType, gene: &str) -> &'static NetType {
+    if net.gene_index(gene).is_some() {
+        return net;
+    }
+    gasnet_block_hybrids()
+        .iter()
+        .chain(all())
+        .find(|t| t.id == net.id && t.gene_index(gene).is_some())
+        .unwrap_or(net)
 }
 
 fn build() -> Vec<NetType> {

@@ -129,6 +129,21 @@ pub fn eval_from_run_json(j: &Json, ctx: &str) -> Result<EvalSettings> {
                 .map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
         }
     }
+    s.model.fall_height = j
+        .get("fall")
+        .and_then(Json::as_str)
+        .and_then(crate::settings::parse_fall)
+        .ok_or_else(|| bad("fall"))?;
+    let readings = j
+        .get("readings")
+        .and_then(Json::as_object)
+        .ok_or_else(|| bad("readings"))?;
+    for (k, v) in readings {
+        let v = v.as_str().ok_or_else(|| bad(k))?;
+        if !s.readings.set(k, v, ctx)? {
+            return Err(bad(k));
+        }
+    }
     Ok(s)
 }
 
@@ -226,6 +241,16 @@ fn rank_desc(values: &[f64]) -> Vec<usize> {
     r.iter().map(|x| x.round() as usize).collect()
 }
 
+/// A constant as a person writes it: at most 9 decimals, no trailing zeros.
+pub fn plain_number(v: f64) -> String {
+    let r = (v * 1e9).round() / 1e9;
+    if r.is_finite() && r.abs() < 1e15 {
+        format!("{r}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 fn f2(v: f64) -> String {
     if v.is_finite() {
         format!("{v:.2}")
@@ -248,7 +273,7 @@ pub fn write_report(
     // Gait analysis of every run's peak genome (the replay is the evaluator's trial, scalar).
     types_res.par_iter_mut().for_each(|t| {
         t.runs.par_iter_mut().for_each(|r| {
-            let rep = replay(&r.peak.genome, &r.eval, r.eval.steps);
+            let rep = replay(&r.peak.genome, r.peak.weights_key(), &r.eval, r.eval.steps);
             let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
             r.gait = Some(cyclic::analyse(&rep.samples, end));
         })
@@ -607,7 +632,7 @@ fn curve_of(t: &TypeResult) -> plots::Curve {
 /// Figure 1 and Figure 2 of a type's best run (its highest-peak genome).
 fn figures_for(out: &Path, name: &str, t: &TypeResult) -> Result<()> {
     let r = t.best_run();
-    let rep = replay(&r.peak.genome, &r.eval, r.eval.steps);
+    let rep = replay(&r.peak.genome, r.peak.weights_key(), &r.eval, r.eval.steps);
     let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
     let samples = &rep.samples[..=end];
     let title = format!(

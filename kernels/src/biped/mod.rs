@@ -15,7 +15,7 @@ pub mod model;
 
 use crate::lane::Lane;
 use crate::math::{sin_cos, SinCos};
-pub use model::BipedModel;
+pub use model::{BipedModel, FallHeight};
 
 /// Index of each generalised coordinate in `q` / `qd`.
 pub const X: usize = 0;
@@ -67,7 +67,8 @@ pub struct Consts<L> {
     pub mu: L,         // 1
     pub gravity: L,    // m/s^2
     pub dt: L,         // s
-    pub fall_z: L,     // m, COM height below which the biped has fallen (fall_fraction h0)
+    pub fall_com_z: L, // m, COM height below which the biped has fallen (-inf: not watched)
+    pub fall_hip_z: L, // m, hip height below which the biped has fallen (-inf: not watched)
     pub max_speed: L,  // m/s or rad/s
     /// Constant parts of the leg blocks of M: m1 c1^2 + I1 + I2 + m2 (L1^2 + c2^2), etc.
     pub leg_hh_const: L, // kg m^2
@@ -115,7 +116,14 @@ impl<L: Lane> Consts<L> {
             mu: s(m.friction_mu),
             gravity: s(m.gravity),
             dt: s(m.dt),
-            fall_z: s(m.fall_fraction * m.standing_com_height()),
+            fall_com_z: match m.fall_height {
+                FallHeight::Com => s(m.fall_fraction * m.standing_com_height()),
+                FallHeight::Hip => s(f64::NEG_INFINITY),
+            },
+            fall_hip_z: match m.fall_height {
+                FallHeight::Com => s(f64::NEG_INFINITY),
+                FallHeight::Hip => s(m.fall_fraction * m.standing_hip_height()),
+            },
             max_speed: s(m.max_speed),
             leg_hh_const: s(m.thigh_mass * m.thigh_com * m.thigh_com
                 + m.thigh_inertia
@@ -151,6 +159,7 @@ pub struct BipedLanes<L> {
 pub struct Kinematics<L> {
     pub foot_x: [L; 2], // m
     pub foot_z: [L; 2], // m
+    pub knee_z: [L; 2], // m
     pub com_z: L,       // m, whole-body centre of mass height
 }
 
@@ -178,19 +187,22 @@ fn kinematics_from<L: Lane>(c: &Consts<L>, q: &[L; 7], t: &Trig<L>) -> Kinematic
     let (x, z) = (q[X], q[Z]);
     let mut foot_x = [x; 2];
     let mut foot_z = [z; 2];
+    let mut knee_z = [z; 2];
     // COM height: sum of m_b z_b / M (trunk COM at +c_t along the trunk axis).
     let mut mz = c.m_trunk * (z + c.c_trunk * t.trunk.1);
     for leg in 0..2 {
         let (s1, c1) = t.thigh[leg];
         let (s2, c2) = t.shank[leg];
         foot_x[leg] = x + c.len_thigh * s1 + c.len_shank * s2;
-        foot_z[leg] = z - c.len_thigh * c1 - c.len_shank * c2;
+        knee_z[leg] = z - c.len_thigh * c1;
+        foot_z[leg] = knee_z[leg] - c.len_shank * c2;
         mz +=
             c.m_thigh * (z - c.c_thigh * c1) + c.m_shank * (z - c.len_thigh * c1 - c.c_shank * c2);
     }
     Kinematics {
         foot_x,
         foot_z,
+        knee_z,
         com_z: mz / c.m_total,
     }
 }
@@ -232,7 +244,15 @@ fn check<L: Lane>(c: &Consts<L>, b: &mut BipedLanes<L>, k: &Kinematics<L>) {
         fast = L::or(fast, b.qd[i].abs().gt(c.max_speed));
     }
     let exploded = L::or(L::not(sum.is_finite()), fast);
-    let fell = k.com_z.lt(c.fall_z);
+    // SPEC 4: below the fall height, or a knee or the hip joint on the ground (only the feet
+    // are contact points, so a knee would otherwise sink through the ground)
+    let zero = L::zero();
+    let low = L::or(k.com_z.lt(c.fall_com_z), b.q[Z].lt(c.fall_hip_z));
+    let grounded = L::or(
+        L::not(b.q[Z].gt(zero)),
+        L::or(L::not(k.knee_z[0].gt(zero)), L::not(k.knee_z[1].gt(zero))),
+    );
+    let fell = L::or(low, grounded);
     let progress = (k.foot_x[0] - b.origin[1])
         .min(k.foot_x[1] - b.origin[2])
         .min(b.q[X] - b.origin[0]);

@@ -42,6 +42,17 @@ pub struct BipedModel {
     pub hip_motor_max: f64,      // rad, at the top
     pub knee_motor_min: f64,     // rad
     pub knee_motor_max: f64,     // rad
+    /// Which height the fall test of `fall_fraction` watches (a reading, not a number).
+    pub fall_height: FallHeight,
+}
+
+/// The fall of the paper's 3.1 ("below 50 % of its original height"): which height.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FallHeight {
+    /// The whole body's centre of mass below fall_fraction h0 (the default reading).
+    Com,
+    /// The hip joint below fall_fraction times its standing height.
+    Hip,
 }
 
 impl Default for BipedModel {
@@ -85,6 +96,7 @@ impl Default for BipedModel {
             hip_motor_max: 101.0 * deg,
             knee_motor_min: 0.0,
             knee_motor_max: -89.0 * deg,
+            fall_height: FallHeight::Com,
         }
     }
 }
@@ -157,7 +169,52 @@ params! {
     "knee_motor_max_deg", knee_motor_max, Degrees, "deg", "knee rest angle at the highest motor output";
 }
 
+/// A named model: a description and the constants it sets on top of the defaults.
+pub struct Preset {
+    pub name: &'static str,
+    pub doc: &'static str,
+    /// (config name, value in the unit of the table)
+    pub constants: &'static [(&'static str, f64)],
+}
+
+/// Actuator damping of the calibration family (SPEC 11): c = 20 sqrt(k / 300) N m s/rad,
+/// the first version's damping ratio.
+pub fn family_damping(stiffness: f64) -> f64 {
+    20.0 * (stiffness / 300.0).sqrt()
+}
+
+/// The named models, the default first.
+pub const PRESETS: &[Preset] = &[
+    Preset {
+        name: "calibrated",
+        doc: "the default: the actuators chosen by the calibration of docs/calibration (SPEC 11)",
+        constants: &[],
+    },
+    Preset {
+        name: "strong",
+        doc: "SPEC version 1's unlimited stiff servo: 300 N m/rad, 20 N m s/rad, no torque limit",
+        constants: &[
+            ("hip_stiffness", 300.0),
+            ("knee_stiffness", 300.0),
+            ("hip_damping", 20.0),
+            ("knee_damping", 20.0),
+            ("hip_torque_limit", 1e9),
+            ("knee_torque_limit", 1e9),
+        ],
+    },
+];
+
 impl BipedModel {
+    /// The model of a named preset (the defaults, then the preset's constants).
+    pub fn preset(name: &str) -> Option<BipedModel> {
+        let p = PRESETS.iter().find(|p| p.name == name)?;
+        let mut m = BipedModel::default();
+        for (k, v) in p.constants {
+            m.set(k, *v).expect("preset constants are valid");
+        }
+        Some(m)
+    }
+
     /// Override one constant by its documented name. The value is in the unit of the table.
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), String> {
         let p = PARAMS.iter().find(|p| p.name == name).ok_or_else(|| {
@@ -187,7 +244,12 @@ impl BipedModel {
         let mut m = self.clone();
         let p = PARAMS.iter().find(|p| p.name == name)?;
         let v = *(p.field)(&mut m);
-        Some(if p.kind == Degrees { v.to_degrees() } else { v })
+        // degrees to 1e-9 deg, so that -120 deg reads back as -120, not -119.99999999999999
+        Some(if p.kind == Degrees {
+            (v.to_degrees() * 1e9).round() / 1e9
+        } else {
+            v
+        })
     }
 
     /// Checks that relate several constants.

@@ -71,6 +71,18 @@ pub fn step<L: Lane>(
                 }
             }
         }
+        GasNetInput::SourceInput => {
+            let mut rate = [L::zero(); MAX_NODES];
+            for j in 0..n {
+                rate[j] = logistic(blk[lay.y + j] + input[j]);
+            }
+            for j in 0..n {
+                let row = &blk[lay.w + j * n..lay.w + (j + 1) * n];
+                for i in 0..n {
+                    acc[i] += row[i] * rate[j];
+                }
+            }
+        }
         GasNetInput::Original => {
             for j in 0..n {
                 let y = blk[lay.y + j];
@@ -93,6 +105,8 @@ pub fn step<L: Lane>(
                 };
                 tanh(gain[i] * sum + blk[lay.theta + i])
             }
+            // eq. 15 with the input of the sending node: tanh(k_i sum_j w_ji sigma(y_j + I_j) + b_i)
+            GasNetInput::SourceInput => tanh(gain[i] * acc[i] + blk[lay.theta + i]),
             // Husbands et al. 1998: tanh(k_i (sum_j w_ji y_j + I_i) + b_i)
             GasNetInput::Original => tanh(gain[i] * (acc[i] + input[i]) + blk[lay.theta + i]),
         };

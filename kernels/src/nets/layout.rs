@@ -56,6 +56,9 @@ pub enum GasNetInput {
     Paper,
     /// tanh(k (sum_j w_ji y_j + I_i) + b), Husbands et al. 1998.
     Original,
+    /// tanh(k sum_j w_ji sigma(y_j + I_j) + b): eq. 15 with its index read as a typo (the
+    /// sensor input of the sending node j).
+    SourceInput,
 }
 
 #[derive(Clone, Debug)]
@@ -63,6 +66,8 @@ pub struct Layout {
     pub n: usize,
     pub family: Family,
     pub gasnet_input: GasNetInput,
+    /// PNN presynaptic activity x = y_j (true) instead of min(1, y_j) (false, the default).
+    pub raw_presynaptic: bool,
     pub sensor: [Sensor; MAX_NODES], // per node
     pub motor_nodes: [usize; 4],     // 0-based: left hip, right hip, left knee, right knee
     // --- parameters (per genome, fixed during a trial) ---
@@ -149,6 +154,7 @@ impl Layout {
             n,
             family,
             gasnet_input,
+            raw_presynaptic: false,
             sensor,
             motor_nodes: [0, 4, 8, 12],
             w,
@@ -178,6 +184,13 @@ impl Layout {
             time,
             stride: next,
         }
+    }
+
+    /// The same layout with the PNN presynaptic activity read raw (x = y_j, up to 2 at a
+    /// sensor node) or clamped (x = min(1, y_j)).
+    pub fn with_raw_presynaptic(mut self, raw: bool) -> Layout {
+        self.raw_presynaptic = raw;
+        self
     }
 
     /// Start a trial: every state at 0 (SPEC 6), plastic weights at their initial values.

@@ -37,7 +37,7 @@ pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES], gas_on
     let mut signed = [L::zero(); MAX_NODES]; // s_j y_j
     for j in 0..n {
         let y = blk[lay.y + j];
-        x[j] = y.min(one);
+        x[j] = if lay.raw_presynaptic { y } else { y.min(one) };
         signed[j] = blk[lay.sign + j] * y;
     }
     let mut acc = [L::zero(); MAX_NODES];

@@ -1,0 +1,251 @@
+//! The contested readings of the paper (docs/model.md, "Readings"): every place where the
+//! paper is silent or garbled and gaswalk had to choose, as a setting with a documented
+//! default. Each is a key of the study config and of run.json; the decision-ablation study
+//! (docs/ablation/) changes one at a time.
+//!
+//! Two more readings live where they act: `gasnet_input` (eq. 15's input term, in
+//! [`crate::evaluate::EvalSettings`]) and `fall` (the fall height, in the biped model).
+
+use crate::error::{input, Result};
+
+macro_rules! reading {
+    ($(#[$doc:meta])* $name:ident { $( $(#[$vdoc:meta])* $variant:ident = $text:literal ),+ $(,)? }) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum $name { $( $(#[$vdoc])* $variant ),+ }
+        impl $name {
+            /// Every value as written in a config file, the default first.
+            pub const VALUES: &'static [&'static str] = &[$($text),+];
+            pub fn name(self) -> &'static str {
+                match self { $( $name::$variant => $text ),+ }
+            }
+            pub fn parse(s: &str) -> Option<$name> {
+                match s { $( $text => Some($name::$variant), )+ _ => None }
+            }
+        }
+    };
+}
+
+reading!(
+    /// PNN synapse signs, 3R and 4R (eq. 11).
+    PnnSigns {
+        /// Every synapse excitatory, as eq. 11 prints it (the sign gene carried, not expressed).
+        None = "none",
+        /// Node j's sign gene on its outgoing synapses, s_j w_ji y_j (Urzelai & Floreano).
+        Outgoing = "outgoing",
+    }
+);
+
+reading!(
+    /// PNN presynaptic activity x in the Hebbian rules (eqs. 6-10).
+    PnnPresynaptic {
+        /// x = min(1, y_j): the rules' domain [0, 1].
+        Clamped = "clamped",
+        /// x = y_j as computed (a sensor node reaches 2).
+        Raw = "raw",
+    }
+);
+
+reading!(
+    /// The weights of the fully recurrent GasNets 7R and 12I (eq. 20).
+    RecurrentWeights {
+        /// Every j -> i weight +1.
+        PlusOne = "plus_one",
+        /// Every pair connected, with the sign the arcs would give (-1 inside only the
+        /// inhibitory arc, else +1).
+        ArcSign = "arc_sign",
+    }
+);
+
+reading!(
+    /// What a GasNet node's arcs select.
+    ArcDirection {
+        /// The node's inputs (the paper's wording; gasnet_matlab).
+        Inputs = "inputs",
+        /// The node's outputs (Top-Ranger/qnn).
+        Outputs = "outputs",
+    }
+);
+
+reading!(
+    /// The center-crossing biases of 2R at initialisation (eq. 4).
+    CenterCrossing {
+        /// theta_i = -(sum_j w_ji) / 2 as it comes (within the widened range [-32, 32]).
+        Unclipped = "unclipped",
+        /// Clipped to 1R's bias range [-2, 2].
+        Clipped = "clipped",
+    }
+);
+
+reading!(
+    /// Weight mutation of the types with evolved weights (1R, 2R, 5R).
+    WeightMutation {
+        /// Every weight of each chosen node moves, besides its one other gene.
+        AllWeights = "all_weights",
+        /// The weight vector is one more gene in the uniform pick of the node's gene.
+        OneGene = "one_gene",
+    }
+);
+
+reading!(
+    /// The step of a real-valued mutation.
+    RealMutation {
+        /// +/- 4 % of the range with probability 0.2, else +/- 1 %.
+        Fixed = "fixed",
+        /// Gaussian with standard deviation 4 % of the range with probability 0.2, else 1 %.
+        Gaussian = "gaussian",
+    }
+);
+
+reading!(
+    /// The time-constant exponents f of eq. 1 drawn at initialisation.
+    TauExponents {
+        /// The paper's list as printed: -10, -8, -6, -4, -2, 0, 2, 4, 8, 10.
+        Printed = "printed",
+        /// With the 6 the printed list lacks: -10, -8, ..., 8, 10 (11 values).
+        With6 = "with_6",
+    }
+);
+
+reading!(
+    /// The genes of the CTRNN/GasNet hybrids without gas, 8R and 13I (the paper's Table 1
+    /// gives 5, which cannot hold arc connectivity).
+    HybridGenes {
+        /// 12 genes: x, y, the six arc genes, rec, k, bias, tau.
+        Compact = "compact",
+        /// The full 15-gene GasNet block (its gas genes inert) plus tau: 16 genes.
+        GasnetBlock = "gasnet_block",
+    }
+);
+
+/// Every reading that is neither the GasNet input term nor the fall (see the module doc).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Readings {
+    pub pnn_signs: PnnSigns,
+    pub pnn_presynaptic: PnnPresynaptic,
+    pub recurrent_weights: RecurrentWeights,
+    pub arc_direction: ArcDirection,
+    pub center_crossing: CenterCrossing,
+    pub weight_mutation: WeightMutation,
+    pub real_mutation: RealMutation,
+    pub tau_exponents: TauExponents,
+    pub hybrid_genes: HybridGenes,
+}
+
+impl Default for Readings {
+    fn default() -> Self {
+        Readings {
+            pnn_signs: PnnSigns::None,
+            pnn_presynaptic: PnnPresynaptic::Clamped,
+            recurrent_weights: RecurrentWeights::PlusOne,
+            arc_direction: ArcDirection::Inputs,
+            center_crossing: CenterCrossing::Unclipped,
+            weight_mutation: WeightMutation::AllWeights,
+            real_mutation: RealMutation::Fixed,
+            tau_exponents: TauExponents::Printed,
+            hybrid_genes: HybridGenes::Compact,
+        }
+    }
+}
+
+/// The config / run.json keys of [`Readings`], in order.
+pub const KEYS: [&str; 9] = [
+    "pnn_signs",
+    "pnn_presynaptic",
+    "recurrent_weights",
+    "arc_direction",
+    "center_crossing",
+    "weight_mutation",
+    "real_mutation",
+    "tau_exponents",
+    "hybrid_genes",
+];
+
+/// "unknown value" message: the key, the value and the values allowed.
+fn unknown(ctx: &str, key: &str, value: &str, allowed: &[&str]) -> String {
+    format!(
+        "{ctx}: `{key}` must be one of {}, got \"{value}\"",
+        allowed
+            .iter()
+            .map(|v| format!("\"{v}\""))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
+/// Parse one value of an enumerated setting, naming the key and the values allowed.
+pub fn parse_value<T>(
+    ctx: &str,
+    key: &str,
+    value: &str,
+    allowed: &[&str],
+    parse: fn(&str) -> Option<T>,
+) -> Result<T> {
+    match parse(value) {
+        Some(v) => Ok(v),
+        None => input(unknown(ctx, key, value, allowed)),
+    }
+}
+
+impl Readings {
+    /// Set one reading by its key; `Ok(false)` if the key is not a reading.
+    pub fn set(&mut self, key: &str, value: &str, ctx: &str) -> Result<bool> {
+        macro_rules! set {
+            ($field:ident, $ty:ident) => {
+                self.$field = parse_value(ctx, key, value, $ty::VALUES, $ty::parse)?
+            };
+        }
+        match key {
+            "pnn_signs" => set!(pnn_signs, PnnSigns),
+            "pnn_presynaptic" => set!(pnn_presynaptic, PnnPresynaptic),
+            "recurrent_weights" => set!(recurrent_weights, RecurrentWeights),
+            "arc_direction" => set!(arc_direction, ArcDirection),
+            "center_crossing" => set!(center_crossing, CenterCrossing),
+            "weight_mutation" => set!(weight_mutation, WeightMutation),
+            "real_mutation" => set!(real_mutation, RealMutation),
+            "tau_exponents" => set!(tau_exponents, TauExponents),
+            "hybrid_genes" => set!(hybrid_genes, HybridGenes),
+            _ => return Ok(false),
+        }
+        Ok(true)
+    }
+
+    /// (key, value) of every reading, in [`KEYS`] order.
+    pub fn entries(&self) -> [(&'static str, &'static str); 9] {
+        [
+            ("pnn_signs", self.pnn_signs.name()),
+            ("pnn_presynaptic", self.pnn_presynaptic.name()),
+            ("recurrent_weights", self.recurrent_weights.name()),
+            ("arc_direction", self.arc_direction.name()),
+            ("center_crossing", self.center_crossing.name()),
+            ("weight_mutation", self.weight_mutation.name()),
+            ("real_mutation", self.real_mutation.name()),
+            ("tau_exponents", self.tau_exponents.name()),
+            ("hybrid_genes", self.hybrid_genes.name()),
+        ]
+    }
+
+    /// The values allowed for a reading key.
+    pub fn values_of(key: &str) -> Option<&'static [&'static str]> {
+        Some(match key {
+            "pnn_signs" => PnnSigns::VALUES,
+            "pnn_presynaptic" => PnnPresynaptic::VALUES,
+            "recurrent_weights" => RecurrentWeights::VALUES,
+            "arc_direction" => ArcDirection::VALUES,
+            "center_crossing" => CenterCrossing::VALUES,
+            "weight_mutation" => WeightMutation::VALUES,
+            "real_mutation" => RealMutation::VALUES,
+            "tau_exponents" => TauExponents::VALUES,
+            "hybrid_genes" => HybridGenes::VALUES,
+            _ => return None,
+        })
+    }
+
+    /// The exponents f of eq. 1 drawn at initialisation.
+    pub fn tau_exponent_set(&self) -> &'static [i32] {
+        match self.tau_exponents {
+            TauExponents::Printed => &crate::genome::gene::TAU_EXPONENTS,
+            TauExponents::With6 => &crate::genome::gene::TAU_EXPONENTS_WITH_6,
+        }
+    }
+}
