@@ -2,9 +2,12 @@
 //! lane-steps (network updates) per second for the networks, evaluations per second for a
 //! pseudo-generation. Run: `cargo bench`, or `cargo bench -- biped` for one group.
 
-use gaswalk::readings::Readings;
 use gaswalk::phenotype::WeightsKey;
-const KEY0: WeightsKey = WeightsKey { seed: 0, evaluation: 0 };
+use gaswalk::readings::Readings;
+const KEY0: WeightsKey = WeightsKey {
+    seed: 0,
+    evaluation: 0,
+};
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use gaswalk::evaluate::{evaluate_genomes, EvalSettings};
 use gaswalk::genome::{types, Genome};

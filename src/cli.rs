@@ -419,7 +419,11 @@ fn sweep_command(
     );
     let summary = study::run_all(&plans, force, Verbosity::Summary)?;
     eprintln!("{}", summary.closing_line());
-    eprintln!("results in {}; next: gaswalk report {}", out.display(), out.display());
+    eprintln!(
+        "results in {}; next: gaswalk report {}",
+        out.display(),
+        out.display()
+    );
     Ok(())
 }
 
@@ -427,7 +431,9 @@ fn sweep_command(
 fn model_listing(preset: Option<&str>) -> Result<String> {
     use gaswalk_kernels::biped::model::{BipedModel, PARAMS, PRESETS};
     let Some(name) = preset else {
-        let mut s = String::from("model presets (`[model] preset = \"NAME\"` in a config; explicit keys override):\n");
+        let mut s = String::from(
+            "model presets (`[model] preset = \"NAME\"` in a config; explicit keys override):\n",
+        );
         for p in PRESETS {
             s.push_str(&format!("  {:<12} {}\n", p.name, p.doc));
         }
@@ -437,13 +443,23 @@ fn model_listing(preset: Option<&str>) -> Result<String> {
     let m = BipedModel::preset(name).ok_or_else(|| {
         Error::Input(format!(
             "unknown preset `{name}` (presets: {})",
-            PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+            PRESETS
+                .iter()
+                .map(|p| p.name)
+                .collect::<Vec<_>>()
+                .join(", ")
         ))
     })?;
     let mut s = format!("# preset \"{name}\"\n[model]\n");
     for p in PARAMS {
         let v = m.get(p.name).expect("listed parameter");
-        s.push_str(&format!("{:<20} = {:<12} # {}, {}\n", p.name, crate::report::plain_number(v), p.unit, p.doc));
+        s.push_str(&format!(
+            "{:<20} = {:<12} # {}, {}\n",
+            p.name,
+            crate::report::plain_number(v),
+            p.unit,
+            p.doc
+        ));
     }
     Ok(s)
 }

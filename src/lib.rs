@@ -15,6 +15,7 @@ pub mod files;
 pub mod ga;
 pub mod genome;
 pub mod phenotype;
+pub mod pipeline;
 pub mod readings;
 pub mod replay;
 pub mod report;

@@ -217,55 +217,56 @@ impl RunState {
         }
     }
 
+    /// Insert one evaluated genome, the next in evaluation order, into `cell` (SPEC 5: the
+    /// initial population fills cell i with evaluation i; a child replaces its tournament's
+    /// weakest). Counts it, keeps the peak, and closes a generation every 100 evaluations;
+    /// returns true if it closed one.
+    pub fn commit(&mut self, genome: Genome, cell: usize, o: &Outcome) -> bool {
+        let e = self.evaluations;
+        if o.ending == Ending::Exploded {
+            self.warnings += 1;
+        }
+        if self.peak.as_ref().is_none_or(|p| o.fitness > p.fitness) {
+            self.peak = Some(Champion {
+                fitness: o.fitness,
+                genome: genome.clone(),
+                seed: self.spec.seed,
+                evaluation: e,
+            });
+        }
+        self.evaluations += 1;
+        self.population[cell] = genome;
+        self.fitness[cell] = o.fitness;
+        self.born[cell] = e;
+        if self.evaluations % POPULATION as u64 != 0 {
+            return false;
+        }
+        self.history.push(GenerationRecord {
+            generation: self.generations_done() - 1,
+            evaluations: self.evaluations,
+            stats: ga::stats(&self.fitness),
+            peak: self.peak.as_ref().map_or(f64::NAN, |p| p.fitness),
+            warnings: self.warnings,
+        });
+        true
+    }
+
     /// Insert evaluated genomes (in tournament order); returns true if a generation ended.
     pub fn complete(&mut self, pending: Pending, outcomes: &[Outcome]) -> bool {
-        let before = self.generations_done();
-        let note = |state: &mut RunState, genome: &Genome, o: &Outcome| {
-            let e = state.evaluations;
-            if o.ending == Ending::Exploded {
-                state.warnings += 1;
-            }
-            if state.peak.as_ref().is_none_or(|p| o.fitness > p.fitness) {
-                state.peak = Some(Champion {
-                    fitness: o.fitness,
-                    genome: genome.clone(),
-                    seed: state.spec.seed,
-                    evaluation: e,
-                });
-            }
-            state.evaluations += 1;
-            e
-        };
+        let mut ended = false;
         match pending {
             Pending::Initial(genomes) => {
-                for (i, (g, o)) in genomes.iter().zip(outcomes).enumerate() {
-                    let e = note(self, g, o);
-                    self.fitness[i] = o.fitness;
-                    self.born[i] = e;
+                for (i, (g, o)) in genomes.into_iter().zip(outcomes).enumerate() {
+                    ended |= self.commit(g, i, o);
                 }
             }
             Pending::Offspring(batch) => {
                 for (off, o) in batch.into_iter().zip(outcomes) {
-                    let e = note(self, &off.child, o);
-                    self.population[off.target] = off.child;
-                    self.fitness[off.target] = o.fitness;
-                    self.born[off.target] = e;
+                    ended |= self.commit(off.child, off.target, o);
                 }
             }
         }
-        let after = self.generations_done();
-        if after > before {
-            self.history.push(GenerationRecord {
-                generation: after - 1,
-                evaluations: self.evaluations,
-                stats: ga::stats(&self.fitness),
-                peak: self.peak.as_ref().map_or(f64::NAN, |p| p.fitness),
-                warnings: self.warnings,
-            });
-            true
-        } else {
-            false
-        }
+        ended
     }
 
     /// The fittest genome of the current population (lowest cell on ties).

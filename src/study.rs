@@ -6,9 +6,10 @@
 
 use crate::engine::Engine;
 use crate::error::Result;
-use crate::evaluate::{Outcome, Usage};
-use crate::phenotype::decode;
-use crate::run::{Pending, RunDir, RunSpec, RunState};
+use crate::evaluate::Usage;
+use crate::phenotype::{decode, WeightsKey};
+use crate::pipeline::Pipeline;
+use crate::run::{RunDir, RunSpec, RunState};
 use gaswalk_kernels::SinCos;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -66,6 +67,49 @@ struct Active {
     state: RunState,
     timing: Vec<(u64, f64)>,
     generation_started: Instant,
+}
+
+impl Active {
+    /// After a generation closed: its files, its log line, and the run's end.
+    fn generation_closed(&mut self, progress: &Progress, summary: &mut GroupSummary) -> Result<()> {
+        let g = self.state.generations_done() - 1;
+        self.timing
+            .push((g, self.generation_started.elapsed().as_secs_f64()));
+        self.generation_started = Instant::now();
+        self.dir.write_generation(&self.state, &self.timing)?;
+        let h = self.state.history.last().expect("a generation ended");
+        let spec = &self.plan.spec;
+        if progress.verbosity == Verbosity::EveryGeneration {
+            progress.line(format!(
+                "{} seed {}: generation {:>3}/{} best {:.4} mean {:.4} median {:.4} peak {:.4} m",
+                spec.net.id,
+                spec.seed,
+                g,
+                spec.generations,
+                h.stats.best,
+                h.stats.mean,
+                h.stats.median,
+                h.peak
+            ));
+        }
+        if self.state.finished() {
+            summary.runs_done += 1;
+            summary.warnings += self.state.warnings;
+            let n = progress.runs_done.fetch_add(1, Ordering::Relaxed) + 1;
+            if let Some(b) = &progress.bar {
+                b.set_message(format!("{n}/{} runs done", progress.runs_total));
+            }
+            progress.line(format!(
+                "finished {} seed {} ({n}/{} runs): peak {:.4} m, final best {:.4} m",
+                spec.net.id,
+                spec.seed,
+                progress.runs_total,
+                self.state.peak.as_ref().map_or(0.0, |p| p.fitness),
+                self.state.final_best().fitness
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// Run (or resume) every plan; finished runs are skipped unless `force`.
@@ -131,7 +175,11 @@ pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<S
     let groups = partition(active, workers);
     // Workers take groups in plan order, so a long sweep finishes its variants in order
     // (and an interrupted one leaves whole variants done); results do not depend on it.
-    let queue = Mutex::new(groups.into_iter().collect::<std::collections::VecDeque<_>>());
+    let queue = Mutex::new(
+        groups
+            .into_iter()
+            .collect::<std::collections::VecDeque<_>>(),
+    );
     let outcomes = Mutex::new(Vec::new());
     rayon::scope(|scope| {
         for _ in 0..workers {
@@ -244,85 +292,44 @@ fn run_group(group: Vec<Active>, progress: &Progress) -> Result<GroupSummary> {
     }
 }
 
-/// A run's batch in the pool: what it is, and the outcomes that came back so far.
-struct InFlight {
-    pending: Pending,
-    outcomes: Vec<Option<Outcome>>,
-    waiting: usize,
-}
-
 fn run_group_with<L: SinCos>(mut runs: Vec<Active>, progress: &Progress) -> Result<GroupSummary> {
     let spec0 = runs[0].plan.spec.clone();
-    let mut engine = Engine::<L, (usize, usize)>::new(spec0.net, &spec0.eval);
-    let mut flying: Vec<Option<InFlight>> = runs.iter().map(|_| None).collect();
+    let mut engine = Engine::<L, (usize, u64)>::new(spec0.net, &spec0.eval);
+    let mut pipes: Vec<Pipeline> = runs.iter().map(|_| Pipeline::default()).collect();
     let mut summary = GroupSummary::default();
+    // runs whose state changed since they last issued work
+    let mut dirty: Vec<usize> = (0..runs.len()).collect();
     loop {
-        // Every run without a batch in the pool submits its next one.
-        for (r, a) in runs.iter().enumerate() {
-            if flying[r].is_none() && !a.state.finished() {
-                let pending = a.state.pending();
-                let genomes = pending.genomes();
-                for (i, g) in genomes.iter().enumerate() {
-                    let key = a.state.weights_key(i);
-                    engine.submit((r, i), &decode(g, &a.plan.spec.eval.readings, key));
-                }
-                let n = genomes.len();
-                flying[r] = Some(InFlight {
-                    pending,
-                    outcomes: vec![None; n],
-                    waiting: n,
-                });
+        for &r in &dirty {
+            let a = &runs[r];
+            for (e, g) in pipes[r].issue(&a.state) {
+                let key = WeightsKey {
+                    seed: a.plan.spec.seed,
+                    evaluation: e,
+                };
+                engine.submit((r, e), &decode(&g, &a.plan.spec.eval.readings, key));
             }
         }
+        dirty.clear();
         if engine.in_flight() == 0 {
             break;
         }
-        for ((r, i), o) in engine.step() {
-            let f = flying[r].as_mut().expect("outcome of a batch in flight");
-            f.outcomes[i] = Some(o);
-            f.waiting -= 1;
-            if f.waiting > 0 {
-                continue;
+        for ((r, e), o) in engine.step() {
+            pipes[r].deliver(e, o);
+            if !dirty.contains(&r) {
+                dirty.push(r);
             }
-            let f = flying[r].take().expect("batch in flight");
-            let outcomes: Vec<Outcome> = f
-                .outcomes
-                .into_iter()
-                .map(|o| o.expect("all outcomes in"))
-                .collect();
-            summary.evaluations += outcomes.len() as u64;
-            progress.evaluated(outcomes.len() as u64);
+        }
+        for &r in &dirty {
             let a = &mut runs[r];
-            if !a.state.complete(f.pending, &outcomes) {
-                continue;
-            }
-            let g = a.state.generations_done() - 1;
-            a.timing
-                .push((g, a.generation_started.elapsed().as_secs_f64()));
-            a.generation_started = Instant::now();
-            a.dir.write_generation(&a.state, &a.timing)?;
-            let h = a.state.history.last().expect("a generation ended");
-            if progress.verbosity == Verbosity::EveryGeneration {
-                progress.line(format!(
-                    "{} seed {}: generation {:>3}/{} best {:.4} mean {:.4} median {:.4} peak {:.4} m",
-                    a.plan.spec.net.id, a.plan.spec.seed, g, a.plan.spec.generations, h.stats.best, h.stats.mean, h.stats.median, h.peak
-                ));
-            }
-            if a.state.finished() {
-                summary.runs_done += 1;
-                summary.warnings += a.state.warnings;
-                let n = progress.runs_done.fetch_add(1, Ordering::Relaxed) + 1;
-                if let Some(b) = &progress.bar {
-                    b.set_message(format!("{n}/{} runs done", progress.runs_total));
+            loop {
+                let (n, generation_closed) = pipes[r].commit(&mut a.state);
+                summary.evaluations += n;
+                progress.evaluated(n);
+                if !generation_closed {
+                    break;
                 }
-                progress.line(format!(
-                    "finished {} seed {} ({n}/{} runs): peak {:.4} m, final best {:.4} m",
-                    a.plan.spec.net.id,
-                    a.plan.spec.seed,
-                    progress.runs_total,
-                    a.state.peak.as_ref().map_or(0.0, |p| p.fitness),
-                    a.state.final_best().fitness
-                ));
+                a.generation_closed(progress, &mut summary)?;
             }
         }
     }

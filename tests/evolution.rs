@@ -1,10 +1,10 @@
 //! The GA of SPEC 5 and the run files of `gaswalk evolve`: operators, the sequential
 //! algorithm under exact batching, determinism across threads and lane widths, resume.
 
-use gaswalk::readings::Readings;
 use gaswalk::evaluate::{evaluate_genomes, Ending, EvalSettings};
 use gaswalk::ga::{self, Batching, POPULATION};
 use gaswalk::genome::{types, Genome};
+use gaswalk::readings::Readings;
 use gaswalk::rng::{Purpose, Stream};
 use gaswalk::run::{RunSpec, RunState};
 use std::path::Path;
@@ -22,7 +22,11 @@ fn short_eval(width: usize) -> EvalSettings {
 fn tournament_members_are_distinct_and_within_four_moves() {
     let mut far = 0;
     for n in 0..20_000 {
-        let m = ga::draw_members(&mut ga::tournament_stream(types::by_id("1R").unwrap(), 5, n));
+        let m = ga::draw_members(&mut ga::tournament_stream(
+            types::by_id("1R").unwrap(),
+            5,
+            n,
+        ));
         let [a, b] = m.others;
         assert!(
             a != m.principal && b != m.principal && a != b,
@@ -110,8 +114,16 @@ fn mutation_touches_exactly_round_of_a_fifth_of_the_nodes_and_stays_in_range() {
 #[test]
 fn crossover_cuts_between_nodes() {
     let net = types::by_id("1R").unwrap();
-    let a = Genome::random(net, &Readings::default(), &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 0));
-    let b = Genome::random(net, &Readings::default(), &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 1));
+    let a = Genome::random(
+        net,
+        &Readings::default(),
+        &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 0),
+    );
+    let b = Genome::random(
+        net,
+        &Readings::default(),
+        &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 1),
+    );
     let mut cuts = std::collections::HashSet::new();
     let mut rng = Stream::new(net.id, 2, Purpose::Tournament, 0);
     for _ in 0..2000 {
@@ -203,6 +215,56 @@ fn exact_batching_reproduces_the_sequential_algorithm() {
         // generation batching is a different algorithm: it does not match
         let g = run_in_memory(net, 4, 3, Batching::Generation, &eval);
         assert_ne!(g.population, pop, "{id}: generation batching differs");
+    }
+}
+
+/// The out-of-order pipeline of `study`, in memory: outcomes come back in a scrambled order
+/// (a fixed pseudo-random pick among the evaluations in flight).
+fn run_pipelined(
+    net: &'static gaswalk::genome::NetType,
+    seed: u64,
+    generations: u64,
+    eval: &EvalSettings,
+) -> (RunState, usize) {
+    use gaswalk::pipeline::Pipeline;
+    let mut st = RunState::new(RunSpec {
+        net,
+        seed,
+        generations,
+        batching: Batching::Exact,
+        eval: eval.clone(),
+    });
+    let mut pipe = Pipeline::default();
+    let mut flying: Vec<(u64, Genome)> = Vec::new();
+    let mut pick = Stream::new("test", seed, Purpose::Tournament, 0);
+    let mut most_in_flight = 0;
+    while !st.finished() {
+        flying.extend(pipe.issue(&st));
+        if st.evaluations >= POPULATION as u64 {
+            most_in_flight = most_in_flight.max(pipe.in_flight());
+        }
+        assert!(!flying.is_empty(), "the pipeline never stalls");
+        let k = pick.below(flying.len());
+        let (e, g) = flying.swap_remove(k);
+        let (o, _) = evaluate_genomes(std::slice::from_ref(&g), seed, e, eval);
+        pipe.deliver(e, o[0]);
+        while pipe.commit(&mut st).1 {}
+    }
+    assert!(flying.is_empty());
+    (st, most_in_flight)
+}
+
+#[test]
+fn out_of_order_pipeline_reproduces_the_sequential_algorithm() {
+    let eval = short_eval(16);
+    for id in ["5R", "6R"] {
+        let net = types::by_id(id).unwrap();
+        let (fit, pop) = sequential_reference(net, 2, 2, &eval);
+        let (st, most) = run_pipelined(net, 2, 2, &eval);
+        assert_eq!(st.fitness, fit, "{id}: fitness of every cell");
+        assert_eq!(st.population, pop, "{id}: every genome");
+        // it really runs ahead: more tournaments in flight than an exact batch averages (7)
+        assert!(most >= 8, "{id}: at most {most} in flight");
     }
 }
 

@@ -1,9 +1,12 @@
 //! The network equations of SPEC 6 on cases worked by hand, lane-width parity for every
 //! type, the genome file format and the totality of decoding.
 
-use gaswalk::readings::Readings;
 use gaswalk::phenotype::WeightsKey;
-const KEY0: WeightsKey = WeightsKey { seed: 0, evaluation: 0 };
+use gaswalk::readings::Readings;
+const KEY0: WeightsKey = WeightsKey {
+    seed: 0,
+    evaluation: 0,
+};
 use gaswalk::evaluate::{evaluate, EvalSettings};
 use gaswalk::genome::types::{self, SensorLayout, GAINS};
 use gaswalk::genome::{Genome, Kind, Value};
@@ -303,9 +306,18 @@ fn short_settings(width: usize) -> EvalSettings {
 fn every_type_gives_bit_identical_fitness_at_lane_widths_1_8_16() {
     for net in types::all() {
         let genomes: Vec<Genome> = (0..21)
-            .map(|i| Genome::random(net, &Readings::default(), &mut Stream::new(net.id, 7, Purpose::InitialPopulation, i)))
+            .map(|i| {
+                Genome::random(
+                    net,
+                    &Readings::default(),
+                    &mut Stream::new(net.id, 7, Purpose::InitialPopulation, i),
+                )
+            })
             .collect();
-        let ph: Vec<_> = genomes.iter().map(|g| decode(g, &Readings::default(), KEY0)).collect();
+        let ph: Vec<_> = genomes
+            .iter()
+            .map(|g| decode(g, &Readings::default(), KEY0))
+            .collect();
         let (scalar, _) = evaluate(net, &ph, &short_settings(1));
         let (w8, _) = evaluate(net, &ph, &short_settings(8));
         let (w16, _) = evaluate(net, &ph, &short_settings(16));
@@ -336,7 +348,11 @@ fn every_type_gives_bit_identical_fitness_at_lane_widths_1_8_16() {
 #[test]
 fn genome_json_round_trips_for_every_type() {
     for net in types::all() {
-        let g = Genome::random(net, &Readings::default(), &mut Stream::new(net.id, 3, Purpose::InitialPopulation, 1));
+        let g = Genome::random(
+            net,
+            &Readings::default(),
+            &mut Stream::new(net.id, 3, Purpose::InitialPopulation, 1),
+        );
         let text = serde_json::to_string_pretty(&g.to_json()).unwrap();
         let back = Genome::from_json(&serde_json::from_str(&text).unwrap(), "test").unwrap();
         assert_eq!(g, back, "{}", net.id);
@@ -349,7 +365,11 @@ fn genome_json_round_trips_for_every_type() {
 #[test]
 fn center_crossing_biases_follow_eq_4() {
     let net = types::by_id("2R").unwrap();
-    let g = Genome::random(net, &Readings::default(), &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 0));
+    let g = Genome::random(
+        net,
+        &Readings::default(),
+        &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 0),
+    );
     for node in &g.nodes {
         let w = node[net.gene_index("weights").unwrap()].weights();
         let b = node[net.gene_index("bias").unwrap()].real();
@@ -363,18 +383,46 @@ fn pnn_initial_weights_are_drawn_per_evaluation_not_per_genome() {
     // SPEC 5: keyed by (type, seed, evaluation index), never by the genome
     let net = types::by_id("3R").unwrap();
     let r = Readings::default();
-    let a = Genome::random(net, &r, &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 0));
-    let b = Genome::random(net, &r, &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 1));
+    let a = Genome::random(
+        net,
+        &r,
+        &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 0),
+    );
+    let b = Genome::random(
+        net,
+        &r,
+        &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 1),
+    );
     let key = |seed, evaluation| WeightsKey { seed, evaluation };
     let w = |g: &Genome, k| decode(g, &r, k).plastic0;
-    assert_eq!(w(&a, key(1, 7)), w(&a, key(1, 7)), "same evaluation, same weights");
-    assert_ne!(w(&a, key(1, 7)), w(&a, key(1, 8)), "another evaluation, other weights");
-    assert_ne!(w(&a, key(1, 7)), w(&a, key(2, 7)), "another seed, other weights");
-    assert_eq!(w(&a, key(1, 7)), w(&b, key(1, 7)), "the genome does not select them");
+    assert_eq!(
+        w(&a, key(1, 7)),
+        w(&a, key(1, 7)),
+        "same evaluation, same weights"
+    );
+    assert_ne!(
+        w(&a, key(1, 7)),
+        w(&a, key(1, 8)),
+        "another evaluation, other weights"
+    );
+    assert_ne!(
+        w(&a, key(1, 7)),
+        w(&a, key(2, 7)),
+        "another seed, other weights"
+    );
+    assert_eq!(
+        w(&a, key(1, 7)),
+        w(&b, key(1, 7)),
+        "the genome does not select them"
+    );
     assert!(w(&a, key(1, 7)).iter().all(|x| (0.0..=0.1).contains(x)));
     // and 4R draws from its own stream (keyed by the type too)
     let net4 = types::by_id("4R").unwrap();
-    let g4 = Genome::random(net4, &r, &mut Stream::new(net4.id, 1, Purpose::InitialPopulation, 0));
+    let g4 = Genome::random(
+        net4,
+        &r,
+        &mut Stream::new(net4.id, 1, Purpose::InitialPopulation, 0),
+    );
     assert_ne!(decode(&g4, &r, key(1, 7)).plastic0, w(&a, key(1, 7)));
 }
 

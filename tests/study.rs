@@ -1,8 +1,8 @@
 //! The study and its report: shards, batched runs equal runs alone, the report's tables on a
 //! fixture whose numbers are known, statistics and the cyclic-gait detector.
 
-use gaswalk::readings::Readings;
 use gaswalk::genome::{types, Genome};
+use gaswalk::readings::Readings;
 use gaswalk::report::cyclic::analyse;
 use gaswalk::report::stats::{mann_whitney, ranks, spearman};
 use gaswalk::rng::{Purpose, Stream};
@@ -141,7 +141,8 @@ fn write_fixture(root: &Path) {
             let champ = |f: f64| {
                 serde_json::json!({"fitness": f, "generation": 2, "evaluation": 250,
                     "weights_key": {"type": net.id, "seed": s, "evaluation": 250},
-                    "genome": g.to_json()}).to_string()
+                    "genome": g.to_json()})
+                .to_string()
             };
             std::fs::write(
                 dir.join("run.json"),

@@ -1,0 +1,175 @@
+//! Out-of-order exact scheduling of one run (SPEC 5, `exact`): evaluations are issued as
+//! early as the sequential algorithm allows and committed strictly in its order, so the
+//! results are the sequential GA's bit for bit while the lanes stay full.
+//!
+//! Tournament n's members come from its own stream, so they are known before any earlier
+//! tournament is evaluated; only its comparison needs the cells it reads to be final. It is
+//! played (and its child issued) as soon as none of its members can still be written by an
+//! earlier tournament: not the target of an issued, uncommitted one, and not a member of an
+//! earlier one still waiting (whose target is not known yet). Commits apply every outcome in
+//! evaluation order, so each cell is written in the sequential order and every tournament
+//! reads exactly what the sequential algorithm reads.
+//!
+//! `generation` batching keeps its own shape: a whole pseudo-generation at a time.
+
+use crate::evaluate::Outcome;
+use crate::ga::{self, Batching, Members, POPULATION};
+use crate::genome::Genome;
+use crate::run::{Pending, RunState};
+use std::collections::{BTreeMap, VecDeque};
+
+/// How many tournaments past the oldest uncommitted one may be looked at.
+const WINDOW: u64 = POPULATION as u64;
+
+/// An issued evaluation, until it is committed.
+struct Open {
+    genome: Genome,
+    cell: usize,
+    outcome: Option<Outcome>,
+}
+
+/// The in-flight work of one run.
+#[derive(Default)]
+pub struct Pipeline {
+    /// evaluation index -> issued evaluation
+    open: BTreeMap<u64, Open>,
+    /// Tournaments looked at but not yet playable, in order, with their members.
+    waiting: VecDeque<(u64, Members)>,
+    /// The next tournament never looked at (0: start from the run's count).
+    next_tournament: u64,
+    /// Whether the initial population has been issued (a fresh run only).
+    initial_issued: bool,
+}
+
+impl Pipeline {
+    /// Evaluations issued and not yet committed.
+    pub fn in_flight(&self) -> usize {
+        self.open.len()
+    }
+
+    /// Issue every evaluation that may start now; returns (evaluation index, genome).
+    pub fn issue(&mut self, state: &RunState) -> Vec<(u64, Genome)> {
+        let mut out = Vec::new();
+        if state.finished() {
+            return out;
+        }
+        let p = POPULATION as u64;
+        if state.evaluations < p {
+            // generation 0: the whole initial population at once (runs resume only at
+            // generation boundaries, so a count below 100 means a fresh run)
+            if !self.initial_issued {
+                self.initial_issued = true;
+                for (i, g) in state.population.iter().enumerate() {
+                    self.open.insert(
+                        i as u64,
+                        Open {
+                            genome: g.clone(),
+                            cell: i,
+                            outcome: None,
+                        },
+                    );
+                    out.push((i as u64, g.clone()));
+                }
+            }
+            return out;
+        }
+        if state.spec.batching == Batching::Generation {
+            if self.open.is_empty() {
+                if let Pending::Offspring(batch) = state.pending() {
+                    for (k, o) in batch.into_iter().enumerate() {
+                        let e = state.evaluations + k as u64;
+                        out.push((e, o.child.clone()));
+                        self.open.insert(
+                            e,
+                            Open {
+                                genome: o.child,
+                                cell: o.target,
+                                outcome: None,
+                            },
+                        );
+                    }
+                }
+            }
+            return out;
+        }
+        let total = state.spec.generations * p;
+        let first_open = state.evaluations - p; // oldest uncommitted tournament
+        let limit = (first_open + WINDOW).min(total);
+        // cells an earlier tournament may still write
+        let mut written = [false; POPULATION];
+        for o in self.open.values() {
+            written[o.cell] = true;
+        }
+        let reads = |m: &Members| [m.principal, m.others[0], m.others[1]];
+        let net = state.spec.net;
+        let seed = state.spec.seed;
+        let mut still_waiting = VecDeque::new();
+        let candidates: Vec<(u64, Members)> = self.waiting.drain(..).collect();
+        let fresh = (self.next_tournament.max(first_open)..limit).map(|n| {
+            (
+                n,
+                ga::draw_members(&mut ga::tournament_stream(net, seed, n)),
+            )
+        });
+        for (n, m) in candidates.into_iter().chain(fresh) {
+            if reads(&m).iter().any(|&c| written[c]) {
+                for c in reads(&m) {
+                    written[c] = true;
+                }
+                still_waiting.push_back((n, m));
+                continue;
+            }
+            let o = ga::tournament(
+                seed,
+                n,
+                &state.spec.eval.readings,
+                &state.population,
+                &state.fitness,
+            );
+            written[o.target] = true;
+            let e = p + n;
+            out.push((e, o.child.clone()));
+            self.open.insert(
+                e,
+                Open {
+                    genome: o.child,
+                    cell: o.target,
+                    outcome: None,
+                },
+            );
+        }
+        self.next_tournament = self.next_tournament.max(limit);
+        self.waiting = still_waiting;
+        out
+    }
+
+    /// Record the outcome of evaluation `e`.
+    pub fn deliver(&mut self, e: u64, o: Outcome) {
+        let open = self
+            .open
+            .get_mut(&e)
+            .expect("outcome of an issued evaluation");
+        open.outcome = Some(o);
+    }
+
+    /// Commit the evaluated prefix in evaluation order, stopping after a generation closes.
+    /// Returns (evaluations committed, whether a generation closed).
+    pub fn commit(&mut self, state: &mut RunState) -> (u64, bool) {
+        let mut committed = 0;
+        loop {
+            let Some(mut entry) = self.open.first_entry() else {
+                return (committed, false);
+            };
+            // the next evaluation of the sequential order may not even be issued yet
+            if *entry.key() != state.evaluations || entry.get().outcome.is_none() {
+                return (committed, false);
+            }
+            let o = entry.get_mut().outcome.take().expect("checked");
+            let open = entry.remove();
+            committed += 1;
+            if state.commit(open.genome, open.cell, &o) {
+                return (committed, true);
+            }
+        }
+    }
+}
