@@ -409,7 +409,7 @@ fn sweep_command(
         None => settings::shard_from_slurm(|k| std::env::var(k).ok())?,
     };
     let plans = sw.plans(out, shard)?;
-    crate::sweep::claim_folder(out, &text, force)?;
+    crate::sweep::claim_folder(out, &sw, &text, force)?;
     eprintln!(
         "sweep of {} variant(s): {} runs into {}{} (finished runs are kept; interrupted ones resume)",
         sw.variants.len(),

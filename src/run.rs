@@ -15,6 +15,9 @@ use std::path::{Path, PathBuf};
 
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
+/// Generations between checkpoints (a killed run redoes at most this many).
+pub const CHECKPOINT_EVERY: u64 = 5;
+
 /// Everything that decides a run's results.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunSpec {
@@ -470,8 +473,9 @@ impl RunDir {
         )
     }
 
-    /// After a generation: the results so far and the checkpoint, each atomically. The
-    /// checkpoint goes last, so a run killed in between redoes at most that generation.
+    /// After a generation: the results so far and (every [`CHECKPOINT_EVERY`] generations)
+    /// the checkpoint, each atomically. The checkpoint goes last, so a run killed in between
+    /// redoes at most the generations since it, with the same results.
     pub fn write_generation(&self, state: &RunState, timing: &[(u64, f64)]) -> Result<()> {
         let mut csv = String::from("generation,evaluations,best,mean,median,peak,warnings\n");
         for h in &state.history {
@@ -501,10 +505,15 @@ impl RunDir {
                 pretty(&state.final_best().to_json()).as_bytes(),
             )?;
         }
-        write_atomic(
-            &self.checkpoint_path(),
-            state.checkpoint_json().to_string().as_bytes(),
-        )
+        // The checkpoint (the whole population, ~370 kB of JSON) every few generations and at
+        // the end: writing it every generation cost about a tenth of a study's time.
+        if state.finished() || state.generations_done() % CHECKPOINT_EVERY == 0 {
+            write_atomic(
+                &self.checkpoint_path(),
+                state.checkpoint_json().to_string().as_bytes(),
+            )?;
+        }
+        Ok(())
     }
 
     /// timing.csv lines of generations up to `done` (kept on resume).

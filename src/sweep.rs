@@ -12,6 +12,10 @@
 //! hip_torque_limit = 80
 //! ```
 //!
+//! Optional: top-level `choose = "spec11"` makes the report choose a body by SPEC 11's loss
+//! among the variants (those with `candidate = false` are shown, never chosen); top-level
+//! `reference = "<variant>"` makes it compare every variant with that one.
+//!
 //! Variant `name` writes its study into `<out>/<name>/<type>/seed<s>`, exactly as
 //! `gaswalk study --config <its settings> --out <out>/<name>` would.
 
@@ -25,14 +29,20 @@ use std::path::Path;
 pub struct Variant {
     pub name: String,
     pub settings: Settings,
-    /// The variant's settings as written (base merged), for sweep.md.
-    pub table: toml::Table,
+    /// The variant's own settings as written (without [base]), for sweep.md.
+    pub own: toml::Table,
+    /// Whether SPEC 11's choice may pick it.
+    pub candidate: bool,
 }
 
 #[derive(Clone, Debug)]
 pub struct Sweep {
     pub types: String,
     pub seeds: String,
+    /// Choose a body by SPEC 11's loss (`choose = "spec11"`).
+    pub choose: bool,
+    /// The variant the others are compared with.
+    pub reference: Option<String>,
     pub variants: Vec<Variant>,
 }
 
@@ -70,9 +80,9 @@ impl Sweep {
             .parse()
             .map_err(|e| Error::Input(format!("{ctx}: not valid TOML: {e}")))?;
         for k in t.keys() {
-            if !["types", "seeds", "base", "variant"].contains(&k.as_str()) {
+            if !["types", "seeds", "base", "variant", "choose", "reference"].contains(&k.as_str()) {
                 return input(format!(
-                    "{ctx}: unknown key `{k}` (allowed: types, seeds, base, variant)"
+                    "{ctx}: unknown key `{k}` (allowed: types, seeds, choose, reference, base, variant)"
                 ));
             }
         }
@@ -85,6 +95,16 @@ impl Sweep {
                     .ok_or_else(|| Error::Input(format!("{ctx}: `{k}` must be a string"))),
             }
         };
+        let choose = match text_of("choose", "")?.as_str() {
+            "" => false,
+            "spec11" => true,
+            other => {
+                return input(format!(
+                    "{ctx}: `choose` must be \"spec11\" (or absent), got \"{other}\""
+                ))
+            }
+        };
+        let reference = Some(text_of("reference", "")?).filter(|r| !r.is_empty());
         let types = text_of("types", "all")?;
         let seeds = text_of("seeds", "0-9")?;
         settings::parse_types(&types).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
@@ -119,18 +139,36 @@ impl Sweep {
             if variants.iter().any(|v| v.name == name) {
                 return input(format!("{ctx}: two variants are named `{name}`"));
             }
+            let candidate = match table.remove("candidate") {
+                None => true,
+                Some(toml::Value::Boolean(b)) => b,
+                Some(_) => {
+                    return input(format!(
+                        "{ctx}: variant `{name}`: `candidate` must be true or false"
+                    ))
+                }
+            };
+            let own = table.clone();
             let table = merge(&base, &table);
             let vctx = format!("{ctx}, variant `{name}`");
             let settings = Settings::from_toml(&table.to_string(), &vctx)?;
             variants.push(Variant {
                 name,
                 settings,
-                table,
+                own,
+                candidate,
             });
+        }
+        if let Some(r) = &reference {
+            if !variants.iter().any(|v| &v.name == r) {
+                return input(format!("{ctx}: `reference = \"{r}\"` names no variant"));
+            }
         }
         Ok(Sweep {
             types,
             seeds,
+            choose,
+            reference,
             variants,
         })
     }
@@ -152,15 +190,42 @@ impl Sweep {
     }
 }
 
-/// Keep a copy of the sweep file in its folder; refuse a folder that holds another sweep.
-pub fn claim_folder(out: &Path, text: &str, force: bool) -> Result<()> {
+/// Settings that give the same results (the lane width never changes them).
+fn same_results(a: &Settings, b: &Settings) -> bool {
+    let mut b = b.clone();
+    b.eval.lane_width = a.eval.lane_width;
+    *a == b
+}
+
+/// Keep a copy of the sweep file in its folder. A folder that holds a sweep accepts the
+/// same sweep, or one with variants added or removed; a variant whose settings changed is
+/// refused (its finished runs would not be what the file says), unless `force`.
+pub fn claim_folder(out: &Path, sweep: &Sweep, text: &str, force: bool) -> Result<()> {
     let copy = out.join(SWEEP_FILE);
-    if let Ok(old) = std::fs::read_to_string(&copy) {
-        if old != text && !force {
-            return input(format!(
-                "{}: this folder holds another sweep (its {SWEEP_FILE} differs from the one given). Use another --out folder, or --force to replace it",
-                out.display()
-            ));
+    if let Ok(old_text) = std::fs::read_to_string(&copy) {
+        if let Ok(old) = Sweep::parse(&old_text, &copy.display().to_string()) {
+            let changed: Vec<&str> = sweep
+                .variants
+                .iter()
+                .filter(|v| {
+                    old.variants
+                        .iter()
+                        .any(|o| o.name == v.name && !same_results(&o.settings, &v.settings))
+                })
+                .map(|v| v.name.as_str())
+                .collect();
+            let grid_changed = old.types != sweep.types || old.seeds != sweep.seeds;
+            if (!changed.is_empty() || grid_changed) && !force {
+                return input(format!(
+                    "{}: this folder holds a sweep whose {} differ from the file given. Use another --out folder, or --force to run them again",
+                    out.display(),
+                    if grid_changed {
+                        "types or seeds".to_string()
+                    } else {
+                        format!("variant(s) {}", changed.join(", "))
+                    }
+                ));
+            }
         }
     }
     crate::files::write_atomic(&copy, text.as_bytes())

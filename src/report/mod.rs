@@ -3,6 +3,7 @@
 //! correlations with the paper, gait analysis, Figures 1-2 and the judgement of the paper's
 //! eleven principal results (SPEC 1, 7, 10).
 
+pub mod ceiling;
 pub mod cyclic;
 pub mod plots;
 pub mod principal;
@@ -32,6 +33,8 @@ pub struct RunResult {
     pub settings: Json,
     pub eval: EvalSettings,
     pub gait: Option<Gait>,
+    /// s: how long the peak genome's trial lasted (until its fall, or the full trial).
+    pub peak_duration: f64,
 }
 
 /// The runs of one type and what the tables need.
@@ -175,6 +178,7 @@ fn read_run(dir: &Path) -> Result<RunResult> {
         settings,
         eval,
         gait: None,
+        peak_duration: 0.0,
     })
 }
 
@@ -259,6 +263,28 @@ fn f2(v: f64) -> String {
     }
 }
 
+/// What a report found, for the sweep table (`sweep.md`).
+pub struct Summary {
+    pub runs: usize,
+    pub types: usize,
+    /// The highest Table 2 peak, the median of the Table 2 peaks and of the Table 3 means (m).
+    pub peak_max: f64,
+    pub peak_median: f64,
+    pub mean_median: f64,
+    /// Per type (Table 1 order of the types present): id, Table 2 peak, Table 3 mean, final bests.
+    pub per_type: Vec<(&'static str, f64, f64, Vec<f64>)>,
+    /// Spearman with the paper's Table 2 peaks and Table 3 means (None below 5 types).
+    pub rho_peak: Option<f64>,
+    pub rho_mean: Option<f64>,
+    pub ceiling: (ceiling::Ceiling, ceiling::Ceiling),
+    pub verdicts: Vec<principal::Verdict>,
+    /// The best peak genome of the study: its mean speed (m/s) and mean stride (m).
+    pub best_speed: f64,
+    pub best_stride: f64,
+    /// Fraction of runs whose peak gait is cyclic.
+    pub cyclic_fraction: f64,
+}
+
 /// Write the whole report; returns the path of report.md.
 pub fn write_report(
     results_dir: &Path,
@@ -266,6 +292,27 @@ pub fn write_report(
     figures: bool,
     compare: Option<&Path>,
 ) -> Result<PathBuf> {
+    write_report_summary(results_dir, out, figures, compare).map(|(p, _)| p)
+}
+
+/// The paper's (Table 2 peak, Table 2 SD, Table 3 mean) of the types given.
+pub fn paper_triples(ids: &[&str]) -> Vec<(f64, f64, f64)> {
+    let paper = paper_rows();
+    ids.iter()
+        .map(|id| {
+            let p = paper.get(*id).cloned().unwrap_or_default();
+            (p.peak, p.sd, p.mean)
+        })
+        .collect()
+}
+
+/// Write the whole report; returns the path of report.md and what it found.
+pub fn write_report_summary(
+    results_dir: &Path,
+    out: &Path,
+    figures: bool,
+    compare: Option<&Path>,
+) -> Result<(PathBuf, Summary)> {
     let (mut types_res, complaints) = load(results_dir)?;
     for c in &complaints {
         eprintln!("warning: {c}");
@@ -276,6 +323,7 @@ pub fn write_report(
             let rep = replay(&r.peak.genome, r.peak.weights_key(), &r.eval, r.eval.steps);
             let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
             r.gait = Some(cyclic::analyse(&rep.samples, end));
+            r.peak_duration = rep.ended_at.unwrap_or(r.eval.steps) as f64 * r.eval.model.network_dt;
         })
     });
     let paper = paper_rows();
@@ -361,15 +409,32 @@ pub fn write_report(
         [&means, &medians],
         [&paper_means, &paper_medians],
     )?;
-    let rho_peak = stats::spearman(&peaks, &paper_peaks);
-    let rho_mean = stats::spearman(&means, &paper_means);
-    let _ = writeln!(
-        md,
-        "\nSpearman rank correlation with the paper over these {} types: Table 2 peaks rho = {:.3}; Table 3 means rho = {:.3}.\n",
-        types_res.len(),
-        rho_peak,
-        rho_mean
-    );
+    let ids: Vec<&str> = types_res.iter().map(|t| t.net.id).collect();
+    let ceiling = ceiling::replication_ceiling(&paper_triples(&ids));
+    let enough_types = types_res.len() >= 5;
+    let rho_peak = enough_types.then(|| stats::spearman(&peaks, &paper_peaks));
+    let rho_mean = enough_types.then(|| stats::spearman(&means, &paper_means));
+    match (rho_peak, rho_mean) {
+        (Some(rp), Some(rm)) => {
+            let _ = writeln!(
+                md,
+                "\nSpearman rank correlation with the paper over these {} types: Table 2 peaks rho = {:.3}; Table 3 means rho = {:.3}.\n\nReplication ceiling (what an exact replication of the paper would be expected to give; a parametric bootstrap of the paper's own tables, {} replicates: per type, 10 final bests drawn from Normal(Table 3 mean, Table 2 SD) and 10 peaks from Normal(Table 2 peak - 1.539 SD, Table 2 SD), the replicate's Table 2 peak being their maximum and its Table 3 mean their mean): Table 2 peaks rho = {}; Table 3 means rho = {}.\n",
+                types_res.len(),
+                rp,
+                rm,
+                ceiling::REPLICATES,
+                ceiling.0.text(),
+                ceiling.1.text()
+            );
+        }
+        _ => {
+            let _ = writeln!(
+                md,
+                "\nSpearman rank correlation with the paper: not reported for {} type(s) (at least 5 are needed).\n",
+                types_res.len()
+            );
+        }
+    }
 
     // ---- Mann-Whitney U ----
     let mut mw = String::from("type_a,type_b,u,p,exact\n");
@@ -503,7 +568,31 @@ pub fn write_report(
     }
     let path = out.join("report.md");
     write_atomic(&path, md.as_bytes())?;
-    Ok(path)
+    let best = types_res
+        .iter()
+        .map(|t| t.best_run())
+        .max_by(|a, b| a.peak.fitness.total_cmp(&b.peak.fitness))
+        .expect("a run");
+    let cyclic: usize = types_res.iter().map(|t| t.cyclic_runs()).sum();
+    let summary = Summary {
+        runs: total_runs,
+        types: types_res.len(),
+        peak_max: peaks.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        peak_median: stats::median(&peaks),
+        mean_median: stats::median(&means),
+        per_type: types_res
+            .iter()
+            .map(|t| (t.net.id, t.peak(), t.mean(), t.finals()))
+            .collect(),
+        rho_peak,
+        rho_mean,
+        ceiling,
+        verdicts: pr.iter().map(|r| r.verdict).collect(),
+        best_speed: best.peak.fitness / best.peak_duration.max(1e-9),
+        best_stride: best.gait.as_ref().map_or(f64::NAN, |g| g.mean_stride_m),
+        cyclic_fraction: cyclic as f64 / total_runs as f64,
+    };
+    Ok((path, summary))
 }
 
 fn batching_of(t: &[TypeResult]) -> String {
