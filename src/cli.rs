@@ -557,9 +557,19 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             no_figures,
             compare,
         } => {
-            let out = out.unwrap_or_else(|| results.join("report"));
-            let path =
-                crate::report::write_report(&results, &out, !no_figures, compare.as_deref())?;
+            let path = if results.join(crate::sweep::SWEEP_FILE).is_file() {
+                // a sweep folder: every variant's report and the sweep's tables
+                if compare.is_some() {
+                    return Err(Error::Input(
+                        "--compare is for a study folder; a sweep report compares its variants itself".into(),
+                    ));
+                }
+                let out = out.unwrap_or_else(|| results.clone());
+                crate::report::sweep::write_sweep_report(&results, &out, !no_figures)?
+            } else {
+                let out = out.unwrap_or_else(|| results.join("report"));
+                crate::report::write_report(&results, &out, !no_figures, compare.as_deref())?
+            };
             eprintln!("report written to {}", path.display());
             Ok(())
         }

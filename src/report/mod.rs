@@ -8,6 +8,7 @@ pub mod cyclic;
 pub mod plots;
 pub mod principal;
 pub mod stats;
+pub mod sweep;
 
 use crate::error::{Error, Result};
 use crate::evaluate::EvalSettings;

@@ -341,3 +341,65 @@ pub fn animation_svg(samples: &[Sample], m: &BipedModel, every: usize, title: &s
     svg.push_str("</svg>\n");
     svg
 }
+
+struct SweepBars<'a>(&'a [(String, f64, usize)]);
+
+/// The sweep at a glance: SPEC 11's loss per variant (top) and how many principal results
+/// hold (bottom), one bar per variant in sweep order.
+pub fn sweep_bars(stem: &Path, bars: &[(String, f64, usize)]) -> Result<()> {
+    let width = (160 + 70 * bars.len() as u32).max(700);
+    both(stem, (width, 760), &SweepBars(bars))
+}
+
+impl Figure for SweepBars<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        let bars = self.0;
+        let n = bars.len().max(1);
+        let panels = root.split_evenly((2, 1));
+        let lmax = bars.iter().map(|b| b.1).fold(0.5, f64::max) * 1.1;
+        let label = |x: &f64| -> String {
+            let k = x.round() as usize;
+            if (x - k as f64).abs() < 1e-6 && k < n {
+                bars[k].0.clone()
+            } else {
+                String::new()
+            }
+        };
+        for (p, panel) in panels.iter().enumerate() {
+            let (title, ymax, ydesc) = if p == 0 {
+                ("SPEC 11 loss L per variant (lower: closer to the paper's scale; red line: 0.5)", lmax, "L")
+            } else {
+                ("principal results that hold (of 11)", 11.0, "results holding")
+            };
+            let mut chart = ChartBuilder::on(panel)
+                .caption(title, (FONT, 18))
+                .margin(12)
+                .x_label_area_size(70)
+                .y_label_area_size(50)
+                .build_cartesian_2d(-0.6..(n as f64 - 0.4), 0.0..ymax)?;
+            chart
+                .configure_mesh()
+                .disable_x_mesh()
+                .x_labels(n)
+                .x_label_formatter(&label)
+                .y_desc(ydesc)
+                .label_style((FONT, 12))
+                .draw()?;
+            chart.draw_series(bars.iter().enumerate().map(|(k, b)| {
+                let v = if p == 0 { b.1 } else { b.2 as f64 };
+                let c = if p == 0 { BLUE.mix(0.6) } else { GREEN.mix(0.6) };
+                Rectangle::new([(k as f64 - 0.35, 0.0), (k as f64 + 0.35, v)], c.filled())
+            }))?;
+            if p == 0 {
+                chart.draw_series(std::iter::once(PathElement::new(
+                    vec![(-0.6, 0.5), (n as f64 - 0.4, 0.5)],
+                    RED.mix(0.5).stroke_width(1),
+                )))?;
+            }
+        }
+        Ok(())
+    }
+}

@@ -171,3 +171,14 @@ pub fn median(x: &[f64]) -> f64 {
         s[n / 2]
     }
 }
+
+/// A p-value as a table shows it: "< 0.001" below a thousandth, else three decimals.
+pub fn p_text(p: f64) -> String {
+    if !p.is_finite() {
+        "-".into()
+    } else if p < 0.001 {
+        "< 0.001".into()
+    } else {
+        format!("{:.3}", p.min(1.0))
+    }
+}
