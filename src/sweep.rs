@@ -130,11 +130,13 @@ impl Sweep {
                 .ok_or_else(|| Error::Input(format!("{ctx}: variant {} is not a table", k + 1)))?;
             let name = match table.remove("name") {
                 Some(toml::Value::String(n)) if valid_name(&n) => n,
-                other => return input(format!(
+                other => {
+                    return input(format!(
                     "{ctx}: variant {} needs a `name` of letters, digits, '-', '_' or '.' (got {})",
                     k + 1,
                     other.map_or("none".to_string(), |o| o.to_string())
-                )),
+                ))
+                }
             };
             if variants.iter().any(|v| v.name == name) {
                 return input(format!("{ctx}: two variants are named `{name}`"));

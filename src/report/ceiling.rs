@@ -88,7 +88,11 @@ mod tests {
         let mut rng = Stream::new("test", 1, Purpose::Tournament, 0);
         let n = 200_000;
         let mean = (0..n)
-            .map(|_| (0..10).map(|_| rng.normal()).fold(f64::NEG_INFINITY, f64::max))
+            .map(|_| {
+                (0..10)
+                    .map(|_| rng.normal())
+                    .fold(f64::NEG_INFINITY, f64::max)
+            })
             .sum::<f64>()
             / n as f64;
         assert!((mean - E_MAX_10).abs() < 0.01, "{mean}");
@@ -99,7 +103,9 @@ mod tests {
         let exact: Vec<(f64, f64, f64)> = (0..14).map(|i| (i as f64, 0.0, i as f64)).collect();
         let (p, m) = replication_ceiling(&exact);
         assert_eq!((p.median, m.median), (1.0, 1.0));
-        let noisy: Vec<(f64, f64, f64)> = (0..14).map(|i| (i as f64 * 0.1, 1.0, i as f64 * 0.1)).collect();
+        let noisy: Vec<(f64, f64, f64)> = (0..14)
+            .map(|i| (i as f64 * 0.1, 1.0, i as f64 * 0.1))
+            .collect();
         let (p, m) = replication_ceiling(&noisy);
         assert!(p.median < 0.9 && m.median < 0.9, "{p:?} {m:?}");
         assert!(p.p05 < p.median && p.median < p.p95);

@@ -372,7 +372,11 @@ impl Figure for SweepBars<'_> {
             let (title, ymax, ydesc) = if p == 0 {
                 ("SPEC 11 loss L per variant (lower: closer to the paper's scale; red line: 0.5)", lmax, "L")
             } else {
-                ("principal results that hold (of 11)", 11.0, "results holding")
+                (
+                    "principal results that hold (of 11)",
+                    11.0,
+                    "results holding",
+                )
             };
             let mut chart = ChartBuilder::on(panel)
                 .caption(title, (FONT, 18))
@@ -390,7 +394,11 @@ impl Figure for SweepBars<'_> {
                 .draw()?;
             chart.draw_series(bars.iter().enumerate().map(|(k, b)| {
                 let v = if p == 0 { b.1 } else { b.2 as f64 };
-                let c = if p == 0 { BLUE.mix(0.6) } else { GREEN.mix(0.6) };
+                let c = if p == 0 {
+                    BLUE.mix(0.6)
+                } else {
+                    GREEN.mix(0.6)
+                };
                 Rectangle::new([(k as f64 - 0.35, 0.0), (k as f64 + 0.35, v)], c.filled())
             }))?;
             if p == 0 {

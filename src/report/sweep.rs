@@ -122,7 +122,11 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
             format!("{} (robustness)", v.name)
         };
         let Some(s) = s else {
-            let _ = writeln!(md, "| {name} | {} | 0 | not run yet | | | | | | | | | |", settings_text(v));
+            let _ = writeln!(
+                md,
+                "| {name} | {} | 0 | not run yet | | | | | | | | | |",
+                settings_text(v)
+            );
             let _ = writeln!(csv, "{},{},\"{}\",0", v.name, v.candidate, settings_text(v));
             continue;
         };
@@ -244,14 +248,25 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
                         .iter()
                         .filter_map(|(id, peak, mean, finals)| {
                             let b = base.per_type.iter().find(|b| b.0 == *id)?;
-                            let (ours, theirs) = if which == 2 { (*peak, b.1) } else { (*mean, b.2) };
+                            let (ours, theirs) = if which == 2 {
+                                (*peak, b.1)
+                            } else {
+                                (*mean, b.2)
+                            };
                             let ratio = ours.max(LOSS_FLOOR) / theirs.max(LOSS_FLOOR);
                             let p = mann_whitney(finals, &b.3).p;
-                            Some((ratio.ln().abs(), format!("{id} x{ratio:.2} (p {})", super::stats::p_text(p))))
+                            Some((
+                                ratio.ln().abs(),
+                                format!("{id} x{ratio:.2} (p {})", super::stats::p_text(p)),
+                            ))
                         })
                         .collect();
                     m.sort_by(|a, b| b.0.total_cmp(&a.0));
-                    m.into_iter().take(3).map(|x| x.1).collect::<Vec<_>>().join("; ")
+                    m.into_iter()
+                        .take(3)
+                        .map(|x| x.1)
+                        .collect::<Vec<_>>()
+                        .join("; ")
                 };
                 let _ = writeln!(md, "| {} | {} | {} |", v.name, moves(2), moves(3));
             }

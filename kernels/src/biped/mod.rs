@@ -212,6 +212,13 @@ pub fn kinematics<L: SinCos>(c: &Consts<L>, b: &BipedLanes<L>) -> Kinematics<L> 
     kinematics_from(c, &b.q, &trig(&b.q))
 }
 
+/// The actuator of a joint (SPEC 2): a torsional spring-damper toward `rest`, saturating at
+/// +/- `limit` (the passive stops are not limited).
+#[inline(always)]
+pub fn actuator_torque<L: Lane>(k: L, b: L, limit: L, rest: L, th: L, thd: L) -> L {
+    (k * (rest - th) - b * thd).clamp(-limit, limit)
+}
+
 /// Spring-damper torque toward `rest`, plus the one-sided stops: tau_stop = max(0, k delta +
 /// c d(delta)/dt) with delta the penetration past a stop (SPEC 2).
 #[inline(always)]
@@ -227,8 +234,7 @@ fn joint_torque<L: Lane>(
     lo: L,
     hi: L,
 ) -> L {
-    // the actuated spring-damper saturates at +/- limit; the passive stops do not
-    let spring = (k * (rest - th) - b * thd).clamp(-limit, limit);
+    let spring = actuator_torque(k, b, limit, rest, th, thd);
     let below = (c.k_stop * (lo - th) - c.b_stop * thd).max(L::zero());
     let above = (c.k_stop * (th - hi) + c.b_stop * thd).max(L::zero());
     spring + L::select(th.lt(lo), below, L::zero()) - L::select(th.gt(hi), above, L::zero())
