@@ -89,7 +89,8 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
             continue;
         }
         eprintln!("report of variant {}", v.name);
-        let (_, s) = write_report_summary(&vdir, &out.join(&v.name).join("report"), figures, None)?;
+        // tables only: a variant's figures come from `gaswalk report <dir>/<variant>`
+        let (_, s) = write_report_summary(&vdir, &out.join(&v.name).join("report"), false, None)?;
         rows.push((v, Some(s)));
     }
     if rows.iter().all(|r| r.1.is_none()) {
@@ -107,7 +108,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
         let _ = write!(csv, ",result_{k}");
     }
     csv.push('\n');
-    let _ = writeln!(md, "# Sweep report\n\nSweep folder `{}` ({} variants; grid: types `{}`, seeds `{}`). Each variant's full report: `<variant>/report/report.md`.\n", dir.display(), sweep.variants.len(), sweep.types, sweep.seeds);
+    let _ = writeln!(md, "# Sweep report\n\nSweep folder `{}` ({} variants; grid: types `{}`, seeds `{}`). Each variant's report (tables): `<variant>/report/report.md`; its figures: `gaswalk report <folder>/<variant>`.\n", dir.display(), sweep.variants.len(), sweep.types, sweep.seeds);
     let _ = writeln!(md, "Scale figures (SPEC 11): P_max = highest Table 2 peak, P_med = median of the Table 2 peaks, M_med = median of the Table 3 means; the paper's: 2.63, 1.23, 0.91 m. Loss L = |ln(P_max/2.63)| + |ln(P_med/1.23)| + |ln(M_med/0.91)| (values below 0.01 m count as 0.01 m). Speed and stride: the study's best peak genome (fitness over the time it walked; mean stride of its gait). Spearman rho against the paper's Table 2 peaks and Table 3 means.\n");
     let ceiling = rows.iter().find_map(|r| r.1.as_ref()).map(|s| s.ceiling);
     if let Some((c2, c3)) = ceiling {
