@@ -8,7 +8,7 @@ use crate::genome::{read_genome_file, types, Genome, NetType};
 use crate::phenotype::{decode, WeightsKey};
 use crate::readings::Readings;
 use crate::rng::{Purpose, Stream};
-use crate::run::{RunDir, RunSpec};
+use crate::run::RunSpec;
 use crate::settings::{self, Settings};
 use crate::simulate;
 use crate::study::{self, RunPlan, Verbosity};
@@ -151,6 +151,8 @@ impl StudyArgs {
             &s,
             &self.out,
         )?;
+        // studies may share a results folder (shards, Slurm array tasks); a report may not
+        let _hold = files::FolderLock::take(&self.out, true, "a study")?;
         eprintln!(
             "{} runs into {} (finished runs are kept; interrupted ones resume)",
             plans.len(),
@@ -333,6 +335,33 @@ fn replay_command(
                 .unwrap_or("genome")
         ))
     });
+    // every argument checked before anything is written
+    let frame_steps: Option<Vec<usize>> = match &frame_times {
+        Some(times) => {
+            let last = steps as f64 * eval.model.network_dt;
+            if let Some(t) = times.iter().find(|t| !(**t >= 0.0 && **t <= last)) {
+                return Err(Error::Input(format!(
+                    "--frames: time {t} s is outside the replay (0 to {last} s)"
+                )));
+            }
+            if times.is_empty() || times.len() > 24 {
+                return Err(Error::Input("--frames: give 1 to 24 times".into()));
+            }
+            Some(
+                times
+                    .iter()
+                    .map(|t| (t / eval.model.network_dt).round() as usize)
+                    .collect(),
+            )
+        }
+        None => None,
+    };
+    if out.is_file() {
+        return Err(Error::Input(format!(
+            "--out {}: is a file; give a folder for the replay's files",
+            out.display()
+        )));
+    }
     let rep = crate::replay::replay(&g, key, &eval, steps);
     files::write_atomic(
         &out.join("trajectory.csv"),
@@ -355,24 +384,7 @@ fn replay_command(
         &format!("Joint angles, {title}"),
     )?;
     let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
-    let frames = match frame_times {
-        Some(times) => {
-            let last = (rep.samples.len() - 1) as f64 * eval.model.network_dt;
-            if let Some(t) = times.iter().find(|t| !(**t >= 0.0 && **t <= last)) {
-                return Err(Error::Input(format!(
-                    "--frames: time {t} s is outside the replay (0 to {last} s)"
-                )));
-            }
-            if times.is_empty() || times.len() > 24 {
-                return Err(Error::Input("--frames: give 1 to 24 times".into()));
-            }
-            times
-                .iter()
-                .map(|t| (t / eval.model.network_dt).round() as usize)
-                .collect()
-        }
-        None => crate::report::frame_indices(end + 1, 8),
-    };
+    let frames = frame_steps.unwrap_or_else(|| crate::report::frame_indices(end + 1, 8));
     plots::stick_frames(
         &out.join("figure2_stick_frames"),
         &rep.samples,
@@ -409,6 +421,14 @@ fn sweep_command(
         None => settings::shard_from_slurm(|k| std::env::var(k).ok())?,
     };
     let plans = sw.plans(out, shard)?;
+    let mut _hold = vec![files::FolderLock::take(out, true, "a sweep")?];
+    for v in &sw.variants {
+        _hold.push(files::FolderLock::take(
+            &out.join(&v.name),
+            true,
+            "a sweep",
+        )?);
+    }
     crate::sweep::claim_folder(out, &sw, &text, force)?;
     eprintln!(
         "sweep of {} variant(s): {} runs into {}{} (finished runs are kept; interrupted ones resume)",
@@ -539,13 +559,6 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
                 spec: spec(net, seed, &s),
                 dir: dir.clone(),
             };
-            if RunDir::new(&dir).is_finished() && !common.force {
-                eprintln!(
-                    "{}: run already finished (use --force to run it again)",
-                    dir.display()
-                );
-                return Ok(());
-            }
             let summary = study::run_all(&[plan], common.force, Verbosity::EveryGeneration)?;
             eprintln!("{}", summary.closing_line());
             eprintln!("results in {}", dir.display());
@@ -557,6 +570,14 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             no_figures,
             compare,
         } => {
+            if !results.is_dir() {
+                return Err(Error::Input(format!(
+                    "{}: no such results folder (run `gaswalk study` or `gaswalk sweep` first)",
+                    results.display()
+                )));
+            }
+            // a report reads a consistent folder: no study or sweep may be writing it
+            let _hold = files::FolderLock::take(&results, false, "a report")?;
             let path = if results.join(crate::sweep::SWEEP_FILE).is_file() {
                 // a sweep folder: every variant's report and the sweep's tables
                 if compare.is_some() {

@@ -6,11 +6,17 @@ use std::io::Write;
 use std::path::Path;
 
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    if path.is_dir() {
+        return Err(Error::Input(format!(
+            "{}: is a folder; give a file path",
+            path.display()
+        )));
+    }
     let dir = path
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    std::fs::create_dir_all(dir).map_err(|e| path_err(dir, e))?;
     let name = path
         .file_name()
         .ok_or_else(|| Error::Run(format!("{}: not a file path", path.display())))?;
@@ -19,11 +25,100 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         name.to_string_lossy(),
         std::process::id()
     ));
-    let mut f = std::fs::File::create(&tmp).map_err(|e| io_err(&tmp, e))?;
-    f.write_all(bytes).map_err(|e| io_err(&tmp, e))?;
-    f.sync_all().map_err(|e| io_err(&tmp, e))?;
-    drop(f);
-    std::fs::rename(&tmp, path).map_err(|e| io_err(path, e))
+    let written = (|| {
+        let mut f = std::fs::File::create(&tmp).map_err(|e| path_err(dir, e))?;
+        f.write_all(bytes).map_err(|e| io_err(&tmp, e))?;
+        f.sync_all().map_err(|e| io_err(&tmp, e))?;
+        drop(f);
+        std::fs::rename(&tmp, path).map_err(|e| io_err(path, e))
+    })();
+    if written.is_err() {
+        // no temporary file outlives a failed write
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
+}
+
+/// A path the user gave that cannot be written (a file where a folder is wanted, no
+/// permission): an input error (exit 2) saying what was expected; other I/O failures while
+/// running (a full disk) stay run errors.
+fn path_err(dir: &Path, e: std::io::Error) -> Error {
+    use std::io::ErrorKind::*;
+    match e.kind() {
+        PermissionDenied | NotADirectory | AlreadyExists | ReadOnlyFilesystem => {
+            Error::Input(format!(
+                "{}: cannot write there ({e}); give a path to a writable folder",
+                dir.display()
+            ))
+        }
+        _ => io_err(dir, e),
+    }
+}
+
+/// Is this a temporary file of [`write_atomic`] (`.<name>.tmp<pid>`)?
+pub fn is_temporary(name: &str) -> bool {
+    name.starts_with('.') && name.contains(".tmp")
+}
+
+/// An OS file lock on a folder (`<folder>/.lock`), held until dropped; the kernel releases
+/// it when the process ends, so a lock left by a killed process is taken over at once.
+pub struct FolderLock {
+    _file: std::fs::File,
+}
+
+impl FolderLock {
+    /// Exclusive (`shared = false`: one writer of a run folder, or a report) or shared (a
+    /// study's hold on its results folder, which other studies may share). A lock held by
+    /// another process is an input error naming the folder and that process.
+    pub fn take(folder: &Path, shared: bool, what: &str) -> Result<FolderLock> {
+        std::fs::create_dir_all(folder).map_err(|e| {
+            Error::Input(format!(
+                "{}: cannot create the folder ({e}); give a writable folder path",
+                folder.display()
+            ))
+        })?;
+        let path = folder.join(".lock");
+        let file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(|e| {
+                Error::Input(format!(
+                    "{}: cannot open its lock file ({e}); give a writable folder",
+                    folder.display()
+                ))
+            })?;
+        let got = if shared {
+            file.try_lock_shared()
+        } else {
+            file.try_lock()
+        };
+        match got {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                let holder = std::fs::read_to_string(&path).unwrap_or_default();
+                let holder = holder.trim();
+                return Err(Error::Input(format!(
+                    "{}: in use by {} ({what} refused); wait for it to finish, or use another folder",
+                    folder.display(),
+                    if holder.is_empty() {
+                        "another gaswalk process".to_string()
+                    } else {
+                        format!("gaswalk process {holder}")
+                    }
+                )));
+            }
+            Err(std::fs::TryLockError::Error(e)) => return Err(io_err(&path, e)),
+        }
+        if !shared {
+            // who holds it, for the message of the next one (advisory only)
+            let _ = file.set_len(0);
+            let _ = (&file).write_all(format!("{}\n", std::process::id()).as_bytes());
+        }
+        Ok(FolderLock { _file: file })
+    }
 }
 
 pub fn read_to_string(path: &Path) -> Result<String> {

@@ -1,9 +1,10 @@
 //! One evolutionary run: its settings, its whole state (population, fitness, counters,
 //! history, peak), how it advances batch by batch, and its files (results, checkpoint).
 
+use crate::error::io_err;
 use crate::error::{input, Error, Result};
 use crate::evaluate::{Ending, EvalSettings, Outcome};
-use crate::files::{read_to_string, write_atomic};
+use crate::files::{read_to_string, write_atomic, FolderLock};
 use crate::ga::{self, Batching, Offspring, Stats, POPULATION};
 use crate::genome::{Genome, NetType};
 use crate::phenotype::WeightsKey;
@@ -384,13 +385,50 @@ impl RunState {
     }
 }
 
+/// The result files of a run (the rest of its folder is bookkeeping).
+pub const RESULT_FILES: [&str; 4] = [
+    "run.json",
+    "generations.csv",
+    "peak.json",
+    "final_best.json",
+];
+/// Where --force keeps the files it replaces until the new run finishes.
+const REPLACED: &str = ".replaced";
+
+/// What a command does with a run folder (decided before anything is written).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Decision {
+    /// Finished with these settings: nothing to do.
+    Finished,
+    /// Finished with fewer generations: continue from its last checkpoint.
+    Extend,
+    /// Not finished: resume from the checkpoint, or start.
+    StartOrResume,
+    /// --force: set the old files aside and start over.
+    Replace,
+}
+
+/// Settings that differ between two run.json objects, the generation count aside.
+pub fn differing_settings_but_generations(a: &Json, b: &Json) -> Vec<String> {
+    let strip = |j: &Json| {
+        let mut j = j.clone();
+        if let Some(o) = j.as_object_mut() {
+            o.remove("generations");
+        }
+        j
+    };
+    let mut diff = Vec::new();
+    differing_settings(&strip(a), &strip(b), "", &mut diff);
+    diff
+}
+
 /// A run's folder and its files.
 pub struct RunDir {
     pub path: PathBuf,
 }
 
 /// Names of settings whose values differ between two run.json objects.
-fn differing_settings(a: &Json, b: &Json, prefix: &str, out: &mut Vec<String>) {
+pub fn differing_settings(a: &Json, b: &Json, prefix: &str, out: &mut Vec<String>) {
     match (a, b) {
         (Json::Object(x), Json::Object(y)) => {
             for (k, v) in x {
@@ -404,7 +442,7 @@ fn differing_settings(a: &Json, b: &Json, prefix: &str, out: &mut Vec<String>) {
             }
         }
         _ if a != b => out.push(format!(
-            "{} (checkpoint: {a}, now: {b})",
+            "{} (saved: {a}, asked: {b})",
             prefix.trim_end_matches('.')
         )),
         _ => {}
@@ -426,17 +464,92 @@ impl RunDir {
         self.file("final_best.json").exists() && self.file("generations.csv").exists()
     }
 
-    /// Resume from the checkpoint if there is one (refusing other settings), else start.
-    /// Temporary files left by a run killed in the middle of a write are removed.
-    pub fn load_or_start(&self, spec: RunSpec, force: bool) -> Result<RunState> {
+    /// Take this run folder's lock (a second process writing it is refused, exit 2).
+    pub fn lock(&self) -> Result<FolderLock> {
+        FolderLock::take(&self.path, false, "a second run on this folder")
+    }
+
+    /// Remove temporary files left by a command killed in the middle of a write (call with
+    /// the lock held: they are nobody else's).
+    pub fn remove_temporaries(&self) {
         if let Ok(entries) = std::fs::read_dir(&self.path) {
             for e in entries.flatten() {
-                let name = e.file_name().to_string_lossy().to_string();
-                if name.starts_with('.') && name.contains(".tmp") {
+                if crate::files::is_temporary(&e.file_name().to_string_lossy()) {
                     let _ = std::fs::remove_file(e.path());
                 }
             }
         }
+    }
+
+    /// Decide what to do with this folder for `spec`, before anything is written: a
+    /// finished run with other settings (the generations aside) is refused, naming each;
+    /// with fewer generations it is extended, with more refused.
+    pub fn decide(&self, spec: &RunSpec, force: bool) -> Result<Decision> {
+        if force {
+            return Ok(Decision::Replace);
+        }
+        if !self.is_finished() {
+            return Ok(Decision::StartOrResume);
+        }
+        let path = self.file("run.json");
+        let saved: Json = serde_json::from_str(&read_to_string(&path)?).map_err(|e| {
+            Error::Input(format!(
+                "{}: not valid JSON ({e}); a finished run needs its settings: use --force to run it again",
+                path.display()
+            ))
+        })?;
+        let now = spec.to_json();
+        let diff = differing_settings_but_generations(&saved, &now);
+        if !diff.is_empty() {
+            return input(format!(
+                "{}: this finished run was made with other settings: {}. Use the same settings, another --out folder, or --force to replace it",
+                self.path.display(),
+                diff.join("; ")
+            ));
+        }
+        let had = saved.get("generations").and_then(Json::as_u64).unwrap_or(0);
+        match had.cmp(&spec.generations) {
+            std::cmp::Ordering::Equal => Ok(Decision::Finished),
+            std::cmp::Ordering::Less => Ok(Decision::Extend),
+            std::cmp::Ordering::Greater => input(format!(
+                "{}: this run is finished with {had} generations; asking for {} would discard results. Ask for --generations {had} (or more, to extend it), or use another --out folder",
+                self.path.display(),
+                spec.generations
+            )),
+        }
+    }
+
+    /// --force: move the old results and checkpoint into `.replaced/` (removed when the new
+    /// run finishes), so a forced run killed midway is never taken for a finished one.
+    pub fn set_aside(&self) -> Result<()> {
+        let aside = self.file(REPLACED);
+        let names = RESULT_FILES
+            .iter()
+            .chain(["checkpoint.json", "timing.csv"].iter());
+        for name in names {
+            let from = self.file(name);
+            if from.exists() {
+                std::fs::create_dir_all(&aside).map_err(|e| io_err(&aside, e))?;
+                std::fs::rename(&from, aside.join(name)).map_err(|e| io_err(&from, e))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Extension: the run is no longer finished until its new last generation.
+    pub fn reopen(&self) -> Result<()> {
+        let f = self.file("final_best.json");
+        std::fs::remove_file(&f).map_err(|e| io_err(&f, e))
+    }
+
+    /// After a run finished: what --force set aside is no longer needed.
+    pub fn clear_replaced(&self) {
+        let _ = std::fs::remove_dir_all(self.file(REPLACED));
+    }
+
+    /// Resume from the checkpoint if there is one (refusing other settings; a checkpoint of
+    /// fewer generations than asked is extended), else start.
+    pub fn load_or_start(&self, spec: RunSpec, force: bool) -> Result<RunState> {
         let cp = self.checkpoint_path();
         if force || !cp.exists() {
             return Ok(RunState::new(spec));
@@ -448,17 +561,24 @@ impl RunDir {
             ))
         })?;
         let saved = j.get("settings").cloned().unwrap_or(Json::Null);
-        let now = spec.to_json();
-        if saved != now {
-            let mut diff = Vec::new();
-            differing_settings(&saved, &now, "", &mut diff);
+        let diff = differing_settings_but_generations(&saved, &spec.to_json());
+        if !diff.is_empty() {
             return input(format!(
                 "{}: the checkpoint was made with other settings: {}. Use the same settings, another --out folder, or --force to start over",
                 self.path.display(),
                 diff.join("; ")
             ));
         }
-        RunState::from_checkpoint(spec, &j, &ctx)
+        let state = RunState::from_checkpoint(spec, &j, &ctx)?;
+        if state.evaluations > state.total_evaluations() {
+            return input(format!(
+                "{}: the checkpoint is past generation {} already; ask for at least --generations {}",
+                self.path.display(),
+                state.spec.generations,
+                state.generations_done() - 1
+            ));
+        }
+        Ok(state)
     }
 
     /// Write run.json and machine.json at the start (or restart) of a run.

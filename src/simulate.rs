@@ -3,8 +3,10 @@
 
 use crate::config::{apply_model_table, number, numbers};
 use crate::error::{input, Result};
+use gaswalk_kernels::biped::COORD_NAMES;
 use gaswalk_kernels::biped::{self, BipedLanes, BipedModel, Consts};
 use gaswalk_kernels::SinCos;
+use std::f64::consts::PI;
 
 /// A parsed, validated scenario file.
 #[derive(Clone, Debug)]
@@ -110,6 +112,31 @@ impl Scenario {
                 Some(v) => numbers::<7>(v, "initial.qdot", context)?,
                 None => [0.0; 7],
             };
+            // physical bounds: positions within a km, heights within [-1, 100] m, angles
+            // within two turns, speeds below the model's blow-up speed
+            let limits = [
+                1000.0,
+                100.0,
+                4.0 * PI,
+                4.0 * PI,
+                4.0 * PI,
+                4.0 * PI,
+                4.0 * PI,
+            ];
+            for k in 0..7 {
+                if q[k].abs() > limits[k] || (k == 1 && q[k] < -1.0) {
+                    return input(format!(
+                        "{context}: initial.q[{k}] ({}) = {} is outside its range (|x| <= 1000 m, z in [-1, 100] m, angles within +-4 pi rad)",
+                        COORD_NAMES[k], q[k]
+                    ));
+                }
+                if qd[k].abs() > sc.model.max_speed {
+                    return input(format!(
+                        "{context}: initial.qdot[{k}] ({}) = {} exceeds max_speed ({})",
+                        COORD_NAMES[k], qd[k], sc.model.max_speed
+                    ));
+                }
+            }
             sc.initial = Some((q, qd));
         }
         if let Some(v) = table.get("schedule") {
@@ -145,6 +172,11 @@ impl Scenario {
                 )?;
                 if t < 0.0 {
                     return input(format!("{context}: schedule[{i}].t must be >= 0"));
+                }
+                if let Some(r) = rest.iter().find(|r| r.abs() > 2.0 * PI) {
+                    return input(format!(
+                        "{context}: schedule[{i}].rest has {r} rad; rest angles lie within +-2 pi"
+                    ));
                 }
                 sc.schedule.push((t, rest));
             }

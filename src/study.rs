@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::evaluate::Usage;
 use crate::phenotype::{decode, WeightsKey};
 use crate::pipeline::Pipeline;
-use crate::run::{RunDir, RunSpec, RunState};
+use crate::run::{Decision, RunDir, RunSpec, RunState};
 use gaswalk_kernels::SinCos;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -64,6 +64,8 @@ impl StudySummary {
 struct Active {
     plan: RunPlan,
     dir: RunDir,
+    /// Held while this process works on the run folder.
+    _lock: crate::files::FolderLock,
     state: RunState,
     timing: Vec<(u64, f64)>,
     generation_started: Instant,
@@ -93,6 +95,7 @@ impl Active {
             ));
         }
         if self.state.finished() {
+            self.dir.clear_replaced();
             summary.runs_done += 1;
             summary.warnings += self.state.warnings;
             let n = progress.runs_done.fetch_add(1, Ordering::Relaxed) + 1;
@@ -116,17 +119,37 @@ impl Active {
 pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<StudySummary> {
     let started = Instant::now();
     let mut summary = StudySummary::default();
-    let mut active: Vec<Active> = Vec::new();
+    // First every folder is locked and checked, so that a refusal leaves every folder as
+    // it was; only then is anything written.
+    let mut checked = Vec::new();
     for plan in plans {
         let dir = RunDir::new(&plan.dir);
-        if dir.is_finished() && !force {
-            summary.runs_skipped += 1;
-            continue;
-        }
-        let state = dir.load_or_start(plan.spec.clone(), force)?;
+        let lock = dir.lock()?;
+        dir.remove_temporaries();
+        let decision = dir.decide(&plan.spec, force)?;
+        checked.push((plan, dir, lock, decision));
+    }
+    let mut active: Vec<Active> = Vec::new();
+    for (plan, dir, lock, decision) in checked {
+        let state = match decision {
+            Decision::Finished => {
+                summary.runs_skipped += 1;
+                continue;
+            }
+            Decision::Replace => {
+                dir.set_aside()?;
+                RunState::new(plan.spec.clone())
+            }
+            Decision::Extend => {
+                dir.reopen()?;
+                dir.load_or_start(plan.spec.clone(), false)?
+            }
+            Decision::StartOrResume => dir.load_or_start(plan.spec.clone(), false)?,
+        };
         if state.finished() {
             // checkpoint complete but final files missing: rewrite them
             dir.write_generation(&state, &dir.read_timing(state.generations_done()))?;
+            dir.clear_replaced();
             summary.runs_done += 1;
             continue;
         }
@@ -143,6 +166,7 @@ pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<S
         active.push(Active {
             plan: plan.clone(),
             dir,
+            _lock: lock,
             state,
             timing,
             generation_started: Instant::now(),

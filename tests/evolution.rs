@@ -460,9 +460,10 @@ fn a_killed_run_resumes_to_identical_files() {
     );
     assert!(again.status.success());
     assert!(String::from_utf8_lossy(&again.stderr).contains("already finished"));
+    // (fewer generations than the run has would discard results)
     std::fs::remove_file(cut.join("final_best.json")).unwrap();
     let mut other = args(&cut);
-    other[6] = "13".into();
+    other[6] = "11".into();
     let refused = gaswalk(&other.iter().map(String::as_str).collect::<Vec<_>>(), 2);
     assert_eq!(refused.status.code(), Some(2));
     assert!(

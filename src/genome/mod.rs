@@ -241,6 +241,14 @@ impl Genome {
             let obj = nj
                 .as_object()
                 .ok_or_else(|| bad(format!("node {} is not an object", i + 1)))?;
+            if let Some(k) = obj.get("node") {
+                if k.as_u64() != Some(i as u64 + 1) {
+                    return input(format!(
+                        "{context}: node {} is numbered {k}; nodes are numbered 1, 2, ... in order",
+                        i + 1
+                    ));
+                }
+            }
             for key in obj.keys() {
                 if key != "node" && net.gene_index(key).is_none() {
                     return input(format!(
@@ -285,10 +293,10 @@ impl Genome {
                             .get("r")
                             .and_then(Json::as_f64)
                             .ok_or_else(|| here("needs number \"r\""))?;
-                        Value::Tau {
-                            f: f.clamp(-1000, 1000) as i32,
-                            r,
+                        if !(-10..=10).contains(&f) {
+                            return Err(here(&format!("f = {f} is outside -10..=10")));
                         }
+                        Value::Tau { f: f as i32, r }
                     }
                     Kind::Weights { .. } => {
                         let arr = v

@@ -223,6 +223,34 @@ pub fn load(root: &Path) -> Result<(Vec<TypeResult>, Vec<String>)> {
                 Err(e) => complaints.push(format!("{e}")),
             }
         }
+        // one row of a table pools runs of one experiment only
+        let without_seed = |j: &Json| {
+            let mut j = j.clone();
+            if let Some(o) = j.as_object_mut() {
+                o.remove("seed");
+            }
+            j
+        };
+        if let Some(first) = runs.first() {
+            for r in &runs[1..] {
+                let mut diff = Vec::new();
+                crate::run::differing_settings(
+                    &without_seed(&first.settings),
+                    &without_seed(&r.settings),
+                    "",
+                    &mut diff,
+                );
+                if !diff.is_empty() {
+                    return Err(Error::Input(format!(
+                        "{} and {}: runs of type {} made with different settings ({}); a table would pool different experiments. Report them from separate results folders",
+                        first.dir.display(),
+                        r.dir.display(),
+                        net.id,
+                        diff.join("; ")
+                    )));
+                }
+            }
+        }
         if !runs.is_empty() {
             out.push(TypeResult { net, runs });
         }

@@ -118,55 +118,57 @@ pub struct Param {
     pub unit: &'static str,
     pub kind: Unit,
     pub doc: &'static str,
+    /// The physical range accepted, in the unit of the table (`Positive`: the low end excluded).
+    pub range: (f64, f64),
     pub field: fn(&mut BipedModel) -> &mut f64,
 }
 
 macro_rules! params {
-    ($( $name:literal, $field:ident, $kind:expr, $unit:literal, $doc:literal; )*) => {
+    ($( $name:literal, $field:ident, $kind:expr, $unit:literal, $doc:literal, $lo:literal, $hi:literal; )*) => {
         /// The table of every model constant, in documentation order.
         pub const PARAMS: &[Param] = &[ $( Param { name: $name, unit: $unit, kind: $kind, doc: $doc,
-            field: |m: &mut BipedModel| &mut m.$field } ),* ];
+            range: ($lo, $hi), field: |m: &mut BipedModel| &mut m.$field } ),* ];
     };
 }
 use Unit::*;
 params! {
-    "trunk_mass", trunk_mass, Positive, "kg", "pelvis, trunk, head and arms (one rigid body)";
-    "trunk_com", trunk_com, NonNegative, "m", "trunk centre of mass above the hip joint";
-    "trunk_inertia", trunk_inertia, Positive, "kg m^2", "trunk inertia about its centre of mass";
-    "thigh_length", thigh_length, Positive, "m", "hip to knee";
-    "thigh_mass", thigh_mass, Positive, "kg", "one thigh";
-    "thigh_com", thigh_com, NonNegative, "m", "thigh centre of mass below the hip";
-    "thigh_inertia", thigh_inertia, Positive, "kg m^2", "thigh inertia about its centre of mass";
-    "shank_length", shank_length, Positive, "m", "knee to point foot";
-    "shank_mass", shank_mass, Positive, "kg", "one shank, foot included";
-    "shank_com", shank_com, NonNegative, "m", "shank centre of mass below the knee";
-    "shank_inertia", shank_inertia, Positive, "kg m^2", "shank inertia about its centre of mass";
-    "hip_stiffness", hip_stiffness, NonNegative, "N m/rad", "hip torsional spring";
-    "hip_damping", hip_damping, NonNegative, "N m s/rad", "hip damper";
-    "knee_stiffness", knee_stiffness, NonNegative, "N m/rad", "knee torsional spring";
-    "knee_damping", knee_damping, NonNegative, "N m s/rad", "knee damper";
-    "hip_torque_limit", hip_torque_limit, Positive, "N m", "saturation of the hip spring-damper torque (default 1e9: none, as SPEC 2)";
-    "knee_torque_limit", knee_torque_limit, Positive, "N m", "saturation of the knee spring-damper torque (default 1e9: none)";
-    "stop_stiffness", stop_stiffness, NonNegative, "N m/rad", "joint stop spring (one-sided)";
-    "stop_damping", stop_damping, NonNegative, "N m s/rad", "joint stop damper (pushes only)";
-    "hip_min_deg", hip_min, Degrees, "deg", "hip stop, backwards";
-    "hip_max_deg", hip_max, Degrees, "deg", "hip stop, forwards";
-    "knee_min_deg", knee_min, Degrees, "deg", "knee stop, full flexion";
-    "knee_max_deg", knee_max, Degrees, "deg", "knee stop, no hyperextension";
-    "ground_stiffness", ground_stiffness, NonNegative, "N/m", "normal contact spring k_n";
-    "ground_damping", ground_damping, NonNegative, "N s/m", "normal contact damper c_n";
-    "friction_stiffness", friction_stiffness, Positive, "N/m", "tangential anchor spring k_t";
-    "friction_damping", friction_damping, NonNegative, "N s/m", "tangential damper c_t";
-    "friction_mu", friction_mu, NonNegative, "1", "Coulomb friction coefficient";
-    "gravity", gravity, NonNegative, "m/s^2", "gravitational acceleration along -z";
-    "dt", dt, Positive, "s", "physics substep (network_dt must be a whole number of them)";
-    "network_dt", network_dt, Positive, "s", "time between network updates";
-    "fall_fraction", fall_fraction, NonNegative, "1", "trial ends when COM height < this x h0";
-    "max_speed", max_speed, Positive, "m/s, rad/s", "any speed above it ends the trial as exploded";
-    "hip_motor_min_deg", hip_motor_min, Degrees, "deg", "hip rest angle at the lowest motor output";
-    "hip_motor_max_deg", hip_motor_max, Degrees, "deg", "hip rest angle at the highest motor output";
-    "knee_motor_min_deg", knee_motor_min, Degrees, "deg", "knee rest angle at the lowest motor output";
-    "knee_motor_max_deg", knee_motor_max, Degrees, "deg", "knee rest angle at the highest motor output";
+    "trunk_mass", trunk_mass, Positive, "kg", "pelvis, trunk, head and arms (one rigid body)", 0.0, 1000.0;
+    "trunk_com", trunk_com, NonNegative, "m", "trunk centre of mass above the hip joint", 0.0, 2.0;
+    "trunk_inertia", trunk_inertia, Positive, "kg m^2", "trunk inertia about its centre of mass", 0.0, 100.0;
+    "thigh_length", thigh_length, Positive, "m", "hip to knee", 0.0, 2.0;
+    "thigh_mass", thigh_mass, Positive, "kg", "one thigh", 0.0, 200.0;
+    "thigh_com", thigh_com, NonNegative, "m", "thigh centre of mass below the hip", 0.0, 2.0;
+    "thigh_inertia", thigh_inertia, Positive, "kg m^2", "thigh inertia about its centre of mass", 0.0, 10.0;
+    "shank_length", shank_length, Positive, "m", "knee to point foot", 0.0, 2.0;
+    "shank_mass", shank_mass, Positive, "kg", "one shank, foot included", 0.0, 200.0;
+    "shank_com", shank_com, NonNegative, "m", "shank centre of mass below the knee", 0.0, 2.0;
+    "shank_inertia", shank_inertia, Positive, "kg m^2", "shank inertia about its centre of mass", 0.0, 10.0;
+    "hip_stiffness", hip_stiffness, NonNegative, "N m/rad", "hip torsional spring", 0.0, 100000.0;
+    "hip_damping", hip_damping, NonNegative, "N m s/rad", "hip damper", 0.0, 10000.0;
+    "knee_stiffness", knee_stiffness, NonNegative, "N m/rad", "knee torsional spring", 0.0, 100000.0;
+    "knee_damping", knee_damping, NonNegative, "N m s/rad", "knee damper", 0.0, 10000.0;
+    "hip_torque_limit", hip_torque_limit, Positive, "N m", "saturation of the hip spring-damper torque (default 1e9: none, as SPEC 2)", 0.0, 1000000000.0;
+    "knee_torque_limit", knee_torque_limit, Positive, "N m", "saturation of the knee spring-damper torque (default 1e9: none)", 0.0, 1000000000.0;
+    "stop_stiffness", stop_stiffness, NonNegative, "N m/rad", "joint stop spring (one-sided)", 0.0, 1000000.0;
+    "stop_damping", stop_damping, NonNegative, "N m s/rad", "joint stop damper (pushes only)", 0.0, 100000.0;
+    "hip_min_deg", hip_min, Degrees, "deg", "hip stop, backwards", -180.0, 180.0;
+    "hip_max_deg", hip_max, Degrees, "deg", "hip stop, forwards", -180.0, 180.0;
+    "knee_min_deg", knee_min, Degrees, "deg", "knee stop, full flexion", -180.0, 180.0;
+    "knee_max_deg", knee_max, Degrees, "deg", "knee stop, no hyperextension", -180.0, 180.0;
+    "ground_stiffness", ground_stiffness, NonNegative, "N/m", "normal contact spring k_n", 0.0, 1000000000.0;
+    "ground_damping", ground_damping, NonNegative, "N s/m", "normal contact damper c_n", 0.0, 10000000.0;
+    "friction_stiffness", friction_stiffness, Positive, "N/m", "tangential anchor spring k_t", 0.0, 1000000000.0;
+    "friction_damping", friction_damping, NonNegative, "N s/m", "tangential damper c_t", 0.0, 10000000.0;
+    "friction_mu", friction_mu, NonNegative, "1", "Coulomb friction coefficient", 0.0, 10.0;
+    "gravity", gravity, NonNegative, "m/s^2", "gravitational acceleration along -z", 0.0, 100.0;
+    "dt", dt, Positive, "s", "physics substep (network_dt must be a whole number of them)", 1e-06, 0.1;
+    "network_dt", network_dt, Positive, "s", "time between network updates", 0.0001, 1.0;
+    "fall_fraction", fall_fraction, NonNegative, "1", "trial ends when COM height < this x h0", 0.0, 1.0;
+    "max_speed", max_speed, Positive, "m/s, rad/s", "any speed above it ends the trial as exploded", 0.0, 10000.0;
+    "hip_motor_min_deg", hip_motor_min, Degrees, "deg", "hip rest angle at the lowest motor output", -180.0, 180.0;
+    "hip_motor_max_deg", hip_motor_max, Degrees, "deg", "hip rest angle at the highest motor output", -180.0, 180.0;
+    "knee_motor_min_deg", knee_motor_min, Degrees, "deg", "knee rest angle at the lowest motor output", -180.0, 180.0;
+    "knee_motor_max_deg", knee_motor_max, Degrees, "deg", "knee rest angle at the highest motor output", -180.0, 180.0;
 }
 
 /// A named model: a description and the constants it sets on top of the defaults.
@@ -223,6 +225,13 @@ impl BipedModel {
         if !value.is_finite() {
             return Err(format!(
                 "model constant `{name}` must be finite, got {value}"
+            ));
+        }
+        let (lo, hi) = p.range;
+        if value < lo || value > hi {
+            return Err(format!(
+                "model constant `{name}` = {value} is outside its range [{lo}, {hi}] {} (docs/model.md)",
+                p.unit
             ));
         }
         let stored = match p.kind {

@@ -1,0 +1,729 @@
+//! Run folders that cannot be corrupted: a lock per run folder, settings checked for finished
+//! runs, extension, atomic --force, no temporary file left behind, bad input refused.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const RESULTS: [&str; 4] = [
+    "run.json",
+    "generations.csv",
+    "peak.json",
+    "final_best.json",
+];
+
+fn gaswalk(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        .args(args)
+        .env("RAYON_NUM_THREADS", "2")
+        .output()
+        .expect("gaswalk runs")
+}
+
+fn fast_config(dir: &Path) -> String {
+    let p = dir.join("fast.toml");
+    std::fs::write(&p, "trial_steps = 120\n").unwrap();
+    p.display().to_string()
+}
+
+fn evolve_args(out: &Path, cfg: &str, generations: u32) -> Vec<String> {
+    let g = generations.to_string();
+    [
+        "evolve",
+        "--type",
+        "1R",
+        "--seed",
+        "3",
+        "--generations",
+        &g,
+        "--config",
+        cfg,
+        "--out",
+        out.to_str().unwrap(),
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect()
+}
+
+fn run(args: &[String]) -> Output {
+    gaswalk(&args.iter().map(String::as_str).collect::<Vec<_>>())
+}
+
+fn same_results(a: &Path, b: &Path) {
+    for f in RESULTS {
+        let x = std::fs::read(a.join(f)).unwrap_or_else(|e| panic!("{}/{f}: {e}", a.display()));
+        let y = std::fs::read(b.join(f)).unwrap_or_else(|e| panic!("{}/{f}: {e}", b.display()));
+        assert!(
+            x == y,
+            "{f} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+}
+
+/// Files a command left that are temporary.
+fn temporaries(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.file_name().unwrap().to_string_lossy().contains(".tmp") {
+                out.push(p);
+            }
+        }
+    }
+    out
+}
+
+fn wait_for_generations(dir: &Path, n: usize, child: &mut std::process::Child) {
+    let started = Instant::now();
+    loop {
+        let lines = std::fs::read_to_string(dir.join("generations.csv"))
+            .map(|s| s.lines().count())
+            .unwrap_or(0);
+        if lines > n || started.elapsed() > Duration::from_secs(120) {
+            return;
+        }
+        if let Ok(Some(_)) = child.try_wait() {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+}
+
+#[test]
+fn a_second_run_on_a_folder_in_use_is_refused_and_the_first_is_undisturbed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = fast_config(tmp.path());
+    let (busy, alone) = (tmp.path().join("busy"), tmp.path().join("alone"));
+    let mut first = Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        .args(evolve_args(&busy, &cfg, 60))
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    wait_for_generations(&busy, 2, &mut first);
+    let second = run(&evolve_args(&busy, &cfg, 60));
+    let err = String::from_utf8_lossy(&second.stderr);
+    assert_eq!(second.status.code(), Some(2), "{err}");
+    assert!(err.contains("in use by gaswalk process"), "{err}");
+    assert!(
+        err.contains(&first.id().to_string()),
+        "names the process: {err}"
+    );
+    // a different seed into the same folder is refused too
+    let mut other = evolve_args(&busy, &cfg, 60);
+    other[4] = "4".into();
+    assert_eq!(run(&other).status.code(), Some(2));
+    assert!(first.wait().unwrap().success());
+    assert!(run(&evolve_args(&alone, &cfg, 60)).status.success());
+    same_results(&busy, &alone);
+    assert!(temporaries(tmp.path()).is_empty());
+}
+
+#[test]
+fn concurrent_study_shards_into_one_folder_equal_one_study() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = fast_config(tmp.path());
+    let (shared, one) = (tmp.path().join("shared"), tmp.path().join("one"));
+    let study = |out: &Path, shard: Option<&str>| {
+        let mut a: Vec<String> = [
+            "study",
+            "--types",
+            "1R,6R",
+            "--seeds",
+            "0-2",
+            "--generations",
+            "3",
+            "--config",
+            &cfg,
+            "--out",
+            out.to_str().unwrap(),
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        if let Some(s) = shard {
+            a.push("--shard".into());
+            a.push(s.into());
+        }
+        Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+            .args(a)
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let children: Vec<_> = ["1/2", "2/2"]
+        .iter()
+        .map(|s| study(&shared, Some(s)))
+        .collect();
+    for c in children {
+        let o = c.wait_with_output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    assert!(study(&one, None)
+        .wait_with_output()
+        .unwrap()
+        .status
+        .success());
+    for t in ["1R", "6R"] {
+        for s in 0..3 {
+            same_results(
+                &shared.join(t).join(format!("seed{s}")),
+                &one.join(t).join(format!("seed{s}")),
+            );
+        }
+    }
+    // a report refuses a folder a study is writing; afterwards it works
+    let cfg_long = tmp.path().join("long.toml");
+    std::fs::write(&cfg_long, "trial_steps = 400\n").unwrap();
+    let mut busy = Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        .args([
+            "study",
+            "--types",
+            "5R",
+            "--seeds",
+            "0",
+            "--generations",
+            "30",
+            "--config",
+            cfg_long.to_str().unwrap(),
+            "--out",
+            shared.to_str().unwrap(),
+        ])
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    wait_for_generations(&shared.join("5R/seed0"), 1, &mut busy);
+    let rep = gaswalk(&["report", shared.to_str().unwrap(), "--no-figures"]);
+    let still_running = busy.try_wait().unwrap().is_none();
+    busy.kill().ok();
+    busy.wait().ok();
+    if still_running {
+        assert_eq!(
+            rep.status.code(),
+            Some(2),
+            "{}",
+            String::from_utf8_lossy(&rep.stderr)
+        );
+        assert!(String::from_utf8_lossy(&rep.stderr).contains("in use"));
+    }
+}
+
+#[test]
+fn a_finished_run_with_other_settings_is_refused_naming_the_setting() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = fast_config(tmp.path());
+    let res = tmp.path().join("res");
+    let dir = res.join("1R").join("seed3");
+    assert!(run(&evolve_args(&dir, &cfg, 2)).status.success());
+    let before: Vec<Vec<u8>> = RESULTS
+        .iter()
+        .map(|f| std::fs::read(dir.join(f)).unwrap())
+        .collect();
+    let other_cfg = tmp.path().join("other.toml");
+    std::fs::write(&other_cfg, "trial_steps = 120\n[model]\ntrunk_mass = 50\n").unwrap();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            evolve_args(&dir, other_cfg.to_str().unwrap(), 2),
+            "model.trunk_mass",
+        ),
+        (
+            {
+                let mut a = evolve_args(&dir, &cfg, 2);
+                a[4] = "7".into();
+                a
+            },
+            "seed",
+        ),
+        (evolve_args(&dir, &cfg, 1), "finished with 2 generations"),
+        (
+            {
+                let mut a = evolve_args(&dir, &cfg, 2);
+                a.extend(["--batching".into(), "generation".into()]);
+                a
+            },
+            "batching",
+        ),
+    ];
+    for (args, needle) in cases {
+        let o = run(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    let after: Vec<Vec<u8>> = RESULTS
+        .iter()
+        .map(|f| std::fs::read(dir.join(f)).unwrap())
+        .collect();
+    assert!(before == after, "refusals touched nothing");
+    // a study counts it as finished only with its own settings
+    let o = gaswalk(&[
+        "study",
+        "--types",
+        "1R",
+        "--seeds",
+        "3",
+        "--generations",
+        "2",
+        "--config",
+        other_cfg.to_str().unwrap(),
+        "--out",
+        res.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("trunk_mass"));
+    // and a report refuses to pool runs of one type made with different settings
+    let pool = tmp.path().join("pool");
+    let mk = |seed: &str, c: &str| {
+        let o = gaswalk(&[
+            "evolve",
+            "--type",
+            "1R",
+            "--seed",
+            seed,
+            "--generations",
+            "1",
+            "--config",
+            c,
+            "--out",
+            pool.join("1R")
+                .join(format!("seed{seed}"))
+                .to_str()
+                .unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    mk("0", &cfg);
+    mk("1", other_cfg.to_str().unwrap());
+    let o = gaswalk(&["report", pool.to_str().unwrap(), "--no-figures"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("trunk_mass") && err.contains("seed1"), "{err}");
+}
+
+#[test]
+fn extending_a_finished_run_equals_a_fresh_longer_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = fast_config(tmp.path());
+    let (ext, fresh) = (tmp.path().join("ext"), tmp.path().join("fresh"));
+    assert!(run(&evolve_args(&ext, &cfg, 6)).status.success());
+    let o = run(&evolve_args(&ext, &cfg, 9));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(run(&evolve_args(&fresh, &cfg, 9)).status.success());
+    same_results(&ext, &fresh);
+    // and an extension killed midway is not finished; the next command completes it
+    let twice = tmp.path().join("twice");
+    assert!(run(&evolve_args(&twice, &cfg, 6)).status.success());
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        .args(evolve_args(&twice, &cfg, 30))
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    wait_for_generations(&twice, 9, &mut child);
+    child.kill().ok();
+    child.wait().ok();
+    if !twice.join("final_best.json").exists() {
+        let o = run(&evolve_args(&twice, &cfg, 30));
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("1 run(s) done"));
+    }
+}
+
+#[test]
+fn a_forced_run_killed_midway_is_never_taken_for_a_finished_one() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = fast_config(tmp.path());
+    let dir = tmp.path().join("r");
+    assert!(run(&evolve_args(&dir, &cfg, 8)).status.success());
+    let old: Vec<Vec<u8>> = RESULTS
+        .iter()
+        .map(|f| std::fs::read(dir.join(f)).unwrap())
+        .collect();
+    for delay_ms in [30u64, 150, 400] {
+        let mut args = evolve_args(&dir, &cfg, 8);
+        args.push("--force".into());
+        let mut child = Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+            .args(&args)
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(delay_ms));
+        child.kill().ok();
+        let finished_by_then = child.wait().map(|s| s.success()).unwrap_or(false);
+        if finished_by_then {
+            continue;
+        }
+        if dir.join("final_best.json").exists() {
+            // killed before it set the old files aside: the old finished run, intact
+            let now: Vec<Vec<u8>> = RESULTS
+                .iter()
+                .map(|f| std::fs::read(dir.join(f)).unwrap())
+                .collect();
+            assert!(
+                now == old,
+                "after {delay_ms} ms: a finished-looking folder holds the old run"
+            );
+            continue;
+        }
+        // the next plain command treats it as unfinished and completes it
+        let o = run(&evolve_args(&dir, &cfg, 8));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{err}");
+        assert!(err.contains("1 run(s) done"), "{err}");
+        assert!(!dir.join(".replaced").exists());
+    }
+    let fresh = tmp.path().join("fresh");
+    assert!(run(&evolve_args(&fresh, &cfg, 8)).status.success());
+    same_results(&dir, &fresh);
+}
+
+#[test]
+fn bad_inputs_exit_2_without_a_panic_or_a_file_left_behind() {
+    let tmp = tempfile::tempdir().unwrap();
+    let work = tmp.path().join("work");
+    std::fs::create_dir_all(&work).unwrap();
+    let p = |name: &str, text: &str| {
+        let f = tmp.path().join(name);
+        std::fs::write(&f, text).unwrap();
+        f.display().to_string()
+    };
+    let good = String::from_utf8(gaswalk(&["random-genome", "--type", "6R"]).stdout).unwrap();
+    let genome: serde_json::Value = serde_json::from_str(&good).unwrap();
+    let edit = |f: &dyn Fn(&mut serde_json::Value)| {
+        let mut g = genome.clone();
+        f(&mut g);
+        g.to_string()
+    };
+    let tau = String::from_utf8(gaswalk(&["random-genome", "--type", "1R"]).stdout).unwrap();
+    let mut tau_bad: serde_json::Value = serde_json::from_str(&tau).unwrap();
+    tau_bad["nodes"][0]["tau"]["f"] = serde_json::json!(99999999999i64);
+    let a_file = p("plain.txt", "x");
+    let out = work.display().to_string();
+    let run_out = work.join("run").display().to_string();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec!["inspect".into(), p("g1.json", "{not json")],
+            "not valid JSON",
+        ),
+        (
+            vec![
+                "inspect".into(),
+                p("g2.json", &edit(&|g| g["type"] = "99X".into())),
+            ],
+            "unknown network type",
+        ),
+        (
+            vec![
+                "inspect".into(),
+                p("g3.json", &edit(&|g| g["nodes"][3]["bias"] = 7.5.into())),
+            ],
+            "node 4, gene `bias`",
+        ),
+        (
+            vec![
+                "inspect".into(),
+                p(
+                    "g4.json",
+                    &edit(&|g| {
+                        g["nodes"].as_array_mut().unwrap().pop();
+                    }),
+                ),
+            ],
+            "has 16 nodes",
+        ),
+        (
+            vec![
+                "inspect".into(),
+                p("g5.json", &edit(&|g| g["nodes"][2]["node"] = 9.into())),
+            ],
+            "numbered 9",
+        ),
+        (
+            vec![
+                "inspect".into(),
+                p("g6.json", &edit(&|g| g["nodes"][0]["colour"] = 1.into())),
+            ],
+            "unknown gene",
+        ),
+        (
+            vec!["inspect".into(), p("g7.json", &tau_bad.to_string())],
+            "f = 99999999999",
+        ),
+        (
+            vec![
+                "inspect".into(),
+                tmp.path().join("absent.json").display().to_string(),
+            ],
+            "cannot read",
+        ),
+        (
+            vec![
+                "evolve".into(),
+                "--type".into(),
+                "17Q".into(),
+                "--out".into(),
+                run_out.clone(),
+            ],
+            "unknown network type",
+        ),
+        (
+            vec![
+                "evolve".into(),
+                "--type".into(),
+                "1R".into(),
+                "--out".into(),
+                run_out.clone(),
+                "--config".into(),
+                p("c1.toml", "trial_steps = -3\n"),
+            ],
+            "trial_steps",
+        ),
+        (
+            vec![
+                "evolve".into(),
+                "--type".into(),
+                "1R".into(),
+                "--out".into(),
+                run_out.clone(),
+                "--config".into(),
+                p("c2.toml", "[model]\nthigh_mass = -1.0\n"),
+            ],
+            "thigh_mass",
+        ),
+        (
+            vec![
+                "evolve".into(),
+                "--type".into(),
+                "1R".into(),
+                "--out".into(),
+                run_out.clone(),
+                "--config".into(),
+                p("c3.toml", "[model]\ntrunk_mass = 1e300\n"),
+            ],
+            "outside its range",
+        ),
+        (
+            vec![
+                "evolve".into(),
+                "--type".into(),
+                "1R".into(),
+                "--out".into(),
+                run_out.clone(),
+                "--config".into(),
+                p("c4.toml", "colour = 3\n"),
+            ],
+            "unknown key",
+        ),
+        (
+            vec![
+                "evolve".into(),
+                "--type".into(),
+                "1R".into(),
+                "--out".into(),
+                run_out.clone(),
+                "--config".into(),
+                p("c5.toml", "pnn_signs = \"maybe\"\n"),
+            ],
+            "pnn_signs",
+        ),
+        (
+            vec![
+                "evolve".into(),
+                "--type".into(),
+                "1R".into(),
+                "--out".into(),
+                run_out.clone(),
+                "--config".into(),
+                p("c6.toml", "[model]\npreset = \"feeble\"\n"),
+            ],
+            "preset",
+        ),
+        (
+            vec![
+                "evolve".into(),
+                "--type".into(),
+                "1R".into(),
+                "--out".into(),
+                run_out.clone(),
+                "--config".into(),
+                p("c7.toml", "generations = [\n"),
+            ],
+            "not valid TOML",
+        ),
+        (
+            vec![
+                "evolve".into(),
+                "--type".into(),
+                "1R".into(),
+                "--out".into(),
+                run_out.clone(),
+                "--lane-width".into(),
+                "5".into(),
+            ],
+            "lane width",
+        ),
+        (
+            vec![
+                "evolve".into(),
+                "--type".into(),
+                "1R".into(),
+                "--out".into(),
+                a_file.clone(),
+            ],
+            "plain.txt",
+        ),
+        (
+            vec![
+                "study".into(),
+                "--seeds".into(),
+                "3-1".into(),
+                "--out".into(),
+                out.clone(),
+            ],
+            "seed list",
+        ),
+        (
+            vec![
+                "study".into(),
+                "--shard".into(),
+                "4/3".into(),
+                "--out".into(),
+                out.clone(),
+            ],
+            "shard",
+        ),
+        (
+            vec![
+                "study".into(),
+                "--types".into(),
+                "1R,zz".into(),
+                "--out".into(),
+                out.clone(),
+            ],
+            "unknown network type",
+        ),
+        (
+            vec![
+                "simulate".into(),
+                p("s1.toml", "[initial]\nq = [1.0, 2.0]\n"),
+            ],
+            "initial.q",
+        ),
+        (
+            vec![
+                "simulate".into(),
+                p("s2.toml", "[model]\nshank_mass = nan\n"),
+            ],
+            "shank_mass",
+        ),
+        (
+            vec!["simulate".into(), p("s3.toml", "speed = 1\n")],
+            "unknown key",
+        ),
+        (
+            vec![
+                "simulate".into(),
+                p("s4.toml", "[initial]\nqdot = [1e300, 0, 0, 0, 0, 0, 0]\n"),
+            ],
+            "max_speed",
+        ),
+        (
+            vec![
+                "simulate".into(),
+                p("s5.toml", "[[schedule]]\nt = 0\nrest = [99, 0, 0, 0]\n"),
+            ],
+            "rest angles",
+        ),
+        (
+            vec![
+                "simulate".into(),
+                p("s6.toml", "duration_s = 0.1\n"),
+                "--out".into(),
+                work.display().to_string(),
+            ],
+            "is a folder",
+        ),
+        (
+            vec![
+                "replay".into(),
+                p("g8.json", &good),
+                "--frames".into(),
+                "0.5,100".into(),
+                "--out".into(),
+                work.join("rp").display().to_string(),
+            ],
+            "--frames",
+        ),
+        (
+            vec![
+                "replay".into(),
+                p("g9.json", &good),
+                "--weights-key".into(),
+                "1-2".into(),
+                "--out".into(),
+                work.join("rp").display().to_string(),
+            ],
+            "weights-key",
+        ),
+        (
+            vec![
+                "report".into(),
+                tmp.path().join("nothing").display().to_string(),
+            ],
+            "no such results folder",
+        ),
+        (
+            vec![
+                "sweep".into(),
+                p("w1.toml", "[[variant]]\nname = \"a/b\"\n"),
+                "--out".into(),
+                work.join("sw").display().to_string(),
+            ],
+            "name",
+        ),
+        (
+            vec![
+                "sweep".into(),
+                p("w2.toml", "types = \"all\"\n"),
+                "--out".into(),
+                work.join("sw").display().to_string(),
+            ],
+            "no variants",
+        ),
+        (
+            vec!["model".into(), "--preset".into(), "feeble".into()],
+            "unknown preset",
+        ),
+    ];
+    assert!(cases.len() >= 25);
+    for (args, needle) in &cases {
+        let o = gaswalk(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(needle),
+            "{args:?}: message `{err}` should mention `{needle}`"
+        );
+        assert!(!err.contains("panicked"), "{args:?}");
+        let mut left: Vec<PathBuf> = temporaries(tmp.path());
+        left.extend(
+            std::fs::read_dir(&work)
+                .unwrap()
+                .flatten()
+                .map(|e| e.path())
+                .filter(|p| p.file_name().unwrap() != ".lock"),
+        );
+        assert!(left.is_empty(), "{args:?} left {left:?}");
+        assert!(!Path::new("/.s6.tmp").exists());
+    }
+}
