@@ -317,6 +317,10 @@ fn run_group(group: Vec<Active>, progress: &Progress) -> Result<GroupSummary> {
 }
 
 fn run_group_with<L: SinCos>(mut runs: Vec<Active>, progress: &Progress) -> Result<GroupSummary> {
+    // timing.csv counts from when the group starts, not from when it was queued
+    for a in runs.iter_mut() {
+        a.generation_started = Instant::now();
+    }
     let spec0 = runs[0].plan.spec.clone();
     let mut engine = Engine::<L, (usize, u64)>::new(spec0.net, &spec0.eval);
     let mut pipes: Vec<Pipeline> = runs.iter().map(|_| Pipeline::default()).collect();
