@@ -153,14 +153,29 @@ impl StudyArgs {
         )?;
         // studies may share a results folder (shards, Slurm array tasks); a report may not
         let _hold = files::FolderLock::take(&self.out, true, "a study")?;
-        eprintln!(
+        let shard = match self.grid.shard.as_deref() {
+            Some(x) => Some(settings::parse_shard(x)?),
+            None => settings::shard_from_slurm(|k| std::env::var(k).ok())?,
+        };
+        if let Some((k, n)) = shard {
+            let owned: Vec<String> = plans
+                .iter()
+                .map(|p| format!("{} seed {}", p.spec.net.id, p.spec.seed))
+                .collect();
+            crate::say!(
+                "shard {k}/{n} owns {} run(s): {}",
+                owned.len(),
+                owned.join(", ")
+            );
+        }
+        crate::say!(
             "{} runs into {} (finished runs are kept; interrupted ones resume)",
             plans.len(),
             self.out.display()
         );
         let summary = study::run_all(&plans, self.common.force, Verbosity::Summary)?;
-        eprintln!("{}", summary.closing_line());
-        eprintln!("results in {}", self.out.display());
+        crate::say!("{}", summary.closing_line());
+        crate::say!("results in {}", self.out.display());
         Ok(())
     }
 }
@@ -396,8 +411,8 @@ fn replay_command(
         &out.join("animation.svg"),
         plots::animation_svg(&rep.samples, &eval.model, 2, &title).as_bytes(),
     )?;
-    eprintln!("{title}");
-    eprintln!("wrote {}/trajectory.csv, figure1_joint_angles.png/.svg, figure2_stick_frames.png/.svg, animation.svg", out.display());
+    crate::say!("{title}");
+    crate::say!("wrote {}/trajectory.csv, figure1_joint_angles.png/.svg, figure2_stick_frames.png/.svg, animation.svg", out.display());
     Ok(())
 }
 
@@ -430,7 +445,7 @@ fn sweep_command(
         )?);
     }
     crate::sweep::claim_folder(out, &sw, &text, force)?;
-    eprintln!(
+    crate::say!(
         "sweep of {} variant(s): {} runs into {}{} (finished runs are kept; interrupted ones resume)",
         sw.variants.len(),
         plans.len(),
@@ -438,8 +453,8 @@ fn sweep_command(
         shard.map_or(String::new(), |(k, n)| format!(", shard {k}/{n}"))
     );
     let summary = study::run_all(&plans, force, Verbosity::Summary)?;
-    eprintln!("{}", summary.closing_line());
-    eprintln!(
+    crate::say!("{}", summary.closing_line());
+    crate::say!(
         "results in {}; next: gaswalk report {}",
         out.display(),
         out.display()
@@ -496,12 +511,17 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
         Ok(c) => c,
         Err(e) => {
             use clap::error::ErrorKind::*;
-            if matches!(
-                e.kind(),
-                DisplayHelp | DisplayVersion | DisplayHelpOnMissingArgumentOrSubcommand
-            ) {
+            if matches!(e.kind(), DisplayHelp | DisplayVersion) {
                 let _ = e.print();
                 return Ok(());
+            }
+            if e.kind() == DisplayHelpOnMissingArgumentOrSubcommand {
+                // clap's convention: the usage, and exit code 2
+                let _ = e.print();
+                return Err(Error::Input(
+                    "no command given: choose one of the commands above (e.g. gaswalk reproduce)"
+                        .into(),
+                ));
             }
             return Err(Error::Input(
                 e.render()
@@ -560,8 +580,8 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
                 dir: dir.clone(),
             };
             let summary = study::run_all(&[plan], common.force, Verbosity::EveryGeneration)?;
-            eprintln!("{}", summary.closing_line());
-            eprintln!("results in {}", dir.display());
+            crate::say!("{}", summary.closing_line());
+            crate::say!("results in {}", dir.display());
             Ok(())
         }
         Command::Report {
@@ -591,7 +611,7 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
                 let out = out.unwrap_or_else(|| results.join("report"));
                 crate::report::write_report(&results, &out, !no_figures, compare.as_deref())?
             };
-            eprintln!("report written to {}", path.display());
+            crate::say!("report written to {}", path.display());
             Ok(())
         }
         Command::Replay {
@@ -606,7 +626,7 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             args.run()?;
             let path =
                 crate::report::write_report(&args.out, &args.out.join("report"), true, None)?;
-            eprintln!("report: {}", path.display());
+            crate::say!("report: {}", path.display());
             Ok(())
         }
         Command::Study(args) => args.run(),

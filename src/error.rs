@@ -41,3 +41,13 @@ pub fn input<T>(msg: impl Into<String>) -> Result<T> {
 pub fn io_err(path: &std::path::Path, e: std::io::Error) -> Error {
     Error::Run(format!("{}: {e}", path.display()))
 }
+
+/// A line to standard error that never panics: a closed pipe (`gaswalk ... 2>&1 | head`)
+/// silently drops the message and the command goes on to finish its work.
+#[macro_export]
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}

@@ -156,7 +156,7 @@ pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<S
         dir.write_start(&state, rayon::current_num_threads())?;
         let timing = dir.read_timing(state.generations_done());
         if verbosity == Verbosity::EveryGeneration && state.evaluations > 0 {
-            eprintln!(
+            crate::say!(
                 "{} seed {}: resuming after generation {}",
                 plan.spec.net.id,
                 plan.spec.seed,
@@ -252,7 +252,7 @@ impl Progress {
             if last.elapsed() > Duration::from_secs(10) {
                 *last = Instant::now();
                 let rate = done as f64 / self.started.elapsed().as_secs_f64().max(1e-9);
-                eprintln!(
+                crate::say!(
                     "progress: {done}/{} evaluations ({:.1} %), {rate:.0} evaluations/s, about {:.0} s left, {}/{} runs done",
                     self.total,
                     100.0 * done as f64 / self.total.max(1) as f64,
@@ -267,7 +267,7 @@ impl Progress {
         match (&self.bar, self.verbosity) {
             (Some(b), _) => b.println(msg),
             (None, Verbosity::Quiet) => {}
-            (None, _) => eprintln!("{msg}"),
+            (None, _) => crate::say!("{msg}"),
         }
     }
 }

@@ -123,12 +123,13 @@ fn runs_batched_together_equal_runs_alone() {
     );
 }
 
-/// A results folder whose fitness values are chosen: type k (Table 1 order) seed s has peak
-/// `k + 1 + s / 10` and final best `k + 1 + s / 20`, except 3R, given the lowest values.
+/// A results folder whose fitness values are chosen: type k (Table 1 order) seed s (0..5)
+/// has peak `k + 1 + s / 10` and final best `k + 1 + s / 20`, except 3R, given the lowest
+/// values.
 fn write_fixture(root: &Path) {
     let settings = std::fs::read_to_string(root.join("run.json.template")).unwrap();
     for (k, net) in types::all().iter().enumerate() {
-        for s in 0..3u64 {
+        for s in 0..5u64 {
             let dir = root.join(net.id).join(format!("seed{s}"));
             std::fs::create_dir_all(&dir).unwrap();
             let base = if net.id == "3R" { 0.05 } else { (k + 1) as f64 };
@@ -224,12 +225,12 @@ fn report_of_a_fixture_results_folder() {
             .map(String::from)
             .collect()
     };
-    // 14I is type 14: peaks 14.0, 14.1, 14.2: peak 14.2, rank 1; SD of (14.0, 14.1, 14.2) = 0.1
+    // 14I is type 14: peaks 14.0 .. 14.4: peak 14.4, rank 1; SD of (14.0, ..., 14.4) = 0.158114
     let r = row("14I");
-    assert_eq!(r[2], "3");
-    assert!((r[3].parse::<f64>().unwrap() - 14.2).abs() < 1e-12);
+    assert_eq!(r[2], "5");
+    assert!((r[3].parse::<f64>().unwrap() - 14.4).abs() < 1e-12);
     assert_eq!(r[4], "1");
-    assert!((r[7].parse::<f64>().unwrap() - 0.1).abs() < 1e-9);
+    assert!((r[7].parse::<f64>().unwrap() - 0.158_113_883_008_418_97).abs() < 1e-9);
     assert_eq!(row("3R")[4], "14");
     let t3 = std::fs::read_to_string(rep.join("table3.csv")).unwrap();
     let r1 = t3
@@ -240,21 +241,112 @@ fn report_of_a_fixture_results_folder() {
         .map(String::from)
         .collect::<Vec<_>>();
     assert!(
-        (r1[3].parse::<f64>().unwrap() - 1.05).abs() < 1e-12,
-        "mean of 1.0, 1.05, 1.1"
+        (r1[3].parse::<f64>().unwrap() - 1.1).abs() < 1e-12,
+        "mean of 1.0, 1.05, ..., 1.2"
     );
     assert!(
-        (r1[7].parse::<f64>().unwrap() - 1.05).abs() < 1e-12,
+        (r1[7].parse::<f64>().unwrap() - 1.1).abs() < 1e-12,
         "median"
     );
     let pr = std::fs::read_to_string(rep.join("principal_results.md")).unwrap();
     assert_eq!(pr.matches("\n## ").count(), 11);
     assert!(pr.contains("## 5. 3R is the worst\n\n**holds.**"), "{pr}");
     assert!(pr.contains("## 3. 2R and 1R have the two highest Table 3 means\n\n**does not hold.**"));
-    // the Spearman line is there
-    assert!(std::fs::read_to_string(rep.join("report.md"))
-        .unwrap()
-        .contains("Spearman rank correlation"));
+    // the Spearman line and the replication ceiling are there
+    let md = std::fs::read_to_string(rep.join("report.md")).unwrap();
+    assert!(md.contains("Spearman rank correlation") && md.contains("Replication ceiling"));
+    assert_valid_markdown_tables(&md);
+    assert_valid_markdown_tables(&pr);
+    assert!(
+        !md.contains("0.000 |"),
+        "p-values below 0.001 print as < 0.001"
+    );
+    // with too few runs of a type, the statements about it cannot be judged
+    for s in 2..5 {
+        std::fs::remove_dir_all(root.join("3R").join(format!("seed{s}"))).unwrap();
+    }
+    let few = tmp.path().join("few");
+    let out = gaswalk(&[
+        "report",
+        root.to_str().unwrap(),
+        "--out",
+        few.to_str().unwrap(),
+        "--no-figures",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let pr = std::fs::read_to_string(few.join("principal_results.md")).unwrap();
+    assert!(
+        pr.contains("## 5. 3R is the worst\n\n**cannot be judged.**"),
+        "{pr}"
+    );
+    assert!(pr.contains("3R (n = 2)"), "{pr}");
+    // a statement over all 14 types cannot be judged either; one about 2R and 1R still can
+    assert!(
+        pr.contains("## 3. 2R and 1R have the two highest Table 3 means\n\n**cannot be judged.**"),
+        "{pr}"
+    );
+    assert!(
+        pr.contains("## 4. 2R beats 1R marginally\n\n**holds.**"),
+        "{pr}"
+    );
+}
+
+/// Every Markdown table: a header, a separator of as many columns, rows of as many cells,
+/// and bold markers closed within each cell.
+fn assert_valid_markdown_tables(md: &str) {
+    let lines: Vec<&str> = md.lines().collect();
+    let cells = |l: &str| -> Vec<String> {
+        let t = l.trim();
+        t.trim_start_matches('|')
+            .trim_end_matches('|')
+            .split('|')
+            .map(|c| c.trim().to_string())
+            .collect()
+    };
+    let mut i = 0;
+    let mut tables = 0;
+    while i < lines.len() {
+        if lines[i].trim_start().starts_with('|') {
+            let header = cells(lines[i]);
+            let sep = cells(lines.get(i + 1).copied().unwrap_or(""));
+            assert_eq!(
+                header.len(),
+                sep.len(),
+                "table at line {}: separator",
+                i + 1
+            );
+            assert!(
+                sep.iter()
+                    .all(|c| c.chars().all(|ch| ch == '-' || ch == ':') && !c.is_empty()),
+                "line {}: {:?}",
+                i + 2,
+                sep
+            );
+            let mut j = i + 2;
+            while j < lines.len() && lines[j].trim_start().starts_with('|') {
+                let row = cells(lines[j]);
+                assert_eq!(row.len(), header.len(), "line {}: {}", j + 1, lines[j]);
+                for c in &row {
+                    assert_eq!(
+                        c.matches("**").count() % 2,
+                        0,
+                        "line {}: unclosed bold in `{c}`",
+                        j + 1
+                    );
+                }
+                j += 1;
+            }
+            tables += 1;
+            i = j;
+        } else {
+            i += 1;
+        }
+    }
+    assert!(tables > 0 || !md.contains('|'));
 }
 
 #[test]
@@ -350,4 +442,46 @@ fn cyclic_gait_detector() {
     assert!(analyse(&walk, 45).verdict.contains("touchdowns"));
     // backwards
     assert!(!analyse(&synthetic(400, 10, -0.02, true), 399).cyclic);
+}
+
+#[test]
+fn the_slurm_script_is_a_shell_script_and_a_bare_gaswalk_exits_2() {
+    let script = std::fs::read_to_string("docs/examples/study.slurm").unwrap();
+    assert!(
+        script.starts_with("#!/bin/bash\n"),
+        "sbatch needs the shebang first"
+    );
+    assert!(script.contains("#SBATCH --array="));
+    let ok = Command::new("bash")
+        .args(["-n", "docs/examples/study.slurm"])
+        .status()
+        .unwrap();
+    assert!(ok.success(), "bash -n");
+    let bare = gaswalk(&[]);
+    assert_eq!(bare.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bare.stderr).contains("Usage"));
+    // a shard says which it is and which runs it owns
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tmp.path().join("c.toml");
+    std::fs::write(&cfg, "trial_steps = 40\ngenerations = 1\n").unwrap();
+    let o = gaswalk(&[
+        "study",
+        "--types",
+        "1R",
+        "--seeds",
+        "0-3",
+        "--shard",
+        "2/2",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        tmp.path().join("r").to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    assert!(
+        String::from_utf8_lossy(&o.stderr)
+            .contains("shard 2/2 owns 2 run(s): 1R seed 1, 1R seed 3"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
 }

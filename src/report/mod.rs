@@ -269,9 +269,18 @@ pub fn load(root: &Path) -> Result<(Vec<TypeResult>, Vec<String>)> {
     Ok((out, complaints))
 }
 
-fn rank_desc(values: &[f64]) -> Vec<usize> {
-    let r = stats::ranks(&values.iter().map(|v| -v).collect::<Vec<_>>());
-    r.iter().map(|x| x.round() as usize).collect()
+/// Ranks, 1 = highest, ties sharing their average (fractional) rank.
+fn rank_desc(values: &[f64]) -> Vec<f64> {
+    stats::ranks(&values.iter().map(|v| -v).collect::<Vec<_>>())
+}
+
+/// A rank as a table shows it: "3", or "6.5" for a tie.
+fn rank_text(r: f64) -> String {
+    if r.fract() == 0.0 {
+        format!("{r:.0}")
+    } else {
+        format!("{r:.1}")
+    }
 }
 
 /// A constant as a person writes it: at most 9 decimals, no trailing zeros.
@@ -344,7 +353,7 @@ pub fn write_report_summary(
 ) -> Result<(PathBuf, Summary)> {
     let (mut types_res, complaints) = load(results_dir)?;
     for c in &complaints {
-        eprintln!("warning: {c}");
+        crate::say!("warning: {c}");
     }
     // Gait analysis of every run's peak genome (the replay is the evaluator's trial, scalar).
     types_res.par_iter_mut().for_each(|t| {
@@ -487,7 +496,12 @@ pub fn write_report_summary(
                 continue;
             }
             let r = stats::mann_whitney(&a.finals(), &b.finals());
-            let _ = write!(md, " {}{:.3} |", if r.p < 0.05 { "**" } else { "" }, r.p);
+            let p = stats::p_text(r.p);
+            if r.p < 0.05 {
+                let _ = write!(md, " **{p}** |");
+            } else {
+                let _ = write!(md, " {p} |");
+            }
             let _ = writeln!(mw, "{},{},{},{},{}", a.net.id, b.net.id, r.u, r.p, r.exact);
         }
         let _ = writeln!(md);
@@ -559,7 +573,7 @@ pub fn write_report_summary(
     if let Some(other_dir) = compare {
         let (other, other_complaints) = load(other_dir)?;
         for c in &other_complaints {
-            eprintln!("warning: {c}");
+            crate::say!("warning: {c}");
         }
         compare_section(
             &mut md,
@@ -712,9 +726,9 @@ fn ranked_table(
             md,
             "| {id} | {name} | {runs} | {} | {} | {} | {} | {} | {} |",
             f2(ours[0][k]),
-            rank[k],
+            rank_text(rank[k]),
             f2(paper[0][k]),
-            paper_rank[k],
+            rank_text(paper_rank[k]),
             f2(ours[1][k]),
             f2(paper[1][k])
         );

@@ -6,6 +6,9 @@ use super::stats::mann_whitney;
 use super::TypeResult;
 use std::fmt::Write;
 
+/// Finished runs a type needs before a statement about it is judged.
+pub const MIN_RUNS: usize = 5;
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Verdict {
     Holds,
@@ -55,34 +58,50 @@ fn verdict(ok: bool) -> Verdict {
 pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
     let d = Data { types };
     let mut out = Vec::new();
+    // the power to judge: every type involved needs MIN_RUNS finished runs (then the
+    // smallest two-sided Mann-Whitney p, 2 / C(10, 5) = 0.008, is below alpha)
+    let runs_of = |id: &str| d.get(id).map_or(0, |t| t.runs.len());
     let missing = |ids: &[&str]| -> Option<String> {
-        let m: Vec<&str> = ids
+        let m: Vec<String> = ids
             .iter()
-            .copied()
-            .filter(|id| d.get(id).is_none())
+            .filter(|id| runs_of(id) < MIN_RUNS)
+            .map(|id| format!("{id} (n = {})", runs_of(id)))
             .collect();
-        (!m.is_empty()).then(|| format!("no finished runs of {}", m.join(", ")))
+        (!m.is_empty()).then(|| {
+            format!(
+                "cannot be judged: too few finished runs of {} (at least {MIN_RUNS} per type)",
+                m.join(", ")
+            )
+        })
     };
-    let mut push =
-        |number, statement, need: &[&str], needs_all: bool, f: &dyn Fn() -> (bool, String)| {
-            let (verdict_, evidence) = if let Some(m) = missing(need) {
-                (Verdict::CannotBeJudged, m)
-            } else if needs_all && !d.all_present() {
-                (
+    let mut push = |number,
+                    statement,
+                    need: &[&str],
+                    needs_all: bool,
+                    f: &dyn Fn() -> (bool, String)| {
+        let (verdict_, evidence) = if let Some(m) = missing(need) {
+            (Verdict::CannotBeJudged, m)
+        } else if needs_all && (!d.all_present() || d.types.iter().any(|t| t.runs.len() < MIN_RUNS))
+        {
+            (
                     Verdict::CannotBeJudged,
-                    format!("needs all 14 types; {} have finished runs", d.types.len()),
+                    format!(
+                        "needs all 14 types with at least {MIN_RUNS} runs each; {} types have finished runs, the fewest {}",
+                        d.types.len(),
+                        d.types.iter().map(|t| t.runs.len()).min().unwrap_or(0)
+                    ),
                 )
-            } else {
-                let (ok, e) = f();
-                (verdict(ok), e)
-            };
-            out.push(Judgement {
-                number,
-                statement,
-                verdict: verdict_,
-                evidence,
-            });
+        } else {
+            let (ok, e) = f();
+            (verdict(ok), e)
         };
+        out.push(Judgement {
+            number,
+            statement,
+            verdict: verdict_,
+            evidence,
+        });
+    };
     let pk = |id: &str| d.get(id).map_or(f64::NAN, |t| t.peak());
     let mn = |id: &str| d.get(id).map_or(f64::NAN, |t| t.mean());
 
@@ -221,8 +240,9 @@ pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
         (
             r.p >= 0.05,
             format!(
-                "Mann-Whitney U = {:.1}, p = {:.3} (final bests, two-sided)",
-                r.u, r.p
+                "Mann-Whitney U = {:.1}, p = {} (final bests, two-sided)",
+                r.u,
+                super::stats::p_text(r.p)
             ),
         )
     });
@@ -301,8 +321,8 @@ pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
             (
                 r.p >= 0.05 && rel < 0.2,
                 format!(
-                    "Mann-Whitney p = {:.3}; peaks 6R {a:.2}, 10I {b:.2} m differ by {:.0} %",
-                    r.p,
+                    "Mann-Whitney p = {}; peaks 6R {a:.2}, 10I {b:.2} m differ by {:.0} %",
+                    super::stats::p_text(r.p),
                     100.0 * rel
                 ),
             )

@@ -130,20 +130,35 @@ fn u_distribution(n1: usize, n2: usize) -> Vec<f64> {
     f[n1][n2].clone()
 }
 
-/// Standard normal CDF (Abramowitz & Stegun 7.1.26 erf, |error| < 1.5e-7).
-pub fn normal_cdf(z: f64) -> f64 {
-    let x = z.abs() / std::f64::consts::SQRT_2;
-    let t = 1.0 / (1.0 + 0.327_591_1 * x);
-    let poly = t
-        * (0.254_829_592
-            + t * (-0.284_496_736
-                + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
-    let erf = 1.0 - poly * (-x * x).exp();
-    if z >= 0.0 {
-        0.5 * (1.0 + erf)
+/// erf(x): the Maclaurin series below |x| = 3 (terms to 1e-17; cancellation error below
+/// 1e-12), the asymptotic expansion of erfc above (error below 1e-9); exactly 0 at 0.
+pub fn erf(x: f64) -> f64 {
+    let a = x.abs();
+    let v = if a < 3.0 {
+        // erf x = 2/sqrt(pi) sum_n (-1)^n x^(2n+1) / (n! (2n+1))
+        let (mut term, mut sum, mut n) = (a, a, 0.0);
+        while term.abs() > 1e-17 * sum.abs().max(1e-300) {
+            n += 1.0;
+            term *= -a * a / n;
+            sum += term / (2.0 * n + 1.0);
+        }
+        sum * std::f64::consts::FRAC_2_SQRT_PI
     } else {
-        0.5 * (1.0 - erf)
-    }
+        // erfc x = e^(-x^2) / (x sqrt(pi)) (1 - 1/(2x^2) + 3/(2x^2)^2 - 15/(2x^2)^3 + ...)
+        let y = 1.0 / (2.0 * a * a);
+        let (mut term, mut series) = (1.0, 1.0);
+        for k in 1..8 {
+            term *= -((2 * k - 1) as f64) * y;
+            series += term;
+        }
+        1.0 - (-a * a).exp() / (a * std::f64::consts::PI.sqrt()) * series
+    };
+    v.copysign(x)
+}
+
+/// Standard normal CDF, 0.5 (1 + erf(z / sqrt 2)); exactly 0.5 at 0.
+pub fn normal_cdf(z: f64) -> f64 {
+    0.5 * (1.0 + erf(z / std::f64::consts::SQRT_2))
 }
 
 /// Sample standard deviation (n - 1).
@@ -180,5 +195,28 @@ pub fn p_text(p: f64) -> String {
         "< 0.001".into()
     } else {
         format!("{:.3}", p.min(1.0))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn erf_and_the_normal_cdf_against_tabulated_values() {
+        assert_eq!(erf(0.0), 0.0);
+        assert_eq!(normal_cdf(0.0), 0.5);
+        for (x, v) in [
+            (0.1, 0.112_462_916_018_284_9),
+            (1.0, 0.842_700_792_949_714_9),
+            (2.5, 0.999_593_047_982_555),
+            (3.5, 0.999_999_256_901_627_7),
+        ] {
+            assert!((erf(x) - v).abs() < 1e-9, "erf({x}) = {}", erf(x));
+            assert!((erf(-x) + v).abs() < 1e-9);
+        }
+        assert!((normal_cdf(1.959_963_984_540_054) - 0.975).abs() < 1e-9);
+        assert_eq!(p_text(1.1e-5), "< 0.001");
+        assert_eq!(p_text(0.0123), "0.012");
     }
 }

@@ -84,11 +84,11 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
         let vdir = dir.join(&v.name);
         let has_runs = vdir.is_dir() && super::load(&vdir).is_ok();
         if !has_runs {
-            eprintln!("{}: no finished runs yet", vdir.display());
+            crate::say!("{}: no finished runs yet", vdir.display());
             rows.push((v, None));
             continue;
         }
-        eprintln!("report of variant {}", v.name);
+        crate::say!("report of variant {}", v.name);
         // tables only: a variant's figures come from `gaswalk report <dir>/<variant>`
         let (_, s) = write_report_summary(&vdir, &out.join(&v.name).join("report"), false, None)?;
         rows.push((v, Some(s)));
