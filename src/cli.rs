@@ -31,8 +31,11 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Simulate the biped alone under a schedule of rest angles; write its trajectory as CSV.
+    #[command(
+        after_help = "Example: gaswalk simulate docs/examples/flight.toml --out flight.csv\n\nThe scenario format (every key optional): duration_s, lanes, ground, gravity, [model] (any model constant), [initial] q and qdot (7 numbers each: x, z, pitch, hip_l, hip_r, knee_l, knee_r), [[schedule]] t and rest (4 rest angles in rad: hip_l, hip_r, knee_l, knee_r). docs/examples/flight.toml is a commented example; docs/model.md gives the ranges."
+    )]
     Simulate {
-        /// Scenario TOML file (every key optional; see README).
+        /// Scenario TOML file (format below; docs/examples/flight.toml is an example).
         scenario: PathBuf,
         /// Output CSV file (default: standard output).
         #[arg(long)]
@@ -44,18 +47,30 @@ enum Command {
     /// Print Table 1 as gaswalk implements it (genes per node, ours and the paper's).
     Types,
     /// Write a random genome of a type as JSON to standard output.
+    #[command(after_help = "Example: gaswalk random-genome --type 6R --seed 3 > g.json")]
     RandomGenome {
+        /// Network type id (1R ... 14I; `gaswalk types` lists them).
         #[arg(long = "type")]
         net_type: String,
+        /// Seed of the genome's random stream.
         #[arg(long, default_value_t = 0)]
         seed: u64,
     },
     /// Print a genome file's decoded network: connections, time constants, emitters, rules.
-    Inspect { genome: PathBuf },
+    #[command(after_help = "Example: gaswalk inspect docs/results/runs/6R/seed0/peak.json")]
+    Inspect {
+        /// A genome file: a peak.json / final_best.json, or a bare genome (random-genome).
+        genome: PathBuf,
+    },
     /// One evolutionary run of one network type and seed.
+    #[command(
+        after_help = "Example: gaswalk evolve --type 6R --seed 0 --generations 50 --out runs/6R-0"
+    )]
     Evolve {
+        /// Network type id (1R ... 14I; `gaswalk types` lists them).
         #[arg(long = "type")]
         net_type: String,
+        /// Seed of the run (every random stream is keyed by type and seed).
         #[arg(long, default_value_t = 0)]
         seed: u64,
         #[command(flatten)]
@@ -65,8 +80,14 @@ enum Command {
         out: Option<PathBuf>,
     },
     /// Many runs (types x seeds) advancing together; resumable and shardable.
+    #[command(
+        after_help = "Examples:\n  gaswalk study --out results\n  gaswalk study --types 6R,10I --seeds 0-4 --generations 100 --out gasnets\n  gaswalk study --shard 3/14 --out shared-results"
+    )]
     Study(StudyArgs),
     /// Tables 1-3 beside the paper's, curves, tests, gaits, figures, principal results.
+    #[command(
+        after_help = "Examples:\n  gaswalk report results\n  gaswalk report cal          # a sweep folder: every variant and sweep.md"
+    )]
     Report {
         /// Results folder written by `study` / `reproduce`.
         results: PathBuf,
@@ -81,7 +102,12 @@ enum Command {
         compare: Option<PathBuf>,
     },
     /// Re-simulate a genome: trajectory CSV, Figure 1, Figure 2 and an animated SVG.
+    #[command(
+        after_help = "Example: gaswalk replay docs/results/runs/6R/seed0/peak.json --frames 1,1.5,2 --out replay-6R"
+    )]
     Replay {
+        /// A genome file: a peak.json / final_best.json (with its weights key and, beside it,
+        /// its run.json), or a bare genome.
         genome: PathBuf,
         /// Seconds to simulate (default: the trial length, 20 s).
         #[arg(long)]
@@ -101,9 +127,15 @@ enum Command {
         weights_key: Option<String>,
     },
     /// The whole study then the report, into results/ (the main job).
+    #[command(
+        after_help = "Examples:\n  gaswalk reproduce\n  gaswalk reproduce --seeds 0-1 --generations 3 --out quick   # a quick check of the pipeline"
+    )]
     Reproduce(StudyArgs),
     /// One study per variant of a sweep file (e.g. docs/calibration/sweep.toml), into
     /// <out>/<variant>/; resumable and shardable like `study`. Then `gaswalk report <out>`.
+    #[command(
+        after_help = "Example: gaswalk sweep docs/calibration/sweep.toml --out cal && gaswalk report cal"
+    )]
     Sweep {
         /// Sweep TOML file: types, seeds, [base] settings and [[variant]] tables.
         sweep: PathBuf,
@@ -121,6 +153,7 @@ enum Command {
         force: bool,
     },
     /// List the model presets, or the constants of one (`[model] preset = "..."` in a config).
+    #[command(after_help = "Example: gaswalk model --preset strong")]
     Model {
         /// A preset's name; without it, every preset is listed.
         #[arg(long)]
@@ -200,8 +233,9 @@ struct CommonArgs {
     /// Generations after generation 0 (default 200).
     #[arg(long)]
     generations: Option<u64>,
-    /// exact (bit-identical to the sequential GA) or generation.
-    #[arg(long)]
+    /// How tournaments are grouped for evaluation [possible values: exact, generation]
+    /// [default: exact, bit-identical to the paper's sequential GA].
+    #[arg(long, value_parser = ["exact", "generation"])]
     batching: Option<String>,
     /// TOML config file (see README "Configuration").
     #[arg(long)]
@@ -393,13 +427,14 @@ fn replay_command(
         ))
     );
     use crate::report::plots;
+    let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
+    let frames = frame_steps.unwrap_or_else(|| crate::report::frame_indices(end + 1, 8));
     plots::joint_angles(
         &out.join("figure1_joint_angles"),
         &rep.samples,
         &format!("Joint angles, {title}"),
+        crate::report::figure_window(&frames, eval.model.network_dt),
     )?;
-    let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
-    let frames = frame_steps.unwrap_or_else(|| crate::report::frame_indices(end + 1, 8));
     plots::stick_frames(
         &out.join("figure2_stick_frames"),
         &rep.samples,

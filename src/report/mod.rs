@@ -758,6 +758,7 @@ fn curve_of(t: &TypeResult) -> plots::Curve {
     plots::Curve {
         label: format!("{} {}", t.net.id, t.net.name),
         points,
+        paper_peak: paper_rows().get(t.net.id).map(|p| p.peak),
     }
 }
 
@@ -767,16 +768,25 @@ fn figures_for(out: &Path, name: &str, t: &TypeResult) -> Result<()> {
     let rep = replay(&r.peak.genome, r.peak.weights_key(), &r.eval, r.eval.steps);
     let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
     let samples = &rep.samples[..=end];
+    let dt = r.eval.model.network_dt;
     let title = format!(
-        "{} ({}), seed {}: fitness {:.2} m",
-        t.net.id, t.net.name, r.seed, r.peak.fitness
+        "{} ({}), seed {}: fitness {:.2} m{}",
+        t.net.id,
+        t.net.name,
+        r.seed,
+        r.peak.fitness,
+        rep.ended_at.map_or(String::new(), |s| format!(
+            ", fell at {:.2} s",
+            s as f64 * dt
+        ))
     );
+    let frames = frame_indices(samples.len(), 8);
     plots::joint_angles(
         &out.join("figures").join(format!("{name}_figure1")),
         samples,
         &format!("Joint angles, {title}"),
+        figure_window(&frames, dt),
     )?;
-    let frames = frame_indices(samples.len(), 8);
     plots::stick_frames(
         &out.join("figures").join(format!("{name}_figure2")),
         samples,
@@ -784,6 +794,15 @@ fn figures_for(out: &Path, name: &str, t: &TypeResult) -> Result<()> {
         &r.eval.model,
         &format!("Stick figures, {title}"),
     )
+}
+
+/// Figure 1's readable window: 4 s around Figure 2's frames (s).
+pub fn figure_window(frames: &[usize], dt: f64) -> (f64, f64) {
+    let first = frames.first().copied().unwrap_or(0) as f64 * dt;
+    let last = frames.last().copied().unwrap_or(0) as f64 * dt;
+    let mid = 0.5 * (first + last);
+    let start = (mid - 2.0).max(0.0);
+    (start, start + 4.0)
 }
 
 /// `n` frames evenly spread over the first min(len, 4 s) of samples (25 ms apart).

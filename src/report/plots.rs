@@ -63,14 +63,17 @@ fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<()> {
 pub struct Curve {
     pub label: String,
     pub points: Vec<(f64, f64, f64, f64)>,
+    /// The paper's Table 2 peak for the type, drawn as a reference line.
+    pub paper_peak: Option<f64>,
 }
 
 struct Curves<'a>(&'a [Curve]);
 
-/// Fitness curves: one panel per type, mean best-so-far over runs with the min-max band.
+/// Fitness curves: one panel per type (each with its own scale), mean best-so-far over runs
+/// with the min-max band, and the paper's Table 2 peak as a dashed line.
 pub fn fitness_curves(stem: &Path, curves: &[Curve]) -> Result<()> {
     let rows = curves.len().div_ceil(4) as u32;
-    both(stem, (1600, 330 * rows.max(1)), &Curves(curves))
+    both(stem, (1600, 330 * rows.max(1) + 40), &Curves(curves))
 }
 
 impl Figure for Curves<'_> {
@@ -80,17 +83,22 @@ impl Figure for Curves<'_> {
     ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         let curves = self.0;
         let rows = curves.len().div_ceil(4);
+        let (root, legend) = root.split_vertically(root.dim_in_pixel().1 - 40);
+        legend.draw(&Text::new(
+            "line: mean over runs of the best fitness so far; band: its lowest to highest run; dashed: the paper's Table 2 peak (m). Each panel has its own scale.",
+            (12, 10),
+            (FONT, 15),
+        ))?;
         let panels = root.split_evenly((rows, 4));
-        let ymax = curves
-            .iter()
-            .flat_map(|c| c.points.iter().map(|p| p.3))
-            .fold(0.5, f64::max)
-            * 1.05;
-        let ymin = curves
-            .iter()
-            .flat_map(|c| c.points.iter().map(|p| p.2))
-            .fold(0.0, f64::min);
         for (panel, c) in panels.iter().zip(curves) {
+            let ymax = c
+                .points
+                .iter()
+                .map(|p| p.3)
+                .chain(c.paper_peak)
+                .fold(0.1, f64::max)
+                * 1.08;
+            let ymin = c.points.iter().map(|p| p.2).fold(0.0, f64::min);
             let gmax = c.points.last().map_or(1.0, |p| p.0.max(1.0));
             let mut chart = ChartBuilder::on(panel)
                 .caption(&c.label, (FONT, 18))
@@ -98,6 +106,7 @@ impl Figure for Curves<'_> {
                 .x_label_area_size(38)
                 .y_label_area_size(52)
                 .build_cartesian_2d(0.0..gmax, ymin..ymax)?;
+            let digits = if ymax < 3.0 { 1 } else { 0 };
             chart
                 .configure_mesh()
                 .x_desc("generation")
@@ -105,10 +114,17 @@ impl Figure for Curves<'_> {
                 .x_labels(6)
                 .y_labels(6)
                 .x_label_formatter(&|v| format!("{v:.0}"))
-                .y_label_formatter(&|v| format!("{v:.0}"))
+                .y_label_formatter(&|v| format!("{v:.digits$}"))
                 .light_line_style(WHITE)
                 .label_style((FONT, 13))
                 .draw()?;
+            if let Some(pp) = c.paper_peak {
+                let dashes = (0..40).map(|k| {
+                    let (a, b) = (k as f64 * gmax / 40.0, (k as f64 + 0.5) * gmax / 40.0);
+                    PathElement::new(vec![(a, pp), (b, pp)], BLACK.mix(0.6).stroke_width(1))
+                });
+                chart.draw_series(dashes)?;
+            }
             let mut band: Vec<(f64, f64)> = c.points.iter().map(|p| (p.0, p.3)).collect();
             band.extend(c.points.iter().rev().map(|p| (p.0, p.2)));
             chart.draw_series(std::iter::once(Polygon::new(band, BLUE.mix(0.18))))?;
@@ -121,61 +137,78 @@ impl Figure for Curves<'_> {
     }
 }
 
-struct Angles<'a>(&'a [Sample], &'a str);
+struct Angles<'a>(&'a [Sample], &'a str, (f64, f64));
 
-/// Figure 1: hip and knee angles (degrees) over time (s).
-pub fn joint_angles(stem: &Path, samples: &[Sample], title: &str) -> Result<()> {
-    both(stem, (1200, 500), &Angles(samples, title))
+/// Figure 1: hip and knee angles (degrees) over time (s): the window `window` (s) on top,
+/// where the gait can be read, the whole trace below; the legend beside the panels.
+pub fn joint_angles(
+    stem: &Path,
+    samples: &[Sample],
+    title: &str,
+    window: (f64, f64),
+) -> Result<()> {
+    both(stem, (1300, 760), &Angles(samples, title, window))
 }
+
+const ANGLE_SERIES: [(&str, usize, RGBColor); 4] = [
+    ("left hip", 3, RED),
+    ("right hip", 4, BLUE),
+    ("left knee", 5, RGBColor(230, 140, 0)),
+    ("right knee", 6, RGBColor(0, 150, 60)),
+];
 
 impl Figure for Angles<'_> {
     fn draw<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-        let (samples, title) = (self.0, self.1);
+        let (samples, title, window) = (self.0, self.1, self.2);
+        let root = root.titled(title, (FONT, 20))?;
+        let (plots, legend) = root.split_horizontally(root.dim_in_pixel().0 - 150);
+        for (k, (name, _, color)) in ANGLE_SERIES.iter().enumerate() {
+            let y = 60 + 28 * k as i32;
+            legend.draw(&PathElement::new(
+                vec![(8, y), (38, y)],
+                color.stroke_width(3),
+            ))?;
+            legend.draw(&Text::new(*name, (46, y - 8), (FONT, 15)))?;
+        }
         let tmax = samples.last().map_or(1.0, |s| s.t.max(0.1));
         let deg = 180.0 / std::f64::consts::PI;
         let all = samples
             .iter()
             .flat_map(|s| s.q[3..7].iter().map(move |v| v * deg));
         let (lo, hi) = all.fold((0.0f64, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
-        let mut chart = ChartBuilder::on(root)
-            .caption(title, (FONT, 20))
-            .margin(12)
-            .x_label_area_size(42)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..tmax, (lo - 5.0)..(hi + 5.0))?;
-        chart
-            .configure_mesh()
-            .x_desc("time (s)")
-            .y_desc("joint angle (deg)")
-            .label_style((FONT, 14))
-            .draw()?;
-        let series = [
-            ("left hip", 3, RED),
-            ("right hip", 4, BLUE),
-            ("left knee", 5, RGBColor(230, 140, 0)),
-            ("right knee", 6, RGBColor(0, 150, 60)),
-        ];
-        for (name, k, color) in series {
+        let (w0, w1) = (window.0.max(0.0), window.1.min(tmax).max(window.0 + 0.1));
+        let panels = plots.split_evenly((2, 1));
+        for (p, panel) in panels.iter().enumerate() {
+            let (t0, t1, caption) = if p == 0 {
+                (w0, w1, format!("{w0:.1} to {w1:.1} s"))
+            } else {
+                (0.0, tmax, format!("the whole trial (0 to {tmax:.1} s)"))
+            };
+            let mut chart = ChartBuilder::on(panel)
+                .caption(caption, (FONT, 15))
+                .margin(10)
+                .x_label_area_size(40)
+                .y_label_area_size(60)
+                .build_cartesian_2d(t0..t1, (lo - 5.0)..(hi + 5.0))?;
             chart
-                .draw_series(LineSeries::new(
-                    samples.iter().map(|s| (s.t, s.q[k] * deg)),
+                .configure_mesh()
+                .x_desc("time (s)")
+                .y_desc("joint angle (deg)")
+                .label_style((FONT, 13))
+                .draw()?;
+            for (_, k, color) in ANGLE_SERIES {
+                chart.draw_series(LineSeries::new(
+                    samples
+                        .iter()
+                        .filter(|s| s.t >= t0 - 1e-9 && s.t <= t1 + 1e-9)
+                        .map(|s| (s.t, s.q[k] * deg)),
                     color.stroke_width(2),
-                ))?
-                .label(name)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+                ))?;
+            }
         }
-        chart
-            .configure_series_labels()
-            .label_font((FONT, 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()?;
         Ok(())
     }
 }
@@ -214,7 +247,7 @@ pub fn stick_frames(
 ) -> Result<()> {
     both(
         stem,
-        (200 * frames.len().max(1) as u32, 420),
+        (330 * frames.len().max(1) as u32, 460),
         &Frames(samples, frames, m, title),
     )
 }
@@ -226,26 +259,41 @@ impl Figure for Frames<'_> {
     ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         let (samples, frames, m, title) = (self.0, self.1, self.2, self.3);
         let root = root.titled(title, (FONT, 18))?;
+        let (root, legend) = root.split_vertically(root.dim_in_pixel().1 - 26);
+        legend.draw(&Text::new(
+            "red: left leg, blue: right leg; foot filled: in contact with the ground; axes in metres (equal scale)",
+            (10, 4),
+            (FONT, 14),
+        ))?;
         let panels = root.split_evenly((1, frames.len().max(1)));
-        for (panel, &i) in panels.iter().zip(frames.iter()) {
+        let (z_lo, z_hi) = (-0.05, 1.55);
+        for (k, (panel, &i)) in panels.iter().zip(frames.iter()).enumerate() {
             let s = &samples[i.min(samples.len() - 1)];
             let x0 = s.q[0];
+            // equal aspect: the x span follows the plot area's shape (1 m across = 1 m up)
+            let (y_label, x_label, margin, caption) = (if k == 0 { 44 } else { 14 }, 40, 6, 22);
+            let (pw, ph) = panel.dim_in_pixel();
+            let plot_w = pw.saturating_sub(y_label + 2 * margin).max(10) as f64;
+            let plot_h = ph.saturating_sub(x_label + 2 * margin + caption).max(10) as f64;
+            let half = 0.5 * (z_hi - z_lo) * plot_w / plot_h;
             let mut chart = ChartBuilder::on(panel)
                 .caption(format!("t = {:.2} s", s.t), (FONT, 14))
-                .margin(6)
-                .x_label_area_size(28)
-                .y_label_area_size(if i == frames[0] { 36 } else { 8 })
-                .build_cartesian_2d((x0 - 0.9)..(x0 + 0.9), -0.05..1.55)?;
+                .margin(margin)
+                .x_label_area_size(x_label)
+                .y_label_area_size(y_label)
+                .build_cartesian_2d((x0 - half)..(x0 + half), z_lo..z_hi)?;
             chart
                 .configure_mesh()
                 .disable_mesh()
                 .x_labels(3)
                 .y_labels(4)
+                .x_desc("x (m)")
+                .y_desc(if k == 0 { "z (m)" } else { "" })
                 .x_label_formatter(&|v| format!("{v:.1}"))
                 .label_style((FONT, 11))
                 .draw()?;
             chart.draw_series(LineSeries::new(
-                [(x0 - 0.9, 0.0), (x0 + 0.9, 0.0)],
+                [(x0 - half, 0.0), (x0 + half, 0.0)],
                 BLACK.stroke_width(2),
             ))?;
             let p = stick(s, m);
@@ -296,10 +344,18 @@ pub fn animation_svg(samples: &[Sample], m: &BipedModel, every: usize, title: &s
         let x0 = s.q[0];
         let tx = |pt: (f64, f64)| (w / 2.0 + (pt.0 - x0) * scale, ground - pt.1 * scale);
         let (a, b) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
-        let _ = write!(
-            svg,
-            r#"<g visibility="hidden"><animate attributeName="visibility" values="hidden;visible;hidden" keyTimes="0;{a:.5};{b:.5}" dur="{duration:.2}s" repeatCount="indefinite" calcMode="discrete"/>"#
-        );
+        // the first frame is visible without animation, so a static viewer shows it
+        let _ = if k == 0 {
+            write!(
+                svg,
+                r#"<g visibility="visible"><animate attributeName="visibility" values="visible;hidden" keyTimes="0;{b:.5}" dur="{duration:.2}s" repeatCount="indefinite" calcMode="discrete"/>"#
+            )
+        } else {
+            write!(
+                svg,
+                r#"<g visibility="hidden"><animate attributeName="visibility" values="hidden;visible;hidden" keyTimes="0;{a:.5};{b:.5}" dur="{duration:.2}s" repeatCount="indefinite" calcMode="discrete"/>"#
+            )
+        };
         // ground ticks every 0.5 m, moving with the camera
         let first = ((x0 - 2.0) / 0.5).floor() as i64;
         for t in first..first + 9 {
@@ -326,6 +382,15 @@ pub fn animation_svg(samples: &[Sample], m: &BipedModel, every: usize, title: &s
                 u.0, u.1, v.0, v.1
             );
         }
+        for (foot, at, c) in [(0, p[3], "red"), (1, p[5], "blue")] {
+            let f = tx(at);
+            let fill = if s.contact[foot] > 0.5 { c } else { "white" };
+            let _ = write!(
+                svg,
+                r#"<circle cx="{:.1}" cy="{:.1}" r="6" fill="{fill}" stroke="{c}" stroke-width="2"/>"#,
+                f.0, f.1
+            );
+        }
         let hd = tx(p[0]);
         let _ = write!(
             svg,
@@ -334,7 +399,7 @@ pub fn animation_svg(samples: &[Sample], m: &BipedModel, every: usize, title: &s
         );
         let _ = write!(
             svg,
-            r#"<text x="10" y="44" font-family="sans-serif" font-size="14">t = {:.2} s, x = {:.2} m</text></g>"#,
+            r#"<text x="10" y="44" font-family="sans-serif" font-size="14">t = {:.2} s, x = {:.2} m (red: left leg, blue: right leg; filled foot: in contact)</text></g>"#,
             s.t, x0
         );
     }
