@@ -152,6 +152,21 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Draw a genome's network as SVG + PNG: a GasNet on its plane (connections, emission
+    /// radii, sensors, motors), the fully connected types as a weight matrix.
+    #[command(
+        after_help = "Example: gaswalk draw docs/results/runs/6R/seed0/peak.json --out net-6R"
+    )]
+    Draw {
+        /// A genome file (peak.json, final_best.json, or a bare genome).
+        genome: PathBuf,
+        /// Output path without extension (default: <genome file stem>-network).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Key SEED:EVALUATION of the 3R/4R initial weights shown (default: the recorded key, else 0:0).
+        #[arg(long)]
+        weights_key: Option<String>,
+    },
     /// List the model presets, or the constants of one (`[model] preset = "..."` in a config).
     #[command(after_help = "Example: gaswalk model --preset strong")]
     Model {
@@ -673,5 +688,59 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             force,
         } => sweep_command(&sweep, &out, shard.as_deref(), lane_width, force),
         Command::Model { preset } => stdout(&model_listing(preset.as_deref())?),
+        Command::Draw {
+            genome,
+            out,
+            weights_key,
+        } => {
+            let (g, recorded) = read_genome_file(&genome)?;
+            let key = match weights_key {
+                Some(k) => WeightsKey::parse(&k).ok_or_else(|| {
+                    Error::Input(format!(
+                        "--weights-key must be SEED:EVALUATION (two whole numbers), got `{k}`"
+                    ))
+                })?,
+                None => recorded.unwrap_or(WeightsKey {
+                    seed: 0,
+                    evaluation: 0,
+                }),
+            };
+            let stem = out.unwrap_or_else(|| {
+                PathBuf::from(format!(
+                    "{}-network",
+                    genome
+                        .file_stem()
+                        .and_then(|s| s.to_str())
+                        .unwrap_or("genome")
+                ))
+            });
+            if stem.is_dir() {
+                return Err(Error::Input(format!(
+                    "--out {}: is a folder; give a file path without extension",
+                    stem.display()
+                )));
+            }
+            // the readings of the run beside the genome, if any (they decide connections)
+            let beside = genome
+                .parent()
+                .map(|p| p.join("run.json"))
+                .filter(|p| p.exists());
+            let readings = match beside {
+                Some(run) => {
+                    let j: serde_json::Value = serde_json::from_str(&files::read_to_string(&run)?)
+                        .map_err(|e| Error::Input(format!("{}: {e}", run.display())))?;
+                    crate::report::eval_from_run_json(&j, &run.display().to_string())?.readings
+                }
+                None => Readings::default(),
+            };
+            let p = decode(&g, &readings, key);
+            let title = format!("{} ({}), {}", g.net.id, g.net.name, genome.display());
+            crate::report::plots::network_diagram(
+                &stem,
+                &crate::report::plots::NetDiagram { title, p: &p },
+            )?;
+            crate::say!("wrote {}.png and .svg", stem.display());
+            Ok(())
+        }
     }
 }

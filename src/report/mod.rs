@@ -781,6 +781,14 @@ fn figures_for(out: &Path, name: &str, t: &TypeResult) -> Result<()> {
         ))
     );
     let frames = frame_indices(samples.len(), 8);
+    let p = crate::phenotype::decode(&r.peak.genome, &r.eval.readings, r.peak.weights_key());
+    plots::network_diagram(
+        &out.join("figures").join(format!("{name}_network")),
+        &plots::NetDiagram {
+            title: format!("Network of {title}"),
+            p: &p,
+        },
+    )?;
     plots::joint_angles(
         &out.join("figures").join(format!("{name}_figure1")),
         samples,
