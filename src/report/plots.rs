@@ -435,7 +435,7 @@ impl Figure for SweepBars<'_> {
         };
         for (p, panel) in panels.iter().enumerate() {
             let (title, ymax, ydesc) = if p == 0 {
-                ("SPEC 11 loss L per variant (lower: closer to the paper's scale; red line: 0.5)", lmax, "L")
+                ("calibration loss L per variant (lower: closer to the paper's scale; red line: 0.5)", lmax, "L")
             } else {
                 (
                     "principal results that hold (of 11)",

@@ -332,7 +332,7 @@ pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
 }
 
 pub fn markdown(j: &[Judgement]) -> String {
-    let mut s = String::from("# The paper's principal results, judged on our data\n\nCriteria: SPEC section 10 (peak = Table 2 peak; mean = Table 3 mean; MWU = two-sided Mann-Whitney U on the runs' final bests, alpha 0.05; cyclic = the detector of docs/model.md on each run's peak genome). \"Holds\" needs every part true.\n\n");
+    let mut s = String::from("# The paper's principal results, judged on our data\n\nCriteria: docs/model.md section 10 (peak = Table 2 peak; mean = Table 3 mean; MWU = two-sided Mann-Whitney U on the runs' final bests, alpha 0.05; cyclic = the detector of docs/model.md on each run's peak genome). \"Holds\" needs every part true.\n\n");
     for r in j {
         let _ = writeln!(
             s,

@@ -109,7 +109,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     }
     csv.push('\n');
     let _ = writeln!(md, "# Sweep report\n\nSweep folder `{}` ({} variants; grid: types `{}`, seeds `{}`). Each variant's report (tables): `<variant>/report/report.md`; its figures: `gaswalk report <folder>/<variant>`.\n", dir.display(), sweep.variants.len(), sweep.types, sweep.seeds);
-    let _ = writeln!(md, "Scale figures (SPEC 11): P_max = highest Table 2 peak, P_med = median of the Table 2 peaks, M_med = median of the Table 3 means; the paper's: 2.63, 1.23, 0.91 m. Loss L = |ln(P_max/2.63)| + |ln(P_med/1.23)| + |ln(M_med/0.91)| (values below 0.01 m count as 0.01 m). Speed and stride: the study's best peak genome (fitness over the time it walked; mean stride of its gait). Spearman rho against the paper's Table 2 peaks and Table 3 means.\n");
+    let _ = writeln!(md, "Scale figures (docs/model.md section 11): P_max = highest Table 2 peak, P_med = median of the Table 2 peaks, M_med = median of the Table 3 means; the paper's: 2.63, 1.23, 0.91 m. Loss L = |ln(P_max/2.63)| + |ln(P_med/1.23)| + |ln(M_med/0.91)| (values below 0.01 m count as 0.01 m). Speed and stride: the study's best peak genome (fitness over the time it walked; mean stride of its gait). Spearman rho against the paper's Table 2 peaks and Table 3 means.\n");
     let ceiling = rows.iter().find_map(|r| r.1.as_ref()).map(|s| s.ceiling);
     if let Some((c2, c3)) = ceiling {
         let _ = writeln!(md, "Replication ceiling of the Spearman correlations (an exact replication of the paper, parametric bootstrap of its own tables; see any variant's report for the model): Table 2 {}, Table 3 {}.\n", c2.text(), c3.text());
@@ -184,7 +184,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     }
     // ---- the matrix of verdicts ----
     let judged: Vec<&(&Variant, Option<Summary>)> = rows.iter().filter(|r| r.1.is_some()).collect();
-    let _ = write!(md, "\n## Principal results by variant\n\nH = holds, - = does not hold, ? = cannot be judged (SPEC 10's criteria; statements in any variant's `principal_results.md`).\n\n| result |");
+    let _ = write!(md, "\n## Principal results by variant\n\nH = holds, - = does not hold, ? = cannot be judged (the criteria of docs/model.md section 10; statements in any variant's `principal_results.md`).\n\n| result |");
     for (v, _) in &judged {
         let _ = write!(md, " {} |", v.name);
     }
@@ -211,7 +211,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     }
     // ---- SPEC 11's choice ----
     if sweep.choose {
-        let _ = writeln!(md, "\n## The choice (SPEC 11)\n");
+        let _ = writeln!(md, "\n## The choice (docs/model.md section 11)\n");
         let incomplete: Vec<&str> = rows
             .iter()
             .filter(|(v, s)| v.candidate && s.as_ref().is_none_or(|s| s.runs != expected_runs))
@@ -228,7 +228,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
                 .collect();
             let _ = writeln!(md, "Lowest loss: {best:.3}. Candidates within {LOSS_TIE} of it: {}. Chosen by the rule (the stronger actuator among them): **{}**.", tied.join(", "), c.name);
             if best > 0.5 {
-                let _ = writeln!(md, "\nThe lowest L exceeds 0.5: SPEC 11 asks for the two midpoints of tau_max beside the best one (same k) to be run and the choice made again among all.");
+                let _ = writeln!(md, "\nThe lowest L exceeds 0.5: the calibration rule asks for the two midpoints of tau_max beside the best one (same k) to be run and the choice made again among all.");
             }
             let _ = writeln!(md, "\nRanks, Spearman correlations and principal results did not enter the choice: they are the test.");
         }
@@ -286,7 +286,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
             })
             .collect();
         super::plots::sweep_bars(&out.join("sweep"), &bars)?;
-        let _ = writeln!(md, "\n![loss and principal results per variant](sweep.png)\n\nTop: SPEC 11's loss L per variant (lower = closer to the paper's scale). Bottom: how many of the paper's eleven principal results hold.");
+        let _ = writeln!(md, "\n![loss and principal results per variant](sweep.png)\n\nTop: the calibration loss L per variant (docs/model.md section 11) (lower = closer to the paper's scale). Bottom: how many of the paper's eleven principal results hold.");
     }
     write_atomic(&out.join("sweep.csv"), csv.as_bytes())?;
     let path = out.join("sweep.md");
