@@ -121,6 +121,7 @@ fn bench_net<L: SinCos>(
     for lane in 0..chunks * L::WIDTH {
         let genome = Genome::random(
             net,
+            &Readings::default(),
             &mut Stream::new(net.id, 1, Purpose::InitialPopulation, lane as u64),
         );
         soa::write_lane(
@@ -163,7 +164,7 @@ fn generation_group(cr: &mut Criterion) {
         let genomes = gaswalk::ga::initial_population(net, 0, &Readings::default());
         g.throughput(Throughput::Elements(genomes.len() as u64));
         g.bench_function(BenchmarkId::new("initial_population", net.id), |bench| {
-            bench.iter(|| black_box(evaluate_genomes(&genomes, &settings)))
+            bench.iter(|| black_box(evaluate_genomes(&genomes, 0, 0, &settings)))
         });
     }
     g.finish();

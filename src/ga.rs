@@ -322,7 +322,7 @@ pub fn stats(fitness: &[f64]) -> Stats {
     let mut s = fitness.to_vec();
     s.sort_by(f64::total_cmp);
     let n = s.len();
-    let median = if n % 2 == 0 {
+    let median = if n.is_multiple_of(2) {
         0.5 * (s[n / 2 - 1] + s[n / 2])
     } else {
         s[n / 2]

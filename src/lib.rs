@@ -6,6 +6,9 @@
 //! - [`config`], [`files`], [`error`]: input parsing, atomic writes, errors with exit codes;
 //! - [`cli`]: raw arguments into one validated plan per command.
 
+// Index loops are kept where they read like the equations' sums over i and j.
+#![allow(clippy::needless_range_loop)]
+
 pub mod cli;
 pub mod config;
 pub mod engine;

@@ -242,7 +242,7 @@ impl RunState {
         self.population[cell] = genome;
         self.fitness[cell] = o.fitness;
         self.born[cell] = e;
-        if self.evaluations % POPULATION as u64 != 0 {
+        if !self.evaluations.is_multiple_of(POPULATION as u64) {
             return false;
         }
         self.history.push(GenerationRecord {
@@ -627,7 +627,7 @@ impl RunDir {
         }
         // The checkpoint (the whole population, ~370 kB of JSON) every few generations and at
         // the end: writing it every generation cost about a tenth of a study's time.
-        if state.finished() || state.generations_done() % CHECKPOINT_EVERY == 0 {
+        if state.finished() || state.generations_done().is_multiple_of(CHECKPOINT_EVERY) {
             write_atomic(
                 &self.checkpoint_path(),
                 state.checkpoint_json().to_string().as_bytes(),

@@ -433,7 +433,11 @@ fn extreme_genome(net: &'static gaswalk::genome::NetType, high: bool) -> Genome 
                 .iter()
                 .map(|s| match &s.kind {
                     Kind::Real { lo, hi, .. } => Value::Real(if high { *hi } else { *lo }),
-                    Kind::Angle => Value::Real(if high { 6.283 } else { 0.0 }),
+                    Kind::Angle => Value::Real(if high {
+                        0.9999 * std::f64::consts::TAU
+                    } else {
+                        0.0
+                    }),
                     Kind::Ordered { values } => {
                         Value::Index(if high { values.len() - 1 } else { 0 })
                     }

@@ -190,8 +190,10 @@ fn a_knee_on_the_ground_ends_the_trial_as_a_fall_at_that_substep() {
 
 #[test]
 fn the_hip_fall_reading_watches_the_hip_height() {
-    let mut model = BipedModel::default();
-    model.fall_height = biped::FallHeight::Hip;
+    let model = BipedModel {
+        fall_height: biped::FallHeight::Hip,
+        ..BipedModel::default()
+    };
     let c = Consts::<f64>::new(&model, true);
     let threshold = model.fall_fraction * model.standing_hip_height();
     for (hip_z, expected) in [(threshold - 0.01, FELL), (threshold + 0.01, RUNNING)] {

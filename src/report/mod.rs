@@ -115,11 +115,13 @@ pub fn paper_rows() -> std::collections::HashMap<String, PaperRow> {
 /// Evaluation settings of a run from its run.json.
 pub fn eval_from_run_json(j: &Json, ctx: &str) -> Result<EvalSettings> {
     let bad = |what: &str| Error::Input(format!("{ctx}: run.json has no valid `{what}`"));
-    let mut s = EvalSettings::default();
-    s.steps = j
-        .get("trial_steps")
-        .and_then(Json::as_u64)
-        .ok_or_else(|| bad("trial_steps"))? as usize;
+    let mut s = EvalSettings {
+        steps: j
+            .get("trial_steps")
+            .and_then(Json::as_u64)
+            .ok_or_else(|| bad("trial_steps"))? as usize,
+        ..EvalSettings::default()
+    };
     s.gasnet_input = j
         .get("gasnet_input")
         .and_then(Json::as_str)
@@ -815,6 +817,6 @@ pub fn figure_window(frames: &[usize], dt: f64) -> (f64, f64) {
 
 /// `n` frames evenly spread over the first min(len, 4 s) of samples (25 ms apart).
 pub fn frame_indices(len: usize, n: usize) -> Vec<usize> {
-    let span = len.min(161).max(2) - 1;
+    let span = len.clamp(2, 161) - 1;
     (0..n).map(|k| k * span / (n - 1).max(1)).collect()
 }

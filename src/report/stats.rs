@@ -180,7 +180,7 @@ pub fn median(x: &[f64]) -> f64 {
     let n = s.len();
     if n == 0 {
         f64::NAN
-    } else if n % 2 == 0 {
+    } else if n.is_multiple_of(2) {
         0.5 * (s[n / 2 - 1] + s[n / 2])
     } else {
         s[n / 2]

@@ -108,7 +108,7 @@ impl Layout {
         gasnet_input: GasNetInput,
     ) -> Layout {
         assert!(
-            n >= 13 && n <= MAX_NODES,
+            (13..=MAX_NODES).contains(&n),
             "networks need 13..=32 nodes (motor node 13)"
         );
         let mut next = 0usize;
