@@ -125,3 +125,30 @@ pub fn read_to_string(path: &Path) -> Result<String> {
     std::fs::read_to_string(path)
         .map_err(|e| Error::Input(format!("cannot read {}: {e}", path.display())))
 }
+
+/// A CSV file built record by record with the csv crate (quoting where a field needs it),
+/// written atomically.
+pub struct CsvFile(csv::Writer<Vec<u8>>);
+
+impl CsvFile {
+    pub fn new(header: &[&str]) -> CsvFile {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(header).expect("writing to memory");
+        CsvFile(w)
+    }
+    /// One record; every field as a person reads it (numbers in Rust's shortest form).
+    pub fn row<I, S>(&mut self, fields: I)
+    where
+        I: IntoIterator<Item = S>,
+        S: AsRef<[u8]>,
+    {
+        self.0.write_record(fields).expect("writing to memory");
+    }
+    pub fn write(self, path: &Path) -> Result<()> {
+        let bytes = self
+            .0
+            .into_inner()
+            .map_err(|e| Error::Run(format!("{}: {e}", path.display())))?;
+        write_atomic(path, &bytes)
+    }
+}

@@ -12,7 +12,7 @@ pub mod sweep;
 
 use crate::error::{Error, Result};
 use crate::evaluate::EvalSettings;
-use crate::files::{read_to_string, write_atomic};
+use crate::files::{read_to_string, write_atomic, CsvFile};
 use crate::genome::{types, NetType};
 use crate::replay::replay;
 use crate::run::{read_champion, Champion};
@@ -402,9 +402,15 @@ pub fn write_report_summary(
     }
 
     // ---- Table 1 ----
-    let mut t1 = String::from(
-        "type,name,sensor_layout,cells,genes_per_node_ours,genes_per_node_paper,note\n",
-    );
+    let mut t1 = CsvFile::new(&[
+        "type",
+        "name",
+        "sensor_layout",
+        "cells",
+        "genes_per_node_ours",
+        "genes_per_node_paper",
+        "note",
+    ]);
     let _ = writeln!(md, "## Table 1: network types\n\n| type | name | layout | cells | genes/node (ours) | genes/node (paper) | note |\n|---|---|---|---|---|---|---|");
     for net in types::all() {
         let ours = net.genes_per_node();
@@ -413,13 +419,17 @@ pub fn write_report_summary(
             "| {} | {} | {:?} | {} | {} | {} | {} |",
             net.id, net.name, net.layout, net.cells, ours, net.paper_genes, net.note
         );
-        let _ = writeln!(
-            t1,
-            "{},{},{:?},{},{},{},\"{}\"",
-            net.id, net.name, net.layout, net.cells, ours, net.paper_genes, net.note
-        );
+        t1.row([
+            net.id.to_string(),
+            net.name.to_string(),
+            format!("{:?}", net.layout),
+            net.cells.to_string(),
+            ours.to_string(),
+            net.paper_genes.to_string(),
+            net.note.to_string(),
+        ]);
     }
-    write_atomic(&out.join("table1.csv"), t1.as_bytes())?;
+    t1.write(&out.join("table1.csv"))?;
 
     // ---- Tables 2 and 3 ----
     let peaks: Vec<f64> = types_res.iter().map(|t| t.peak()).collect();
@@ -477,7 +487,7 @@ pub fn write_report_summary(
     }
 
     // ---- Mann-Whitney U ----
-    let mut mw = String::from("type_a,type_b,u,p,exact\n");
+    let mut mw = CsvFile::new(&["type_a", "type_b", "u", "p", "exact"]);
     let _ = write!(
         md,
         "## Mann-Whitney U tests of the final bests (two-sided p)\n\n| |"
@@ -504,15 +514,33 @@ pub fn write_report_summary(
             } else {
                 let _ = write!(md, " {p} |");
             }
-            let _ = writeln!(mw, "{},{},{},{},{}", a.net.id, b.net.id, r.u, r.p, r.exact);
+            mw.row([
+                a.net.id.to_string(),
+                b.net.id.to_string(),
+                r.u.to_string(),
+                r.p.to_string(),
+                r.exact.to_string(),
+            ]);
         }
         let _ = writeln!(md);
     }
     let _ = writeln!(md, "\nBold: p < 0.05.\n");
-    write_atomic(&out.join("mann_whitney.csv"), mw.as_bytes())?;
+    mw.write(&out.join("mann_whitney.csv"))?;
 
     // ---- gaits ----
-    let mut gaits = String::from("type,seed,peak_m,cyclic,touchdowns,alternation,forward_strides,mean_stride_m,stride_cv,hip_autocorrelation,verdict\n");
+    let mut gaits = CsvFile::new(&[
+        "type",
+        "seed",
+        "peak_m",
+        "cyclic",
+        "touchdowns",
+        "alternation",
+        "forward_strides",
+        "mean_stride_m",
+        "stride_cv",
+        "hip_autocorrelation",
+        "verdict",
+    ]);
     let _ = writeln!(
         md,
         "## Cyclic gaits of the runs' peak genomes\n\n| type | runs | cyclic runs |\n|---|---|---|"
@@ -527,28 +555,26 @@ pub fn write_report_summary(
         );
         for r in &t.runs {
             let g = r.gait.as_ref().expect("analysed");
-            let _ = writeln!(
-                gaits,
-                "{},{},{},{},{},{:.3},{:.3},{:.3},{:.3},{:.3},\"{}\"",
-                t.net.id,
-                r.seed,
-                r.peak.fitness,
-                g.cyclic,
-                g.touchdowns,
-                g.alternation,
-                g.forward_strides,
-                g.mean_stride_m,
-                g.stride_cv,
-                g.hip_autocorrelation,
-                g.verdict
-            );
+            gaits.row([
+                t.net.id.to_string(),
+                r.seed.to_string(),
+                r.peak.fitness.to_string(),
+                g.cyclic.to_string(),
+                g.touchdowns.to_string(),
+                format!("{:.3}", g.alternation),
+                format!("{:.3}", g.forward_strides),
+                format!("{:.3}", g.mean_stride_m),
+                format!("{:.3}", g.stride_cv),
+                format!("{:.3}", g.hip_autocorrelation),
+                g.verdict.clone(),
+            ]);
         }
     }
     let _ = writeln!(
         md,
         "\nPer run: `gaits.csv`. The detector's criteria are in docs/model.md (\"Cyclic gait\").\n"
     );
-    write_atomic(&out.join("gaits.csv"), gaits.as_bytes())?;
+    gaits.write(&out.join("gaits.csv"))?;
 
     // ---- principal results ----
     let pr = principal::judge(&types_res);
@@ -669,7 +695,7 @@ fn compare_section(
         b_dir.display(),
         a_dir.display()
     );
-    let mut csv = String::from("type,peak_a,peak_b,mean_a,mean_b,p\n");
+    let mut csv = CsvFile::new(&["type", "peak_a", "peak_b", "mean_a", "mean_b", "p"]);
     for t in a {
         let Some(u) = b.iter().find(|u| u.net == t.net) else {
             continue;
@@ -677,26 +703,24 @@ fn compare_section(
         let p = stats::mann_whitney(&t.finals(), &u.finals()).p;
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {:.3} |",
+            "| {} | {} | {} | {} | {} | {} |",
             t.net.id,
             f2(t.peak()),
             f2(u.peak()),
             f2(t.mean()),
             f2(u.mean()),
-            p
+            stats::p_text(p)
         );
-        let _ = writeln!(
-            csv,
-            "{},{},{},{},{},{}",
-            t.net.id,
-            t.peak(),
-            u.peak(),
-            t.mean(),
-            u.mean(),
-            p
-        );
+        csv.row([
+            t.net.id.to_string(),
+            t.peak().to_string(),
+            u.peak().to_string(),
+            t.mean().to_string(),
+            u.mean().to_string(),
+            p.to_string(),
+        ]);
     }
-    write_atomic(path, csv.as_bytes())
+    csv.write(path)
 }
 
 /// A table of two columns per type, ours beside the paper's, sorted by our first column
@@ -718,9 +742,21 @@ fn ranked_table(
         md,
         "\n## {heading}\n\nOurs sorted by {c0}; rank 1 = highest.\n\n| type | name | runs | {c0} | rank | paper {c0} | paper rank | {c1} | paper {c1} |\n|---|---|---|---|---|---|---|---|---|"
     );
-    let mut csv =
-        format!("type,name,runs,{c0}_m,rank,paper_{c0}_m,paper_rank,{c1}_m,paper_{c1}_m\n")
-            .to_lowercase();
+    let header: Vec<String> = [
+        "type".to_string(),
+        "name".into(),
+        "runs".into(),
+        format!("{c0}_m"),
+        "rank".into(),
+        format!("paper_{c0}_m"),
+        "paper_rank".into(),
+        format!("{c1}_m"),
+        format!("paper_{c1}_m"),
+    ]
+    .iter()
+    .map(|h| h.to_lowercase())
+    .collect();
+    let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
     for &k in &order {
         let t = &types_res[k];
         let (id, name, runs) = (t.net.id, t.net.name, t.runs.len());
@@ -734,13 +770,19 @@ fn ranked_table(
             f2(ours[1][k]),
             f2(paper[1][k])
         );
-        let _ = writeln!(
-            csv,
-            "{id},{name},{runs},{},{},{},{},{},{}",
-            ours[0][k], rank[k], paper[0][k], paper_rank[k], ours[1][k], paper[1][k]
-        );
+        csv.row([
+            id.to_string(),
+            name.to_string(),
+            runs.to_string(),
+            ours[0][k].to_string(),
+            rank[k].to_string(),
+            paper[0][k].to_string(),
+            paper_rank[k].to_string(),
+            ours[1][k].to_string(),
+            paper[1][k].to_string(),
+        ]);
     }
-    write_atomic(path, csv.as_bytes())
+    csv.write(path)
 }
 
 /// Mean, min and max over runs of the best-so-far, per generation.

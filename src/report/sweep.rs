@@ -7,7 +7,7 @@ use super::principal::Verdict;
 use super::stats::mann_whitney;
 use super::{write_report_summary, Summary};
 use crate::error::{Error, Result};
-use crate::files::{read_to_string, write_atomic};
+use crate::files::{read_to_string, write_atomic, CsvFile};
 use crate::sweep::{Sweep, Variant, SWEEP_FILE};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -103,11 +103,13 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     let expected_runs = crate::settings::parse_types(&sweep.types)?.len()
         * crate::settings::parse_seeds(&sweep.seeds)?.len();
     let mut md = String::new();
-    let mut csv = String::from("variant,candidate,settings,runs,peak_max_m,peak_median_m,mean_median_m,loss,loss_peak_max,loss_peak_median,loss_mean_median,best_speed_m_s,best_stride_m,cyclic_fraction,rho_table2,rho_table3,results_hold");
-    for k in 1..=11 {
-        let _ = write!(csv, ",result_{k}");
-    }
-    csv.push('\n');
+    let mut header: Vec<String> = "variant,candidate,settings,runs,peak_max_m,peak_median_m,mean_median_m,loss,loss_peak_max,loss_peak_median,loss_mean_median,best_speed_m_s,best_stride_m,cyclic_fraction,rho_table2,rho_table3,results_hold"
+        .split(',')
+        .map(String::from)
+        .collect();
+    header.extend((1..=11).map(|k| format!("result_{k}")));
+    let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
+    let width = header.len();
     let _ = writeln!(md, "# Sweep report\n\nSweep folder `{}` ({} variants; grid: types `{}`, seeds `{}`). Each variant's report (tables): `<variant>/report/report.md`; its figures: `gaswalk report <folder>/<variant>`.\n", dir.display(), sweep.variants.len(), sweep.types, sweep.seeds);
     let _ = writeln!(md, "Scale figures (docs/model.md section 11): P_max = highest Table 2 peak, P_med = median of the Table 2 peaks, M_med = median of the Table 3 means; the paper's: 2.63, 1.23, 0.91 m. Loss L = |ln(P_max/2.63)| + |ln(P_med/1.23)| + |ln(M_med/0.91)| (values below 0.01 m count as 0.01 m). Speed and stride: the study's best peak genome (fitness over the time it walked; mean stride of its gait). Spearman rho against the paper's Table 2 peaks and Table 3 means.\n");
     let ceiling = rows.iter().find_map(|r| r.1.as_ref()).map(|s| s.ceiling);
@@ -128,7 +130,14 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
                 "| {name} | {} | 0 | not run yet | | | | | | | | | |",
                 settings_text(v)
             );
-            let _ = writeln!(csv, "{},{},\"{}\",0", v.name, v.candidate, settings_text(v));
+            let mut row = vec![
+                v.name.clone(),
+                v.candidate.to_string(),
+                settings_text(v),
+                "0".into(),
+            ];
+            row.resize(width, String::new());
+            csv.row(row);
             continue;
         };
         let terms = loss_terms(s);
@@ -156,31 +165,28 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
             holds,
             s.verdicts.len()
         );
-        let _ = write!(
-            csv,
-            "{},{},\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            v.name,
-            v.candidate,
+        let mut row = vec![
+            v.name.clone(),
+            v.candidate.to_string(),
             settings_text(v),
-            s.runs,
-            s.peak_max,
-            s.peak_median,
-            s.mean_median,
-            l,
-            terms[0],
-            terms[1],
-            terms[2],
-            s.best_speed,
-            s.best_stride,
-            s.cyclic_fraction,
+            s.runs.to_string(),
+            s.peak_max.to_string(),
+            s.peak_median.to_string(),
+            s.mean_median.to_string(),
+            l.to_string(),
+            terms[0].to_string(),
+            terms[1].to_string(),
+            terms[2].to_string(),
+            s.best_speed.to_string(),
+            s.best_stride.to_string(),
+            s.cyclic_fraction.to_string(),
             s.rho_peak.map_or(String::new(), |x| x.to_string()),
             s.rho_mean.map_or(String::new(), |x| x.to_string()),
-            holds
-        );
-        for x in &s.verdicts {
-            let _ = write!(csv, ",{}", x.text());
-        }
-        csv.push('\n');
+            holds.to_string(),
+        ];
+        row.extend(s.verdicts.iter().map(|x| x.text().to_string()));
+        row.resize(width, String::new());
+        csv.row(row);
     }
     // ---- the matrix of verdicts ----
     let judged: Vec<&(&Variant, Option<Summary>)> = rows.iter().filter(|r| r.1.is_some()).collect();
@@ -288,7 +294,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
         super::plots::sweep_bars(&out.join("sweep"), &bars)?;
         let _ = writeln!(md, "\n![loss and principal results per variant](sweep.png)\n\nTop: the calibration loss L per variant (docs/model.md section 11) (lower = closer to the paper's scale). Bottom: how many of the paper's eleven principal results hold.");
     }
-    write_atomic(&out.join("sweep.csv"), csv.as_bytes())?;
+    csv.write(&out.join("sweep.csv"))?;
     let path = out.join("sweep.md");
     write_atomic(&path, md.as_bytes())?;
     Ok(path)
