@@ -20,7 +20,7 @@ pub struct BipedModel {
     pub hip_damping: f64,        // N m s / rad
     pub knee_stiffness: f64,     // N m / rad
     pub knee_damping: f64,       // N m s / rad
-    pub hip_torque_limit: f64,   // N m, saturation of the hip spring-damper (1e9: none, SPEC 2)
+    pub hip_torque_limit: f64,   // N m, saturation of the hip spring-damper (1e9: none)
     pub knee_torque_limit: f64,  // N m, saturation of the knee spring-damper (1e9: none)
     pub stop_stiffness: f64,     // N m / rad
     pub stop_damping: f64,       // N m s / rad
@@ -74,8 +74,8 @@ impl Default for BipedModel {
             hip_damping: 20.0,
             knee_stiffness: 300.0,
             knee_damping: 20.0,
-            hip_torque_limit: 1e9,
-            knee_torque_limit: 1e9,
+            hip_torque_limit: 80.0,
+            knee_torque_limit: 80.0,
             stop_stiffness: 2000.0,
             stop_damping: 50.0,
             hip_min: -120.0 * deg,
@@ -189,7 +189,7 @@ pub fn family_damping(stiffness: f64) -> f64 {
 pub const PRESETS: &[Preset] = &[
     Preset {
         name: "calibrated",
-        doc: "the default: the actuators chosen by the calibration of docs/calibration (SPEC 11)",
+        doc: "the default: the actuators chosen by the calibration of docs/calibration (t80-k300: 80 N m limit, 300 N m/rad, 20 N m s/rad; provisional until the rule's midpoints t70 and t90 are run)",
         constants: &[],
     },
     Preset {
