@@ -357,17 +357,7 @@ fn replay_command(
     weights_key: Option<String>,
 ) -> Result<()> {
     let (g, recorded) = read_genome_file(genome)?;
-    let key = match weights_key {
-        Some(k) => WeightsKey::parse(&k).ok_or_else(|| {
-            Error::Input(format!(
-                "--weights-key must be SEED:EVALUATION (two whole numbers), got `{k}`"
-            ))
-        })?,
-        None => recorded.unwrap_or(WeightsKey {
-            seed: 0,
-            evaluation: 0,
-        }),
-    };
+    let key = weights_key_arg(weights_key, recorded)?;
     let beside = genome
         .parent()
         .map(|p| p.join("run.json"))
@@ -549,6 +539,21 @@ fn model_listing(preset: Option<&str>) -> Result<String> {
     Ok(s)
 }
 
+/// The PNN weights key of `--weights-key`, else the one recorded with the genome, else 0:0.
+fn weights_key_arg(arg: Option<String>, recorded: Option<WeightsKey>) -> Result<WeightsKey> {
+    match arg {
+        Some(k) => WeightsKey::parse(&k).ok_or_else(|| {
+            Error::Input(format!(
+                "--weights-key must be SEED:EVALUATION (two whole numbers), got `{k}`"
+            ))
+        }),
+        None => Ok(recorded.unwrap_or(WeightsKey {
+            seed: 0,
+            evaluation: 0,
+        })),
+    }
+}
+
 fn stdout(text: &str) -> Result<()> {
     use std::io::Write;
     std::io::stdout()
@@ -694,17 +699,7 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             weights_key,
         } => {
             let (g, recorded) = read_genome_file(&genome)?;
-            let key = match weights_key {
-                Some(k) => WeightsKey::parse(&k).ok_or_else(|| {
-                    Error::Input(format!(
-                        "--weights-key must be SEED:EVALUATION (two whole numbers), got `{k}`"
-                    ))
-                })?,
-                None => recorded.unwrap_or(WeightsKey {
-                    seed: 0,
-                    evaluation: 0,
-                }),
-            };
+            let key = weights_key_arg(weights_key, recorded)?;
             let stem = out.unwrap_or_else(|| {
                 PathBuf::from(format!(
                     "{}-network",
