@@ -60,15 +60,7 @@ impl Pipeline {
             if !self.initial_issued {
                 self.initial_issued = true;
                 for (i, g) in state.population.iter().enumerate() {
-                    self.open.insert(
-                        i as u64,
-                        Open {
-                            genome: g.clone(),
-                            cell: i,
-                            outcome: None,
-                        },
-                    );
-                    out.push((i as u64, g.clone()));
+                    self.open_one(i as u64, g.clone(), i, &mut out);
                 }
             }
             return out;
@@ -77,16 +69,7 @@ impl Pipeline {
             if self.open.is_empty() {
                 if let Pending::Offspring(batch) = state.pending() {
                     for (k, o) in batch.into_iter().enumerate() {
-                        let e = state.evaluations + k as u64;
-                        out.push((e, o.child.clone()));
-                        self.open.insert(
-                            e,
-                            Open {
-                                genome: o.child,
-                                cell: o.target,
-                                outcome: None,
-                            },
-                        );
+                        self.open_one(state.evaluations + k as u64, o.child, o.target, &mut out);
                     }
                 }
             }
@@ -127,20 +110,24 @@ impl Pipeline {
                 &state.fitness,
             );
             written[o.target] = true;
-            let e = p + n;
-            out.push((e, o.child.clone()));
-            self.open.insert(
-                e,
-                Open {
-                    genome: o.child,
-                    cell: o.target,
-                    outcome: None,
-                },
-            );
+            self.open_one(p + n, o.child, o.target, &mut out);
         }
         self.next_tournament = self.next_tournament.max(limit);
         self.waiting = still_waiting;
         out
+    }
+
+    /// Issue evaluation `e` of `genome`, which will write `cell`.
+    fn open_one(&mut self, e: u64, genome: Genome, cell: usize, out: &mut Vec<(u64, Genome)>) {
+        out.push((e, genome.clone()));
+        self.open.insert(
+            e,
+            Open {
+                genome,
+                cell,
+                outcome: None,
+            },
+        );
     }
 
     /// Record the outcome of evaluation `e`.
