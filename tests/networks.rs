@@ -495,3 +495,84 @@ proptest! {
         prop_assert!(params.iter().all(|v| v.is_finite()));
     }
 }
+
+/// The one-pass plasticity of 3R/4R/5R (`adapt_all`: one form for the three non-covariance
+/// rules, F only for covariance lanes, lane-major) gives the bits of the per-synapse equations
+/// (`delta` then `adapt`) at every lane width, for every rule mix and node count.
+fn adapt_all_matches<L: gaswalk::kernels::Lane>(seed: u64) {
+    use gaswalk::kernels::nets::plasticity::{adapt, adapt_all};
+    use gaswalk::kernels::nets::MAX_NODES;
+    let mut rng = Stream::new("3R", seed, Purpose::InitialPopulation, 99);
+    let mut u = || rng.uniform();
+    for n in [13usize, 16, 21, 32] {
+        let w_lanes = L::WIDTH;
+        let mut weights = vec![L::zero(); n * n];
+        let (mut x, mut y, mut rate) = (
+            [L::zero(); MAX_NODES],
+            [L::zero(); MAX_NODES],
+            [L::zero(); MAX_NODES],
+        );
+        let mut rule_of = vec![[0usize; 16]; n]; // [node][lane] 0 plain, 1 post, 2 pre, 3 cov
+        for l in 0..w_lanes {
+            for k in 0..n * n {
+                // a few weights at the bounds and below the floor
+                let v = match (u() * 20.0) as u32 {
+                    0 => 0.0,
+                    1 => 1.0,
+                    2 => 1e-20,
+                    _ => u(),
+                };
+                weights[k] = weights[k].replace(l, v);
+            }
+            for j in 0..n {
+                x[j] = x[j].replace(l, 2.0 * u()); // raw presynaptic reaches 2
+                y[j] = y[j].replace(l, u());
+                rate[j] = rate[j].replace(l, u());
+                rule_of[j][l] = (u() * 4.0) as usize;
+            }
+        }
+        let mut rules = [Rule::<L>::load(L::zero(), L::zero(), L::zero()); MAX_NODES];
+        for i in 0..n {
+            let flag = |r: usize| {
+                let mut v = L::zero();
+                for l in 0..w_lanes {
+                    v = v.replace(l, (rule_of[i][l] == r) as u8 as f64);
+                }
+                v
+            };
+            rules[i] = Rule::load(flag(1), flag(2), flag(3));
+        }
+        let before = weights.clone();
+        adapt_all(n, &mut weights, &x, &y, &rules, &rate);
+        for l in 0..w_lanes {
+            for j in 0..n {
+                for i in 0..n {
+                    let r = rule_of[i][l];
+                    let rule = Rule::<f32>::load(
+                        (r == 1) as u8 as f32,
+                        (r == 2) as u8 as f32,
+                        (r == 3) as u8 as f32,
+                    );
+                    let w = before[j * n + i].extract(l) as f32;
+                    let dw = delta(&rule, w, x[j].extract(l) as f32, y[i].extract(l) as f32);
+                    let want = adapt(w, rate[i].extract(l) as f32, dw);
+                    let got = weights[j * n + i].extract(l) as f32;
+                    assert_eq!(
+                        got.to_bits(),
+                        want.to_bits(),
+                        "n {n} lane {l} synapse {j}->{i} rule {r}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn one_pass_plasticity_gives_the_equations_bits_at_every_width() {
+    for seed in 0..3 {
+        adapt_all_matches::<f32>(seed);
+        adapt_all_matches::<wide::f32x8>(seed);
+        adapt_all_matches::<wide::f32x16>(seed);
+    }
+}

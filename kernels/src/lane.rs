@@ -30,6 +30,9 @@ pub trait Lane:
     const WIDTH: usize;
     /// Per-value boolean of the same width.
     type Mask: Copy;
+    /// One value of a lane vector (`f32`, or `f64` for the reference lane); a slice of lane
+    /// vectors can be viewed as a slice of `WIDTH` times as many of these (bytemuck).
+    type Elem: bytemuck::Pod + Into<f64>;
 
     fn splat(v: f64) -> Self;
     fn zero() -> Self {
@@ -49,6 +52,8 @@ pub trait Lane:
     fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     fn not(a: Self::Mask) -> Self::Mask;
     fn any(a: Self::Mask) -> bool;
+    /// Bit `i` set when value `i` of the mask is true.
+    fn mask_bits(a: Self::Mask) -> u32;
     /// `m ? a : b`, per value.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
     fn sqrt(self) -> Self;
@@ -86,6 +91,7 @@ macro_rules! impl_scalar {
         impl Lane for $t {
             const WIDTH: usize = 1;
             type Mask = bool;
+            type Elem = $t;
             #[inline(always)]
             fn splat(v: f64) -> Self {
                 v as $t
@@ -115,6 +121,10 @@ macro_rules! impl_scalar {
             #[inline(always)]
             fn not(a: bool) -> bool {
                 !a
+            }
+            #[inline(always)]
+            fn mask_bits(a: bool) -> u32 {
+                a as u32
             }
             #[inline(always)]
             fn any(a: bool) -> bool {
@@ -151,6 +161,7 @@ macro_rules! impl_wide {
         impl Lane for $t {
             const WIDTH: usize = $n;
             type Mask = $t;
+            type Elem = f32;
             #[inline(always)]
             fn splat(v: f64) -> Self {
                 <$t>::splat(v as f32)
@@ -186,6 +197,10 @@ macro_rules! impl_wide {
             #[inline(always)]
             fn any(a: Self) -> bool {
                 a.any()
+            }
+            #[inline(always)]
+            fn mask_bits(a: Self) -> u32 {
+                a.to_bitmask() as u32
             }
             #[inline(always)]
             fn select(m: Self, a: Self, b: Self) -> Self {

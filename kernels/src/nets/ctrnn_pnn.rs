@@ -3,7 +3,7 @@
 //! previous state and y = sigma(y_i + theta_i) from the new one.
 
 use super::layout::Layout;
-use super::plasticity::{adapt, delta, Rule};
+use super::plasticity::{adapt_all, Rule};
 use super::MAX_NODES;
 use crate::lane::Lane;
 use crate::math::logistic;
@@ -33,12 +33,16 @@ pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES]) -> [L;
             blk[lay.rule_cov + i],
         );
     }
-    for j in 0..n {
-        for i in 0..n {
-            let k = lay.plastic + j * n + i;
-            let dm = delta(&rules[i], blk[k], rate[j], post[i]);
-            blk[k] = adapt(blk[k], blk[lay.eta + i], dm);
-        }
-    }
+    let mut eta = [L::zero(); MAX_NODES];
+    eta[..n].copy_from_slice(&blk[lay.eta..lay.eta + n]);
+    // m adapts by node i's rule (eqs. 5-10) with x = rate_j, y = post_i
+    adapt_all(
+        n,
+        &mut blk[lay.plastic..lay.plastic + n * n],
+        &rate,
+        &post,
+        &rules,
+        &eta,
+    );
     lay.motor_nodes.map(|i| post[i])
 }

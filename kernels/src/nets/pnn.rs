@@ -6,7 +6,7 @@
 
 use super::gas;
 use super::layout::Layout;
-use super::plasticity::{adapt, delta, Rule};
+use super::plasticity::{adapt_all, Rule};
 use super::MAX_NODES;
 use crate::lane::Lane;
 use crate::math::logistic;
@@ -66,13 +66,15 @@ pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES], gas_on
             eta
         };
     }
-    for j in 0..n {
-        let row = &mut blk[lay.plastic + j * n..lay.plastic + (j + 1) * n];
-        for i in 0..n {
-            let dw = delta(&rules[i], row[i], x[j], post[i]);
-            row[i] = adapt(row[i], rate[i], dw);
-        }
-    }
+    // eq. 5 with each node's rule, eqs. 6-10 (and 12-13 through `rate`)
+    adapt_all(
+        n,
+        &mut blk[lay.plastic..lay.plastic + n * n],
+        &x,
+        &post,
+        &rules,
+        &rate,
+    );
     for i in 0..n {
         blk[lay.y + i] = y_new[i];
     }
