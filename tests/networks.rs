@@ -499,6 +499,7 @@ proptest! {
 /// The one-pass plasticity of 3R/4R/5R (`adapt_all`: one form for the three non-covariance
 /// rules, F only for covariance lanes, lane-major) gives the bits of the per-synapse equations
 /// (`delta` then `adapt`) at every lane width, for every rule mix and node count.
+#[allow(clippy::needless_range_loop)] // lanes and nodes index several arrays at once
 fn adapt_all_matches<L: gaswalk::kernels::Lane>(seed: u64) {
     use gaswalk::kernels::nets::plasticity::{adapt, adapt_all};
     use gaswalk::kernels::nets::MAX_NODES;
