@@ -48,6 +48,39 @@ pub fn choose<'a>(rows: &[(&'a Variant, f64)]) -> Option<&'a Variant> {
         .map(|r| r.0)
 }
 
+/// The midpoint candidates of SPEC 11's second round around `chosen`, with their losses,
+/// when that round has been run: `chosen` is itself the midpoint of two candidates of its
+/// stiffness, or the nearest candidate on each side of it (same stiffness) is the midpoint of
+/// `chosen` and the next one. None when a side has a neighbour that is not such a midpoint.
+fn midpoints_run(chosen: &Variant, rows: &[(&Variant, f64)]) -> Option<Vec<String>> {
+    let (tau, k) = strength(chosen);
+    let mut same_k: Vec<(f64, &Variant, f64)> = rows
+        .iter()
+        .filter(|r| strength(r.0).1 == k)
+        .map(|r| (strength(r.0).0, r.0, r.1))
+        .collect();
+    same_k.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let at = same_k.iter().position(|r| r.0 == tau)?;
+    let is_mid = |m: usize, a: usize, b: usize| (same_k[a].0 + same_k[b].0) == 2.0 * same_k[m].0;
+    let name = |m: usize| format!("{} (L = {:.3})", same_k[m].1.name, same_k[m].2);
+    let below = at >= 2 && is_mid(at - 1, at, at - 2);
+    let above = at + 2 < same_k.len() && is_mid(at + 1, at, at + 2);
+    if (below || at == 0) && (above || at + 1 == same_k.len()) {
+        let mut mids = Vec::new();
+        if below {
+            mids.push(name(at - 1));
+        }
+        if above {
+            mids.push(name(at + 1));
+        }
+        return Some(mids);
+    }
+    if at >= 1 && at + 1 < same_k.len() && is_mid(at, at - 1, at + 1) {
+        return Some(vec![name(at)]); // the best is itself a midpoint of the second round
+    }
+    None
+}
+
 fn settings_text(v: &Variant) -> String {
     let t = v.own.to_string();
     let flat: Vec<String> = t
@@ -234,7 +267,14 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
                 .collect();
             let _ = writeln!(md, "Lowest loss: {best:.3}. Candidates within {LOSS_TIE} of it: {}. Chosen by the rule (the stronger actuator among them): **{}**.", tied.join(", "), c.name);
             if best > 0.5 {
-                let _ = writeln!(md, "\nThe lowest L exceeds 0.5: the calibration rule asks for the two midpoints of tau_max beside the best one (same k) to be run and the choice made again among all.");
+                match midpoints_run(c, &losses) {
+                    Some(mids) if !mids.is_empty() => {
+                        let _ = writeln!(md, "\nThe lowest L exceeds 0.5, so the rule adds the midpoints of tau_max beside the best (same k) and chooses again among all: they are in, {}; the choice above is made among all {} candidates and is final (the rule adds midpoints once).", mids.join(", "), losses.len());
+                    }
+                    _ => {
+                        let _ = writeln!(md, "\nThe lowest L exceeds 0.5: the calibration rule asks for the two midpoints of tau_max beside the best one (same k) to be run and the choice made again among all.");
+                    }
+                }
             }
             let _ = writeln!(md, "\nRanks, Spearman correlations and principal results did not enter the choice: they are the test.");
         }
