@@ -2,6 +2,10 @@
 //! reproducing McHale & Husbands (see SPEC.md and docs/model.md).
 //!
 //! Modules, one concept each:
+//! - [`genome`], [`phenotype`], [`readings`], [`rng`]: genomes, their decoding, the contested
+//!   readings and the random streams;
+//! - [`evolution`]: trials, lane pools, the GA, runs and studies;
+//! - [`sweep`], [`report`], [`replay`]: many studies, their tables and figures, one genome again;
 //! - [`simulate`]: the biped alone under a schedule of rest angles;
 //! - [`config`], [`files`], [`error`]: input parsing, atomic writes, errors with exit codes;
 //! - [`cli`]: raw arguments into one validated plan per command.
@@ -11,22 +15,20 @@
 
 pub mod cli;
 pub mod config;
-pub mod engine;
 pub mod error;
-pub mod evaluate;
+pub mod evolution;
 pub mod files;
-pub mod ga;
 pub mod genome;
 pub mod phenotype;
-pub mod pipeline;
 pub mod readings;
 pub mod replay;
 pub mod report;
 pub mod rng;
-pub mod run;
 pub mod settings;
 pub mod simulate;
-pub mod study;
 pub mod sweep;
 
 pub use gaswalk_kernels as kernels;
+// The evolution modules at the crate root as well, so `gaswalk::ga`, `gaswalk::study`, ...
+// stay the public paths.
+pub use evolution::{engine, evaluate, ga, pipeline, run, study};

@@ -1,7 +1,7 @@
 //! Re-simulate one genome and record its trajectory (SPEC 7 `replay`): the same trial as the
 //! evaluator computes (a scalar lane gives identical bits), sampled every network step.
 
-use crate::evaluate::{EvalSettings, Outcome};
+use crate::evolution::trial::{EvalSettings, Outcome};
 use crate::genome::Genome;
 use crate::phenotype::{decode, layout_for, WeightsKey};
 use crate::simulate::{sample, Sample};

@@ -3,7 +3,7 @@
 
 use crate::config::apply_model_table;
 use crate::error::{input, Error, Result};
-use crate::evaluate::EvalSettings;
+use crate::evolution::trial::EvalSettings;
 use crate::ga::Batching;
 use crate::readings;
 use gaswalk_kernels::biped::FallHeight;

@@ -11,7 +11,7 @@ pub mod stats;
 pub mod sweep;
 
 use crate::error::{Error, Result};
-use crate::evaluate::EvalSettings;
+use crate::evolution::trial::EvalSettings;
 use crate::files::{read_to_string, write_atomic, CsvFile};
 use crate::genome::{types, NetType};
 use crate::replay::replay;

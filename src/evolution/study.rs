@@ -4,9 +4,9 @@
 //! each run follows its own sequential GA exactly. Groups of runs go to the rayon workers.
 //! A run's results are the same as when it runs alone.
 
+use super::trial::Usage;
 use crate::engine::Engine;
 use crate::error::Result;
-use crate::evaluate::Usage;
 use crate::phenotype::{decode, WeightsKey};
 use crate::pipeline::Pipeline;
 use crate::run::{Decision, RunDir, RunSpec, RunState};

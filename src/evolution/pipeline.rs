@@ -12,7 +12,7 @@
 //!
 //! `generation` batching keeps its own shape: a whole pseudo-generation at a time.
 
-use crate::evaluate::Outcome;
+use super::trial::Outcome;
 use crate::ga::{self, Batching, Members, POPULATION};
 use crate::genome::Genome;
 use crate::run::{Pending, RunState};

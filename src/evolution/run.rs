@@ -1,9 +1,9 @@
 //! One evolutionary run: its settings, its whole state (population, fitness, counters,
 //! history, peak), how it advances batch by batch, and its files (results, checkpoint).
 
+use super::trial::{Ending, EvalSettings, Outcome};
 use crate::error::io_err;
 use crate::error::{input, Error, Result};
-use crate::evaluate::{Ending, EvalSettings, Outcome};
 use crate::files::{read_to_string, write_atomic, FolderLock};
 use crate::ga::{self, Batching, Offspring, Stats, POPULATION};
 use crate::genome::{Genome, NetType};

@@ -1,15 +1,11 @@
-//! Evaluation (SPEC 3-4): its settings, its outcomes, and the one-batch entry point. The
-//! lockstep lane pool that does the work is [`crate::engine`].
+//! One trial's terms (SPEC 3-4): the settings that decide its result, how it ended, and the
+//! lane accounting. Below both the lane pool ([`super::engine`]) and the evaluation entry
+//! points ([`super::evaluate`]), which both use them.
 
-use crate::engine::Engine;
-use crate::genome::{Genome, NetType};
-use crate::phenotype::{decode, Phenotype, WeightsKey};
 use crate::readings::Readings;
 use gaswalk_kernels::biped::{BipedLanes, BipedModel, EXPLODED, FELL};
 use gaswalk_kernels::nets::GasNetInput;
-use gaswalk_kernels::{Lane, SinCos};
-use rayon::prelude::*;
-use wide::{f32x16, f32x8};
+use gaswalk_kernels::Lane;
 
 /// Settings that decide an evaluation's result.
 #[derive(Clone, Debug, PartialEq)]
@@ -107,67 +103,4 @@ impl Usage {
             self.useful_lane_steps as f64 / self.computed_lane_steps as f64
         }
     }
-}
-
-/// Evaluate genomes of one type in one lane pool (both cores once it holds four chunks or
-/// more). Results in input order.
-pub fn evaluate(
-    net: &'static NetType,
-    phenotypes: &[Phenotype],
-    s: &EvalSettings,
-) -> (Vec<Outcome>, Usage) {
-    match s.lane_width {
-        1 => evaluate_with::<f32>(net, phenotypes, s),
-        8 => evaluate_with::<f32x8>(net, phenotypes, s),
-        16 => evaluate_with::<f32x16>(net, phenotypes, s),
-        w => panic!("lane width {w} is not one of 1, 8, 16 (validated at the command line)"),
-    }
-}
-
-/// Decode and evaluate genomes of one type as evaluations `first_evaluation`, +1, ... of
-/// run `seed` (which keys the fresh PNN weights).
-pub fn evaluate_genomes(
-    genomes: &[Genome],
-    seed: u64,
-    first_evaluation: u64,
-    s: &EvalSettings,
-) -> (Vec<Outcome>, Usage) {
-    let Some(first) = genomes.first() else {
-        return (Vec::new(), Usage::default());
-    };
-    let phenotypes: Vec<Phenotype> = genomes
-        .par_iter()
-        .enumerate()
-        .map(|(i, g)| {
-            let key = WeightsKey {
-                seed,
-                evaluation: first_evaluation + i as u64,
-            };
-            decode(g, &s.readings, key)
-        })
-        .collect();
-    evaluate(first.net, &phenotypes, s)
-}
-
-fn evaluate_with<L: SinCos>(
-    net: &'static NetType,
-    phenotypes: &[Phenotype],
-    s: &EvalSettings,
-) -> (Vec<Outcome>, Usage) {
-    let mut engine = Engine::<L, usize>::new(net, s);
-    for (i, p) in phenotypes.iter().enumerate() {
-        engine.submit(i, p);
-    }
-    let mut out = vec![None; phenotypes.len()];
-    while engine.in_flight() > 0 {
-        for (i, o) in engine.step() {
-            out[i] = Some(o);
-        }
-    }
-    (
-        out.into_iter()
-            .map(|o| o.expect("every genome evaluated"))
-            .collect(),
-        engine.usage,
-    )
 }

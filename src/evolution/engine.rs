@@ -8,7 +8,7 @@
 //! its result does not depend on its lane, its chunk, when it entered the pool, or what else
 //! is in the pool.
 
-use crate::evaluate::{EvalSettings, Outcome, Usage};
+use super::trial::{EvalSettings, Outcome, Usage};
 use crate::genome::NetType;
 use crate::phenotype::{layout_for, Phenotype};
 use gaswalk_kernels::biped::{self, BipedLanes, RUNNING};

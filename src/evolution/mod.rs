@@ -1,0 +1,16 @@
+//! Evolution (SPEC 3-5), bottom to top:
+//! - [`trial`]: what a trial takes (its settings) and gives (its outcome);
+//! - [`engine`]: the lockstep lane pool that runs trials of one type;
+//! - [`evaluate`]: one batch of genomes through a pool;
+//! - [`ga`]: the distributed steady-state GA (population, tournaments, mutation);
+//! - [`run`]: one run's state, checkpoints and result files;
+//! - [`pipeline`]: out-of-order exact scheduling of a run's evaluations;
+//! - [`study`]: many runs sharing pools, resumable and shardable.
+
+pub mod engine;
+pub mod evaluate;
+pub mod ga;
+pub mod pipeline;
+pub mod run;
+pub mod study;
+pub mod trial;
