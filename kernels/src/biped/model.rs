@@ -189,7 +189,7 @@ pub fn family_damping(stiffness: f64) -> f64 {
 pub const PRESETS: &[Preset] = &[
     Preset {
         name: "calibrated",
-        doc: "the default: the actuators chosen by the calibration of docs/calibration (t80-k300: 80 N m limit, 300 N m/rad, 20 N m s/rad; provisional until the rule's midpoints t70 and t90 are run)",
+        doc: "the default: the actuators chosen by the calibration of docs/calibration (t80-k300: 80 N m limit, 300 N m/rad, 20 N m s/rad; lowest loss of 14 candidates, the rule's midpoints t70 and t90 included)",
         constants: &[],
     },
     Preset {
