@@ -2,7 +2,7 @@
 //! SplitMix64 over (network type, seed, purpose, index), so no draw depends on how earlier
 //! work came out or was batched, and runs of different types are independent samples.
 
-use rand_core::{RngCore, SeedableRng};
+use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// SplitMix64's finaliser: a good 64-bit mix, written out so it never changes.

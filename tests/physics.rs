@@ -1,6 +1,6 @@
 //! Physics invariants of the biped integrator, as SPEC 2 defines its validation.
 
-use faer::prelude::SpSolver;
+use faer::prelude::Solve;
 use gaswalk::kernels::biped::{self, BipedLanes, BipedModel, Consts, FELL, RUNNING};
 use gaswalk::kernels::{Lane, SinCos};
 use gaswalk::simulate::{run, Sample, Scenario};
@@ -410,10 +410,10 @@ fn independent_accelerations(
     let mat = faer::Mat::<f64>::from_fn(7, 7, |i, j| m[i][j]);
     let col = faer::Mat::<f64>::from_fn(7, 1, |i, _| rhs[i]);
     let sol = mat
-        .cholesky(faer::Side::Lower)
+        .llt(faer::Side::Lower)
         .expect("M is positive definite")
         .solve(&col);
-    std::array::from_fn(|i| sol.read(i, 0))
+    std::array::from_fn(|i| sol[(i, 0)])
 }
 
 fn kernel_accelerations(md: &BipedModel, q: &[f64; 7], qd: &[f64; 7], rest: &[f64; 4]) -> [f64; 7] {
