@@ -8,7 +8,7 @@ const KEY0: WeightsKey = WeightsKey {
     seed: 0,
     evaluation: 0,
 };
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{criterion_group, BenchmarkId, Criterion, Throughput};
 use gaswalk::evaluate::{evaluate_genomes, EvalSettings};
 use gaswalk::genome::{types, Genome};
 use gaswalk::kernels::biped::{self, BipedLanes, BipedModel, Consts};
@@ -171,4 +171,9 @@ fn generation_group(cr: &mut Criterion) {
 }
 
 criterion_group!(benches, biped_group, network_group, generation_group);
-criterion_main!(benches);
+// criterion's HTML report draws its plots with plotters, whose text needs a registered font.
+fn main() {
+    gaswalk::report::plots::register_font();
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

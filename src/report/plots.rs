@@ -13,14 +13,19 @@ use std::sync::Once;
 
 const FONT: &str = "sans-serif";
 
-fn register_font() {
+/// Register the bundled DejaVu Sans with plotters (its `ab_glyph` text needs registered fonts),
+/// under the three generic families, so that every figure drawn in this process has text:
+/// ours, and criterion's benchmark plots.
+pub fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
-        let _ = plotters::style::register_font(
-            FONT,
-            FontStyle::Normal,
-            include_bytes!("../../assets/DejaVuSans.ttf"),
-        );
+        for family in [FONT, "serif", "monospace"] {
+            let _ = plotters::style::register_font(
+                family,
+                FontStyle::Normal,
+                include_bytes!("../../assets/DejaVuSans.ttf"),
+            );
+        }
     });
 }
 
