@@ -26,16 +26,72 @@ impl Default for Settings {
     }
 }
 
-/// The keys of a study config besides the readings of [`crate::readings::KEYS`].
-const KEYS: [&str; 7] = [
-    "generations",
-    "batching",
-    "gasnet_input",
-    "fall",
-    "trial_steps",
-    "lane_width",
-    "model",
-];
+/// A study config file as written: every key optional, unknown keys rejected by serde.
+/// Values stay raw here (strings, integers, the `[model]` table) so that
+/// [`Settings::from_toml`] can check each one with a message naming the key and what it
+/// allows. The readings of [`crate::readings::KEYS`] are the last nine fields.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StudyFile {
+    generations: Option<u64>,
+    batching: Option<String>,
+    gasnet_input: Option<String>,
+    fall: Option<String>,
+    trial_steps: Option<u64>,
+    lane_width: Option<u64>,
+    model: Option<toml::Table>,
+    pnn_signs: Option<String>,
+    pnn_presynaptic: Option<String>,
+    recurrent_weights: Option<String>,
+    arc_direction: Option<String>,
+    center_crossing: Option<String>,
+    weight_mutation: Option<String>,
+    real_mutation: Option<String>,
+    tau_exponents: Option<String>,
+    hybrid_genes: Option<String>,
+}
+
+impl StudyFile {
+    /// The readings given, as (key, value), in [`crate::readings::KEYS`] order.
+    fn readings(&self) -> [(&'static str, &Option<String>); 9] {
+        [
+            ("pnn_signs", &self.pnn_signs),
+            ("pnn_presynaptic", &self.pnn_presynaptic),
+            ("recurrent_weights", &self.recurrent_weights),
+            ("arc_direction", &self.arc_direction),
+            ("center_crossing", &self.center_crossing),
+            ("weight_mutation", &self.weight_mutation),
+            ("real_mutation", &self.real_mutation),
+            ("tau_exponents", &self.tau_exponents),
+            ("hybrid_genes", &self.hybrid_genes),
+        ]
+    }
+}
+
+/// A TOML document into a derived struct; errors say where, in the words of the other
+/// parsers ("unknown key", the keys allowed).
+pub fn from_toml_text<T: serde::de::DeserializeOwned>(text: &str, ctx: &str) -> Result<T> {
+    toml::from_str(text).map_err(|e| {
+        let at = e
+            .span()
+            .map(|sp| {
+                let line = text[..sp.start.min(text.len())].matches('\n').count() + 1;
+                let content = text.lines().nth(line - 1).unwrap_or("").trim();
+                format!(" (line {line}: `{content}`)")
+            })
+            .unwrap_or_default();
+        let msg = e.message().trim().replace("unknown field", "unknown key");
+        let kind = if msg.starts_with("unknown key")
+            || msg.starts_with("invalid type")
+            || msg.starts_with("invalid value")
+        {
+            ""
+        } else {
+            "not valid TOML: "
+        };
+        Error::Input(format!("{ctx}{at}: {kind}{msg}"))
+    })
+}
 
 /// The values of `gasnet_input`, the default first.
 pub const GASNET_INPUTS: [&str; 3] = ["paper", "source_input", "original"];
@@ -77,79 +133,45 @@ pub fn check_generations(g: u64) -> Result<u64> {
 
 impl Settings {
     pub fn from_toml(text: &str, ctx: &str) -> Result<Settings> {
-        let t: toml::Table = text
-            .parse()
-            .map_err(|e| Error::Input(format!("{ctx}: not valid TOML: {e}")))?;
+        let f: StudyFile = from_toml_text(text, ctx)?;
         let mut s = Settings::default();
-        for k in t.keys() {
-            if !KEYS.contains(&k.as_str()) && !readings::KEYS.contains(&k.as_str()) {
-                return input(format!(
-                    "{ctx}: unknown key `{k}` (allowed: {}, {})",
-                    KEYS.join(", "),
-                    readings::KEYS.join(", ")
-                ));
-            }
-        }
-        let int = |k: &str| -> Result<Option<u64>> {
-            match t.get(k) {
-                None => Ok(None),
-                Some(v) => v
-                    .as_integer()
-                    .filter(|i| *i >= 0)
-                    .map(|i| Some(i as u64))
-                    .ok_or_else(|| {
-                        Error::Input(format!("{ctx}: `{k}` must be a non-negative integer"))
-                    }),
-            }
-        };
-        let string = |k: &str| -> Result<Option<String>> {
-            match t.get(k) {
-                None => Ok(None),
-                Some(v) => v
-                    .as_str()
-                    .map(|s| Some(s.to_string()))
-                    .ok_or_else(|| Error::Input(format!("{ctx}: `{k}` must be a string"))),
-            }
-        };
-        if let Some(g) = int("generations")? {
+        if let Some(g) = f.generations {
             s.generations =
                 check_generations(g).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
         }
-        if let Some(b) = string("batching")? {
-            s.batching = Batching::parse(&b).ok_or_else(|| {
+        if let Some(b) = &f.batching {
+            s.batching = Batching::parse(b).ok_or_else(|| {
                 Error::Input(format!(
                     "{ctx}: batching must be \"exact\" or \"generation\", got \"{b}\""
                 ))
             })?;
         }
-        if let Some(g) = string("gasnet_input")? {
+        if let Some(g) = &f.gasnet_input {
             s.eval.gasnet_input =
-                readings::parse_value(ctx, "gasnet_input", &g, &GASNET_INPUTS, parse_gasnet_input)?;
+                readings::parse_value(ctx, "gasnet_input", g, &GASNET_INPUTS, parse_gasnet_input)?;
         }
-        for key in readings::KEYS {
-            if let Some(v) = string(key)? {
-                s.eval.readings.set(key, &v, ctx)?;
+        for (key, value) in f.readings() {
+            if let Some(v) = value {
+                s.eval.readings.set(key, v, ctx)?;
             }
         }
-        if let Some(n) = int("trial_steps")? {
+        if let Some(n) = f.trial_steps {
             if !(1..=100_000).contains(&n) {
                 return input(format!("{ctx}: trial_steps must be in 1..=100000, got {n}"));
             }
             s.eval.steps = n as usize;
         }
-        if let Some(w) = int("lane_width")? {
+        if let Some(w) = f.lane_width {
             s.eval.lane_width =
                 check_lane_width(w as usize).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
         }
-        if let Some(m) = t.get("model") {
-            let m = m
-                .as_table()
-                .ok_or_else(|| Error::Input(format!("{ctx}: [model] must be a table")))?;
+        if let Some(m) = &f.model {
             apply_model_table(&mut s.eval.model, m, ctx)?;
         }
         // after [model], which may replace the whole model with a preset
-        if let Some(f) = string("fall")? {
-            s.eval.model.fall_height = readings::parse_value(ctx, "fall", &f, &FALLS, parse_fall)?;
+        if let Some(fall) = &f.fall {
+            s.eval.model.fall_height =
+                readings::parse_value(ctx, "fall", fall, &FALLS, parse_fall)?;
         }
         Ok(s)
     }

@@ -74,48 +74,39 @@ fn merge(base: &toml::Table, over: &toml::Table) -> toml::Table {
     out
 }
 
+/// A sweep file as written (serde rejects unknown keys); each variant stays a raw table, the
+/// study-config keys of which [`Settings::from_toml`] checks after merging it over `[base]`.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepFile {
+    types: Option<String>,
+    seeds: Option<String>,
+    choose: Option<String>,
+    reference: Option<String>,
+    base: Option<toml::Table>,
+    variant: Option<Vec<toml::Table>>,
+}
+
 impl Sweep {
     pub fn parse(text: &str, ctx: &str) -> Result<Sweep> {
-        let t: toml::Table = text
-            .parse()
-            .map_err(|e| Error::Input(format!("{ctx}: not valid TOML: {e}")))?;
-        for k in t.keys() {
-            if !["types", "seeds", "base", "variant", "choose", "reference"].contains(&k.as_str()) {
-                return input(format!(
-                    "{ctx}: unknown key `{k}` (allowed: types, seeds, choose, reference, base, variant)"
-                ));
-            }
-        }
-        let text_of = |k: &str, default: &str| -> Result<String> {
-            match t.get(k) {
-                None => Ok(default.to_string()),
-                Some(v) => v
-                    .as_str()
-                    .map(str::to_string)
-                    .ok_or_else(|| Error::Input(format!("{ctx}: `{k}` must be a string"))),
-            }
-        };
-        let choose = match text_of("choose", "")?.as_str() {
-            "" => false,
-            "spec11" => true,
-            other => {
+        let file: SweepFile = settings::from_toml_text(text, ctx)?;
+        let choose = match file.choose.as_deref() {
+            None => false,
+            Some("spec11") => true,
+            Some(other) => {
                 return input(format!(
                     "{ctx}: `choose` must be \"spec11\" (or absent), got \"{other}\""
                 ))
             }
         };
-        let reference = Some(text_of("reference", "")?).filter(|r| !r.is_empty());
-        let types = text_of("types", "all")?;
-        let seeds = text_of("seeds", "0-9")?;
+        let reference = file.reference.filter(|r| !r.is_empty());
+        let types = file.types.unwrap_or_else(|| "all".into());
+        let seeds = file.seeds.unwrap_or_else(|| "0-9".into());
         settings::parse_types(&types).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
         settings::parse_seeds(&seeds).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
-        let base = match t.get("base") {
-            None => toml::Table::new(),
-            Some(toml::Value::Table(b)) => b.clone(),
-            Some(_) => return input(format!("{ctx}: [base] must be a table")),
-        };
-        let list = match t.get("variant") {
-            Some(toml::Value::Array(a)) if !a.is_empty() => a,
+        let base = file.base.unwrap_or_default();
+        let list = match file.variant {
+            Some(a) if !a.is_empty() => a,
             _ => {
                 return input(format!(
                     "{ctx}: no variants: add at least one [[variant]] with a name"
@@ -123,11 +114,7 @@ impl Sweep {
             }
         };
         let mut variants: Vec<Variant> = Vec::new();
-        for (k, v) in list.iter().enumerate() {
-            let mut table = v
-                .as_table()
-                .cloned()
-                .ok_or_else(|| Error::Input(format!("{ctx}: variant {} is not a table", k + 1)))?;
+        for (k, mut table) in list.into_iter().enumerate() {
             let name = match table.remove("name") {
                 Some(toml::Value::String(n)) if valid_name(&n) => n,
                 other => {
