@@ -417,7 +417,10 @@ struct SweepBars<'a>(&'a [(String, f64, usize)]);
 /// The sweep at a glance: SPEC 11's loss per variant (top) and how many principal results
 /// hold (bottom), one bar per variant in sweep order.
 pub fn sweep_bars(stem: &Path, bars: &[(String, f64, usize)]) -> Result<()> {
-    let width = (160 + 70 * bars.len() as u32).max(700);
+    // each bar's slot wide enough for its label (about 7 px per character at size 12)
+    let longest = bars.iter().map(|b| b.0.chars().count()).max().unwrap_or(0) as u32;
+    let slot = (7 * longest + 16).max(70);
+    let width = (160 + slot * bars.len() as u32).max(700);
     both(stem, (width, 760), &SweepBars(bars))
 }
 
