@@ -49,9 +49,11 @@ pub fn choose<'a>(rows: &[(&'a Variant, f64)]) -> Option<&'a Variant> {
 }
 
 /// The midpoint candidates of SPEC 11's second round around `chosen`, with their losses,
-/// when that round has been run: `chosen` is itself the midpoint of two candidates of its
-/// stiffness, or the nearest candidate on each side of it (same stiffness) is the midpoint of
-/// `chosen` and the next one. None when a side has a neighbour that is not such a midpoint.
+/// when that round has been run: the nearest candidate on each side of it (same stiffness)
+/// is the midpoint of `chosen` and the next one. Conservative: None (the report then says the
+/// round is still asked for) when a side is missing or its neighbour is no such midpoint, and
+/// when the best is itself one of the midpoints. With SPEC 11's grid (40, 60, 80, 100, 150,
+/// unlimited) no grid point passes before its round has been run.
 fn midpoints_run(chosen: &Variant, rows: &[(&Variant, f64)]) -> Option<Vec<String>> {
     let (tau, k) = strength(chosen);
     let mut same_k: Vec<(f64, &Variant, f64)> = rows
@@ -65,19 +67,13 @@ fn midpoints_run(chosen: &Variant, rows: &[(&Variant, f64)]) -> Option<Vec<Strin
     let name = |m: usize| format!("{} (L = {:.3})", same_k[m].1.name, same_k[m].2);
     let below = at >= 2 && is_mid(at - 1, at, at - 2);
     let above = at + 2 < same_k.len() && is_mid(at + 1, at, at + 2);
-    if (below || at == 0) && (above || at + 1 == same_k.len()) {
-        let mut mids = Vec::new();
-        if below {
-            mids.push(name(at - 1));
-        }
-        if above {
-            mids.push(name(at + 1));
-        }
-        return Some(mids);
+    // both sides required: at the end of an evenly spaced grid the grid's own next point
+    // looks like a midpoint (40, 60, 80: 60 is the midpoint of 40 and 80)
+    if below && above {
+        return Some(vec![name(at - 1), name(at + 1)]);
     }
-    if at >= 1 && at + 1 < same_k.len() && is_mid(at, at - 1, at + 1) {
-        return Some(vec![name(at)]); // the best is itself a midpoint of the second round
-    }
+    // A best that is itself one of the added midpoints cannot be told from a grid point by
+    // the values alone (80 is also the midpoint of the grid's 60 and 100): no claim then.
     None
 }
 
@@ -338,4 +334,76 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     let path = out.join("sweep.md");
     write_atomic(&path, md.as_bytes())?;
     Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::midpoints_run;
+    use crate::settings::Settings;
+    use crate::sweep::Variant;
+
+    fn variant(tau: f64, k: f64) -> Variant {
+        let mut settings = Settings::default();
+        settings.eval.model.hip_torque_limit = tau;
+        settings.eval.model.hip_stiffness = k;
+        Variant {
+            name: format!("t{tau}-k{k}"),
+            settings,
+            own: toml::Table::new(),
+            candidate: true,
+        }
+    }
+
+    /// The grid 40, 60, 80, 100 at k = 300 with the best at 80: the round counts as run once
+    /// both 70 and 90 are in, not with one, and not before (80 is the grid's own midpoint of
+    /// 60 and 100); never at the end of a grid or for a best that is itself a midpoint.
+    #[test]
+    fn the_midpoint_round_is_recognised() {
+        let grid: Vec<Variant> = [40.0, 60.0, 80.0, 100.0, 70.0, 90.0]
+            .iter()
+            .map(|&t| variant(t, 300.0))
+            .chain([variant(80.0, 150.0)])
+            .collect();
+        let rows = |taus: &[f64]| -> Vec<(&Variant, f64)> {
+            grid.iter()
+                .filter(|v| {
+                    v.settings.eval.model.hip_stiffness != 300.0
+                        || taus.contains(&v.settings.eval.model.hip_torque_limit)
+                })
+                .map(|v| (v, 1.0))
+                .collect()
+        };
+        let best80 = &grid[2];
+        assert_eq!(
+            midpoints_run(best80, &rows(&[40.0, 60.0, 80.0, 100.0])),
+            None
+        );
+        assert_eq!(
+            midpoints_run(best80, &rows(&[40.0, 60.0, 70.0, 80.0, 100.0])),
+            None
+        );
+        let both = midpoints_run(best80, &rows(&[40.0, 60.0, 70.0, 80.0, 90.0, 100.0]))
+            .expect("round run");
+        assert_eq!(both.len(), 2, "{both:?}");
+        assert!(both[0].starts_with("t70-k300") && both[1].starts_with("t90-k300"));
+        // 70 chosen after the round: not recognised (no claim of finality is made)
+        let best70 = &grid[4];
+        assert_eq!(
+            midpoints_run(best70, &rows(&[40.0, 60.0, 70.0, 80.0, 90.0, 100.0])),
+            None
+        );
+        // the best at the end of the grid: no claim (its grid neighbour looks like a midpoint)
+        let best100 = &grid[3];
+        assert_eq!(
+            midpoints_run(best100, &rows(&[40.0, 60.0, 80.0, 100.0])),
+            None
+        );
+        // SPEC 11's own grid, before any midpoint: no best passes
+        let spec = [40.0, 60.0, 80.0, 100.0, 150.0, 1e9];
+        let spec_grid: Vec<Variant> = spec.iter().map(|&t| variant(t, 300.0)).collect();
+        let spec_rows: Vec<(&Variant, f64)> = spec_grid.iter().map(|v| (v, 1.0)).collect();
+        for best in &spec_grid {
+            assert_eq!(midpoints_run(best, &spec_rows), None, "{}", best.name);
+        }
+    }
 }
