@@ -238,10 +238,13 @@ fn run_pipelined(
     let mut flying: Vec<(u64, Genome)> = Vec::new();
     let mut pick = Stream::new("test", seed, Purpose::Tournament, 0);
     let mut most_in_flight = 0;
+    let mut overlapped_generation_0 = false;
     while !st.finished() {
         flying.extend(pipe.issue(&st));
         if st.evaluations >= POPULATION as u64 {
             most_in_flight = most_in_flight.max(pipe.in_flight());
+        } else if flying.iter().any(|(e, _)| *e >= POPULATION as u64) {
+            overlapped_generation_0 = true;
         }
         assert!(!flying.is_empty(), "the pipeline never stalls");
         let k = pick.below(flying.len());
@@ -251,6 +254,10 @@ fn run_pipelined(
         while pipe.commit(&mut st).1 {}
     }
     assert!(flying.is_empty());
+    assert!(
+        overlapped_generation_0,
+        "tournaments start while generation 0 is out"
+    );
     (st, most_in_flight)
 }
 
@@ -263,8 +270,10 @@ fn out_of_order_pipeline_reproduces_the_sequential_algorithm() {
         let (st, most) = run_pipelined(net, 2, 2, &eval);
         assert_eq!(st.fitness, fit, "{id}: fitness of every cell");
         assert_eq!(st.population, pop, "{id}: every genome");
-        // it really runs ahead: more tournaments in flight than an exact batch averages (7)
-        assert!(most >= 8, "{id}: at most {most} in flight");
+        // It really runs ahead: evaluations back but not committed settle the cells they
+        // write (90-94 in flight here; 26-27 when only committed cells counted).
+        eprintln!("{id}: at most {most} evaluations in flight");
+        assert!(most >= 40, "{id}: at most {most} in flight");
     }
 }
 

@@ -123,7 +123,18 @@ pub fn tournament(
     population: &[Genome],
     fitness: &[f64],
 ) -> Offspring {
-    let net = population[0].net;
+    tournament_on(seed, n, readings, |c| &population[c], fitness)
+}
+
+/// [`tournament`] against a population given cell by cell.
+pub fn tournament_on<'a>(
+    seed: u64,
+    n: u64,
+    readings: &Readings,
+    population: impl Fn(usize) -> &'a Genome,
+    fitness: &[f64],
+) -> Offspring {
+    let net = population(0).net;
     let mut rng = tournament_stream(net, seed, n);
     let members = draw_members(&mut rng);
     let order = [members.principal, members.others[0], members.others[1]];
@@ -138,12 +149,12 @@ pub fn tournament(
     let principal_fittest = fp >= fitness[order[1]] && fp >= fitness[order[2]];
     let target = order[weakest];
     let (from_principal, mut child) = if principal_fittest {
-        (true, population[members.principal].clone())
+        (true, population(members.principal).clone())
     } else {
         let fittest: Vec<usize> = (0..3).filter(|&k| k != weakest).map(|k| order[k]).collect();
         (
             false,
-            crossover(&population[fittest[0]], &population[fittest[1]], &mut rng),
+            crossover(population(fittest[0]), population(fittest[1]), &mut rng),
         )
     };
     mutate(&mut child, net, readings, &mut rng);

@@ -3,12 +3,19 @@
 //! results are the sequential GA's bit for bit while the lanes stay full.
 //!
 //! Tournament n's members come from its own stream, so they are known before any earlier
-//! tournament is evaluated; only its comparison needs the cells it reads to be final. It is
-//! played (and its child issued) as soon as none of its members can still be written by an
-//! earlier tournament: not the target of an issued, uncommitted one, and not a member of an
-//! earlier one still waiting (whose target is not known yet). Commits apply every outcome in
-//! evaluation order, so each cell is written in the sequential order and every tournament
-//! reads exactly what the sequential algorithm reads.
+//! tournament is evaluated; only its comparison needs the cells it reads to be final. A cell
+//! is final for tournament n once its last writer before n is known: the committed state,
+//! or an earlier evaluation already back (its child and fitness are what the cell will hold
+//! when n is played in the sequential order, even if an older trial is still running and
+//! holds up the commit). Tournament n is played (and its child issued) as soon as none of
+//! its three cells can still be written by an earlier tournament: neither the target of an
+//! earlier evaluation still out, nor a cell an earlier waiting tournament may write (its
+//! unsettled members, and the weakest of its settled ones; it never writes the others).
+//! Tournaments of generation 1 start while generation 0 is still being evaluated. Commits
+//! apply every outcome in evaluation order, so each cell is written in the sequential
+//! order and every tournament reads exactly what the sequential algorithm reads
+//! (tests/evolution.rs checks it against the one-child-at-a-time algorithm with outcomes
+//! delivered in a scrambled order).
 //!
 //! `generation` batching keeps its own shape: a whole pseudo-generation at a time.
 
@@ -54,19 +61,16 @@ impl Pipeline {
             return out;
         }
         let p = POPULATION as u64;
-        if state.evaluations < p {
-            // generation 0: the whole initial population at once (runs resume only at
-            // generation boundaries, so a count below 100 means a fresh run)
-            if !self.initial_issued {
-                self.initial_issued = true;
-                for (i, g) in state.population.iter().enumerate() {
-                    self.open_one(i as u64, g.clone(), i, &mut out);
-                }
+        // generation 0: the whole initial population at once (runs resume only at
+        // generation boundaries, so a count below 100 means a fresh run)
+        if state.evaluations < p && !self.initial_issued {
+            self.initial_issued = true;
+            for (i, g) in state.population.iter().enumerate() {
+                self.open_one(i as u64, g.clone(), i, &mut out);
             }
-            return out;
         }
         if state.spec.batching == Batching::Generation {
-            if self.open.is_empty() {
+            if state.evaluations >= p && self.open.is_empty() {
                 if let Pending::Offspring(batch) = state.pending() {
                     for (k, o) in batch.into_iter().enumerate() {
                         self.open_one(state.evaluations + k as u64, o.child, o.target, &mut out);
@@ -76,17 +80,23 @@ impl Pipeline {
             return out;
         }
         let total = state.spec.generations * p;
-        let first_open = state.evaluations - p; // oldest uncommitted tournament
+        // the oldest tournament not committed
+        let first_open = state.evaluations.saturating_sub(p);
         let limit = (first_open + WINDOW).min(total);
-        // cells an earlier tournament may still write
-        let mut written = [false; POPULATION];
-        for o in self.open.values() {
-            written[o.cell] = true;
-        }
+        // The population as the candidate being looked at will find it: the committed
+        // cells, overwritten in order by every earlier evaluation already back; a cell is
+        // unsettled while an earlier writer is still out (issued and not back, or waiting
+        // and possibly writing it). Issued evaluations count only for the later candidates:
+        // one issued out of order may replace a cell an earlier waiting tournament reads.
+        let mut fitness = state.fitness.clone();
+        let mut genome: Vec<&Genome> = state.population.iter().collect();
+        let mut unsettled = [false; POPULATION];
+        let mut issued_before = self.open.iter().peekable();
         let reads = |m: &Members| [m.principal, m.others[0], m.others[1]];
         let net = state.spec.net;
         let seed = state.spec.seed;
         let mut still_waiting = VecDeque::new();
+        let mut issued_now: Vec<(u64, ga::Offspring)> = Vec::new();
         let candidates: Vec<(u64, Members)> = self.waiting.drain(..).collect();
         let fresh = (self.next_tournament.max(first_open)..limit).map(|n| {
             (
@@ -95,21 +105,38 @@ impl Pipeline {
             )
         });
         for (n, m) in candidates.into_iter().chain(fresh) {
-            if reads(&m).iter().any(|&c| written[c]) {
+            while let Some((_, o)) = issued_before.next_if(|(&e, _)| e < p + n) {
+                match o.outcome {
+                    Some(back) => {
+                        fitness[o.cell] = back.fitness;
+                        genome[o.cell] = &o.genome;
+                        unsettled[o.cell] = false;
+                    }
+                    None => unsettled[o.cell] = true,
+                }
+            }
+            if reads(&m).iter().any(|&c| unsettled[c]) {
+                // It will write its weakest member: one of the unsettled cells, or else
+                // the weakest of the settled ones (the tournament's own order: lowest
+                // fitness, ties to the later-drawn); the others it leaves alone.
+                let mut weakest_settled: Option<usize> = None;
                 for c in reads(&m) {
-                    written[c] = true;
+                    if !unsettled[c] && weakest_settled.is_none_or(|w| fitness[c] <= fitness[w]) {
+                        weakest_settled = Some(c);
+                    }
+                }
+                if let Some(c) = weakest_settled {
+                    unsettled[c] = true;
                 }
                 still_waiting.push_back((n, m));
                 continue;
             }
-            let o = ga::tournament(
-                seed,
-                n,
-                &state.spec.eval.readings,
-                &state.population,
-                &state.fitness,
-            );
-            written[o.target] = true;
+            let o = ga::tournament_on(seed, n, &state.spec.eval.readings, |c| genome[c], &fitness);
+            unsettled[o.target] = true;
+            issued_now.push((n, o));
+        }
+        drop(issued_before);
+        for (n, o) in issued_now {
             self.open_one(p + n, o.child, o.target, &mut out);
         }
         self.next_tournament = self.next_tournament.max(limit);
