@@ -25,6 +25,8 @@ const IDLE: f64 = 3.0;
 const MAX_CHUNKS: usize = 64;
 /// With at least this many chunks, one network step is spread over the rayon workers.
 const PARALLEL_CHUNKS: usize = 4;
+/// The same once other workers have nothing left to do: they take chunks off this pool.
+const PARALLEL_CHUNKS_WHEN_IDLE: usize = 2;
 
 pub struct Engine<L: SinCos, T> {
     lay: Layout,
@@ -38,6 +40,8 @@ pub struct Engine<L: SinCos, T> {
     steps_done: Vec<usize>, // [lane] network steps of the lane's current trial
     queue: VecDeque<(T, Vec<f32>)>, // genomes waiting: tag and parameter block
     pub usage: Usage,
+    /// Other rayon workers are idle: spread even a small pool's step over them.
+    pub others_idle: bool,
 }
 
 impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
@@ -61,6 +65,7 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
             steps_done: Vec::new(),
             queue: VecDeque::new(),
             usage: Usage::default(),
+            others_idle: false,
         }
     }
 
@@ -136,7 +141,12 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
         self.usage.useful_lane_steps += busy as u64;
         self.usage.computed_lane_steps += self.lanes() as u64;
         let (lay, model) = (&self.lay, &self.model);
-        if self.bodies.len() >= PARALLEL_CHUNKS {
+        let spread_from = if self.others_idle {
+            PARALLEL_CHUNKS_WHEN_IDLE
+        } else {
+            PARALLEL_CHUNKS
+        };
+        if self.bodies.len() >= spread_from {
             self.bodies
                 .par_iter_mut()
                 .zip(self.nets.par_chunks_mut(lay.stride))

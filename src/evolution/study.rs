@@ -205,13 +205,19 @@ pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<S
             .collect::<std::collections::VecDeque<_>>(),
     );
     let outcomes = Mutex::new(Vec::new());
+    // Workers that found the queue empty; the pools still running then spread their steps
+    // over them, so the study's last groups do not run on one core.
+    let idle = AtomicUsize::new(0);
     rayon::scope(|scope| {
         for _ in 0..workers {
-            scope.spawn(|_| loop {
-                let next = queue.lock().expect("queue lock").pop_front();
-                let Some(group) = next else { break };
-                let result = run_group(group, &progress);
-                outcomes.lock().expect("outcome lock").push(result);
+            scope.spawn(|_| {
+                loop {
+                    let next = queue.lock().expect("queue lock").pop_front();
+                    let Some(group) = next else { break };
+                    let result = run_group(group, &progress, &idle);
+                    outcomes.lock().expect("outcome lock").push(result);
+                }
+                idle.fetch_add(1, Ordering::Relaxed);
             });
         }
     });
@@ -308,15 +314,19 @@ fn partition(active: Vec<Active>, want: usize) -> Vec<Vec<Active>> {
     groups
 }
 
-fn run_group(group: Vec<Active>, progress: &Progress) -> Result<GroupSummary> {
+fn run_group(group: Vec<Active>, progress: &Progress, idle: &AtomicUsize) -> Result<GroupSummary> {
     match group[0].plan.spec.eval.lane_width {
-        1 => run_group_with::<f32>(group, progress),
-        8 => run_group_with::<f32x8>(group, progress),
-        _ => run_group_with::<f32x16>(group, progress),
+        1 => run_group_with::<f32>(group, progress, idle),
+        8 => run_group_with::<f32x8>(group, progress, idle),
+        _ => run_group_with::<f32x16>(group, progress, idle),
     }
 }
 
-fn run_group_with<L: SinCos>(mut runs: Vec<Active>, progress: &Progress) -> Result<GroupSummary> {
+fn run_group_with<L: SinCos>(
+    mut runs: Vec<Active>,
+    progress: &Progress,
+    idle: &AtomicUsize,
+) -> Result<GroupSummary> {
     // timing.csv counts from when the group starts, not from when it was queued
     for a in runs.iter_mut() {
         a.generation_started = Instant::now();
@@ -342,6 +352,7 @@ fn run_group_with<L: SinCos>(mut runs: Vec<Active>, progress: &Progress) -> Resu
         if engine.in_flight() == 0 {
             break;
         }
+        engine.others_idle = idle.load(Ordering::Relaxed) > 0;
         for ((r, e), o) in engine.step() {
             pipes[r].deliver(e, o);
             if !dirty.contains(&r) {
