@@ -99,6 +99,9 @@ pub fn arc_connections(positions: &[DVec2], arcs: &[[f64; 6]], rec: &[usize]) ->
             if dist <= 0.0 {
                 continue;
             }
+            if dist > er && dist > ir {
+                continue; // out of both arcs' reach: no connection, and no bearing needed
+            }
             let bearing = d.y.atan2(d.x).rem_euclid(TAU);
             let mut v = 0.0;
             if dist <= er && in_arc(bearing, eo, ee) {

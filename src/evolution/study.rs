@@ -49,12 +49,14 @@ pub struct StudySummary {
 impl StudySummary {
     pub fn closing_line(&self) -> String {
         format!(
-            "{} run(s) done, {} already finished; {} evaluations in {:.1} s = {:.0} evaluations/s; lane utilisation {:.1} % (useful / computed lane-steps); {} physics warning(s)",
+            "{} run(s) done, {} already finished; {} evaluations in {:.1} s = {:.0} evaluations/s; {:.1} M trial steps = {:.2} M/s; lane utilisation {:.1} % (useful / computed lane-steps); {} physics warning(s)",
             self.runs_done,
             self.runs_skipped,
             self.evaluations,
             self.seconds,
             self.evaluations as f64 / self.seconds.max(1e-9),
+            self.usage.useful_lane_steps as f64 * 1e-6,
+            self.usage.useful_lane_steps as f64 * 1e-6 / self.seconds.max(1e-9),
             100.0 * self.usage.utilisation(),
             self.warnings
         )
