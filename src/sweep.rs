@@ -29,7 +29,7 @@ use std::path::Path;
 pub struct Variant {
     pub name: String,
     pub settings: Settings,
-    /// The variant's own settings as written (without [base]), for sweep.md.
+    /// The variant's own settings as written (without `[base]`), for sweep.md.
     pub own: toml::Table,
     /// Whether SPEC 11's choice may pick it.
     pub candidate: bool,

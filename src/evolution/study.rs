@@ -1,8 +1,8 @@
 //! Runs many evolutionary runs together (SPEC 7). Runs of one type share a lane pool
-//! ([`Engine`]): each run keeps one batch of children in the pool; the moment its batch is
-//! back, it inserts the children and submits its next batch, so the lanes stay full while
-//! each run follows its own sequential GA exactly. Groups of runs go to the rayon workers.
-//! A run's results are the same as when it runs alone.
+//! ([`Engine`]): each run keeps in the pool every evaluation the sequential order already
+//! allows ([`Pipeline`]), and commits its outcomes in that order as they come back, so the
+//! lanes stay busy while each run follows its own sequential GA exactly. Groups of runs go
+//! to the rayon workers. A run's results are the same as when it runs alone.
 
 use super::trial::Usage;
 use crate::engine::Engine;

@@ -16,7 +16,7 @@ use std::f64::consts::TAU;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Genome {
     pub net: &'static NetType,
-    /// nodes[i][g]: gene g (in the type's gene order) of node i (0-based; the paper's i+1).
+    /// `nodes[i][g]`: gene g (in the type's gene order) of node i (0-based; the paper's i+1).
     pub nodes: Vec<Vec<Value>>,
 }
 
