@@ -138,20 +138,14 @@ pub fn tournament_on<'a>(
     let mut rng = tournament_stream(net, seed, n);
     let members = draw_members(&mut rng);
     let order = [members.principal, members.others[0], members.others[1]];
-    // weakest: lowest fitness, ties to the later-drawn member
-    let mut weakest = 0;
-    for k in 1..3 {
-        if fitness[order[k]] <= fitness[order[weakest]] {
-            weakest = k;
-        }
-    }
+    let target = weakest(order, fitness).expect("three members");
     let fp = fitness[members.principal];
     let principal_fittest = fp >= fitness[order[1]] && fp >= fitness[order[2]];
-    let target = order[weakest];
     let (from_principal, mut child) = if principal_fittest {
         (true, population(members.principal).clone())
     } else {
-        let fittest: Vec<usize> = (0..3).filter(|&k| k != weakest).map(|k| order[k]).collect();
+        // the two others, in draw order (the members are distinct cells)
+        let fittest: Vec<usize> = order.into_iter().filter(|&c| c != target).collect();
         (
             false,
             crossover(population(fittest[0]), population(fittest[1]), &mut rng),
@@ -165,6 +159,18 @@ pub fn tournament_on<'a>(
         from_principal,
         child,
     }
+}
+
+/// The weakest of `cells`, given in draw order: lowest fitness, ties to the later-drawn
+/// (the tournament's replacement rule; the exact scheduler predicts targets with it too).
+pub fn weakest(cells: impl IntoIterator<Item = usize>, fitness: &[f64]) -> Option<usize> {
+    let mut weakest: Option<usize> = None;
+    for c in cells {
+        if weakest.is_none_or(|w| fitness[c] <= fitness[w]) {
+            weakest = Some(c);
+        }
+    }
+    weakest
 }
 
 /// Single-point crossover between nodes: a cut uniform over the N-1 inner points; nodes

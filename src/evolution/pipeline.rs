@@ -119,12 +119,8 @@ impl Pipeline {
                 // It will write its weakest member: one of the unsettled cells, or else
                 // the weakest of the settled ones (the tournament's own order: lowest
                 // fitness, ties to the later-drawn); the others it leaves alone.
-                let mut weakest_settled: Option<usize> = None;
-                for c in reads(&m) {
-                    if !unsettled[c] && weakest_settled.is_none_or(|w| fitness[c] <= fitness[w]) {
-                        weakest_settled = Some(c);
-                    }
-                }
+                let settled = reads(&m).into_iter().filter(|&c| !unsettled[c]);
+                let weakest_settled = ga::weakest(settled, &fitness);
                 if let Some(c) = weakest_settled {
                     unsettled[c] = true;
                 }
