@@ -240,7 +240,9 @@ fn run_pipelined(
     let mut most_in_flight = 0;
     let mut overlapped_generation_0 = false;
     while !st.finished() {
-        flying.extend(pipe.issue(&st));
+        for e in pipe.issue(&st) {
+            flying.push((e, pipe.genome(e).clone()));
+        }
         if st.evaluations >= POPULATION as u64 {
             most_in_flight = most_in_flight.max(pipe.in_flight());
         } else if flying.iter().any(|(e, _)| *e >= POPULATION as u64) {

@@ -54,8 +54,9 @@ impl Pipeline {
         self.open.len()
     }
 
-    /// Issue every evaluation that may start now; returns (evaluation index, genome).
-    pub fn issue(&mut self, state: &RunState) -> Vec<(u64, Genome)> {
+    /// Issue every evaluation that may start now; returns their evaluation indices (their
+    /// genomes: [`Pipeline::genome`]).
+    pub fn issue(&mut self, state: &RunState) -> Vec<u64> {
         let mut out = Vec::new();
         if state.finished() {
             return out;
@@ -88,8 +89,10 @@ impl Pipeline {
         // unsettled while an earlier writer is still out (issued and not back, or waiting
         // and possibly writing it). Issued evaluations count only for the later candidates:
         // one issued out of order may replace a cell an earlier waiting tournament reads.
-        let mut fitness = state.fitness.clone();
-        let mut genome: Vec<&Genome> = state.population.iter().collect();
+        // (on the stack: this runs after every network step that brought an outcome back)
+        let mut fitness = [0.0; POPULATION];
+        fitness.copy_from_slice(&state.fitness);
+        let mut genome: [&Genome; POPULATION] = std::array::from_fn(|c| &state.population[c]);
         let mut unsettled = [false; POPULATION];
         let mut issued_before = self.open.iter().peekable();
         let reads = |m: &Members| [m.principal, m.others[0], m.others[1]];
@@ -140,9 +143,14 @@ impl Pipeline {
         out
     }
 
+    /// The genome of issued evaluation `e`.
+    pub fn genome(&self, e: u64) -> &Genome {
+        &self.open[&e].genome
+    }
+
     /// Issue evaluation `e` of `genome`, which will write `cell`.
-    fn open_one(&mut self, e: u64, genome: Genome, cell: usize, out: &mut Vec<(u64, Genome)>) {
-        out.push((e, genome.clone()));
+    fn open_one(&mut self, e: u64, genome: Genome, cell: usize, out: &mut Vec<u64>) {
+        out.push(e);
         self.open.insert(
             e,
             Open {

@@ -593,10 +593,15 @@ impl RunDir {
         )
     }
 
-    /// After a generation: the results so far and (every [`CHECKPOINT_EVERY`] generations)
-    /// the checkpoint, each atomically. The checkpoint goes last, so a run killed in between
-    /// redoes at most the generations since it, with the same results.
+    /// After a generation: every [`CHECKPOINT_EVERY`] generations and at the end, the
+    /// results so far and the checkpoint, each atomically. The checkpoint goes last, so a run
+    /// killed in between redoes at most the generations since it, with the same results; the
+    /// files on disk never list a generation the checkpoint does not hold. (Writing the
+    /// results every generation, three fsynced files, cost about 6 % of a study.)
     pub fn write_generation(&self, state: &RunState, timing: &[(u64, f64)]) -> Result<()> {
+        if !(state.finished() || state.generations_done().is_multiple_of(CHECKPOINT_EVERY)) {
+            return Ok(());
+        }
         let mut csv = String::from("generation,evaluations,best,mean,median,peak,warnings\n");
         for h in &state.history {
             csv.push_str(&format!(
@@ -625,14 +630,12 @@ impl RunDir {
                 pretty(&state.final_best().to_json()).as_bytes(),
             )?;
         }
-        // The checkpoint (the whole population, ~370 kB of JSON) every few generations and at
-        // the end: writing it every generation cost about a tenth of a study's time.
-        if state.finished() || state.generations_done().is_multiple_of(CHECKPOINT_EVERY) {
-            write_atomic(
-                &self.checkpoint_path(),
-                state.checkpoint_json().to_string().as_bytes(),
-            )?;
-        }
+        // The checkpoint (the whole population, ~370 kB of JSON): writing it every generation
+        // cost about a tenth of a study's time.
+        write_atomic(
+            &self.checkpoint_path(),
+            state.checkpoint_json().to_string().as_bytes(),
+        )?;
         Ok(())
     }
 

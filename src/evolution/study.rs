@@ -342,12 +342,13 @@ fn run_group_with<L: SinCos>(
     loop {
         for &r in &dirty {
             let a = &runs[r];
-            for (e, g) in pipes[r].issue(&a.state) {
+            for e in pipes[r].issue(&a.state) {
                 let key = WeightsKey {
                     seed: a.plan.spec.seed,
                     evaluation: e,
                 };
-                engine.submit((r, e), &decode(&g, &a.plan.spec.eval.readings, key));
+                let g = pipes[r].genome(e);
+                engine.submit((r, e), &decode(g, &a.plan.spec.eval.readings, key));
             }
         }
         dirty.clear();
