@@ -16,8 +16,21 @@ use std::path::{Path, PathBuf};
 
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 
-/// Generations between checkpoints (a killed run redoes at most this many).
+/// Generations between checkpoints, at least.
 pub const CHECKPOINT_EVERY: u64 = 5;
+/// Seconds between checkpoints of one run, at least.
+pub const CHECKPOINT_SECONDS: f64 = 10.0;
+
+/// Whether a run's files and checkpoint are written after this generation: at its end, and
+/// every [`CHECKPOINT_EVERY`] generations once [`CHECKPOINT_SECONDS`] have passed since the
+/// last write (`None`: never written by this process). A killed run redoes at most about that
+/// much work, with the same results. (Writing three fsynced files every generation cost about
+/// 6 % of a study; a 370 kB checkpoint every 5 generations, about 3 %.)
+pub fn checkpoint_due(state: &RunState, last_written: Option<std::time::Instant>) -> bool {
+    state.finished()
+        || (state.generations_done().is_multiple_of(CHECKPOINT_EVERY)
+            && last_written.is_none_or(|t| t.elapsed().as_secs_f64() >= CHECKPOINT_SECONDS))
+}
 
 /// Everything that decides a run's results.
 #[derive(Clone, Debug, PartialEq)]
@@ -593,15 +606,11 @@ impl RunDir {
         )
     }
 
-    /// After a generation: every [`CHECKPOINT_EVERY`] generations and at the end, the
-    /// results so far and the checkpoint, each atomically. The checkpoint goes last, so a run
-    /// killed in between redoes at most the generations since it, with the same results; the
-    /// files on disk never list a generation the checkpoint does not hold. (Writing the
-    /// results every generation, three fsynced files, cost about 6 % of a study.)
+    /// The results so far and the checkpoint, each atomically (when: [`checkpoint_due`]). The
+    /// checkpoint goes last, so a run killed in between redoes at most the generations since
+    /// it, with the same results; the files on disk never list a generation the checkpoint
+    /// does not hold.
     pub fn write_generation(&self, state: &RunState, timing: &[(u64, f64)]) -> Result<()> {
-        if !(state.finished() || state.generations_done().is_multiple_of(CHECKPOINT_EVERY)) {
-            return Ok(());
-        }
         let mut csv = String::from("generation,evaluations,best,mean,median,peak,warnings\n");
         for h in &state.history {
             csv.push_str(&format!(

@@ -71,6 +71,8 @@ struct Active {
     state: RunState,
     timing: Vec<(u64, f64)>,
     generation_started: Instant,
+    /// When this process last wrote the run's files.
+    last_written: Option<Instant>,
 }
 
 impl Active {
@@ -80,7 +82,10 @@ impl Active {
         self.timing
             .push((g, self.generation_started.elapsed().as_secs_f64()));
         self.generation_started = Instant::now();
-        self.dir.write_generation(&self.state, &self.timing)?;
+        if crate::run::checkpoint_due(&self.state, self.last_written) {
+            self.dir.write_generation(&self.state, &self.timing)?;
+            self.last_written = Some(Instant::now());
+        }
         let h = self.state.history.last().expect("a generation ended");
         let spec = &self.plan.spec;
         if progress.verbosity == Verbosity::EveryGeneration {
@@ -172,6 +177,7 @@ pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<S
             state,
             timing,
             generation_started: Instant::now(),
+            last_written: None,
         });
     }
     let total: u64 = active
