@@ -1,5 +1,6 @@
 //! Throughput benchmarks (criterion). Units: lane-substeps per second for the biped,
-//! lane-steps (network updates) per second for the networks, evaluations per second for a
+//! lane-steps (network updates) per second for the networks, lane-steps (a whole network
+//! step of a trial: sensors, network, substeps) for 1R's trials, evaluations per second for a
 //! pseudo-generation. Run: `cargo bench`, or `cargo bench -- biped` for one group.
 
 use gaswalk::phenotype::WeightsKey;
@@ -154,6 +155,48 @@ fn bench_net<L: SinCos>(
     });
 }
 
+/// Whole network steps of a trial (contact sensors, network update, 25 physics substeps) for
+/// 64 lanes of random 1R networks at f32x16, one thread (lane-steps per second); the first
+/// second of a trial, over and over.
+fn trial_group(cr: &mut Criterion) {
+    let mut g = cr.benchmark_group("trial_lane_steps");
+    let net = types::by_id("1R").expect("type 1R");
+    let settings = EvalSettings::default();
+    let lay = layout_for(net, settings.gasnet_input, &settings.readings);
+    let model =
+        gaswalk::kernels::trial::TrialModel::<f32x16>::new(&settings.model, net.output_range());
+    let chunks = 4;
+    let mut nets_start = vec![<f32x16 as gaswalk::kernels::Lane>::zero(); chunks * lay.stride];
+    for lane in 0..chunks * 16 {
+        let genome = Genome::random(
+            net,
+            &settings.readings,
+            &mut Stream::new(net.id, 1, Purpose::InitialPopulation, lane as u64),
+        );
+        let block = decode(&genome, &settings.readings, KEY0).trial_block(&lay);
+        soa::write_lane(&mut nets_start, lay.stride, lane, &block);
+    }
+    let bodies_start = self::chunks::<f32x16>(&settings.model, chunks);
+    g.throughput(Throughput::Elements((chunks * 16) as u64));
+    g.bench_function(BenchmarkId::new("f32x16", net.id), |bench| {
+        let (mut bodies, mut nets) = (bodies_start.clone(), nets_start.clone());
+        let mut step = 0;
+        bench.iter(|| {
+            for (b, n) in bodies.iter_mut().zip(nets.chunks_mut(lay.stride)) {
+                gaswalk::kernels::trial::network_step(&model, &lay, black_box(b), n);
+            }
+            step += 1;
+            // from the start again before random networks have felled most bipeds
+            if step == 40 {
+                bodies.clone_from(&bodies_start);
+                nets.clone_from(&nets_start);
+                step = 0;
+            }
+        })
+    });
+    g.finish();
+}
+
 /// A pseudo-generation: 100 evaluations (full 20 s trials for the ones that do not fall) of
 /// each type on both cores, as evaluations per second.
 fn generation_group(cr: &mut Criterion) {
@@ -170,7 +213,13 @@ fn generation_group(cr: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, biped_group, network_group, generation_group);
+criterion_group!(
+    benches,
+    biped_group,
+    network_group,
+    trial_group,
+    generation_group
+);
 // criterion's HTML report draws its plots with plotters, whose text needs a registered font.
 fn main() {
     gaswalk::report::plots::register_font();
