@@ -2,15 +2,14 @@
 //! y_i <- y_i + (1/tau_i)(-y_i + sum_j w_ji sigma(y_j + theta_j) + I_i).
 
 use super::layout::Layout;
-use super::MAX_NODES;
 use crate::lane::Lane;
 use crate::math::logistic;
 
 /// Firing rates sigma(y_j + theta_j) from the previous state (synchronous update); shared
 /// with the CTRNN/PNN hybrid.
 #[inline(always)]
-pub fn firing_rates<L: Lane>(lay: &Layout, blk: &[L]) -> [L; MAX_NODES] {
-    let mut rate = [L::zero(); MAX_NODES];
+pub fn firing_rates<L: Lane, const N: usize>(lay: &Layout, blk: &[L]) -> [L; N] {
+    let mut rate = [L::zero(); N];
     for j in 0..lay.n {
         rate[j] = logistic(blk[lay.y + j] + blk[lay.theta + j]);
     }
@@ -18,10 +17,10 @@ pub fn firing_rates<L: Lane>(lay: &Layout, blk: &[L]) -> [L; MAX_NODES] {
 }
 
 #[inline(always)]
-pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES]) -> [L; 4] {
+pub fn step<L: Lane, const N: usize>(lay: &Layout, blk: &mut [L], input: &[L; N]) -> [L; 4] {
     let n = lay.n;
-    let rate = firing_rates(lay, blk);
-    let mut acc = [L::zero(); MAX_NODES];
+    let rate = firing_rates::<L, N>(lay, blk);
+    let mut acc = [L::zero(); N];
     for j in 0..n {
         let row = &blk[lay.w + j * n..lay.w + (j + 1) * n];
         for i in 0..n {

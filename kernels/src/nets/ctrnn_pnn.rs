@@ -4,15 +4,14 @@
 
 use super::layout::Layout;
 use super::plasticity::{adapt_all, Rule};
-use super::MAX_NODES;
 use crate::lane::Lane;
 use crate::math::logistic;
 
 #[inline(always)]
-pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES]) -> [L; 4] {
+pub fn step<L: Lane, const N: usize>(lay: &Layout, blk: &mut [L], input: &[L; N]) -> [L; 4] {
     let n = lay.n;
-    let rate = super::ctrnn::firing_rates(lay, blk);
-    let mut acc = [L::zero(); MAX_NODES];
+    let rate = super::ctrnn::firing_rates::<L, N>(lay, blk);
+    let mut acc = [L::zero(); N];
     for j in 0..n {
         for i in 0..n {
             // w[j*n+i] holds sign(w0) * 4, so the product is the current weight exactly
@@ -20,8 +19,8 @@ pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES]) -> [L;
             acc[i] += weight * rate[j];
         }
     }
-    let mut post = [L::zero(); MAX_NODES];
-    let mut rules = [Rule::<L>::load(L::zero(), L::zero(), L::zero()); MAX_NODES];
+    let mut post = [L::zero(); N];
+    let mut rules = [Rule::<L>::load(L::zero(), L::zero(), L::zero()); N];
     for i in 0..n {
         let y = blk[lay.y + i];
         let y_new = y + blk[lay.inv_tau + i] * (acc[i] - y + input[i]); // eq. 14
@@ -33,7 +32,7 @@ pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES]) -> [L;
             blk[lay.rule_cov + i],
         );
     }
-    let mut eta = [L::zero(); MAX_NODES];
+    let mut eta = [L::zero(); N];
     eta[..n].copy_from_slice(&blk[lay.eta..lay.eta + n]);
     // m adapts by node i's rule (eqs. 5-10) with x = rate_j, y = post_i
     adapt_all(

@@ -13,11 +13,11 @@ fn ramp<L: Lane>(x: L) -> L {
 /// at every node (eq. 16, with e^(-2d/r) precomputed in `falloff`), summed over the other
 /// emitters and clamped to [0, 1]. Writes `c1`, `c2`.
 #[inline(always)]
-pub fn concentrations<L: Lane>(lay: &Layout, blk: &mut [L]) {
+pub fn concentrations<L: Lane, const N: usize>(lay: &Layout, blk: &mut [L]) {
     let n = lay.n;
     let t = blk[lay.time];
-    let mut c1 = [L::zero(); super::MAX_NODES];
-    let mut c2 = [L::zero(); super::MAX_NODES];
+    let mut c1 = [L::zero(); N];
+    let mut c2 = [L::zero(); N];
     for j in 0..n {
         let inv_s = blk[lay.inv_s + j];
         let (t_on, t_off) = (blk[lay.t_on + j], blk[lay.t_off + j]);

@@ -5,7 +5,6 @@
 
 use super::gas;
 use super::layout::{GasNetInput, Layout, Sensor};
-use super::MAX_NODES;
 use crate::lane::Lane;
 use crate::math::{floor, logistic, tanh};
 
@@ -30,18 +29,18 @@ pub fn modulated_index<L: Lane>(p0: L, c1: L, c2: L) -> L {
 }
 
 #[inline(always)]
-pub fn step<L: Lane>(
+pub fn step<L: Lane, const N: usize>(
     lay: &Layout,
     blk: &mut [L],
-    input: &[L; MAX_NODES],
+    input: &[L; N],
     leaky: bool,
     gas_on: bool,
 ) -> [L; 4] {
     let n = lay.n;
     if gas_on {
-        gas::concentrations(lay, blk);
+        gas::concentrations::<L, N>(lay, blk);
     }
-    let mut gain = [L::zero(); MAX_NODES];
+    let mut gain = [L::zero(); N];
     for i in 0..n {
         let p0 = blk[lay.gain0 + i];
         let p = if gas_on {
@@ -51,12 +50,12 @@ pub fn step<L: Lane>(
         };
         gain[i] = gain_from_index(p);
     }
-    let mut acc = [L::zero(); MAX_NODES];
-    let mut acc_sensed = [L::zero(); MAX_NODES]; // sensor nodes: sum with sigma(y_j + 1)
+    let mut acc = [L::zero(); N];
+    let mut acc_sensed = [L::zero(); N]; // sensor nodes: sum with sigma(y_j + 1)
     match lay.gasnet_input {
         GasNetInput::Paper => {
-            let mut rate = [L::zero(); MAX_NODES];
-            let mut rate_sensed = [L::zero(); MAX_NODES];
+            let mut rate = [L::zero(); N];
+            let mut rate_sensed = [L::zero(); N];
             for j in 0..n {
                 rate[j] = logistic(blk[lay.y + j]);
                 rate_sensed[j] = logistic(blk[lay.y + j] + L::one());
@@ -72,7 +71,7 @@ pub fn step<L: Lane>(
             }
         }
         GasNetInput::SourceInput => {
-            let mut rate = [L::zero(); MAX_NODES];
+            let mut rate = [L::zero(); N];
             for j in 0..n {
                 rate[j] = logistic(blk[lay.y + j] + input[j]);
             }
@@ -93,7 +92,7 @@ pub fn step<L: Lane>(
             }
         }
     }
-    let mut y_new = [L::zero(); MAX_NODES];
+    let mut y_new = [L::zero(); N];
     for i in 0..n {
         let activation = match lay.gasnet_input {
             // eq. 15 as printed: the input I_i (0 or 1) sits inside sigma(y_j + I_i)

@@ -18,7 +18,21 @@ use crate::lane::Lane;
 /// knee l, knee r] in the family's output range. Never allocates.
 #[inline(never)]
 pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], contact: [L; 2]) -> [L; 4] {
-    let mut input = [L::zero(); MAX_NODES];
+    // Scratch arrays sized for the network (every type has 16 or 32 nodes): zeroing 32
+    // nodes' worth of them for a 16-node network cost about a tenth of its step.
+    if lay.n <= 16 {
+        step_sized::<L, 16>(lay, blk, contact)
+    } else {
+        step_sized::<L, MAX_NODES>(lay, blk, contact)
+    }
+}
+
+/// [`step`] with per-node scratch arrays of `N` >= `lay.n` entries (`N` a multiple of the
+/// lane width: the plastic kernels' lane-major scratch needs it).
+#[inline(always)]
+fn step_sized<L: Lane, const N: usize>(lay: &Layout, blk: &mut [L], contact: [L; 2]) -> [L; 4] {
+    debug_assert!(lay.n <= N && N % L::WIDTH == 0);
+    let mut input = [L::zero(); N];
     for i in 0..lay.n {
         input[i] = match lay.sensor[i] {
             Sensor::None => L::zero(),

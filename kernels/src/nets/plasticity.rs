@@ -1,7 +1,6 @@
 //! The Hebbian rules of the plastic networks (SPEC 6.3, Floreano & Urzelai's forms of the
 //! paper's eqs. 6-10), shared by 3R, 4R and 5R. x: presynaptic activity, y: postsynaptic.
 
-use super::MAX_NODES;
 use crate::lane::Lane;
 use crate::math::tanh;
 
@@ -70,20 +69,20 @@ pub fn adapt<L: Lane>(w: L, eta: L, dw: L) -> L {
 /// `weights`: [n*n] at j*n+i, in [0, 1]; `x`: [n] presynaptic activity; `y`: [n]
 /// postsynaptic activity; `rules`, `rate`: [n] per postsynaptic node.
 #[inline(always)]
-pub fn adapt_all<L: Lane>(
+pub fn adapt_all<L: Lane, const N: usize>(
     n: usize,
     weights: &mut [L],
-    x: &[L; MAX_NODES],
-    y: &[L; MAX_NODES],
-    rules: &[Rule<L>; MAX_NODES],
-    rate: &[L; MAX_NODES],
+    x: &[L; N],
+    y: &[L; N],
+    rules: &[Rule<L>; N],
+    rate: &[L; N],
 ) {
     let one = L::one();
     let zero = L::zero();
     let w_lanes = L::WIDTH;
     // x in lane-major order: lane l's x_j for j in block b is vector l * blocks + b
     let blocks = n.div_ceil(w_lanes);
-    let mut x_by_lane = [zero; MAX_NODES];
+    let mut x_by_lane = [zero; N];
     {
         let src: &[L::Elem] = bytemuck::cast_slice(&x[..n]);
         let dst: &mut [L::Elem] = bytemuck::cast_slice_mut(&mut x_by_lane[..]);
@@ -94,10 +93,10 @@ pub fn adapt_all<L: Lane>(
         }
     }
     // F_ji of node i's covariance lanes, back in lane order: f_col[j] (other lanes: stale, unused)
-    let mut f_col = [zero; MAX_NODES];
+    let mut f_col = [zero; N];
     // the same, lane-major while computed: f_rows[c * blocks + b] for node i's c-th lane
-    let mut f_rows = [zero; MAX_NODES];
-    let mut f_lane = [0usize; MAX_NODES];
+    let mut f_rows = [zero; N];
+    let mut f_lane = [0usize; N];
     for i in 0..n {
         let rule = &rules[i];
         let yi = y[i];

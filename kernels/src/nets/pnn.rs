@@ -7,7 +7,6 @@
 use super::gas;
 use super::layout::Layout;
 use super::plasticity::{adapt_all, Rule};
-use super::MAX_NODES;
 use crate::lane::Lane;
 use crate::math::logistic;
 
@@ -27,30 +26,35 @@ pub fn gas_factor<L: Lane>(rule: &Rule<L>, c1: L, c2: L) -> L {
 }
 
 #[inline(always)]
-pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], input: &[L; MAX_NODES], gas_on: bool) -> [L; 4] {
+pub fn step<L: Lane, const N: usize>(
+    lay: &Layout,
+    blk: &mut [L],
+    input: &[L; N],
+    gas_on: bool,
+) -> [L; 4] {
     let n = lay.n;
     let one = L::one();
     if gas_on {
-        gas::concentrations(lay, blk); // 6.6 step 1: this step's gas
+        gas::concentrations::<L, N>(lay, blk); // 6.6 step 1: this step's gas
     }
-    let mut x = [L::zero(); MAX_NODES]; // presynaptic activity, previous step
-    let mut signed = [L::zero(); MAX_NODES]; // s_j y_j
+    let mut x = [L::zero(); N]; // presynaptic activity, previous step
+    let mut signed = [L::zero(); N]; // s_j y_j
     for j in 0..n {
         let y = blk[lay.y + j];
         x[j] = if lay.raw_presynaptic { y } else { y.min(one) };
         signed[j] = blk[lay.sign + j] * y;
     }
-    let mut acc = [L::zero(); MAX_NODES];
+    let mut acc = [L::zero(); N];
     for j in 0..n {
         let row = &blk[lay.plastic + j * n..lay.plastic + (j + 1) * n];
         for i in 0..n {
             acc[i] += row[i] * signed[j];
         }
     }
-    let mut y_new = [L::zero(); MAX_NODES];
-    let mut post = [L::zero(); MAX_NODES]; // min(1, y_i), new
-    let mut rate = [L::zero(); MAX_NODES]; // eta_i times node i's gas factor
-    let mut rules = [Rule::<L>::load(L::zero(), L::zero(), L::zero()); MAX_NODES];
+    let mut y_new = [L::zero(); N];
+    let mut post = [L::zero(); N]; // min(1, y_i), new
+    let mut rate = [L::zero(); N]; // eta_i times node i's gas factor
+    let mut rules = [Rule::<L>::load(L::zero(), L::zero(), L::zero()); N];
     for i in 0..n {
         y_new[i] = logistic(acc[i]) + input[i]; // eq. 11
         post[i] = y_new[i].min(one);
