@@ -31,7 +31,7 @@ pub fn step<L: Lane>(lay: &Layout, blk: &mut [L], contact: [L; 2]) -> [L; 4] {
 /// lane width: the plastic kernels' lane-major scratch needs it).
 #[inline(always)]
 fn step_sized<L: Lane, const N: usize>(lay: &Layout, blk: &mut [L], contact: [L; 2]) -> [L; 4] {
-    debug_assert!(lay.n <= N && N % L::WIDTH == 0);
+    debug_assert!(lay.n <= N && N.is_multiple_of(L::WIDTH));
     let mut input = [L::zero(); N];
     for i in 0..lay.n {
         input[i] = match lay.sensor[i] {
