@@ -141,9 +141,25 @@ pub fn gas_falloff(positions: &[DVec2], emitters: &[Emitter]) -> Vec<f64> {
 pub fn decode(g: &Genome, readings: &Readings, key: WeightsKey) -> Phenotype {
     let net = g.net;
     let n = net.cells;
-    let real = |i: usize, name: &str| g.gene(i, name).real();
-    let index = |i: usize, name: &str| g.gene(i, name).index();
-    let has = |name: &str| net.gene_index(name).is_some();
+    // Genes by position, looked up by name once per genome rather than once per node.
+    let at = |name: &str| net.gene_index(name);
+    let real = |i: usize, k: Option<usize>| g.nodes[i][k.expect("the type has the gene")].real();
+    let index = |i: usize, k: Option<usize>| g.nodes[i][k.expect("the type has the gene")].index();
+    let [bias, tau, rule, eta, sign, k, x, y, te, ce, s, emission_radius] = [
+        "bias",
+        "tau",
+        "rule",
+        "eta",
+        "sign",
+        "k",
+        "x",
+        "y",
+        "te",
+        "ce",
+        "s",
+        "emission_radius",
+    ]
+    .map(at);
     let mut p = Phenotype {
         net,
         n,
@@ -160,38 +176,39 @@ pub fn decode(g: &Genome, readings: &Readings, key: WeightsKey) -> Phenotype {
         plastic0: vec![0.0; n * n],
     };
     for i in 0..n {
-        if has("bias") {
-            p.bias[i] = real(i, "bias");
+        if bias.is_some() {
+            p.bias[i] = real(i, bias);
         }
-        if has("tau") {
-            p.tau[i] = g.gene(i, "tau").tau();
+        if let Some(t) = tau {
+            p.tau[i] = g.nodes[i][t].tau();
         }
-        if has("rule") {
-            p.rule[i] = index(i, "rule");
-            p.eta[i] = ETAS[index(i, "eta")];
+        if rule.is_some() {
+            p.rule[i] = index(i, rule);
+            p.eta[i] = ETAS[index(i, eta)];
         }
-        if has("sign") && readings.pnn_signs == PnnSigns::Outgoing {
-            p.sign[i] = if index(i, "sign") == 0 { 1.0 } else { -1.0 };
+        if sign.is_some() && readings.pnn_signs == PnnSigns::Outgoing {
+            p.sign[i] = if index(i, sign) == 0 { 1.0 } else { -1.0 };
         }
-        if has("k") {
-            p.gain_index[i] = index(i, "k");
+        if k.is_some() {
+            p.gain_index[i] = index(i, k);
         }
-        if has("x") {
-            p.positions[i] = DVec2::new(real(i, "x"), real(i, "y"));
+        if x.is_some() {
+            p.positions[i] = DVec2::new(real(i, x), real(i, y));
         }
-        if has("te") {
+        if te.is_some() {
             p.emitters.push(Emitter {
-                trigger: index(i, "te"),
-                gas: index(i, "ce"),
-                build_up: real(i, "s"),
-                radius: real(i, "emission_radius"),
+                trigger: index(i, te),
+                gas: index(i, ce),
+                build_up: real(i, s),
+                radius: real(i, emission_radius),
             });
         }
     }
     match net.family {
         Family::Ctrnn | Family::CtrnnPnn => {
+            let weights = at("weights").expect("the type has weights");
             for i in 0..n {
-                let w = g.gene(i, "weights").weights(); // node i's incoming weights w_ji
+                let w = g.nodes[i][weights].weights(); // node i's incoming weights w_ji
                 for j in 0..n {
                     if net.family == Family::Ctrnn {
                         p.weights[j * n + i] = w[j];
@@ -209,22 +226,19 @@ pub fn decode(g: &Genome, readings: &Readings, key: WeightsKey) -> Phenotype {
             }
         }
         Family::GasNet { .. } => {
-            let arcs = || -> Vec<[f64; 6]> {
-                (0..n)
-                    .map(|i| {
-                        [
-                            "exc_radius",
-                            "exc_extent",
-                            "exc_orientation",
-                            "inh_radius",
-                            "inh_extent",
-                            "inh_orientation",
-                        ]
-                        .map(|name| real(i, name))
-                    })
-                    .collect()
-            };
-            let rec: Vec<usize> = (0..n).map(|i| index(i, "rec")).collect();
+            let arc_genes = [
+                "exc_radius",
+                "exc_extent",
+                "exc_orientation",
+                "inh_radius",
+                "inh_extent",
+                "inh_orientation",
+            ]
+            .map(at);
+            let arcs =
+                || -> Vec<[f64; 6]> { (0..n).map(|i| arc_genes.map(|k| real(i, k))).collect() };
+            let rec_gene = at("rec");
+            let rec: Vec<usize> = (0..n).map(|i| index(i, rec_gene)).collect();
             let mut w = arc_connections(&p.positions, &arcs(), &rec);
             if readings.arc_direction == ArcDirection::Outputs {
                 // node j's arcs select its outputs: the connection i -> j of the input reading
