@@ -165,9 +165,9 @@ fn trial_group(cr: &mut Criterion) {
     let lay = layout_for(net, settings.gasnet_input, &settings.readings);
     let model =
         gaswalk::kernels::trial::TrialModel::<f32x16>::new(&settings.model, net.output_range());
-    let chunks = 4;
-    let mut nets_start = vec![<f32x16 as gaswalk::kernels::Lane>::zero(); chunks * lay.stride];
-    for lane in 0..chunks * 16 {
+    let n_chunks = 4;
+    let mut nets_start = vec![<f32x16 as gaswalk::kernels::Lane>::zero(); n_chunks * lay.stride];
+    for lane in 0..n_chunks * 16 {
         let genome = Genome::random(
             net,
             &settings.readings,
@@ -176,8 +176,8 @@ fn trial_group(cr: &mut Criterion) {
         let block = decode(&genome, &settings.readings, KEY0).trial_block(&lay);
         soa::write_lane(&mut nets_start, lay.stride, lane, &block);
     }
-    let bodies_start = self::chunks::<f32x16>(&settings.model, chunks);
-    g.throughput(Throughput::Elements((chunks * 16) as u64));
+    let bodies_start = chunks::<f32x16>(&settings.model, n_chunks);
+    g.throughput(Throughput::Elements((n_chunks * 16) as u64));
     g.bench_function(BenchmarkId::new("f32x16", net.id), |bench| {
         let (mut bodies, mut nets) = (bodies_start.clone(), nets_start.clone());
         let mut step = 0;
