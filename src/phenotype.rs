@@ -143,23 +143,14 @@ pub fn decode(g: &Genome, readings: &Readings, key: WeightsKey) -> Phenotype {
     let n = net.cells;
     // Genes by position, looked up by name once per genome rather than once per node.
     let at = |name: &str| net.gene_index(name);
-    let real = |i: usize, k: Option<usize>| g.nodes[i][k.expect("the type has the gene")].real();
-    let index = |i: usize, k: Option<usize>| g.nodes[i][k.expect("the type has the gene")].index();
-    let [bias, tau, rule, eta, sign, k, x, y, te, ce, s, emission_radius] = [
-        "bias",
-        "tau",
-        "rule",
-        "eta",
-        "sign",
-        "k",
-        "x",
-        "y",
-        "te",
-        "ce",
-        "s",
-        "emission_radius",
-    ]
-    .map(at);
+    // a gene the type must have, given the others it has (eta with rule, y with x, ...)
+    let need = |name: &str| at(name).unwrap_or_else(|| panic!("{} has no gene {name}", net.id));
+    let real = |i: usize, k: usize| g.nodes[i][k].real();
+    let index = |i: usize, k: usize| g.nodes[i][k].index();
+    let [bias, tau, rule, sign, k, x, te] = ["bias", "tau", "rule", "sign", "k", "x", "te"].map(at);
+    let eta = rule.map(|_| need("eta"));
+    let y = x.map(|_| need("y"));
+    let emitter = te.map(|te| (te, need("ce"), need("s"), need("emission_radius")));
     let mut p = Phenotype {
         net,
         n,
@@ -176,37 +167,37 @@ pub fn decode(g: &Genome, readings: &Readings, key: WeightsKey) -> Phenotype {
         plastic0: vec![0.0; n * n],
     };
     for i in 0..n {
-        if bias.is_some() {
-            p.bias[i] = real(i, bias);
+        if let Some(b) = bias {
+            p.bias[i] = real(i, b);
         }
         if let Some(t) = tau {
             p.tau[i] = g.nodes[i][t].tau();
         }
-        if rule.is_some() {
-            p.rule[i] = index(i, rule);
-            p.eta[i] = ETAS[index(i, eta)];
+        if let (Some(r), Some(e)) = (rule, eta) {
+            p.rule[i] = index(i, r);
+            p.eta[i] = ETAS[index(i, e)];
         }
-        if sign.is_some() && readings.pnn_signs == PnnSigns::Outgoing {
-            p.sign[i] = if index(i, sign) == 0 { 1.0 } else { -1.0 };
+        if let Some(sg) = sign.filter(|_| readings.pnn_signs == PnnSigns::Outgoing) {
+            p.sign[i] = if index(i, sg) == 0 { 1.0 } else { -1.0 };
         }
-        if k.is_some() {
-            p.gain_index[i] = index(i, k);
+        if let Some(kk) = k {
+            p.gain_index[i] = index(i, kk);
         }
-        if x.is_some() {
-            p.positions[i] = DVec2::new(real(i, x), real(i, y));
+        if let (Some(px), Some(py)) = (x, y) {
+            p.positions[i] = DVec2::new(real(i, px), real(i, py));
         }
-        if te.is_some() {
+        if let Some((te, ce, s, radius)) = emitter {
             p.emitters.push(Emitter {
                 trigger: index(i, te),
                 gas: index(i, ce),
                 build_up: real(i, s),
-                radius: real(i, emission_radius),
+                radius: real(i, radius),
             });
         }
     }
     match net.family {
         Family::Ctrnn | Family::CtrnnPnn => {
-            let weights = at("weights").expect("the type has weights");
+            let weights = need("weights");
             for i in 0..n {
                 let w = g.nodes[i][weights].weights(); // node i's incoming weights w_ji
                 for j in 0..n {
@@ -234,12 +225,11 @@ pub fn decode(g: &Genome, readings: &Readings, key: WeightsKey) -> Phenotype {
                 "inh_extent",
                 "inh_orientation",
             ]
-            .map(at);
-            let arcs =
-                || -> Vec<[f64; 6]> { (0..n).map(|i| arc_genes.map(|k| real(i, k))).collect() };
-            let rec_gene = at("rec");
+            .map(need);
+            let arcs: Vec<[f64; 6]> = (0..n).map(|i| arc_genes.map(|k| real(i, k))).collect();
+            let rec_gene = need("rec");
             let rec: Vec<usize> = (0..n).map(|i| index(i, rec_gene)).collect();
-            let mut w = arc_connections(&p.positions, &arcs(), &rec);
+            let mut w = arc_connections(&p.positions, &arcs, &rec);
             if readings.arc_direction == ArcDirection::Outputs {
                 // node j's arcs select its outputs: the connection i -> j of the input reading
                 for j in 0..n {
