@@ -1,11 +1,11 @@
-//! Re-simulate one genome and record its trajectory (SPEC 7 `replay`): the same trial as the
+//! Re-simulate one genome and record its trajectory (`replay`): the same trial as the
 //! evaluator computes (a scalar lane gives identical bits), sampled every network step.
 
 use crate::evolution::trial::{EvalSettings, Outcome};
 use crate::genome::Genome;
 use crate::phenotype::{decode, layout_for, WeightsKey};
 use crate::simulate::{sample, Sample};
-use gaswalk_kernels::biped::{self, BipedLanes, RUNNING};
+use gaswalk_kernels::biped::{self, BipedLanes, EXPLODED, RUNNING};
 use gaswalk_kernels::trial::{network_step, TrialModel};
 
 /// A recorded trial.
@@ -15,8 +15,23 @@ pub struct Replay {
     pub samples: Vec<Sample>,
     /// Network step at which the trial ended by a fall or blow-up, if it did.
     pub ended_at: Option<usize>,
-    /// The trial's fitness (SPEC 4), as the evaluator computes it.
+    /// The trial's fitness (docs/model.md section 4), as the evaluator computes it.
     pub fitness: f64,
+    /// Physics substeps until the trial ended (all of them when it ran its full length).
+    pub substeps: usize,
+    /// Whether it ended as a blow-up (fitness 0, a warning).
+    pub exploded: bool,
+}
+
+impl Replay {
+    /// s: how long the trial lasted (substeps x dt).
+    pub fn duration(&self, s: &EvalSettings) -> f64 {
+        self.substeps as f64 * s.model.dt
+    }
+    /// The sample at which the trial ended (its last sample if it ran its length).
+    pub fn end(&self) -> usize {
+        self.ended_at.unwrap_or(self.samples.len() - 1)
+    }
 }
 
 /// Replay `g` as the evaluation `key` (which draws the PNN weights; other types ignore it).
@@ -29,13 +44,22 @@ pub fn replay(g: &Genome, key: WeightsKey, s: &EvalSettings, steps: usize) -> Re
     let mut samples = vec![sample(&m.body, &body, 0, 0, 0.0)];
     let mut ended_at = None;
     let mut fitness = None;
+    let per_step = s.model.substeps();
+    let mut substeps = s.steps * per_step;
+    let mut exploded = false;
     for step in 1..=steps.max(s.steps) {
+        let clock = body.clock;
         network_step(&m, &lay, &mut body, &mut blk);
         if step == s.steps {
             biped::observe(&m.body, &mut body);
         }
         if ended_at.is_none() && body.status != RUNNING as f32 {
             ended_at = Some(step);
+            exploded = body.status == EXPLODED as f32;
+            // the end was latched at the check of a state within this step: count its
+            // substeps exactly (the f32 clock drifts over 20,000 additions, not over 25)
+            let within = ((body.t_end - clock) as f64 / s.model.dt).round() as usize;
+            substeps = (step - 1) * per_step + within.min(per_step);
         }
         if fitness.is_none() && (ended_at.is_some() || step == s.steps) {
             fitness = Some(Outcome::of_lane(&body, 0).fitness);
@@ -54,5 +78,7 @@ pub fn replay(g: &Genome, key: WeightsKey, s: &EvalSettings, steps: usize) -> Re
         samples,
         ended_at,
         fitness: fitness.unwrap_or(0.0),
+        substeps,
+        exploded,
     }
 }

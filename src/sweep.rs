@@ -12,8 +12,9 @@
 //! hip_torque_limit = 80
 //! ```
 //!
-//! Optional: top-level `choose = "spec11"` makes the report choose a body by SPEC 11's loss
-//! among the variants (those with `candidate = false` are shown, never chosen); top-level
+//! Optional: top-level `choose = "calibration-v3"` (or version 2's `"spec11"`) makes the
+//! report choose a body by that calibration's loss and rule among the variants (docs/model.md
+//! section 11; those with `candidate = false` are shown, never chosen); top-level
 //! `reference = "<variant>"` makes it compare every variant with that one.
 //!
 //! Variant `name` writes its study into `<out>/<name>/<type>/seed<s>`, exactly as
@@ -39,11 +40,21 @@ pub struct Variant {
 pub struct Sweep {
     pub types: String,
     pub seeds: String,
-    /// Choose a body by SPEC 11's loss (`choose = "spec11"`).
-    pub choose: bool,
+    /// Choose a body by a calibration's loss and rule (`choose = ...`).
+    pub choose: Option<Choice>,
     /// The variant the others are compared with.
     pub reference: Option<String>,
     pub variants: Vec<Variant>,
+}
+
+/// Which calibration chooses the body (docs/model.md section 11).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Choice {
+    /// Version 2: loss L on three scale figures, torque limit x stiffness (`"spec11"`).
+    V2,
+    /// Version 3: loss L3 on every published walking figure, torque limit x damping
+    /// (`"calibration-v3"`).
+    V3,
 }
 
 /// The name of the copy of the sweep file kept in a sweep folder (marks it as one).
@@ -91,11 +102,12 @@ impl Sweep {
     pub fn parse(text: &str, ctx: &str) -> Result<Sweep> {
         let file: SweepFile = settings::from_toml_text(text, ctx)?;
         let choose = match file.choose.as_deref() {
-            None => false,
-            Some("spec11") => true,
+            None => None,
+            Some("spec11") => Some(Choice::V2),
+            Some("calibration-v3") => Some(Choice::V3),
             Some(other) => {
                 return input(format!(
-                    "{ctx}: `choose` must be \"spec11\" (or absent), got \"{other}\""
+                    "{ctx}: `choose` must be \"calibration-v3\" or version 2's \"spec11\" (or absent), got \"{other}\""
                 ))
             }
         };

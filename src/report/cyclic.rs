@@ -1,9 +1,10 @@
-//! The cyclic-gait detector (the paper's result 1; SPEC 10). A gait is cyclic when, before
+//! The cyclic-gait detector (the paper's result 1; docs/model.md section 10). A gait is cyclic when, before
 //! the trial ends, the feet touch down alternately, each stride carries the body forward,
 //! the strides are regular in duration, and the joint pattern repeats at the stride period.
 //!
 //! Criteria (all must hold), on the samples of every network step until the trial ends:
-//! 1. at least 6 touchdowns (a foot's contact going 0 -> 1 after >= 2 samples off);
+//! 1. at least 6 touchdowns (a foot's contact going 0 -> 1 after >= 2 samples off; the two
+//!    feet's touchdowns 75 ms apart or less count as one, as in the gait census);
 //! 2. at least 80 % of consecutive touchdowns are by different feet;
 //! 3. at least 80 % of strides (successive touchdowns of one foot) move the hip forward,
 //!    and the mean stride is at least 0.1 m;
@@ -28,22 +29,11 @@ pub struct Gait {
 /// Analyse samples[0..=end] (end: the sample at which the trial ended).
 pub fn analyse(samples: &[Sample], end: usize) -> Gait {
     let s = &samples[..(end + 1).min(samples.len())];
-    // touchdowns: (sample index, foot)
-    let mut touchdowns: Vec<(usize, usize)> = Vec::new();
-    for foot in 0..2 {
-        let mut off_run = 0usize;
-        for (i, x) in s.iter().enumerate() {
-            if x.contact[foot] > 0.5 {
-                if i > 0 && off_run >= 2 {
-                    touchdowns.push((i, foot));
-                }
-                off_run = 0;
-            } else {
-                off_run += 1;
-            }
-        }
-    }
-    touchdowns.sort();
+    // touchdowns: (sample index, foot), a two-footed landing merged into one (docs/model.md section 6, gait census)
+    let touchdowns: Vec<(usize, usize)> = super::census::touchdowns(s)
+        .iter()
+        .map(|t| (t.sample, t.foot))
+        .collect();
     let n = touchdowns.len();
     let alternation = if n >= 2 {
         touchdowns.windows(2).filter(|w| w[0].1 != w[1].1).count() as f64 / (n - 1) as f64

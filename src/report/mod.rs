@@ -3,7 +3,9 @@
 //! correlations with the paper, gait analysis, Figures 1-2 and the judgement of the paper's
 //! eleven principal results (SPEC 1, 7, 10).
 
+pub mod calibration;
 pub mod ceiling;
+pub mod census;
 pub mod cyclic;
 pub mod plots;
 pub mod principal;
@@ -17,6 +19,7 @@ use crate::genome::{types, NetType};
 use crate::replay::replay;
 use crate::run::{read_champion, Champion};
 use crate::settings::parse_gasnet_input;
+use census::Census;
 use cyclic::Gait;
 use rayon::prelude::*;
 use serde_json::Value as Json;
@@ -33,9 +36,11 @@ pub struct RunResult {
     pub final_best: Champion,
     pub settings: Json,
     pub eval: EvalSettings,
+    /// The cyclic detector and the gait census of the peak genome's trial.
     pub gait: Option<Gait>,
-    /// s: how long the peak genome's trial lasted (until its fall, or the full trial).
-    pub peak_duration: f64,
+    pub census: Option<Census>,
+    /// The gait census of the final best's trial.
+    pub final_census: Option<Census>,
 }
 
 /// The runs of one type and what the tables need.
@@ -181,7 +186,8 @@ fn read_run(dir: &Path) -> Result<RunResult> {
         settings,
         eval,
         gait: None,
-        peak_duration: 0.0,
+        census: None,
+        final_census: None,
     })
 }
 
@@ -323,6 +329,8 @@ pub struct Summary {
     pub best_stride: f64,
     /// Fraction of runs whose peak gait is cyclic.
     pub cyclic_fraction: f64,
+    /// Every run's peak genome with its census (for L3 and the census fractions).
+    pub peak_runs: Vec<calibration::PeakRun>,
 }
 
 /// Write the whole report; returns the path of report.md.
@@ -357,13 +365,14 @@ pub fn write_report_summary(
     for c in &complaints {
         crate::say!("warning: {c}");
     }
-    // Gait analysis of every run's peak genome (the replay is the evaluator's trial, scalar).
+    // Gait analysis of every run's peak genome and final best (the replay is the
+    // evaluator's trial, scalar).
     types_res.par_iter_mut().for_each(|t| {
         t.runs.par_iter_mut().for_each(|r| {
-            let rep = replay(&r.peak.genome, r.peak.weights_key(), &r.eval, r.eval.steps);
-            let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
-            r.gait = Some(cyclic::analyse(&rep.samples, end));
-            r.peak_duration = rep.ended_at.unwrap_or(r.eval.steps) as f64 * r.eval.model.network_dt;
+            let (gait, census) = analyse_trial(&r.peak, &r.eval);
+            r.gait = Some(gait);
+            r.census = Some(census);
+            r.final_census = Some(analyse_trial(&r.final_best, &r.eval).1);
         })
     });
     let paper = paper_rows();
@@ -527,54 +536,8 @@ pub fn write_report_summary(
     let _ = writeln!(md, "\nBold: p < 0.05.\n");
     mw.write(&out.join("mann_whitney.csv"))?;
 
-    // ---- gaits ----
-    let mut gaits = CsvFile::new(&[
-        "type",
-        "seed",
-        "peak_m",
-        "cyclic",
-        "touchdowns",
-        "alternation",
-        "forward_strides",
-        "mean_stride_m",
-        "stride_cv",
-        "hip_autocorrelation",
-        "verdict",
-    ]);
-    let _ = writeln!(
-        md,
-        "## Cyclic gaits of the runs' peak genomes\n\n| type | runs | cyclic runs |\n|---|---|---|"
-    );
-    for t in &types_res {
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} |",
-            t.net.id,
-            t.runs.len(),
-            t.cyclic_runs()
-        );
-        for r in &t.runs {
-            let g = r.gait.as_ref().expect("analysed");
-            gaits.row([
-                t.net.id.to_string(),
-                r.seed.to_string(),
-                r.peak.fitness.to_string(),
-                g.cyclic.to_string(),
-                g.touchdowns.to_string(),
-                format!("{:.3}", g.alternation),
-                format!("{:.3}", g.forward_strides),
-                format!("{:.3}", g.mean_stride_m),
-                format!("{:.3}", g.stride_cv),
-                format!("{:.3}", g.hip_autocorrelation),
-                g.verdict.clone(),
-            ]);
-        }
-    }
-    let _ = writeln!(
-        md,
-        "\nPer run: `gaits.csv`. The detector's criteria are in docs/model.md (\"Cyclic gait\").\n"
-    );
-    gaits.write(&out.join("gaits.csv"))?;
+    // ---- gaits: the census and the cyclic detector ----
+    census_section(&mut md, &out.join("gaits.csv"), &types_res)?;
 
     // ---- principal results ----
     let pr = principal::judge(&types_res);
@@ -659,9 +622,25 @@ pub fn write_report_summary(
         rho_mean,
         ceiling,
         verdicts: pr.iter().map(|r| r.verdict).collect(),
-        best_speed: best.peak.fitness / best.peak_duration.max(1e-9),
+        best_speed: best.census.as_ref().map_or(f64::NAN, |c| c.speed),
         best_stride: best.gait.as_ref().map_or(f64::NAN, |g| g.mean_stride_m),
         cyclic_fraction: cyclic as f64 / total_runs as f64,
+        peak_runs: types_res
+            .iter()
+            .flat_map(|t| {
+                let order = types::all()
+                    .iter()
+                    .position(|n| n.id == t.net.id)
+                    .unwrap_or(0);
+                t.runs.iter().map(move |r| calibration::PeakRun {
+                    type_order: order,
+                    type_id: t.net.id,
+                    seed: r.seed,
+                    peak: r.peak.fitness,
+                    census: r.census.clone().expect("analysed"),
+                })
+            })
+            .collect(),
     };
     Ok((path, summary))
 }
@@ -804,6 +783,142 @@ fn curve_of(t: &TypeResult) -> plots::Curve {
         points,
         paper_peak: paper_rows().get(t.net.id).map(|p| p.peak),
     }
+}
+
+/// The gait census per type (classes, median steps, median time up) and `gaits.csv`: every
+/// run's peak genome and final best, with the cyclic detector's figures of the peak.
+fn census_section(md: &mut String, path: &Path, types_res: &[TypeResult]) -> Result<()> {
+    let mut header: Vec<String> = ["type", "seed", "peak_m", "final_best_m"]
+        .map(String::from)
+        .to_vec();
+    for who in ["peak", "final"] {
+        for col in [
+            "class",
+            "steps",
+            "passes",
+            "travel_m",
+            "step_travel_m",
+            "slide_travel_m",
+            "ended",
+            "duration_s",
+            "speed_m_s",
+            "mean_step_m",
+            "duty_factor",
+        ] {
+            header.push(format!("{who}_{col}"));
+        }
+    }
+    for col in [
+        "cyclic",
+        "touchdowns",
+        "alternation",
+        "forward_strides",
+        "mean_stride_m",
+        "stride_cv",
+        "hip_autocorrelation",
+        "verdict",
+    ] {
+        header.push(col.to_string());
+    }
+    let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
+    let _ = writeln!(md, "## Gait census of the runs' peak genomes\n\nEach run's peak genome replayed and its trial classified (docs/model.md section 6, gait census: `no step`, `steps` = 1-3 steps, `walk`, `step-to`, `shuffle`, `hop/run`, `scoot` = travel mostly without steps, `other` = the physics blew up). Time up: until the fall (20 s when upright at the end). Cyclic: the detector of the paper's result 1 (docs/model.md section 6). Per run, peak and final best: `gaits.csv`.\n\n| type | runs | classes | median steps | median time up (s) | upright at the end | cyclic runs |\n|---|---|---|---|---|---|---|");
+    for t in types_res {
+        let cs: Vec<&Census> = t.runs.iter().filter_map(|r| r.census.as_ref()).collect();
+        let classes = census::class_counts(cs.iter().map(|c| c.class))
+            .iter()
+            .map(|(c, n)| format!("{c} {n}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let steps: Vec<f64> = cs.iter().map(|c| c.steps as f64).collect();
+        let up: Vec<f64> = cs.iter().map(|c| c.duration).collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            t.net.id,
+            t.runs.len(),
+            classes,
+            plain_number(stats::median(&steps)),
+            f2(stats::median(&up)),
+            cs.iter().filter(|c| c.upright).count(),
+            t.cyclic_runs()
+        );
+        for r in &t.runs {
+            let g = r.gait.as_ref().expect("analysed");
+            let mut row = vec![
+                t.net.id.to_string(),
+                r.seed.to_string(),
+                r.peak.fitness.to_string(),
+                r.final_best.fitness.to_string(),
+            ];
+            for c in [&r.census, &r.final_census] {
+                let c = c.as_ref().expect("analysed");
+                let class = if c.reason.is_empty() {
+                    c.class.to_string()
+                } else {
+                    format!("{} ({})", c.class, c.reason)
+                };
+                row.extend([
+                    class,
+                    c.steps.to_string(),
+                    c.passes.to_string(),
+                    format!("{:.3}", c.travel),
+                    format!("{:.3}", c.step_travel),
+                    format!("{:.3}", c.slide_travel),
+                    if c.upright {
+                        "upright".into()
+                    } else {
+                        "fell".into()
+                    },
+                    format!("{:.3}", c.duration),
+                    format!("{:.3}", c.speed),
+                    format!("{:.3}", c.mean_step),
+                    format!("{:.3}", c.duty_factor),
+                ]);
+            }
+            row.extend([
+                g.cyclic.to_string(),
+                g.touchdowns.to_string(),
+                format!("{:.3}", g.alternation),
+                format!("{:.3}", g.forward_strides),
+                format!("{:.3}", g.mean_stride_m),
+                format!("{:.3}", g.stride_cv),
+                format!("{:.3}", g.hip_autocorrelation),
+                g.verdict.clone(),
+            ]);
+            csv.row(row);
+        }
+    }
+    let all: Vec<&str> = types_res
+        .iter()
+        .flat_map(|t| {
+            t.runs
+                .iter()
+                .filter_map(|r| r.census.as_ref().map(|c| c.class))
+        })
+        .collect();
+    let totals = census::class_counts(all.iter().copied())
+        .iter()
+        .map(|(c, n)| format!("{c} {n}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let _ = writeln!(md, "\nAll {} runs: {totals}.\n", all.len());
+    csv.write(path)
+}
+
+/// The cyclic verdict and the gait census of a champion's trial (docs/model.md section 10).
+pub fn analyse_trial(c: &Champion, eval: &EvalSettings) -> (Gait, Census) {
+    let rep = replay(&c.genome, c.weights_key(), eval, eval.steps);
+    let end = rep.end();
+    let gait = cyclic::analyse(&rep.samples, end);
+    let census = census::classify(
+        &rep.samples,
+        end,
+        rep.exploded,
+        rep.fitness,
+        rep.duration(eval),
+        rep.ended_at.is_none(),
+    );
+    (gait, census)
 }
 
 /// Figure 1 and Figure 2 of a type's best run (its highest-peak genome).

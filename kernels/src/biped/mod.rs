@@ -11,6 +11,7 @@
 //! Notation: `d(a) = (sin a, -cos a)` is the unit vector down a segment whose absolute angle
 //! is `a` (a = 0 hangs straight down); `e(a) = (cos a, sin a) = d'(a)`; `e'(a) = -d(a)`.
 
+pub mod inertia;
 pub mod model;
 
 use crate::lane::Lane;

@@ -147,8 +147,8 @@ params! {
     "hip_damping", hip_damping, NonNegative, "N m s/rad", "hip damper", 0.0, 10000.0;
     "knee_stiffness", knee_stiffness, NonNegative, "N m/rad", "knee torsional spring", 0.0, 100000.0;
     "knee_damping", knee_damping, NonNegative, "N m s/rad", "knee damper", 0.0, 10000.0;
-    "hip_torque_limit", hip_torque_limit, Positive, "N m", "saturation of the hip spring-damper torque (default 1e9: none, as SPEC 2)", 0.0, 1000000000.0;
-    "knee_torque_limit", knee_torque_limit, Positive, "N m", "saturation of the knee spring-damper torque (default 1e9: none)", 0.0, 1000000000.0;
+    "hip_torque_limit", hip_torque_limit, Positive, "N m", "saturation of the hip spring-damper torque (1e9: none, the strong preset)", 0.0, 1000000000.0;
+    "knee_torque_limit", knee_torque_limit, Positive, "N m", "saturation of the knee spring-damper torque (1e9: none, the strong preset)", 0.0, 1000000000.0;
     "stop_stiffness", stop_stiffness, NonNegative, "N m/rad", "joint stop spring (one-sided)", 0.0, 1000000.0;
     "stop_damping", stop_damping, NonNegative, "N m s/rad", "joint stop damper (pushes only)", 0.0, 100000.0;
     "hip_min_deg", hip_min, Degrees, "deg", "hip stop, backwards", -180.0, 180.0;
@@ -189,12 +189,24 @@ pub fn family_damping(stiffness: f64) -> f64 {
 pub const PRESETS: &[Preset] = &[
     Preset {
         name: "calibrated",
-        doc: "the default: the actuators chosen by the calibration of docs/calibration (t80-k300: 80 N m limit, 300 N m/rad, 20 N m s/rad; lowest loss of 14 candidates, the rule's midpoints t70 and t90 included)",
+        doc: "the default: for now version 2's calibrated body (80 N m limit, 300 N m/rad, 20 N m s/rad; docs/calibration/v2), until version 3's calibration (docs/calibration) has chosen",
         constants: &[],
     },
     Preset {
+        name: "calibrated-v2",
+        doc: "version 2's calibrated body (docs/calibration/v2): 80 N m limit, 300 N m/rad, 20 N m s/rad; its committed studies reproduce with it",
+        constants: &[
+            ("hip_stiffness", 300.0),
+            ("knee_stiffness", 300.0),
+            ("hip_damping", 20.0),
+            ("knee_damping", 20.0),
+            ("hip_torque_limit", 80.0),
+            ("knee_torque_limit", 80.0),
+        ],
+    },
+    Preset {
         name: "strong",
-        doc: "SPEC version 1's unlimited stiff servo: 300 N m/rad, 20 N m s/rad, no torque limit",
+        doc: "version 1's unlimited stiff servo: 300 N m/rad, 20 N m s/rad, no torque limit",
         constants: &[
             ("hip_stiffness", 300.0),
             ("knee_stiffness", 300.0),
@@ -275,6 +287,22 @@ impl BipedModel {
         }
         if self.thigh_com > self.thigh_length || self.shank_com > self.shank_length {
             return Err("thigh_com / shank_com must lie within the segment's length".into());
+        }
+        // the explicit step's damping bound (docs/model.md section 1, the damping bound)
+        let worst = self.hip_damping.max(self.knee_damping);
+        if worst > 0.0 {
+            let bound = super::inertia::inertia_bound(self);
+            for (name, c) in [
+                ("hip_damping", self.hip_damping),
+                ("knee_damping", self.knee_damping),
+            ] {
+                if c > bound.c_max {
+                    return Err(format!(
+                        "`{name}` = {c} N m s/rad is above the damping bound c_max = {} N m s/rad of this body at dt = {} s (I_min / dt rounded down to {} N m s/rad, I_min = {:.4} kg m^2): the explicit step would make the joint ring; use at most {} (docs/model.md section 1, the damping bound)",
+                        bound.c_max, self.dt, super::inertia::DAMPING_STEP, bound.i_min, bound.c_max
+                    ));
+                }
+            }
         }
         Ok(())
     }

@@ -1,0 +1,54 @@
+//! The committed calibration sweep (docs/calibration/sweep.toml, docs/model.md section 11):
+//! version 3's grid, its bodies within the damping bound, and version 2's body among them.
+use gaswalk::kernels::biped::inertia::inertia_bound;
+use gaswalk::kernels::biped::BipedModel;
+use gaswalk::sweep::{Choice, Sweep};
+
+fn committed(path: &str) -> Sweep {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+    Sweep::parse(&std::fs::read_to_string(&p).unwrap(), path).unwrap()
+}
+
+#[test]
+fn version_3_grid_is_torque_limit_by_damping_within_the_bound() {
+    let sweep = committed("docs/calibration/sweep.toml");
+    assert_eq!(sweep.choose, Some(Choice::V3));
+    assert_eq!((sweep.types.as_str(), sweep.seeds.as_str()), ("all", "0-9"));
+    let mut grid = Vec::new();
+    for v in &sweep.variants {
+        let m = &v.settings.eval.model;
+        assert!(v.candidate, "{}", v.name);
+        assert_eq!(
+            (m.hip_stiffness, m.knee_stiffness),
+            (300.0, 300.0),
+            "{}",
+            v.name
+        );
+        assert_eq!(m.hip_damping, m.knee_damping, "{}", v.name);
+        assert_eq!(m.hip_torque_limit, m.knee_torque_limit, "{}", v.name);
+        assert!(m.hip_damping <= inertia_bound(m).c_max, "{}", v.name);
+        assert_eq!(v.settings.generations, 200);
+        assert_eq!(
+            v.name,
+            format!("t{}-c{}", m.hip_torque_limit, m.hip_damping)
+        );
+        grid.push((m.hip_torque_limit, m.hip_damping));
+    }
+    let mut want = Vec::new();
+    for t in [80.0, 100.0, 120.0, 150.0, 200.0] {
+        for c in [20.0, 30.0, 45.0, 60.0] {
+            want.push((t, c));
+        }
+    }
+    assert_eq!(grid, want);
+    // the first variant is version 2's body, as its preset gives it
+    let v2 = BipedModel::preset("calibrated-v2").unwrap();
+    assert_eq!(sweep.variants[0].settings.eval.model, v2);
+}
+
+#[test]
+fn version_2_sweep_still_parses_with_its_own_rule() {
+    let sweep = committed("docs/calibration/v2/sweep.toml");
+    assert_eq!(sweep.choose, Some(Choice::V2));
+    assert_eq!(sweep.variants.len(), 16);
+}
