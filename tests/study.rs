@@ -370,6 +370,52 @@ fn reproduce_with_a_reduced_setting_makes_the_whole_report() {
     let md = std::fs::read_to_string(out.join("report").join("report.md")).unwrap();
     assert!(md.contains("28 finished runs of 14 types"), "{md}");
     assert!(String::from_utf8_lossy(&o.stderr).contains("report:"));
+    // the census table, its csv with peak and final best, the gallery, our own range
+    assert!(
+        md.contains("## Gait census of the runs' peak genomes"),
+        "{md}"
+    );
+    assert!(md.contains("## Gallery of the census classes"), "{md}");
+    assert!(md.contains("Our own sampling range"), "{md}");
+    let gaits = std::fs::read_to_string(out.join("report").join("gaits.csv")).unwrap();
+    let header = gaits.lines().next().unwrap();
+    for col in [
+        "peak_class",
+        "final_class",
+        "peak_duration_s",
+        "final_duty_factor",
+        "cyclic",
+    ] {
+        assert!(header.split(',').any(|c| c == col), "{col} in {header}");
+    }
+    assert_eq!(gaits.lines().count(), 29);
+}
+
+/// A folder with one type and one seed: every table, "not computed" where a rank
+/// correlation needs more types, and no panic.
+#[test]
+fn report_of_one_type_and_one_seed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tmp.path().join("ci.toml");
+    std::fs::write(&cfg, "trial_steps = 40\n").unwrap();
+    let out = tmp.path().join("results");
+    let o = gaswalk(&[
+        "reproduce",
+        "--types",
+        "6R",
+        "--seeds",
+        "0",
+        "--generations",
+        "1",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(out.join("report").join("report.md")).unwrap();
+    assert!(md.contains("1 finished runs of 1 types"), "{md}");
+    assert!(md.contains("not reported for 1 type(s)"), "{md}");
 }
 
 #[test]

@@ -323,6 +323,8 @@ pub struct Summary {
     pub rho_peak: Option<f64>,
     pub rho_mean: Option<f64>,
     pub ceiling: (ceiling::Ceiling, ceiling::Ceiling),
+    /// Our own sampling range of the two correlations (a bootstrap of our runs).
+    pub own_range: (ceiling::Ceiling, ceiling::Ceiling),
     pub verdicts: Vec<principal::Verdict>,
     /// The best peak genome of the study: its mean speed (m/s) and mean stride (m).
     pub best_speed: f64,
@@ -470,6 +472,22 @@ pub fn write_report_summary(
     )?;
     let ids: Vec<&str> = types_res.iter().map(|t| t.net.id).collect();
     let ceiling = ceiling::replication_ceiling(&paper_triples(&ids));
+    let own_range = ceiling::own_range(
+        &types_res
+            .iter()
+            .map(|t| {
+                t.runs
+                    .iter()
+                    .map(|r| (r.peak.fitness, r.final_best.fitness))
+                    .collect()
+            })
+            .collect::<Vec<_>>(),
+        &paper_peaks
+            .iter()
+            .zip(&paper_means)
+            .map(|(p, m)| (*p, *m))
+            .collect::<Vec<_>>(),
+    );
     let enough_types = types_res.len() >= 5;
     let rho_peak = enough_types.then(|| stats::spearman(&peaks, &paper_peaks));
     let rho_mean = enough_types.then(|| stats::spearman(&means, &paper_means));
@@ -477,13 +495,16 @@ pub fn write_report_summary(
         (Some(rp), Some(rm)) => {
             let _ = writeln!(
                 md,
-                "\nSpearman rank correlation with the paper over these {} types: Table 2 peaks rho = {:.3}; Table 3 means rho = {:.3}.\n\nReplication ceiling (what an exact replication of the paper would be expected to give; a parametric bootstrap of the paper's own tables, {} replicates: per type, 10 final bests drawn from Normal(Table 3 mean, Table 2 SD) and 10 peaks from Normal(Table 2 peak - 1.539 SD, Table 2 SD), the replicate's Table 2 peak being their maximum and its Table 3 mean their mean): Table 2 peaks rho = {}; Table 3 means rho = {}.\n",
+                "\nSpearman rank correlation with the paper over these {} types: Table 2 peaks rho = {:.3}; Table 3 means rho = {:.3}.\n\nReplication ceiling (what an exact replication of the paper would be expected to give; a parametric bootstrap of the paper's own tables, {} replicates: per type, 10 final bests drawn from Normal(Table 3 mean, Table 2 SD) and 10 peaks from Normal(Table 2 peak - 1.539 SD, Table 2 SD), the replicate's Table 2 peak being their maximum and its Table 3 mean their mean): Table 2 peaks rho = {}; Table 3 means rho = {}.\n\nOur own sampling range (how much our rho could move with other draws of our runs; a bootstrap of this study, {} replicates: each type's runs resampled with replacement, its peak and mean recomputed): Table 2 peaks rho = {}; Table 3 means rho = {}. Where our range and the ceiling do not overlap, our study and an exact replication are unlikely to be the same experiment.\n",
                 types_res.len(),
                 rp,
                 rm,
                 ceiling::REPLICATES,
                 ceiling.0.text(),
-                ceiling.1.text()
+                ceiling.1.text(),
+                ceiling::OWN_REPLICATES,
+                own_range.0.text(),
+                own_range.1.text()
             );
         }
         _ => {
@@ -596,9 +617,11 @@ pub fn write_report_summary(
             .par_iter()
             .map(|(name, t)| figures_for(out, name, t))
             .collect::<Result<Vec<()>>>()?;
+        let gallery_md = gallery(out, &types_res)?;
         if figure_runs.first().is_some_and(|f| f.0 == "best_gasnet") {
             let _ = writeln!(md, "Figure 1 (joint angles) and Figure 2 (stick figures) of the best conventional GasNet:\n\n![Figure 1](figures/best_gasnet_figure1.png)\n\n![Figure 2](figures/best_gasnet_figure2.png)\n\nThe same for the best run of every type: `figures/<type>_figure1.png`, `figures/<type>_figure2.png` (and SVG).\n");
         }
+        md.push_str(&gallery_md);
     }
     let path = out.join("report.md");
     write_atomic(&path, md.as_bytes())?;
@@ -621,6 +644,7 @@ pub fn write_report_summary(
         rho_peak,
         rho_mean,
         ceiling,
+        own_range,
         verdicts: pr.iter().map(|r| r.verdict).collect(),
         best_speed: best.census.as_ref().map_or(f64::NAN, |c| c.speed),
         best_stride: best.gait.as_ref().map_or(f64::NAN, |g| g.mean_stride_m),
@@ -921,24 +945,11 @@ pub fn analyse_trial(c: &Champion, eval: &EvalSettings) -> (Gait, Census) {
     (gait, census)
 }
 
-/// Figure 1 and Figure 2 of a type's best run (its highest-peak genome).
+/// Figure 1 and Figure 2 of a type's best run (its highest-peak genome), and its network.
 fn figures_for(out: &Path, name: &str, t: &TypeResult) -> Result<()> {
     let r = t.best_run();
-    let rep = replay(&r.peak.genome, r.peak.weights_key(), &r.eval, r.eval.steps);
-    let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
-    let samples = &rep.samples[..=end];
-    let dt = r.eval.model.network_dt;
-    let title = format!(
-        "{} ({}), seed {}: fitness {:.2} m{}",
-        t.net.id,
-        t.net.name,
-        r.seed,
-        r.peak.fitness,
-        rep.ended_at.map_or(String::new(), |s| format!(
-            ", fell at {:.2} s",
-            s as f64 * dt
-        ))
-    );
+    let (rep, title) = replay_titled(t, r);
+    let samples = &rep.samples[..=rep.end()];
     let frames = frame_indices(samples.len(), 8);
     let p = crate::phenotype::decode(&r.peak.genome, &r.eval.readings, r.peak.weights_key());
     plots::network_diagram(
@@ -952,15 +963,81 @@ fn figures_for(out: &Path, name: &str, t: &TypeResult) -> Result<()> {
         &out.join("figures").join(format!("{name}_figure1")),
         samples,
         &format!("Joint angles, {title}"),
-        figure_window(&frames, dt),
+        figure_window(&frames, r.eval.model.network_dt),
     )?;
+    stick_figure(out, &format!("{name}_figure2"), &rep, r, &title)
+}
+
+/// The peak genome's trial replayed, and the title its figures carry.
+fn replay_titled(t: &TypeResult, r: &RunResult) -> (crate::replay::Replay, String) {
+    let rep = replay(&r.peak.genome, r.peak.weights_key(), &r.eval, r.eval.steps);
+    let ending = if rep.ended_at.is_some() {
+        format!(", fell at {:.2} s", rep.duration(&r.eval))
+    } else {
+        ", upright at the end".to_string()
+    };
+    let title = format!(
+        "{} ({}), seed {}: fitness {:.2} m{ending}",
+        t.net.id, t.net.name, r.seed, r.peak.fitness
+    );
+    (rep, title)
+}
+
+/// Figure 2 (stick frames over the first 4 s, or until the trial ended) of a replayed trial.
+fn stick_figure(
+    out: &Path,
+    file: &str,
+    rep: &crate::replay::Replay,
+    r: &RunResult,
+    title: &str,
+) -> Result<()> {
+    let samples = &rep.samples[..=rep.end()];
+    let frames = frame_indices(samples.len(), 8);
     plots::stick_frames(
-        &out.join("figures").join(format!("{name}_figure2")),
+        &out.join("figures").join(file),
         samples,
         &frames,
         &r.eval.model,
         &format!("Stick figures, {title}"),
     )
+}
+
+/// The gallery: Figure 2 of the best run (highest peak) of each census class that occurs,
+/// as `figures/gallery_<class>_figure2`; returns its Markdown.
+fn gallery(out: &Path, types_res: &[TypeResult]) -> Result<String> {
+    let mut best: Vec<(&'static str, &TypeResult, &RunResult)> = Vec::new();
+    for t in types_res {
+        for r in &t.runs {
+            let Some(c) = r.census.as_ref() else { continue };
+            match best.iter_mut().find(|b| b.0 == c.class) {
+                Some(b) if r.peak.fitness > b.2.peak.fitness => *b = (c.class, t, r),
+                Some(_) => {}
+                None => best.push((c.class, t, r)),
+            }
+        }
+    }
+    best.sort_by_key(|b| census::CLASSES.iter().position(|c| *c == b.0));
+    let rows = best
+        .par_iter()
+        .map(|(class, t, r)| {
+            let file = format!("gallery_{}_figure2", class.replace([' ', '/'], "_"));
+            let (rep, title) = replay_titled(t, r);
+            stick_figure(out, &file, &rep, r, &format!("{class}: {title}"))?;
+            let c = r.census.as_ref().expect("classified");
+            Ok(format!(
+                "### `{class}`: {} seed {}, {:.2} m, {} steps, {}\n\n![{class}](figures/{file}.png)\n",
+                t.net.id,
+                r.seed,
+                r.peak.fitness,
+                c.steps,
+                c.ending_text()
+            ))
+        })
+        .collect::<Result<Vec<String>>>()?;
+    Ok(format!(
+        "## Gallery of the census classes\n\nFigure 2 of the best run (highest peak) of each class that occurs among the runs' peak genomes.\n\n{}",
+        rows.join("\n")
+    ))
 }
 
 /// Figure 1's readable window: 4 s around Figure 2's frames (s).

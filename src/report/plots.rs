@@ -412,16 +412,24 @@ pub fn animation_svg(samples: &[Sample], m: &BipedModel, every: usize, title: &s
     svg
 }
 
-struct SweepBars<'a>(&'a [(String, f64, usize)]);
+/// The bars, the loss's caption, and where to draw a reference line (version 2's 0.5).
+struct SweepBars<'a>(&'a [(String, f64, usize)], &'a str, Option<f64>);
 
 /// The sweep at a glance: SPEC 11's loss per variant (top) and how many principal results
 /// hold (bottom), one bar per variant in sweep order.
-pub fn sweep_bars(stem: &Path, bars: &[(String, f64, usize)]) -> Result<()> {
+/// Per variant: (name, loss, results holding); `loss` names the loss in the caption (None:
+/// the sweep chooses nothing, so the panel shows version 2's scale loss as a scale figure).
+pub fn sweep_bars(stem: &Path, bars: &[(String, f64, usize)], loss: Option<&str>) -> Result<()> {
     // each bar's slot wide enough for its label (about 7 px per character at size 12)
     let longest = bars.iter().map(|b| b.0.chars().count()).max().unwrap_or(0) as u32;
     let slot = (7 * longest + 16).max(70);
     let width = (160 + slot * bars.len() as u32).max(700);
-    both(stem, (width, 760), &SweepBars(bars))
+    let (caption, line) = match loss {
+        Some("L3") => ("calibration loss L3 per variant (lower: closer to the paper's walkers)", None),
+        Some(_) => ("calibration loss L per variant (lower: closer to the paper's scale; red line: 0.5)", Some(0.5)),
+        None => ("scale loss L of each variant's study (version 2's calibration loss; lower: closer to the paper's scale)", None),
+    };
+    both(stem, (width, 760), &SweepBars(bars, caption, line))
 }
 
 impl Figure for SweepBars<'_> {
@@ -443,7 +451,7 @@ impl Figure for SweepBars<'_> {
         };
         for (p, panel) in panels.iter().enumerate() {
             let (title, ymax, ydesc) = if p == 0 {
-                ("calibration loss L per variant (lower: closer to the paper's scale; red line: 0.5)", lmax, "L")
+                (self.1, lmax, "loss")
             } else {
                 (
                     "principal results that hold (of 11)",
@@ -462,6 +470,13 @@ impl Figure for SweepBars<'_> {
                 .disable_x_mesh()
                 .x_labels(n)
                 .x_label_formatter(&label)
+                .y_label_formatter(&|y: &f64| {
+                    if p == 0 {
+                        format!("{y:.1}")
+                    } else {
+                        format!("{y:.0}")
+                    }
+                })
                 .y_desc(ydesc)
                 .label_style((FONT, 12))
                 .draw()?;
@@ -474,9 +489,9 @@ impl Figure for SweepBars<'_> {
                 };
                 Rectangle::new([(k as f64 - 0.35, 0.0), (k as f64 + 0.35, v)], c.filled())
             }))?;
-            if p == 0 {
+            if let (0, Some(y)) = (p, self.2) {
                 chart.draw_series(std::iter::once(PathElement::new(
-                    vec![(-0.6, 0.5), (n as f64 - 0.4, 0.5)],
+                    vec![(-0.6, y), (n as f64 - 0.4, y)],
                     RED.mix(0.5).stroke_width(1),
                 )))?;
             }

@@ -108,6 +108,15 @@ fn opt(v: Option<f64>) -> String {
     v.map_or("-".into(), |x| format!("{x:.2}"))
 }
 
+/// A correlation with our own 5-95 % range beside it.
+fn with_range(v: Option<f64>, r: &super::ceiling::Ceiling) -> String {
+    if r.median.is_finite() {
+        format!("{} ({:.2} to {:.2})", opt(v), r.p05, r.p95)
+    } else {
+        opt(v)
+    }
+}
+
 /// Write every variant's report under `out/<variant>/` and the sweep's tables in `out`.
 pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathBuf> {
     let file = dir.join(SWEEP_FILE);
@@ -136,7 +145,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     let expected_runs = crate::settings::parse_types(&sweep.types)?.len()
         * crate::settings::parse_seeds(&sweep.seeds)?.len();
     let mut md = String::new();
-    let mut header: Vec<String> = "variant,candidate,settings,runs,torque_limit_n_m,stiffness_n_m_rad,damping_n_m_s_rad,l3,l3_peaks,l3_means,l3_steps,l3_duration,s_steps,s_runs,d_s,l3_without_duration,peak_max_m,peak_median_m,mean_median_m,loss_v2,loss_v2_peak_max,loss_v2_peak_median,loss_v2_mean_median,best_speed_m_s,best_stride_m,cyclic_fraction,rho_table2,rho_table3,results_hold"
+    let mut header: Vec<String> = "variant,candidate,settings,runs,torque_limit_n_m,stiffness_n_m_rad,damping_n_m_s_rad,l3,l3_peaks,l3_means,l3_steps,l3_duration,s_steps,s_runs,d_s,l3_without_duration,peak_max_m,peak_median_m,mean_median_m,loss_v2,loss_v2_peak_max,loss_v2_peak_median,loss_v2_mean_median,best_speed_m_s,best_stride_m,cyclic_fraction,rho_table2,rho_table2_own_p05,rho_table2_own_p95,rho_table3,rho_table3_own_p05,rho_table3_own_p95,results_hold"
         .split(',')
         .map(String::from)
         .collect();
@@ -154,7 +163,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     if let Some((c2, c3)) = ceiling {
         let _ = writeln!(md, "Replication ceiling of the Spearman correlations (an exact replication of the paper, parametric bootstrap of its own tables; see any variant's report for the model): Table 2 {}, Table 3 {}.\n", c2.text(), c3.text());
     }
-    let _ = writeln!(md, "| variant | tau_max | c | runs | L3 = peaks + means + steps + duration | S (n) | D (s) | L (v2) | P_max | speed (m/s) | cyclic | rho T2 | rho T3 | results hold |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "| variant | tau_max | c | runs | L3 = peaks + means + steps + duration | S (n) | D (s) | L (v2) | P_max | speed (m/s) | cyclic | rho T2 (ours 5-95 %) | rho T3 (ours 5-95 %) | results hold |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut census_md = String::from("\n## Gait census by variant\n\nFraction of the runs' peak genomes in each class (docs/model.md section 6, gait census), and the median steps of the runs whose peak lies near 1 m (S of L3 before its floor; n runs).\n\n| variant |");
     for c in CLASSES {
         let _ = write!(census_md, " {c} |");
@@ -226,8 +235,8 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
             f(s.peak_max, 2),
             f(s.best_speed, 2),
             100.0 * s.cyclic_fraction,
-            opt(s.rho_peak),
-            opt(s.rho_mean),
+            with_range(s.rho_peak, &s.own_range.0),
+            with_range(s.rho_mean, &s.own_range.1),
             holds,
             s.verdicts.len()
         );
@@ -290,7 +299,11 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
             s.best_stride.to_string(),
             s.cyclic_fraction.to_string(),
             s.rho_peak.map_or(String::new(), |x| x.to_string()),
+            s.own_range.0.p05.to_string(),
+            s.own_range.0.p95.to_string(),
             s.rho_mean.map_or(String::new(), |x| x.to_string()),
+            s.own_range.1.p05.to_string(),
+            s.own_range.1.p95.to_string(),
             holds.to_string(),
         ]);
         row.extend(CLASSES.iter().map(|c| fraction(c).to_string()));
@@ -381,19 +394,32 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
         }
     }
     if figures {
+        let v3 = sweep.choose == Some(Choice::V3);
         let bars: Vec<(String, f64, usize)> = rows
             .iter()
             .filter_map(|(v, s)| {
                 let s = s.as_ref()?;
+                let peaks: Vec<f64> = s.per_type.iter().map(|t| t.1).collect();
+                let means: Vec<f64> = s.per_type.iter().map(|t| t.2).collect();
+                let l = if v3 {
+                    calibration::l3(&peaks, &means, &s.peak_runs).map_or(f64::NAN, |x| x.total())
+                } else {
+                    loss(s)
+                };
                 Some((
                     v.name.clone(),
-                    loss(s),
+                    l,
                     s.verdicts.iter().filter(|x| **x == Verdict::Holds).count(),
                 ))
             })
             .collect();
-        super::plots::sweep_bars(&out.join("sweep"), &bars)?;
-        let _ = writeln!(md, "\n![loss and principal results per variant](sweep.png)\n\nTop: the calibration loss L per variant (docs/model.md section 11) (lower = closer to the paper's scale). Bottom: how many of the paper's eleven principal results hold.");
+        let name = match sweep.choose {
+            Some(Choice::V3) => Some("L3"),
+            Some(Choice::V2) => Some("L"),
+            None => None,
+        };
+        super::plots::sweep_bars(&out.join("sweep"), &bars, name)?;
+        let _ = writeln!(md, "\n![loss and principal results per variant](sweep.png)\n\nTop: {} per variant (docs/model.md section 11; lower = closer to the paper). Bottom: how many of the paper's eleven principal results hold.", if v3 { "the calibration loss L3" } else if name.is_some() { "the calibration loss L" } else { "version 2's scale loss L (a scale figure; this sweep chooses nothing)" });
     }
     csv.write(&out.join("sweep.csv"))?;
     let path = out.join("sweep.md");
