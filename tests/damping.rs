@@ -107,3 +107,52 @@ fn a_damping_above_the_bound_is_refused_naming_key_and_bound() {
     assert!(m.set("hip_damping", -1.0).is_err());
     assert!(m.set("hip_damping", f64::NAN).is_err());
 }
+
+fn gaswalk(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        .args(args)
+        .output()
+        .expect("gaswalk runs")
+}
+
+/// In a config and in a sweep file alike: exit 2, the key and the bound named, nothing run.
+#[test]
+fn a_config_or_sweep_with_too_much_damping_exits_2() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tmp.path().join("c.toml");
+    std::fs::write(&cfg, "[model]\nknee_damping = 80\n").unwrap();
+    let out = tmp.path().join("r");
+    let o = gaswalk(&[
+        "evolve",
+        "--type",
+        "1R",
+        "--seed",
+        "0",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("knee_damping") && err.contains("c_max = 70"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing written");
+    let sweep = tmp.path().join("s.toml");
+    std::fs::write(&sweep, "types = \"1R\"\nseeds = \"0\"\n[[variant]]\nname = \"heavy\"\n[variant.model]\nhip_damping = 100\n").unwrap();
+    let o = gaswalk(&[
+        "sweep",
+        sweep.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("hip_damping") && err.contains("c_max = 70") && err.contains("heavy"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing written");
+}
