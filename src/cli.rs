@@ -100,6 +100,10 @@ enum Command {
         /// Another results folder (e.g. a `--batching generation` study) to compare with.
         #[arg(long)]
         compare: Option<PathBuf>,
+        /// Pool runs made with different settings (refused otherwise); the report then lists
+        /// each type's settings.
+        #[arg(long)]
+        allow_mixed: bool,
     },
     /// Re-simulate a genome: trajectory CSV, Figure 1, Figure 2 and an animated SVG.
     #[command(
@@ -644,6 +648,7 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             out,
             no_figures,
             compare,
+            allow_mixed,
         } => {
             if !results.is_dir() {
                 return Err(Error::Input(format!(
@@ -664,7 +669,13 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
                 crate::report::sweep::write_sweep_report(&results, &out, !no_figures)?
             } else {
                 let out = out.unwrap_or_else(|| results.join("report"));
-                crate::report::write_report(&results, &out, !no_figures, compare.as_deref())?
+                crate::report::write_report(
+                    &results,
+                    &out,
+                    !no_figures,
+                    compare.as_deref(),
+                    allow_mixed,
+                )?
             };
             crate::say!("report written to {}", path.display());
             Ok(())
@@ -679,8 +690,13 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
         } => replay_command(&genome, seconds, out, config, frames, weights_key),
         Command::Reproduce(args) => {
             args.run()?;
-            let path =
-                crate::report::write_report(&args.out, &args.out.join("report"), true, None)?;
+            let path = crate::report::write_report(
+                &args.out,
+                &args.out.join("report"),
+                true,
+                None,
+                false,
+            )?;
             crate::say!("report: {}", path.display());
             Ok(())
         }

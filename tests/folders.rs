@@ -339,6 +339,37 @@ fn extending_a_finished_run_equals_a_fresh_longer_run() {
     }
 }
 
+/// An extension refused for a damaged checkpoint touches nothing: the finished run and the
+/// command that made it still work (it used to delete final_best.json before the refusal).
+#[test]
+fn an_extension_refused_for_a_damaged_checkpoint_keeps_the_finished_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = fast_config(tmp.path());
+    let dir = tmp.path().join("r");
+    assert!(run(&evolve_args(&dir, &cfg, 4)).status.success());
+    let old: Vec<Vec<u8>> = RESULTS
+        .iter()
+        .map(|f| std::fs::read(dir.join(f)).unwrap())
+        .collect();
+    let cp = dir.join("checkpoint.json");
+    let text = std::fs::read(&cp).unwrap();
+    std::fs::write(&cp, &text[..text.len() / 2]).unwrap();
+    let o = run(&evolve_args(&dir, &cfg, 6));
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("checkpoint.json"));
+    for (f, bytes) in RESULTS.iter().zip(&old) {
+        assert_eq!(&std::fs::read(dir.join(f)).unwrap(), bytes, "{f} unchanged");
+    }
+    // the original command still sees a finished run
+    let o = run(&evolve_args(&dir, &cfg, 4));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
 #[test]
 fn a_forced_run_killed_midway_is_never_taken_for_a_finished_one() {
     let tmp = tempfile::tempdir().unwrap();

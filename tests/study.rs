@@ -531,3 +531,58 @@ fn the_slurm_script_is_a_shell_script_and_a_bare_gaswalk_exits_2() {
         String::from_utf8_lossy(&o.stderr)
     );
 }
+
+/// Two experiments in one folder (other trial lengths per type): the report refuses, naming
+/// the setting, unless asked to pool them, and then lists each type's settings.
+#[test]
+fn a_report_refuses_to_mix_experiments_unless_asked() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("results");
+    for (ty, steps) in [("1R", 40), ("6R", 60)] {
+        let cfg = tmp.path().join(format!("{ty}.toml"));
+        std::fs::write(&cfg, format!("trial_steps = {steps}\n")).unwrap();
+        let o = gaswalk(&[
+            "study",
+            "--types",
+            ty,
+            "--seeds",
+            "0",
+            "--generations",
+            "1",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let rep = tmp.path().join("rep");
+    let o = gaswalk(&[
+        "report",
+        out.to_str().unwrap(),
+        "--no-figures",
+        "--out",
+        rep.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("trial_steps") && err.contains("--allow-mixed"),
+        "{err}"
+    );
+    assert!(!rep.join("report.md").exists());
+    let o = gaswalk(&[
+        "report",
+        out.to_str().unwrap(),
+        "--no-figures",
+        "--allow-mixed",
+        "--out",
+        rep.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(rep.join("report.md")).unwrap();
+    assert!(
+        md.contains("--allow-mixed") && md.contains("- 6R: trial_steps"),
+        "{md}"
+    );
+}

@@ -126,33 +126,35 @@ impl Active {
 pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<StudySummary> {
     let started = Instant::now();
     let mut summary = StudySummary::default();
-    // First every folder is locked and checked, so that a refusal leaves every folder as
-    // it was; only then is anything written.
+    // First every folder is locked and checked, and every checkpoint that a resumption or
+    // an extension needs is read and checked, so that a refusal (a damaged checkpoint, other
+    // settings, another seed) leaves every folder as it was; only then is anything written.
     let mut checked = Vec::new();
     for plan in plans {
         let dir = RunDir::new(&plan.dir);
         let lock = dir.lock()?;
-        dir.remove_temporaries();
         let decision = dir.decide(&plan.spec, force)?;
-        checked.push((plan, dir, lock, decision));
+        let state = match decision {
+            Decision::Finished => None,
+            Decision::Replace => Some(RunState::new(plan.spec.clone())),
+            Decision::Extend | Decision::StartOrResume => {
+                Some(dir.load_or_start(plan.spec.clone(), false)?)
+            }
+        };
+        checked.push((plan, dir, lock, decision, state));
     }
     let mut active: Vec<Active> = Vec::new();
-    for (plan, dir, lock, decision) in checked {
-        let state = match decision {
-            Decision::Finished => {
-                summary.runs_skipped += 1;
-                continue;
-            }
-            Decision::Replace => {
-                dir.set_aside()?;
-                RunState::new(plan.spec.clone())
-            }
-            Decision::Extend => {
-                dir.reopen()?;
-                dir.load_or_start(plan.spec.clone(), false)?
-            }
-            Decision::StartOrResume => dir.load_or_start(plan.spec.clone(), false)?,
+    for (plan, dir, lock, decision, state) in checked {
+        dir.remove_temporaries();
+        let Some(state) = state else {
+            summary.runs_skipped += 1;
+            continue;
         };
+        match decision {
+            Decision::Replace => dir.set_aside()?,
+            Decision::Extend => dir.reopen()?,
+            _ => {}
+        }
         if state.finished() {
             // checkpoint complete but final files missing: rewrite them
             dir.write_generation(&state, &dir.read_timing(state.generations_done()))?;

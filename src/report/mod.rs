@@ -341,8 +341,39 @@ pub fn write_report(
     out: &Path,
     figures: bool,
     compare: Option<&Path>,
+    allow_mixed: bool,
 ) -> Result<PathBuf> {
-    write_report_summary(results_dir, out, figures, compare).map(|(p, _)| p)
+    write_report_summary(results_dir, out, figures, compare, allow_mixed).map(|(p, _)| p)
+}
+
+/// Settings other than type and seed, as a run.json holds them.
+fn experiment_of(j: &Json) -> Json {
+    let mut j = j.clone();
+    if let Some(o) = j.as_object_mut() {
+        o.remove("seed");
+        o.remove("type");
+    }
+    j
+}
+
+/// One report is one experiment: every run made with the settings of the first, the type
+/// and the seed aside. Otherwise the differing settings and the two runs are named.
+fn check_one_experiment(types_res: &[TypeResult]) -> Result<()> {
+    let first = &types_res[0].runs[0];
+    let base = experiment_of(&first.settings);
+    for r in types_res.iter().flat_map(|t| &t.runs) {
+        let mut diff = Vec::new();
+        crate::run::differing_settings(&base, &experiment_of(&r.settings), "", &mut diff);
+        if !diff.is_empty() {
+            return Err(Error::Input(format!(
+                "{} and {}: runs made with different settings ({}); one report is one experiment. Report them from separate folders, or pass --allow-mixed to pool them (each type's settings are then listed)",
+                first.dir.display(),
+                r.dir.display(),
+                diff.join("; ")
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// The paper's (Table 2 peak, Table 2 SD, Table 3 mean) of the types given.
@@ -362,8 +393,12 @@ pub fn write_report_summary(
     out: &Path,
     figures: bool,
     compare: Option<&Path>,
+    allow_mixed: bool,
 ) -> Result<(PathBuf, Summary)> {
     let (mut types_res, complaints) = load(results_dir)?;
+    if !allow_mixed {
+        check_one_experiment(&types_res)?;
+    }
     for c in &complaints {
         crate::say!("warning: {c}");
     }
@@ -393,10 +428,15 @@ pub fn write_report_summary(
     let _ = writeln!(md, "# gaswalk report\n");
     let _ = writeln!(
         md,
-        "Results folder `{}`: {} finished runs of {} types. Settings of the first run: {} generations, batching `{}`, GasNet input `{}`, {} network steps per trial, gaswalk {}. Batching mode(s) present: {}.\n",
+        "Results folder `{}`: {} finished runs of {} types, {}: {} generations, batching `{}`, GasNet input `{}`, {} network steps per trial, gaswalk {}. Batching mode(s) present: {}.\n",
         results_dir.display(),
         total_runs,
         types_res.len(),
+        if allow_mixed {
+            "pooled with --allow-mixed (the settings of each type are listed below); the first run's settings"
+        } else {
+            "all with the same settings"
+        },
         settings["generations"],
         settings["batching"].as_str().unwrap_or("?"),
         settings["gasnet_input"].as_str().unwrap_or("?"),
@@ -404,6 +444,33 @@ pub fn write_report_summary(
         settings["gaswalk_version"].as_str().unwrap_or("?"),
         modes.into_iter().collect::<Vec<_>>().join(", ")
     );
+    if allow_mixed {
+        let base = experiment_of(settings);
+        let _ = writeln!(
+            md,
+            "**Settings per type** (where they differ from the first run's):\n"
+        );
+        for t in &types_res {
+            let mut diff = Vec::new();
+            crate::run::differing_settings(
+                &base,
+                &experiment_of(&t.runs[0].settings),
+                "",
+                &mut diff,
+            );
+            let _ = writeln!(
+                md,
+                "- {}: {}",
+                t.net.id,
+                if diff.is_empty() {
+                    "the same".to_string()
+                } else {
+                    diff.join("; ")
+                }
+            );
+        }
+        let _ = writeln!(md);
+    }
     if !complaints.is_empty() {
         let _ = writeln!(md, "**Not included** ({}):\n", complaints.len());
         for c in &complaints {

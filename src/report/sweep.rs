@@ -132,7 +132,8 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
         }
         crate::say!("report of variant {}", v.name);
         // tables only: a variant's figures come from `gaswalk report <dir>/<variant>`
-        let (_, s) = write_report_summary(&vdir, &out.join(&v.name).join("report"), false, None)?;
+        let (_, s) =
+            write_report_summary(&vdir, &out.join(&v.name).join("report"), false, None, false)?;
         rows.push((v, Some(s)));
     }
     if rows.iter().all(|r| r.1.is_none()) {
