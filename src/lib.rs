@@ -1,5 +1,5 @@
 //! gaswalk: evolves GasNets, CTRNNs and plastic networks to make a planar biped walk,
-//! reproducing McHale & Husbands (see SPEC.md and docs/model.md).
+//! reproducing McHale & Husbands (see docs/model.md).
 //!
 //! Modules, one concept each:
 //! - [`genome`], [`phenotype`], [`readings`], [`rng`]: genomes, their decoding, the contested

@@ -1,4 +1,4 @@
-//! Decoding (SPEC 6): genome -> phenotype, once per evaluation. The phenotype is both a
+//! Decoding (docs/model.md section 3): genome -> phenotype, once per evaluation. The phenotype is both a
 //! readable description (for `gaswalk inspect`) and the flat parameter block a kernel lane
 //! is loaded from.
 
@@ -10,7 +10,7 @@ use gaswalk_kernels::nets::{Family, GasNetInput, Layout, NONE};
 use glam::DVec2;
 use std::f64::consts::TAU;
 
-/// A gas emitter's parameters (SPEC 6.6).
+/// A gas emitter's parameters (docs/model.md section 3).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Emitter {
     /// 0 never, 1 electrically, 2 when gas 1 > 0.1, 3 when gas 2 > 0.1.
@@ -46,7 +46,7 @@ pub struct Phenotype {
     pub plastic0: Vec<f64>,
 }
 
-/// What keys the fresh initial PNN weights of one evaluation (SPEC 5): with the network type,
+/// What keys the fresh initial PNN weights of one evaluation (docs/model.md section 5): with the network type,
 /// the run's seed and the evaluation's index in the run. Never a function of the genome.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct WeightsKey {
@@ -83,7 +83,7 @@ fn in_arc(bearing: f64, orientation: f64, extent: f64) -> bool {
     (bearing - orientation).rem_euclid(TAU) <= extent.clamp(0.0, TAU)
 }
 
-/// Connections from the arcs (SPEC 6.6): j (j != i) is an input of i with +1 inside i's
+/// Connections from the arcs (docs/model.md section 3): j (j != i) is an input of i with +1 inside i's
 /// excitatory arc, -1 inside its inhibitory arc (both: 0); the self-connection from rec.
 pub fn arc_connections(positions: &[DVec2], arcs: &[[f64; 6]], rec: &[usize]) -> Vec<f64> {
     let n = positions.len();

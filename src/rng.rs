@@ -1,4 +1,4 @@
-//! Random streams (SPEC 5): every consumer draws from its own xoshiro256++ stream, seeded by
+//! Random streams (docs/model.md section 5): every consumer draws from its own xoshiro256++ stream, seeded by
 //! SplitMix64 over (network type, seed, purpose, index), so no draw depends on how earlier
 //! work came out or was batched, and runs of different types are independent samples.
 

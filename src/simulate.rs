@@ -1,4 +1,4 @@
-//! `gaswalk simulate`: the biped alone, driven by a schedule of rest angles (SPEC 2). Used to
+//! `gaswalk simulate`: the biped alone, driven by a schedule of rest angles (docs/model.md section 1). Used to
 //! validate the integrator and to explore the model.
 
 use crate::config::{apply_model_table, number, numbers};

@@ -32,7 +32,7 @@ pub struct Variant {
     pub settings: Settings,
     /// The variant's own settings as written (without `[base]`), for sweep.md.
     pub own: toml::Table,
-    /// Whether SPEC 11's choice may pick it.
+    /// Whether the calibration's choice may pick it.
     pub candidate: bool,
 }
 

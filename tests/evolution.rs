@@ -1,4 +1,4 @@
-//! The GA of SPEC 5 and the run files of `gaswalk evolve`: operators, the sequential
+//! The GA of docs/model.md section 5 and the run files of `gaswalk evolve`: operators, the sequential
 //! algorithm under exact batching, determinism across threads and lane widths, resume.
 
 use gaswalk::evaluate::{evaluate_genomes, Ending, EvalSettings};

@@ -1,4 +1,4 @@
-//! The network equations of SPEC 6 on cases worked by hand, lane-width parity for every
+//! The network equations of docs/model.md section 3 on cases worked by hand, lane-width parity for every
 //! type, the genome file format and the totality of decoding.
 
 use gaswalk::phenotype::WeightsKey;
@@ -380,7 +380,7 @@ fn center_crossing_biases_follow_eq_4() {
 
 #[test]
 fn pnn_initial_weights_are_drawn_per_evaluation_not_per_genome() {
-    // SPEC 5: keyed by (type, seed, evaluation index), never by the genome
+    // docs/model.md section 5: keyed by (type, seed, evaluation index), never by the genome
     let net = types::by_id("3R").unwrap();
     let r = Readings::default();
     let a = Genome::random(

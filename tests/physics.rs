@@ -1,4 +1,4 @@
-//! Physics invariants of the biped integrator, as SPEC 2 defines its validation.
+//! Physics invariants of the biped integrator, as docs/model.md section 1 defines its validation.
 
 use faer::prelude::Solve;
 use gaswalk::kernels::biped::{self, BipedLanes, BipedModel, Consts, FELL, RUNNING};
@@ -375,7 +375,7 @@ fn independent_accelerations(
         let grav = (potential(&qp) - potential(&qm)) / (2.0 * h);
         rhs[i] = -coriolis - grav;
     }
-    // Joint torques (SPEC 2): spring-damper plus one-sided stops.
+    // Joint torques (docs/model.md section 1): spring-damper plus one-sided stops.
     let stop = |th: f64, thd: f64, lo: f64, hi: f64| {
         let mut t = 0.0;
         if th < lo {

@@ -1,4 +1,4 @@
-//! SPEC version 2's trials: unexpressed genes are inert, PNN weights belong to the
+//! Version 2's trials: unexpressed genes are inert, PNN weights belong to the
 //! evaluation, streams are keyed by type, a knee or the hip on the ground is a fall, torque
 //! limits hold, every saved peak replays to its fitness, a sweep's variant is its study.
 

@@ -1,6 +1,6 @@
 //! The kernels' own elementary functions, built only from IEEE-exact operations in a fixed
 //! order (no FMA, no library calls), so that every lane width and every build gives the same
-//! bits (SPEC 8). Accuracy is that of f32 (about 1-2 ulp on the ranges used); coefficients are
+//! bits (docs/model.md section 2). Accuracy is that of f32 (about 1-2 ulp on the ranges used); coefficients are
 //! the Cephes single-precision minimax polynomials.
 //!
 //! These are written for f32-based lanes. The f64 lane (used only as a high-precision

@@ -1,4 +1,4 @@
-//! One network step of a trial (SPEC 3): read the foot contact sensors, update the network,
+//! One network step of a trial (docs/model.md section 4): read the foot contact sensors, update the network,
 //! map the motor outputs to rest angles, run the physics substeps.
 
 use crate::biped::{self, BipedLanes, BipedModel, Consts};
@@ -44,7 +44,7 @@ impl<L: Lane> TrialModel<L> {
     }
 
     /// Motor outputs -> rest angles [hip l, hip r, knee l, knee r]: linear over the nominal
-    /// output range, outputs outside it clamped (SPEC 3).
+    /// output range, outputs outside it clamped (docs/model.md section 4).
     #[inline(always)]
     pub fn rest_angles(&self, out: [L; 4]) -> [L; 4] {
         std::array::from_fn(|k| {

@@ -1,4 +1,4 @@
-//! The lane pool (SPEC 3-4, 8): genomes of one network type, queued, are worked through by
+//! The lane pool (docs/model.md sections 4, 2): genomes of one network type, queued, are worked through by
 //! chunks of SIMD lanes that all advance in lockstep, one network step (and its 25 physics
 //! substeps) at a time. A lane whose trial ends (fall, blow-up, or full length) is refilled
 //! at once with the next queued genome, from the start of a fresh trial; when the queue runs

@@ -1,4 +1,4 @@
-//! Evaluation (SPEC 3-4): the one-batch entry point. The lockstep lane pool that does the
+//! Evaluation (docs/model.md section 4): the one-batch entry point. The lockstep lane pool that does the
 //! work is [`super::engine`]; what a trial takes and gives is [`super::trial`].
 
 use super::engine::Engine;

@@ -1,4 +1,4 @@
-//! The distributed steady-state GA of SPEC 5: a 10 x 10 toroidal grid, tournaments of three
+//! The distributed steady-state GA of docs/model.md section 5: a 10 x 10 toroidal grid, tournaments of three
 //! found by short random walks, the principal-fittest rule, single-point crossover between
 //! nodes and mutation by gene kind. Pure logic: no I/O, no evaluation.
 
@@ -10,7 +10,7 @@ use std::f64::consts::TAU;
 pub const GRID: usize = 10;
 pub const POPULATION: usize = GRID * GRID;
 
-/// How tournaments are grouped into evaluation batches (SPEC 5).
+/// How tournaments are grouped into evaluation batches (docs/model.md section 5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Batching {
     /// Bit-identical to the sequential algorithm.
@@ -115,7 +115,7 @@ pub fn tournament_stream(net: &NetType, seed: u64, n: u64) -> Stream {
     Stream::new(net.id, seed, Purpose::Tournament, n)
 }
 
-/// Play tournament n against the population as given (SPEC 5).
+/// Play tournament n against the population as given (docs/model.md section 5).
 pub fn tournament(
     seed: u64,
     n: u64,
@@ -197,7 +197,7 @@ fn real_step(range: f64, how: RealMutation, rng: &mut Stream) -> f64 {
     }
 }
 
-/// Mutation (SPEC 5, the paper's 3.4): round(0.2 N) distinct nodes; in each, one non-weight
+/// Mutation (docs/model.md section 5, the paper's 3.4): round(0.2 N) distinct nodes; in each, one non-weight
 /// gene chosen uniformly is mutated by its kind, and the node's weight vector (if any) has
 /// every weight moved. Returns the mutated nodes.
 pub fn mutate(g: &mut Genome, net: &NetType, readings: &Readings, rng: &mut Stream) -> Vec<usize> {
@@ -297,7 +297,7 @@ pub fn initial_population(net: &'static NetType, seed: u64, readings: &Readings)
         .collect()
 }
 
-/// Draw the next batch of tournaments starting at tournament `first` (SPEC 5), at most
+/// Draw the next batch of tournaments starting at tournament `first` (docs/model.md section 5), at most
 /// `limit` of them (the rest of the generation). Exact: stop before the first tournament
 /// that reads a cell an earlier tournament of the batch replaces.
 pub fn next_batch(

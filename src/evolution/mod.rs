@@ -1,4 +1,4 @@
-//! Evolution (SPEC 3-5), bottom to top:
+//! Evolution (docs/model.md sections 4, 5), bottom to top:
 //! - [`trial`]: what a trial takes (its settings) and gives (its outcome);
 //! - [`engine`]: the lockstep lane pool that runs trials of one type;
 //! - [`evaluate`]: one batch of genomes through a pool;

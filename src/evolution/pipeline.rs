@@ -1,4 +1,4 @@
-//! Out-of-order exact scheduling of one run (SPEC 5, `exact`): evaluations are issued as
+//! Out-of-order exact scheduling of one run (docs/model.md section 5, `exact`): evaluations are issued as
 //! early as the sequential algorithm allows and committed strictly in its order, so the
 //! results are the sequential GA's bit for bit while the lanes stay full.
 //!

@@ -97,7 +97,7 @@ pub struct Champion {
 }
 
 impl Champion {
-    /// The key of the evaluation's fresh PNN weights (SPEC 5): replaying with it gives the
+    /// The key of the evaluation's fresh PNN weights (docs/model.md section 5): replaying with it gives the
     /// recorded fitness.
     pub fn weights_key(&self) -> WeightsKey {
         WeightsKey {
@@ -120,7 +120,7 @@ impl Champion {
         let evaluation = j.get("evaluation").and_then(Json::as_u64).ok_or_else(bad)?;
         let key = j.get("weights_key").ok_or_else(|| {
             Error::Input(format!(
-                "{ctx}: no `weights_key` (a file of gaswalk before SPEC version 2); replay the bare genome with --weights-key SEED:EVALUATION"
+                "{ctx}: no `weights_key` (a file of gaswalk before version 2 of the model); replay the bare genome with --weights-key SEED:EVALUATION"
             ))
         })?;
         let seed = key.get("seed").and_then(Json::as_u64).ok_or_else(bad)?;
@@ -234,7 +234,7 @@ impl RunState {
         }
     }
 
-    /// Insert one evaluated genome, the next in evaluation order, into `cell` (SPEC 5: the
+    /// Insert one evaluated genome, the next in evaluation order, into `cell` (docs/model.md section 5: the
     /// initial population fills cell i with evaluation i; a child replaces its tournament's
     /// weakest). Counts it, keeps the peak, and closes a generation every 100 evaluations;
     /// returns true if it closed one.

@@ -1,4 +1,4 @@
-//! Runs many evolutionary runs together (SPEC 7). Runs of one type share a lane pool
+//! Runs many evolutionary runs together (docs/model.md section 6). Runs of one type share a lane pool
 //! ([`Engine`]): each run keeps in the pool every evaluation the sequential order already
 //! allows ([`Pipeline`]), and commits its outcomes in that order as they come back, so the
 //! lanes stay busy while each run follows its own sequential GA exactly. Groups of runs go

@@ -1,4 +1,4 @@
-//! One trial's terms (SPEC 3-4): the settings that decide its result, how it ended, and the
+//! One trial's terms (docs/model.md section 4): the settings that decide its result, how it ended, and the
 //! lane accounting. Below both the lane pool ([`super::engine`]) and the evaluation entry
 //! points ([`super::evaluate`]), which both use them.
 
@@ -43,13 +43,13 @@ pub enum Ending {
     Completed,
     /// The centre of mass fell below fall_fraction h0.
     Fell,
-    /// Non-finite or exploding state: fitness 0 and a warning (SPEC 4).
+    /// Non-finite or exploding state: fitness 0 and a warning (docs/model.md section 4).
     Exploded,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Outcome {
-    /// m: min forward displacement of the feet and the hip (SPEC 4). Always finite.
+    /// m: min forward displacement of the feet and the hip (docs/model.md section 4). Always finite.
     pub fitness: f64,
     pub ending: Ending,
     /// s: when the trial ended.
@@ -58,7 +58,7 @@ pub struct Outcome {
 
 impl Outcome {
     /// The outcome held by sub-lane `i` of a chunk whose trial has ended (or run its length):
-    /// exploded trials and non-finite values get fitness 0 (SPEC 4).
+    /// exploded trials and non-finite values get fitness 0 (docs/model.md section 4).
     pub fn of_lane<L: Lane>(b: &BipedLanes<L>, i: usize) -> Outcome {
         let status = b.status.extract(i);
         let ending = if status == EXPLODED {

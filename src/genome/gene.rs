@@ -1,4 +1,4 @@
-//! Gene kinds (SPEC 6, "Gene kinds"): the GA's mutation and crossover act on kinds, never on
+//! Gene kinds (docs/model.md section 3, "Gene kinds"): the GA's mutation and crossover act on kinds, never on
 //! network types.
 
 use std::f64::consts::TAU;
@@ -7,7 +7,7 @@ use std::f64::consts::TAU;
 #[derive(Clone, Debug, PartialEq)]
 pub enum Kind {
     /// A real number in [lo, hi]; mutation steps are fractions of `step_range` (usually
-    /// hi - lo; SPEC 6.2 keeps 1R's step width for 2R's widened bias range).
+    /// hi - lo; docs/model.md section 3 keeps 1R's step width for 2R's widened bias range).
     Real { lo: f64, hi: f64, step_range: f64 },
     /// An angle in [0, 2 pi), wrapped modulo 2 pi.
     Angle,
@@ -35,7 +35,7 @@ pub enum Value {
 pub struct GeneSpec {
     pub name: &'static str,
     pub kind: Kind,
-    /// False for genes carried for the count of Table 1 but without effect (SPEC 6.4, 6.7).
+    /// False for genes carried for the count of Table 1 but without effect (docs/model.md section 3).
     pub expressed: bool,
     pub doc: &'static str,
 }

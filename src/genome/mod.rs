@@ -1,4 +1,4 @@
-//! Genomes: a network type plus, per node, its genes by name (SPEC 6). Random genomes,
+//! Genomes: a network type plus, per node, its genes by name (docs/model.md section 3). Random genomes,
 //! validation, the JSON file format and the genome hash that keys the PNN weights.
 
 pub mod gene;
@@ -20,7 +20,7 @@ pub struct Genome {
     pub nodes: Vec<Vec<Value>>,
 }
 
-/// A uniformly random value of a gene kind (SPEC 5, initial population).
+/// A uniformly random value of a gene kind (docs/model.md section 5, initial population).
 pub fn random_value(kind: &Kind, n: usize, tau_exponents: &[i32], rng: &mut Stream) -> Value {
     match kind {
         Kind::Real { lo, hi, .. } => Value::Real(rng.range(*lo, *hi)),
@@ -107,7 +107,7 @@ impl Genome {
         Ok(())
     }
 
-    /// The genome hash that keys the initial PNN weights (SPEC 5): SplitMix64 folded over the
+    /// The genome hash that keys the initial PNN weights (docs/model.md section 5): SplitMix64 folded over the
     /// type and every gene's bit pattern in node order.
     pub fn hash(&self) -> u64 {
         let mut words = Vec::with_capacity(self.nodes.len() * 24);

@@ -8,7 +8,7 @@ use gaswalk_kernels::nets::{Family, Sensor, MAX_NODES};
 use std::f64::consts::TAU;
 use std::sync::OnceLock;
 
-/// Sensor layout of SPEC 3.
+/// Sensor layout of docs/model.md section 4.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SensorLayout {
     R,
@@ -69,7 +69,7 @@ impl NetType {
             })
             .sum()
     }
-    /// Nodes mutated per mutation event: round(0.2 N) (SPEC 5).
+    /// Nodes mutated per mutation event: round(0.2 N) (docs/model.md section 5).
     pub fn mutated_nodes(&self) -> usize {
         (0.2 * self.cells as f64).round() as usize
     }
@@ -85,7 +85,7 @@ impl NetType {
 pub const RULES: &[&str] = &["plain_hebb", "postsynaptic", "presynaptic", "covariance"];
 pub const ETAS: &[f64] = &[0.0, 0.3, 0.6, 0.9];
 pub const SIGNS: &[&str] = &["+1", "-1"];
-/// The GasNet gain set P of SPEC 6.6.
+/// The GasNet gain set P of docs/model.md section 3.
 pub const GAINS: &[f64] = &[
     -4.0, -2.0, -1.0, -0.5, -0.25, -0.125, 0.0, 0.125, 0.25, 0.5, 1.0, 2.0, 4.0,
 ];
@@ -150,7 +150,7 @@ fn unexpressed(mut g: GeneSpec) -> GeneSpec {
     g
 }
 
-/// x, y, the six arc genes and rec of SPEC 6.6.
+/// x, y, the six arc genes and rec of docs/model.md section 3.
 fn gasnet_geometry() -> Vec<GeneSpec> {
     vec![
         real("x", 0.0, 1.0, "position on the unit plane"),
@@ -181,7 +181,7 @@ fn gasnet_geometry() -> Vec<GeneSpec> {
     ]
 }
 
-/// TE, CE, s, emission radius of SPEC 6.6.
+/// TE, CE, s, emission radius of docs/model.md section 3.
 fn gasnet_emission() -> Vec<GeneSpec> {
     vec![
         nominal(

@@ -294,7 +294,7 @@ mod tests {
             midpoints_run(best100, &rows(&[40.0, 60.0, 80.0, 100.0])),
             None
         );
-        // SPEC 11's own grid, before any midpoint: no best passes
+        // version 2's own grid, before any midpoint: no best passes
         let spec = [40.0, 60.0, 80.0, 100.0, 150.0, 1e9];
         let spec_grid: Vec<Variant> = spec.iter().map(|&t| variant(t, 300.0)).collect();
         let spec_rows: Vec<(&Variant, f64)> = spec_grid.iter().map(|v| (v, 1.0)).collect();

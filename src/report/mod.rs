@@ -1,7 +1,7 @@
 //! `gaswalk report`: reads every finished run of a results folder and writes Tables 1-3 with
 //! the paper's values beside ours, fitness curves, Mann-Whitney U tests, Spearman rank
 //! correlations with the paper, gait analysis, Figures 1-2 and the judgement of the paper's
-//! eleven principal results (SPEC 1, 7, 10).
+//! eleven principal results (docs/model.md sections 6, 10).
 
 pub mod calibration;
 pub mod ceiling;
@@ -60,7 +60,7 @@ impl TypeResult {
     pub fn peak(&self) -> f64 {
         self.peaks().into_iter().fold(f64::NEG_INFINITY, f64::max)
     }
-    /// Table 2: SD over runs of each run's fittest individual (SPEC 1: its peak individual).
+    /// Table 2: SD over runs of each run's fittest individual (docs/model.md section 6: its peak individual).
     pub fn sd(&self) -> f64 {
         stats::sd(&self.peaks())
     }

@@ -415,7 +415,7 @@ pub fn animation_svg(samples: &[Sample], m: &BipedModel, every: usize, title: &s
 /// The bars, the loss's caption, and where to draw a reference line (version 2's 0.5).
 struct SweepBars<'a>(&'a [(String, f64, usize)], &'a str, Option<f64>);
 
-/// The sweep at a glance: SPEC 11's loss per variant (top) and how many principal results
+/// The sweep at a glance: the calibration loss per variant (top) and how many principal results
 /// hold (bottom), one bar per variant in sweep order.
 /// Per variant: (name, loss, results holding); `loss` names the loss in the caption (None:
 /// the sweep chooses nothing, so the panel shows version 2's scale loss as a scale figure).

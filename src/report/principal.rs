@@ -1,5 +1,5 @@
 //! The paper's eleven principal results (its section 5.1) as testable statements on our data,
-//! judged by the criteria of SPEC 10. "Holds" needs every part true; a statement about a type
+//! judged by the criteria of docs/model.md section 10. "Holds" needs every part true; a statement about a type
 //! with no finished runs "cannot be judged".
 
 use super::stats::mann_whitney;

@@ -1,4 +1,4 @@
-//! The planar biped (SPEC 2): a 7-DOF floating-base tree (trunk; two thighs; two shanks with
+//! The planar biped (docs/model.md section 1): a 7-DOF floating-base tree (trunk; two thighs; two shanks with
 //! point feet), torsional-spring joints with one-sided stops, penalty contacts with anchored
 //! Coulomb friction, semi-implicit Euler at a fixed step.
 //!
@@ -150,9 +150,9 @@ pub struct BipedLanes<L> {
     pub rest: [L; 4],     // [hip l, hip r, knee l, knee r]: rad, spring rest angles
     pub origin: [L; 3],   // [hip, foot l, foot r]: m, x at the start of the trial
     pub status: L,        // RUNNING / FELL / EXPLODED, latched at the first end
-    pub progress: L,      // m, min forward displacement (SPEC 4), frozen once ended
-    pub t_end: L,         // s, trial time of the end (or of the last check while running)
-    pub clock: L, // s, trial time of this lane (lanes of a chunk may start at different times)
+    pub progress: L, // m, min forward displacement (docs/model.md section 4), frozen once ended
+    pub t_end: L,    // s, trial time of the end (or of the last check while running)
+    pub clock: L,    // s, trial time of this lane (lanes of a chunk may start at different times)
 }
 
 /// Positions of the points a user or a sensor needs, for one chunk.
@@ -213,7 +213,7 @@ pub fn kinematics<L: SinCos>(c: &Consts<L>, b: &BipedLanes<L>) -> Kinematics<L> 
     kinematics_from(c, &b.q, &trig(&b.q))
 }
 
-/// The actuator of a joint (SPEC 2): a torsional spring-damper toward `rest`, saturating at
+/// The actuator of a joint (docs/model.md section 1): a torsional spring-damper toward `rest`, saturating at
 /// +/- `limit` (the passive stops are not limited).
 #[inline(always)]
 pub fn actuator_torque<L: Lane>(k: L, b: L, limit: L, rest: L, th: L, thd: L) -> L {
@@ -221,7 +221,7 @@ pub fn actuator_torque<L: Lane>(k: L, b: L, limit: L, rest: L, th: L, thd: L) ->
 }
 
 /// Spring-damper torque toward `rest`, plus the one-sided stops: tau_stop = max(0, k delta +
-/// c d(delta)/dt) with delta the penetration past a stop (SPEC 2).
+/// c d(delta)/dt) with delta the penetration past a stop (docs/model.md section 1).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn joint_torque<L: Lane>(
@@ -241,7 +241,7 @@ fn joint_torque<L: Lane>(
     spring + L::select(th.lt(lo), below, L::zero()) - L::select(th.gt(hi), above, L::zero())
 }
 
-/// End-of-trial checks on the current state (SPEC 4): latch status, progress and t_end.
+/// End-of-trial checks on the current state (docs/model.md section 4): latch status, progress and t_end.
 #[inline(always)]
 fn check<L: Lane>(c: &Consts<L>, b: &mut BipedLanes<L>, k: &Kinematics<L>) {
     let mut sum = L::zero();
@@ -251,7 +251,7 @@ fn check<L: Lane>(c: &Consts<L>, b: &mut BipedLanes<L>, k: &Kinematics<L>) {
         fast = L::or(fast, b.qd[i].abs().gt(c.max_speed));
     }
     let exploded = L::or(L::not(sum.is_finite()), fast);
-    // SPEC 4: below the fall height, or a knee or the hip joint on the ground (only the feet
+    // docs/model.md section 4: below the fall height, or a knee or the hip joint on the ground (only the feet
     // are contact points, so a knee would otherwise sink through the ground)
     let zero = L::zero();
     let low = L::or(k.com_z.lt(c.fall_com_z), b.q[Z].lt(c.fall_hip_z));
@@ -334,7 +334,7 @@ pub fn substep<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>) {
         let (e1, e2) = ((c1, s1), (c2, s2)); // e(a) of thigh and shank
         let (d1, d2) = ((s1, -c1), (s2, -c2)); // d(a)
 
-        // --- contact at the point foot (SPEC 2) ---
+        // --- contact at the point foot (docs/model.md section 1) ---
         let (fx, fz) = (kin.foot_x[leg], kin.foot_z[leg]);
         let fvx = b.qd[X] + c.len_thigh * e1.0 * w1 + c.len_shank * e2.0 * w2;
         let fvz = b.qd[Z] + c.len_thigh * e1.1 * w1 + c.len_shank * e2.1 * w2;
@@ -504,7 +504,7 @@ pub fn substeps<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>, n: usize) {
 }
 
 impl<L: Lane> BipedLanes<L> {
-    /// The standing state of SPEC 2 in every lane: at rest, upright, straight vertical legs,
+    /// The standing state of docs/model.md section 1 in every lane: at rest, upright, straight vertical legs,
     /// feet on the ground under the hip at the static compression.
     pub fn standing(m: &BipedModel) -> Self {
         let z = L::zero();

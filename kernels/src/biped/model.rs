@@ -1,4 +1,4 @@
-//! The biped's constants (SPEC 2): one struct, in SI units, apart from any per-step state
+//! The biped's constants (docs/model.md section 1): one struct, in SI units, apart from any per-step state
 //! (MuJoCo's mjModel). Every field has a documented name by which a config file overrides it.
 
 /// Every constant of the biped model. Angles are stored in radians; their config names
@@ -179,7 +179,7 @@ pub struct Preset {
     pub constants: &'static [(&'static str, f64)],
 }
 
-/// Actuator damping of the calibration family (SPEC 11): c = 20 sqrt(k / 300) N m s/rad,
+/// Actuator damping of the calibration family (docs/model.md section 11): c = 20 sqrt(k / 300) N m s/rad,
 /// the first version's damping ratio.
 pub fn family_damping(stiffness: f64) -> f64 {
     20.0 * (stiffness / 300.0).sqrt()
@@ -325,7 +325,7 @@ impl BipedModel {
         }
     }
 
-    /// Hip height of the standing state (SPEC 2): straight legs, feet at static compression.
+    /// Hip height of the standing state (docs/model.md section 1): straight legs, feet at static compression.
     pub fn standing_hip_height(&self) -> f64 {
         self.thigh_length + self.shank_length - self.static_compression()
     }

@@ -1,4 +1,4 @@
-//! CTRNN, types 1R and 2R (SPEC 6.1-6.2): Euler step of eq. 2 with T = 1,
+//! CTRNN, types 1R and 2R (docs/model.md section 3): Euler step of eq. 2 with T = 1,
 //! y_i <- y_i + (1/tau_i)(-y_i + sum_j w_ji sigma(y_j + theta_j) + I_i).
 
 use super::layout::Layout;

@@ -1,4 +1,4 @@
-//! CTRNN/PNN hybrid, type 5R (SPEC 6.5, eq. 14): the CTRNN update with adaptive weights
+//! CTRNN/PNN hybrid, type 5R (docs/model.md section 3, eq. 14): the CTRNN update with adaptive weights
 //! w_ji = sign(w0_ji) 4 m_ji; m adapts by node i's rule with x = sigma(y_j + theta_j) from the
 //! previous state and y = sigma(y_i + theta_i) from the new one.
 

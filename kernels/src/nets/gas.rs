@@ -1,4 +1,4 @@
-//! The GasNet gas machinery shared by 4R, 6R, 7R, 9R, 10I, 11I, 12I and 14I (SPEC 6.6).
+//! The GasNet gas machinery shared by 4R, 6R, 7R, 9R, 10I, 11I, 12I and 14I (docs/model.md section 3).
 
 use super::layout::Layout;
 use crate::lane::Lane;

@@ -1,4 +1,4 @@
-//! GasNets (SPEC 6.6-6.10): 6R, 7R, 10I, 11I, 12I (gas, no leak); 8R, 13I (leak, no gas,
+//! GasNets (docs/model.md section 3): 6R, 7R, 10I, 11I, 12I (gas, no leak); 8R, 13I (leak, no gas,
 //! eq. 21); 9R, 14I (leak and gas, eq. 22). Update order of one network step:
 //! 1. gas concentrations (eqs. 16-18); 2. gain k_i = P[p_i] (index form of eq. 19);
 //! 3. outputs from the previous step (eq. 15); 4. emission switches.

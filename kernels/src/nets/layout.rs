@@ -9,7 +9,7 @@ pub const MAX_NODES: usize = 32;
 /// Offset of an array the family does not have.
 pub const NONE: usize = usize::MAX;
 
-/// The network families of SPEC 6, one kernel each.
+/// The network families of docs/model.md section 3, one kernel each.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Family {
     /// 1R, 2R: eq. 2.
@@ -41,7 +41,7 @@ impl Family {
     }
 }
 
-/// Which foot's contact sensor feeds a node (SPEC 3).
+/// Which foot's contact sensor feeds a node (docs/model.md section 4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Sensor {
     None,
@@ -49,7 +49,7 @@ pub enum Sensor {
     Right,
 }
 
-/// Form of the GasNet input term (SPEC 6.6 step 3).
+/// Form of the GasNet input term (docs/model.md section 3 step 3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum GasNetInput {
     /// tanh(k sum_j w_ji sigma(y_j + I_i) + b), eq. 15 as the paper writes it.
@@ -193,7 +193,7 @@ impl Layout {
         self
     }
 
-    /// Start a trial: every state at 0 (SPEC 6), plastic weights at their initial values.
+    /// Start a trial: every state at 0 (docs/model.md section 3), plastic weights at their initial values.
     pub fn reset<L: Lane>(&self, blk: &mut [L]) {
         for v in &mut blk[self.state_start..self.stride] {
             *v = L::zero();

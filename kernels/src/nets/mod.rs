@@ -13,7 +13,7 @@ pub use layout::{Family, GasNetInput, Layout, Sensor, MAX_NODES, NONE};
 
 use crate::lane::Lane;
 
-/// One network step (SPEC 3): sensor inputs from the two contact sensors [left, right]
+/// One network step (docs/model.md section 4): sensor inputs from the two contact sensors [left, right]
 /// (1.0 touching, 0.0 not), update, and return the four motor outputs [hip l, hip r,
 /// knee l, knee r] in the family's output range. Never allocates.
 #[inline(never)]

@@ -1,4 +1,4 @@
-//! The Hebbian rules of the plastic networks (SPEC 6.3, Floreano & Urzelai's forms of the
+//! The Hebbian rules of the plastic networks (docs/model.md section 3, Floreano & Urzelai's forms of the
 //! paper's eqs. 6-10), shared by 3R, 4R and 5R. x: presynaptic activity, y: postsynaptic.
 
 use crate::lane::Lane;

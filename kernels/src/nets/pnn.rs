@@ -1,4 +1,4 @@
-//! Plastic networks, types 3R (basic) and 4R (gas-modulated) (SPEC 6.3-6.4).
+//! Plastic networks, types 3R (basic) and 4R (gas-modulated) (docs/model.md section 3).
 //! Activation (eq. 11): y_i <- sigma(sum_j s_j w_ji y_j) + I_i; then every weight adapts by
 //! its postsynaptic node's rule (eq. 5), with x = min(1, y_j) from the previous step and
 //! y = min(1, y_i) from the new one. In 4R, plain-Hebb and postsynaptic nodes scale dw by
