@@ -113,7 +113,8 @@ enum Command {
         /// A genome file: a peak.json / final_best.json (with its weights key and, beside it,
         /// its run.json), or a bare genome.
         genome: PathBuf,
-        /// Seconds to simulate (default: the trial length, 20 s).
+        /// Seconds to simulate (default: until the trial ends, by a fall or after 20 s). Past a
+        /// fall the biped is simulated on and every output marks where the trial ended.
         #[arg(long)]
         seconds: Option<f64>,
         /// Output folder (default: replay-<file stem>).
@@ -377,6 +378,7 @@ fn replay_command(
         }
         (None, None) => Settings::default().eval,
     };
+    let seconds_given = seconds.is_some();
     let seconds = seconds.unwrap_or(eval.steps as f64 * eval.model.network_dt);
     if !(seconds > 0.0 && seconds <= 3600.0) {
         return Err(Error::Input(format!(
@@ -421,39 +423,50 @@ fn replay_command(
         )));
     }
     let rep = crate::replay::replay(&g, key, &eval, steps);
+    let end = rep.end();
+    // by default every output stops where the trial ended; with --seconds past a fall the
+    // biped is simulated on, and every output says where the trial ended
+    let past_end = seconds_given && rep.ended_at.is_some_and(|e| e + 1 < rep.samples.len());
+    let samples = if past_end {
+        &rep.samples[..]
+    } else {
+        &rep.samples[..=end.min(rep.samples.len() - 1)]
+    };
     files::write_atomic(
         &out.join("trajectory.csv"),
-        simulate::to_csv(std::slice::from_ref(&rep.samples)).as_bytes(),
+        simulate::to_csv(&[samples.to_vec()]).as_bytes(),
     )?;
+    let ending = match rep.ended_at {
+        Some(_) if past_end => format!(
+            ", fell at {:.2} s; simulated on to {:.2} s (after the trial: marked)",
+            rep.duration(&eval),
+            samples.last().map_or(0.0, |s| s.t)
+        ),
+        Some(_) => format!(", fell at {:.2} s", rep.duration(&eval)),
+        None => ", upright at the end".into(),
+    };
     let title = format!(
-        "{} ({}): fitness {:.3} m{}",
-        g.net.id,
-        g.net.name,
-        rep.fitness,
-        rep.ended_at.map_or(String::new(), |s| format!(
-            ", fell at {:.2} s",
-            s as f64 * eval.model.network_dt
-        ))
+        "{} ({}): fitness {:.3} m{ending}",
+        g.net.id, g.net.name, rep.fitness
     );
     use crate::report::plots;
-    let end = rep.ended_at.unwrap_or(rep.samples.len() - 1);
     let frames = frame_steps.unwrap_or_else(|| crate::report::frame_indices(end + 1, 8));
     plots::joint_angles(
         &out.join("figure1_joint_angles"),
-        &rep.samples,
+        samples,
         &format!("Joint angles, {title}"),
         crate::report::figure_window(&frames, eval.model.network_dt),
     )?;
     plots::stick_frames(
         &out.join("figure2_stick_frames"),
-        &rep.samples,
+        samples,
         &frames,
         &eval.model,
         &format!("Stick figures, {title}"),
     )?;
     files::write_atomic(
         &out.join("animation.svg"),
-        plots::animation_svg(&rep.samples, &eval.model, 2, &title).as_bytes(),
+        plots::animation_svg(samples, &eval.model, 2, &title).as_bytes(),
     )?;
     crate::say!("{title}");
     crate::say!("wrote {}/trajectory.csv, figure1_joint_angles.png/.svg, figure2_stick_frames.png/.svg, animation.svg", out.display());

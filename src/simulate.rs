@@ -216,7 +216,7 @@ pub struct Sample {
     pub status: f64,
 }
 
-pub const CSV_HEADER: &str = "lane,t,x,z,pitch,hip_l,hip_r,knee_l,knee_r,x_dot,z_dot,pitch_dot,hip_l_dot,hip_r_dot,knee_l_dot,knee_r_dot,foot_l_x,foot_l_z,foot_r_x,foot_r_z,contact_l,contact_r,energy";
+pub const CSV_HEADER: &str = "lane,t,x,z,pitch,hip_l,hip_r,knee_l,knee_r,x_dot,z_dot,pitch_dot,hip_l_dot,hip_r_dot,knee_l_dot,knee_r_dot,foot_l_x,foot_l_z,foot_r_x,foot_r_z,contact_l,contact_r,energy,status";
 
 /// Read sub-lane `i` of a chunk as a sample.
 pub fn sample<L: SinCos>(
@@ -327,7 +327,11 @@ pub fn to_csv(trajectories: &[Vec<Sample>]) -> String {
             for v in r.q.iter().chain(&r.qd).chain(&r.foot) {
                 let _ = write!(s, ",{v:.7e}");
             }
-            let _ = writeln!(s, ",{},{},{:.7e}", r.contact[0], r.contact[1], r.energy);
+            let _ = writeln!(
+                s,
+                ",{},{},{:.7e},{}",
+                r.contact[0], r.contact[1], r.energy, r.status
+            );
         }
     }
     s

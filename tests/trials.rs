@@ -418,3 +418,43 @@ fn model_presets_are_listed_and_explicit_keys_override_them() {
         gaswalk::settings::Settings::from_toml("[model]\npreset = \"feeble\"\n", "t").unwrap_err();
     assert!(e.to_string().contains("strong"), "{e}");
 }
+
+/// `replay` of a genome that falls stops at the fall by default; `--seconds` past it
+/// simulates on and marks the samples after the end (status column, titles).
+#[test]
+fn replay_ends_where_the_trial_ends() {
+    let tmp = tempfile::tempdir().unwrap();
+    let genome = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/results/runs/6R/seed3/peak.json"
+    );
+    let run = |out: &std::path::Path, extra: &[&str]| {
+        let mut args = vec!["replay", genome, "--out", out.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+        let status: Vec<String> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.rsplit(',').next().unwrap().to_string())
+            .collect();
+        (status, String::from_utf8_lossy(&o.stderr).to_string())
+    };
+    let (status, said) = run(&tmp.path().join("a"), &[]);
+    assert!(said.contains("fell at 2.3"), "{said}");
+    // samples 0 ..= the network step in which it fell (2.33 s: step 94), the last one fallen
+    assert_eq!(status.len(), 94, "{}", status.len());
+    assert_eq!(status.last().unwrap(), "1");
+    assert!(status[..status.len() - 1].iter().all(|s| s == "0"));
+    let (status, said) = run(&tmp.path().join("b"), &["--seconds", "5"]);
+    assert_eq!(status.len(), 201);
+    assert!(status[94..].iter().all(|s| s == "1"));
+    assert!(
+        said.contains("simulated on to 5.00 s (after the trial: marked)"),
+        "{said}"
+    );
+}

@@ -185,12 +185,15 @@ impl Figure for Angles<'_> {
             .flat_map(|s| s.q[3..7].iter().map(move |v| v * deg));
         let (lo, hi) = all.fold((0.0f64, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
         let (w0, w1) = (window.0.max(0.0), window.1.min(tmax).max(window.0 + 0.1));
-        let panels = plots.split_evenly((2, 1));
+        // the readable window and the whole trial; one panel when the window is the trial
+        let whole = w0 <= 0.0 && w1 >= tmax - 1e-9;
+        let panels = plots.split_evenly((if whole { 1 } else { 2 }, 1));
         for (p, panel) in panels.iter().enumerate() {
+            let p = if whole { 1 } else { p };
             let (t0, t1, caption) = if p == 0 {
                 (w0, w1, format!("{w0:.1} to {w1:.1} s"))
             } else {
-                (0.0, tmax, format!("the whole trial (0 to {tmax:.1} s)"))
+                (0.0, tmax, format!("all of it (0 to {tmax:.1} s)"))
             };
             let mut chart = ChartBuilder::on(panel)
                 .caption(caption, (FONT, 15))
@@ -204,6 +207,21 @@ impl Figure for Angles<'_> {
                 .y_desc("joint angle (deg)")
                 .label_style((FONT, 13))
                 .draw()?;
+            // a replay simulated past the trial's end marks where it ended
+            if let Some(end) = samples.iter().position(|s| s.status != 0.0) {
+                let t_end = samples[end].t;
+                if end + 1 < samples.len() && t_end >= t0 && t_end <= t1 {
+                    chart.draw_series(std::iter::once(PathElement::new(
+                        vec![(t_end, lo - 5.0), (t_end, hi + 5.0)],
+                        BLACK.mix(0.6).stroke_width(2),
+                    )))?;
+                    chart.draw_series(std::iter::once(Text::new(
+                        " trial over",
+                        (t_end, hi + 4.0),
+                        (FONT, 13),
+                    )))?;
+                }
+            }
             for (_, k, color) in ANGLE_SERIES {
                 chart.draw_series(LineSeries::new(
                     samples
@@ -282,7 +300,14 @@ impl Figure for Frames<'_> {
             let plot_h = ph.saturating_sub(x_label + 2 * margin + caption).max(10) as f64;
             let half = 0.5 * (z_hi - z_lo) * plot_w / plot_h;
             let mut chart = ChartBuilder::on(panel)
-                .caption(format!("t = {:.2} s", s.t), (FONT, 14))
+                .caption(
+                    if s.status != 0.0 {
+                        format!("t = {:.2} s (trial over)", s.t)
+                    } else {
+                        format!("t = {:.2} s", s.t)
+                    },
+                    (FONT, 14),
+                )
                 .margin(margin)
                 .x_label_area_size(x_label)
                 .y_label_area_size(y_label)
