@@ -426,7 +426,7 @@ fn replay_ends_where_the_trial_ends() {
     let tmp = tempfile::tempdir().unwrap();
     let genome = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/docs/results/runs/6R/seed3/peak.json"
+        "/docs/calibration/runs/t80-c20/6R/seed3/peak.json"
     );
     let run = |out: &std::path::Path, extra: &[&str]| {
         let mut args = vec!["replay", genome, "--out", out.to_str().unwrap()];
