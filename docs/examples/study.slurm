@@ -9,7 +9,8 @@
 #   RUSTFLAGS="-C target-cpu=x86-64-v2" cargo build --release
 # (the repository's .cargo/config.toml builds with target-cpu=native, whose binary may fail
 # with "illegal instruction" on older nodes.) With several tasks per node, give each its
-# cores: RAYON_NUM_THREADS below follows --cpus-per-task.
+# cores: RAYON_NUM_THREADS below follows --cpus-per-task, and srun is given it explicitly
+# (from Slurm 22.05 srun no longer inherits --cpus-per-task from sbatch).
 #SBATCH --job-name=gaswalk
 #SBATCH --array=1-14
 #SBATCH --cpus-per-task=2
@@ -17,4 +18,4 @@
 #SBATCH --output=gaswalk-%A_%a.log
 set -euo pipefail
 export RAYON_NUM_THREADS="${SLURM_CPUS_PER_TASK:-2}"
-srun ./target/release/gaswalk study --out "$HOME/gaswalk-results"
+srun -c "$SLURM_CPUS_PER_TASK" ./target/release/gaswalk study --out "$HOME/gaswalk-results"
