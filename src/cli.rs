@@ -8,7 +8,6 @@ use crate::genome::{read_genome_file, types, Genome, NetType};
 use crate::phenotype::{decode, WeightsKey};
 use crate::readings::Readings;
 use crate::rng::{Purpose, Stream};
-use crate::run::RunSpec;
 use crate::settings::{self, Settings};
 use crate::simulate;
 use crate::study::{self, RunPlan, Verbosity};
@@ -197,7 +196,7 @@ impl StudyArgs {
     /// Validate into the list of runs, then run them all.
     fn run(&self) -> Result<()> {
         let s = self.common.settings()?;
-        let plans = study_plans(
+        let plans = study::plans(
             &self.grid.types,
             &self.grid.seeds,
             self.grid.shard.as_deref(),
@@ -295,41 +294,6 @@ fn net_type(id: &str) -> Result<&'static NetType> {
             "unknown network type `{id}` (run `gaswalk types` for the list)"
         ))
     })
-}
-
-fn spec(net: &'static NetType, seed: u64, s: &Settings) -> RunSpec {
-    RunSpec {
-        net,
-        seed,
-        generations: s.generations,
-        batching: s.batching,
-        eval: s.eval.clone(),
-    }
-}
-
-/// The validated plan of a study: every run and its folder.
-pub fn study_plans(
-    types_arg: &str,
-    seeds_arg: &str,
-    shard_arg: Option<&str>,
-    s: &Settings,
-    out: &std::path::Path,
-) -> Result<Vec<RunPlan>> {
-    let nets = settings::parse_types(types_arg)?;
-    let seeds = settings::parse_seeds(seeds_arg)?;
-    let shard = match shard_arg {
-        Some(x) => Some(settings::parse_shard(x)?),
-        None => settings::shard_from_slurm(|k| std::env::var(k).ok())?,
-    };
-    let all: Vec<RunPlan> = nets
-        .iter()
-        .flat_map(|net| seeds.iter().map(move |&seed| (*net, seed)))
-        .map(|(net, seed)| RunPlan {
-            spec: spec(types::under(net, &s.eval.readings), seed, s),
-            dir: out.join(net.id).join(format!("seed{seed}")),
-        })
-        .collect();
-    Ok(settings::shard_select(&all, shard))
 }
 
 pub fn print_types() -> String {
@@ -648,7 +612,7 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
                     .join(format!("seed{seed}"))
             });
             let plan = RunPlan {
-                spec: spec(net, seed, &s),
+                spec: study::run_spec(net, seed, &s),
                 dir: dir.clone(),
             };
             let summary = study::run_all(&[plan], common.force, Verbosity::EveryGeneration)?;

@@ -46,31 +46,7 @@ pub struct Phenotype {
     pub plastic0: Vec<f64>,
 }
 
-/// What keys the fresh initial PNN weights of one evaluation (docs/model.md section 5): with the network type,
-/// the run's seed and the evaluation's index in the run. Never a function of the genome.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct WeightsKey {
-    pub seed: u64,
-    /// 0-based evaluation index in the run (0..99: the initial population; 100 + n: tournament n).
-    pub evaluation: u64,
-}
-
-impl WeightsKey {
-    /// Parse "SEED:EVALUATION", e.g. "3:12345".
-    pub fn parse(s: &str) -> Option<WeightsKey> {
-        let (a, b) = s.split_once(':')?;
-        Some(WeightsKey {
-            seed: a.trim().parse().ok()?,
-            evaluation: b.trim().parse().ok()?,
-        })
-    }
-}
-
-impl std::fmt::Display for WeightsKey {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}:{}", self.seed, self.evaluation)
-    }
-}
+pub use crate::rng::WeightsKey;
 
 /// The kernel layout of a network type under the given readings.
 pub fn layout_for(net: &NetType, input: GasNetInput, readings: &Readings) -> Layout {

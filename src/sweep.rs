@@ -179,7 +179,7 @@ impl Sweep {
     pub fn plans(&self, out: &Path, shard: Option<(usize, usize)>) -> Result<Vec<RunPlan>> {
         let mut all = Vec::new();
         for v in &self.variants {
-            all.extend(crate::cli::study_plans(
+            all.extend(crate::study::plans(
                 &self.types,
                 &self.seeds,
                 Some("1/1"),

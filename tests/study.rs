@@ -21,19 +21,14 @@ fn gaswalk(args: &[&str]) -> std::process::Output {
 #[test]
 fn shards_partition_the_runs_exactly_once() {
     let s = Settings::default();
-    let all = gaswalk::cli::study_plans("all", "0-9", None, &s, Path::new("r")).unwrap();
+    let all = gaswalk::study::plans("all", "0-9", None, &s, Path::new("r")).unwrap();
     assert_eq!(all.len(), 140);
     for n in [1, 2, 3, 7, 140, 200] {
         let mut seen = std::collections::HashMap::new();
         for k in 1..=n {
-            for p in gaswalk::cli::study_plans(
-                "all",
-                "0-9",
-                Some(&format!("{k}/{n}")),
-                &s,
-                Path::new("r"),
-            )
-            .unwrap()
+            for p in
+                gaswalk::study::plans("all", "0-9", Some(&format!("{k}/{n}")), &s, Path::new("r"))
+                    .unwrap()
             {
                 *seen.entry(p.dir.clone()).or_insert(0) += 1;
             }

@@ -386,3 +386,43 @@ fn run_group_with<L: SinCos>(
     summary.usage = engine.usage;
     Ok(summary)
 }
+
+/// The spec of one run of a study.
+pub fn run_spec(
+    net: &'static crate::genome::NetType,
+    seed: u64,
+    s: &crate::settings::Settings,
+) -> RunSpec {
+    RunSpec {
+        net,
+        seed,
+        generations: s.generations,
+        batching: s.batching,
+        eval: s.eval.clone(),
+    }
+}
+
+/// The validated plan of a study: every run and its folder.
+pub fn plans(
+    types_arg: &str,
+    seeds_arg: &str,
+    shard_arg: Option<&str>,
+    s: &crate::settings::Settings,
+    out: &std::path::Path,
+) -> Result<Vec<RunPlan>> {
+    let nets = crate::settings::parse_types(types_arg)?;
+    let seeds = crate::settings::parse_seeds(seeds_arg)?;
+    let shard = match shard_arg {
+        Some(x) => Some(crate::settings::parse_shard(x)?),
+        None => crate::settings::shard_from_slurm(|k| std::env::var(k).ok())?,
+    };
+    let all: Vec<RunPlan> = nets
+        .iter()
+        .flat_map(|net| seeds.iter().map(move |&seed| (*net, seed)))
+        .map(|(net, seed)| RunPlan {
+            spec: run_spec(crate::genome::types::under(net, &s.eval.readings), seed, s),
+            dir: out.join(net.id).join(format!("seed{seed}")),
+        })
+        .collect();
+    Ok(crate::settings::shard_select(&all, shard))
+}

@@ -321,7 +321,7 @@ impl Genome {
 /// it under "genome" beside the `weights_key` of its evaluation (returned when present).
 pub fn read_genome_file(
     path: &std::path::Path,
-) -> Result<(Genome, Option<crate::phenotype::WeightsKey>)> {
+) -> Result<(Genome, Option<crate::rng::WeightsKey>)> {
     let text = crate::files::read_to_string(path)?;
     let ctx = path.display().to_string();
     let j: Json = serde_json::from_str(&text)
