@@ -52,3 +52,46 @@ fn version_2_sweep_still_parses_with_its_own_rule() {
     assert_eq!(sweep.choose, Some(Choice::V2));
     assert_eq!(sweep.variants.len(), 16);
 }
+
+/// The preset `calibrated-v2` is version 2's body constant for constant, so its committed
+/// study (docs/calibration/runs/t80-c20) reproduces with it: the model block of a run made
+/// with the preset equals the committed run.json's.
+#[test]
+fn the_version_2_preset_is_the_committed_version_2_body() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tmp.path().join("v2.toml");
+    std::fs::write(
+        &cfg,
+        "trial_steps = 40\n[model]\npreset = \"calibrated-v2\"\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("r");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        .args([
+            "evolve",
+            "--type",
+            "1R",
+            "--seed",
+            "0",
+            "--generations",
+            "1",
+        ])
+        .args([
+            "--config",
+            cfg.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let read = |p: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+    };
+    let ours = read(&out.join("run.json"));
+    let committed = read(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("docs/calibration/runs/t80-c20/1R/seed0/run.json"),
+    );
+    assert_eq!(ours["model"], committed["model"]);
+}
