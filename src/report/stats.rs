@@ -103,7 +103,7 @@ pub fn mann_whitney(a: &[f64], b: &[f64]) -> MannWhitney {
     let z = ((u - mean).abs() - 0.5).max(0.0) / var.sqrt();
     MannWhitney {
         u,
-        p: (2.0 * (1.0 - normal_cdf(z))).min(1.0),
+        p: (2.0 * normal_tail(z)).min(1.0),
         exact: false,
     }
 }
@@ -130,30 +130,15 @@ fn u_distribution(n1: usize, n2: usize) -> Vec<f64> {
     f[n1][n2].clone()
 }
 
-/// erf(x): the Maclaurin series below |x| = 3 (terms to 1e-17; cancellation error below
-/// 1e-12), the asymptotic expansion of erfc above (error below 1e-9); exactly 0 at 0.
+/// erf(x), from libm (a port of musl's; accurate to about 1 ulp).
 pub fn erf(x: f64) -> f64 {
-    let a = x.abs();
-    let v = if a < 3.0 {
-        // erf x = 2/sqrt(pi) sum_n (-1)^n x^(2n+1) / (n! (2n+1))
-        let (mut term, mut sum, mut n) = (a, a, 0.0);
-        while term.abs() > 1e-17 * sum.abs().max(1e-300) {
-            n += 1.0;
-            term *= -a * a / n;
-            sum += term / (2.0 * n + 1.0);
-        }
-        sum * std::f64::consts::FRAC_2_SQRT_PI
-    } else {
-        // erfc x = e^(-x^2) / (x sqrt(pi)) (1 - 1/(2x^2) + 3/(2x^2)^2 - 15/(2x^2)^3 + ...)
-        let y = 1.0 / (2.0 * a * a);
-        let (mut term, mut series) = (1.0, 1.0);
-        for k in 1..8 {
-            term *= -((2 * k - 1) as f64) * y;
-            series += term;
-        }
-        1.0 - (-a * a).exp() / (a * std::f64::consts::PI.sqrt()) * series
-    };
-    v.copysign(x)
+    libm::erf(x)
+}
+
+/// The upper tail of the standard normal, 1 - Phi(z) = erfc(z / sqrt 2) / 2, precise far
+/// into the tail (no 1 - cdf cancellation).
+pub fn normal_tail(z: f64) -> f64 {
+    0.5 * libm::erfc(z / std::f64::consts::SQRT_2)
 }
 
 /// Standard normal CDF, 0.5 (1 + erf(z / sqrt 2)); exactly 0.5 at 0.
@@ -187,6 +172,21 @@ pub fn median(x: &[f64]) -> f64 {
     }
 }
 
+/// Holm's step-down adjustment of a family of p-values (family-wise error): the i-th
+/// smallest of m becomes max over j <= i of min(1, (m - j + 1) p_(j)); returned in input order.
+pub fn holm(p: &[f64]) -> Vec<f64> {
+    let m = p.len();
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&a, &b| p[a].total_cmp(&p[b]));
+    let mut out = vec![0.0; m];
+    let mut running = 0.0f64;
+    for (rank, &i) in order.iter().enumerate() {
+        running = running.max(((m - rank) as f64 * p[i]).min(1.0));
+        out[i] = running;
+    }
+    out
+}
+
 /// A p-value as a table shows it: "< 0.001" below a thousandth, else three decimals.
 pub fn p_text(p: f64) -> String {
     if !p.is_finite() {
@@ -216,7 +216,22 @@ mod tests {
             assert!((erf(-x) + v).abs() < 1e-9);
         }
         assert!((normal_cdf(1.959_963_984_540_054) - 0.975).abs() < 1e-9);
+        // the tail at z = 6: 9.8658764503769e-10 (Abramowitz & Stegun 26.2; R's pnorm(-6))
+        assert!(
+            (normal_tail(6.0) / 9.865_876_450_376_98e-10 - 1.0).abs() < 1e-12,
+            "{}",
+            normal_tail(6.0)
+        );
+        assert!((normal_tail(-1.0) - (1.0 - normal_cdf(-1.0))).abs() < 1e-15);
         assert_eq!(p_text(1.1e-5), "< 0.001");
+        // Holm on a worked case: 0.01, 0.04, 0.03 (m = 3) -> 0.03, 0.06, 0.06
+        let h = holm(&[0.01, 0.04, 0.03]);
+        assert!(
+            (h[0] - 0.03).abs() < 1e-15
+                && (h[1] - 0.06).abs() < 1e-15
+                && (h[2] - 0.06).abs() < 1e-15,
+            "{h:?}"
+        );
         assert_eq!(p_text(0.0123), "0.012");
     }
 }
