@@ -401,3 +401,80 @@ impl PartialEq for NetType {
         self.id == other.id
     }
 }
+
+/// Every type's node genes as a Markdown table (docs/model.md section 3 holds this table;
+/// a test keeps the two equal): gene, kind and range, how mutation moves it (the default
+/// reading `real_mutation = "fixed"`; "gaussian" draws the step from a normal of that size).
+pub fn gene_table_markdown() -> String {
+    let fmt = |v: f64| crate::report::plain_number(v);
+    let mut out = String::from(
+        "| types | gene | range | mutation (when the gene is chosen) | expressed |\n|---|---|---|---|---|\n",
+    );
+    // group the types whose gene lists are the same
+    let mut groups: Vec<(Vec<&str>, &NetType)> = Vec::new();
+    for t in all() {
+        let key = |n: &NetType| -> String {
+            n.genes
+                .iter()
+                .map(|g| format!("{} {:?} {}", g.name, g.kind, g.expressed))
+                .collect::<Vec<_>>()
+                .join("; ")
+        };
+        match groups.iter_mut().find(|g| key(g.1) == key(t)) {
+            Some(g) => g.0.push(t.id),
+            None => groups.push((vec![t.id], t)),
+        }
+    }
+    for (ids, t) in groups {
+        for g in &t.genes {
+            let (range, mutation) = match &g.kind {
+                Kind::Real { lo, hi, step_range } => (
+                    format!("[{}, {}]", fmt(*lo), fmt(*hi)),
+                    format!(
+                        "+-{} (p 0.8) or +-{} (p 0.2), clamped",
+                        fmt(0.01 * step_range),
+                        fmt(0.04 * step_range)
+                    ),
+                ),
+                Kind::Angle => (
+                    "[0, 2 pi)".into(),
+                    "+-0.01 or +-0.04 of 2 pi (p 0.8 / 0.2), wrapped".into(),
+                ),
+                Kind::Ordered { values } => (
+                    values
+                        .iter()
+                        .map(|v| fmt(*v))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    "next or previous value (p 0.8, clamped at the ends), else another at random"
+                        .into(),
+                ),
+                Kind::Nominal { labels } => (
+                    labels.join(", "),
+                    "next or previous label, cyclic (p 0.8), else another at random".into(),
+                ),
+                Kind::TimeConstant => (
+                    "tau = 1 + r 10^f, f in -10..10, r in [0, 1)".into(),
+                    "f +-1 (p 0.2, clamped), else r redrawn".into(),
+                ),
+                Kind::Weights { lo, hi } => (
+                    format!("each in [{}, {}]", fmt(*lo), fmt(*hi)),
+                    format!(
+                        "every weight +-{} or +-{} (p 0.8 / 0.2), clamped",
+                        fmt(0.01 * (hi - lo)),
+                        fmt(0.04 * (hi - lo))
+                    ),
+                ),
+            };
+            out.push_str(&format!(
+                "| {} | {} | {} | {} | {} |\n",
+                ids.join(", "),
+                g.name,
+                range,
+                mutation,
+                if g.expressed { "yes" } else { "no" }
+            ));
+        }
+    }
+    out
+}
