@@ -406,7 +406,8 @@ impl PartialEq for NetType {
 /// a test keeps the two equal): gene, kind and range, how mutation moves it (the default
 /// reading `real_mutation = "fixed"`; "gaussian" draws the step from a normal of that size).
 pub fn gene_table_markdown() -> String {
-    let fmt = |v: f64| crate::report::plain_number(v);
+    // at most 9 decimals, no trailing zeros
+    let fmt = |v: f64| format!("{}", (v * 1e9).round() / 1e9);
     let mut out = String::from(
         "| types | gene | range | mutation (when the gene is chosen) | expressed |\n|---|---|---|---|---|\n",
     );
