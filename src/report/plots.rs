@@ -268,11 +268,19 @@ pub fn stick_frames(
     m: &BipedModel,
     title: &str,
 ) -> Result<()> {
+    // two rows from five frames on, so that a page 800 px wide still shows readable ticks
+    let (rows, cols) = frame_grid(frames.len());
     both(
         stem,
-        (330 * frames.len().max(1) as u32, 460),
+        (400 * cols as u32, 60 + 430 * rows as u32),
         &Frames(samples, frames, m, title),
     )
+}
+
+/// Rows and columns of Figure 2's panels.
+fn frame_grid(n: usize) -> (usize, usize) {
+    let rows = if n > 4 { 2 } else { 1 };
+    (rows, n.max(1).div_ceil(rows))
 }
 
 impl Figure for Frames<'_> {
@@ -281,20 +289,22 @@ impl Figure for Frames<'_> {
         root: &DrawingArea<DB, Shift>,
     ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
         let (samples, frames, m, title) = (self.0, self.1, self.2, self.3);
-        let root = root.titled(title, (FONT, 18))?;
-        let (root, legend) = root.split_vertically(root.dim_in_pixel().1 - 26);
+        let root = root.titled(title, (FONT, 24))?;
+        let (root, legend) = root.split_vertically(root.dim_in_pixel().1 - 32);
         legend.draw(&Text::new(
-            "red: left leg, blue: right leg; foot filled: in contact with the ground; axes in metres (equal scale)",
+            "red: left leg, blue: right leg; foot filled: on the ground; metres, equal scale",
             (10, 4),
-            (FONT, 14),
+            (FONT, 20),
         ))?;
-        let panels = root.split_evenly((1, frames.len().max(1)));
+        let (rows, cols) = frame_grid(frames.len());
+        let panels = root.split_evenly((rows, cols));
         let (z_lo, z_hi) = (-0.05, 1.55);
         for (k, (panel, &i)) in panels.iter().zip(frames.iter()).enumerate() {
             let s = &samples[i.min(samples.len() - 1)];
             let x0 = s.q[0];
             // equal aspect: the x span follows the plot area's shape (1 m across = 1 m up)
-            let (y_label, x_label, margin, caption) = (if k == 0 { 44 } else { 14 }, 40, 6, 22);
+            let (y_label, x_label, margin, caption) =
+                (if k % cols == 0 { 60 } else { 20 }, 50, 8, 30);
             let (pw, ph) = panel.dim_in_pixel();
             let plot_w = pw.saturating_sub(y_label + 2 * margin).max(10) as f64;
             let plot_h = ph.saturating_sub(x_label + 2 * margin + caption).max(10) as f64;
@@ -306,7 +316,7 @@ impl Figure for Frames<'_> {
                     } else {
                         format!("t = {:.2} s", s.t)
                     },
-                    (FONT, 14),
+                    (FONT, 20),
                 )
                 .margin(margin)
                 .x_label_area_size(x_label)
@@ -318,9 +328,9 @@ impl Figure for Frames<'_> {
                 .x_labels(3)
                 .y_labels(4)
                 .x_desc("x (m)")
-                .y_desc(if k == 0 { "z (m)" } else { "" })
+                .y_desc(if k % cols == 0 { "z (m)" } else { "" })
                 .x_label_formatter(&|v| format!("{v:.1}"))
-                .label_style((FONT, 11))
+                .label_style((FONT, 17))
                 .draw()?;
             chart.draw_series(LineSeries::new(
                 [(x0 - half, 0.0), (x0 + half, 0.0)],
