@@ -245,8 +245,9 @@ fn report_of_a_fixture_results_folder() {
     );
     let pr = std::fs::read_to_string(rep.join("principal_results.md")).unwrap();
     assert_eq!(pr.matches("\n## ").count(), 11);
-    assert!(pr.contains("## 5. 3R is the worst\n\n**holds.**"), "{pr}");
-    assert!(pr.contains("## 3. 2R and 1R have the two highest Table 3 means\n\n**does not hold.**"));
+    assert!(pr.contains("## 5. 3R is the worst\n\nCriterion: 3R has the lowest peak and the lowest mean of all 14.\n\n**holds.**"), "{pr}");
+    assert!(pr.contains("## 3. 2R and 1R have the two highest Table 3 means\n\nCriterion: 2R and 1R have the two highest Table 3 means.\n\n**does not hold.**"));
+    assert_eq!(pr.matches("Criterion: ").count(), 11);
     // the Spearman line and the replication ceiling are there
     let md = std::fs::read_to_string(rep.join("report.md")).unwrap();
     assert!(md.contains("Spearman rank correlation") && md.contains("Replication ceiling"));
@@ -275,17 +276,17 @@ fn report_of_a_fixture_results_folder() {
     );
     let pr = std::fs::read_to_string(few.join("principal_results.md")).unwrap();
     assert!(
-        pr.contains("## 5. 3R is the worst\n\n**cannot be judged.**"),
+        pr.contains("## 5. 3R is the worst\n\nCriterion: 3R has the lowest peak and the lowest mean of all 14.\n\n**cannot be judged.** too few"),
         "{pr}"
     );
     assert!(pr.contains("3R (n = 2)"), "{pr}");
     // a statement over all 14 types cannot be judged either; one about 2R and 1R still can
     assert!(
-        pr.contains("## 3. 2R and 1R have the two highest Table 3 means\n\n**cannot be judged.**"),
+        pr.contains("## 3. 2R and 1R have the two highest Table 3 means\n\nCriterion: 2R and 1R have the two highest Table 3 means.\n\n**cannot be judged.**"),
         "{pr}"
     );
     assert!(
-        pr.contains("## 4. 2R beats 1R marginally\n\n**holds.**"),
+        pr.contains("## 4. 2R beats 1R marginally\n\nCriterion: 2R's peak and mean both exceed 1R's.\n\n**holds.**"),
         "{pr}"
     );
 }

@@ -69,7 +69,7 @@ pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
             .collect();
         (!m.is_empty()).then(|| {
             format!(
-                "cannot be judged: too few finished runs of {} (at least {MIN_RUNS} per type)",
+                "too few finished runs of {} (at least {MIN_RUNS} per type)",
                 m.join(", ")
             )
         })
@@ -331,14 +331,30 @@ pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
     out
 }
 
+/// What each result needs to hold on our data (docs/model.md section 10), in order.
+pub const CRITERIA: [&str; 11] = [
+    "at least one run of 6R, 10I or 11I is cyclic, and no run of any other type is",
+    "2R's peak exceeds every type's but 6R's and 10I's (11I included), and is below the larger of those two",
+    "2R and 1R have the two highest Table 3 means",
+    "2R's peak and mean both exceed 1R's",
+    "3R has the lowest peak and the lowest mean of all 14",
+    "the peak and the mean of 5R and of 4R each exceed 3R's",
+    "MWU finds no significant difference between 5R and 1R",
+    "7R below 6R and 12I below 10I in both peak and mean, and 11I's peak below both 10I's and 6R's",
+    "the Table 2 SDs of 6R and 10I are the two largest, and 1R's SD lies in the lower half",
+    "9R exceeds 8R and 14I exceeds 13I, in both peak and mean",
+    "MWU finds no significant difference between 6R and 10I, and their peaks differ by less than 20 %",
+];
+
 pub fn markdown(j: &[Judgement]) -> String {
     let mut s = String::from("# The paper's principal results, judged on our data\n\nCriteria: docs/model.md section 10 (peak = Table 2 peak; mean = Table 3 mean; MWU = two-sided Mann-Whitney U on the runs' final bests, alpha 0.05; cyclic = the detector of docs/model.md on each run's peak genome). \"Holds\" needs every part true.\n\n");
     for r in j {
         let _ = writeln!(
             s,
-            "## {}. {}\n\n**{}.** {}\n",
+            "## {}. {}\n\nCriterion: {}.\n\n**{}.** {}\n",
             r.number,
             r.statement,
+            CRITERIA.get(r.number - 1).copied().unwrap_or("-"),
             r.verdict.text(),
             r.evidence
         );
