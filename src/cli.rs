@@ -20,7 +20,8 @@ use std::path::PathBuf;
 #[command(
     name = "gaswalk",
     version,
-    about = "Evolve neural controllers for a planar biped (McHale & Husbands reproduction)"
+    about = "Evolve neural controllers for a planar biped (McHale & Husbands reproduction)",
+    after_help = "Examples:\n  gaswalk reproduce                         # the whole study and its report (the main job)\n  gaswalk evolve --type 6R --seed 0         # one run\n  gaswalk report results                    # the report of a results folder\n  gaswalk help <COMMAND>                    # a command's options and examples"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -29,6 +30,11 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// The whole study then the report, into results/ (the main job).
+    #[command(
+        after_help = "Examples:\n  gaswalk reproduce\n  gaswalk reproduce --seeds 0-1 --generations 3 --out quick   # a quick check of the pipeline"
+    )]
+    Reproduce(StudyArgs),
     /// Simulate the biped alone under a schedule of rest angles; write its trajectory as CSV.
     #[command(
         after_help = "Example: gaswalk simulate docs/examples/flight.toml --out flight.csv\n\nThe scenario format (every key optional): duration_s, lanes, ground, gravity, [model] (any model constant), [initial] q and qdot (7 numbers each: x, z, pitch, hip_l, hip_r, knee_l, knee_r), [[schedule]] t and rest (4 rest angles in rad: hip_l, hip_r, knee_l, knee_r). docs/examples/flight.toml is a commented example; docs/model.md gives the ranges."
@@ -44,6 +50,7 @@ enum Command {
         every_substep: bool,
     },
     /// Print Table 1 as gaswalk implements it (genes per node, ours and the paper's).
+    #[command(after_help = "Example: gaswalk types")]
     Types,
     /// Write a random genome of a type as JSON to standard output.
     #[command(after_help = "Example: gaswalk random-genome --type 6R --seed 3 > g.json")]
@@ -130,11 +137,6 @@ enum Command {
         #[arg(long)]
         weights_key: Option<String>,
     },
-    /// The whole study then the report, into results/ (the main job).
-    #[command(
-        after_help = "Examples:\n  gaswalk reproduce\n  gaswalk reproduce --seeds 0-1 --generations 3 --out quick   # a quick check of the pipeline"
-    )]
-    Reproduce(StudyArgs),
     /// One study per variant of a sweep file (e.g. docs/calibration/sweep.toml), into
     /// <out>/<variant>/; resumable and shardable like `study`. Then `gaswalk report <out>`.
     #[command(
@@ -252,8 +254,9 @@ struct CommonArgs {
     /// Generations after generation 0 (default 200).
     #[arg(long)]
     generations: Option<u64>,
-    /// How tournaments are grouped for evaluation [possible values: exact, generation]
-    /// [default: exact, bit-identical to the paper's sequential GA].
+    /// How tournaments are grouped for evaluation: `exact` (the default: bit-identical to
+    /// the paper's sequential GA) or `generation` (all 100 of a pseudo-generation at once,
+    /// a different GA).
     #[arg(long, value_parser = ["exact", "generation"])]
     batching: Option<String>,
     /// TOML config file (see README "Configuration").
@@ -543,6 +546,13 @@ fn stdout(text: &str) -> Result<()> {
 }
 
 pub fn main(args: Vec<OsString>) -> Result<()> {
+    // `gaswalk help --help` (or -h): the top-level help, as `gaswalk help` gives it
+    let args: Vec<OsString> =
+        if args.len() == 3 && args[1] == "help" && (args[2] == "--help" || args[2] == "-h") {
+            vec![args[0].clone(), "--help".into()]
+        } else {
+            args
+        };
     let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
         Err(e) => {
