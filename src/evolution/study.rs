@@ -138,6 +138,12 @@ pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<S
             Decision::Finished => None,
             Decision::Replace => Some(RunState::new(plan.spec.clone())),
             Decision::Extend | Decision::StartOrResume => {
+                if decision == Decision::Extend && !dir.checkpoint_path().exists() {
+                    crate::say!(
+                        "{}: finished without a checkpoint; extending it recomputes every generation from 0 (the same results, more time)",
+                        plan.dir.display()
+                    );
+                }
                 Some(dir.load_or_start(plan.spec.clone(), false)?)
             }
         };
