@@ -60,6 +60,18 @@ pub fn is_temporary(name: &str) -> bool {
     name.starts_with('.') && name.contains(".tmp")
 }
 
+/// Remove the temporary files a killed writer left in `dir` (call only where this command
+/// is the folder's one writer).
+pub fn remove_temporaries(dir: &Path) {
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for e in entries.flatten() {
+            if is_temporary(&e.file_name().to_string_lossy()) {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+}
+
 /// An OS file lock on a folder (`<folder>/.lock`), held until dropped; the kernel releases
 /// it when the process ends, so a lock left by a killed process is taken over at once.
 pub struct FolderLock {

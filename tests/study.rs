@@ -385,6 +385,21 @@ fn reproduce_with_a_reduced_setting_makes_the_whole_report() {
         assert!(header.split(',').any(|c| c == col), "{col} in {header}");
     }
     assert_eq!(gaits.lines().count(), 29);
+    // figures are renamed into place when complete: a killed report's leftovers (planted
+    // here) are removed by the next report, and no temporary file remains
+    let figs = out.join("report").join("figures");
+    std::fs::write(figs.join(".1R_figure1.png.tmp999.png"), b"half").unwrap();
+    std::fs::write(out.join("report").join(".report.md.tmp999"), b"half").unwrap();
+    let o = gaswalk(&["report", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for d in [&figs, &out.join("report")] {
+        let left: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .filter(|n| n.contains(".tmp"))
+            .collect();
+        assert!(left.is_empty(), "{left:?}");
+    }
 }
 
 /// A folder with one type and one seed: every table, "not computed" where a rank

@@ -485,13 +485,7 @@ impl RunDir {
     /// Remove temporary files left by a command killed in the middle of a write (call with
     /// the lock held: they are nobody else's).
     pub fn remove_temporaries(&self) {
-        if let Ok(entries) = std::fs::read_dir(&self.path) {
-            for e in entries.flatten() {
-                if crate::files::is_temporary(&e.file_name().to_string_lossy()) {
-                    let _ = std::fs::remove_file(e.path());
-                }
-            }
-        }
+        crate::files::remove_temporaries(&self.path);
     }
 
     /// Decide what to do with this folder for `spec`, before anything is written: a

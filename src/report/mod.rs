@@ -414,6 +414,9 @@ pub fn write_report_summary(
     });
     let paper = paper_rows();
     std::fs::create_dir_all(out).map_err(|e| crate::error::io_err(out, e))?;
+    // what a killed report left half-written (figures are renamed into place when complete)
+    crate::files::remove_temporaries(out);
+    crate::files::remove_temporaries(&out.join("figures"));
     let mut md = String::new();
     let settings = &types_res[0].runs[0].settings;
     let modes: std::collections::BTreeSet<String> = types_res

@@ -29,8 +29,13 @@ pub fn register_font() {
     });
 }
 
-fn err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> Error + '_ {
-    move |e| Error::Run(format!("drawing {}: {e:?}", path.display()))
+fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> Error + '_ {
+    move |e| {
+        Error::Run(format!(
+            "{}: could not draw the figure: {e}",
+            path.display()
+        ))
+    }
 }
 
 /// A figure that can be drawn on any plotters backend.
@@ -49,19 +54,40 @@ fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<()> {
     }
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
-        root.fill(&WHITE).map_err(err(&png))?;
-        fig.draw(&root).map_err(err(&png))?;
-        root.present().map_err(err(&png))?;
+    // Both files atomically: the PNG is encoded into a temporary file beside it (named so
+    // that the next run of a command removes it if this one is killed), fsynced and renamed;
+    // the SVG is drawn into memory and written by write_atomic.
+    let dir = png.parent().unwrap_or(Path::new("."));
+    let tmp = dir.join(format!(
+        ".{}.tmp{}.png",
+        png.file_name()
+            .map_or("figure".into(), |n| n.to_string_lossy()),
+        std::process::id()
+    ));
+    let drawn = (|| {
+        {
+            let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+            root.fill(&WHITE).map_err(err(&png))?;
+            fig.draw(&root).map_err(err(&png))?;
+            root.present().map_err(err(&png))?;
+        }
+        std::fs::File::open(&tmp)
+            .and_then(|f| f.sync_all())
+            .map_err(|e| crate::error::io_err(&png, e))?;
+        std::fs::rename(&tmp, &png).map_err(|e| crate::error::io_err(&png, e))
+    })();
+    if drawn.is_err() {
+        let _ = std::fs::remove_file(&tmp);
     }
+    drawn?;
+    let mut text = String::new();
     {
-        let root = SVGBackend::new(&svg, size).into_drawing_area();
+        let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
         root.fill(&WHITE).map_err(err(&svg))?;
         fig.draw(&root).map_err(err(&svg))?;
         root.present().map_err(err(&svg))?;
     }
-    Ok(())
+    crate::files::write_atomic(&svg, text.as_bytes())
 }
 
 /// One type's curve: generation -> (mean, min, max) over its runs of the best-so-far.
