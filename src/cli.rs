@@ -468,6 +468,9 @@ fn sweep_command(
             "a sweep",
         )?);
     }
+    // every run folder locked and checked first: a sweep refused there (another process
+    // holds a run, a damaged checkpoint) leaves the folder's sweep.toml as it was
+    let prepared = study::prepare(&plans, force)?;
     crate::sweep::claim_folder(out, &sw, &text, force)?;
     crate::say!(
         "sweep of {} variant(s): {} runs into {}{} (finished runs are kept; interrupted ones resume)",
@@ -476,7 +479,7 @@ fn sweep_command(
         out.display(),
         shard.map_or(String::new(), |(k, n)| format!(", shard {k}/{n}"))
     );
-    let summary = study::run_all(&plans, force, Verbosity::Summary)?;
+    let summary = prepared.run(Verbosity::Summary)?;
     crate::say!("{}", summary.closing_line());
     crate::say!(
         "results in {}; next: gaswalk report {}",

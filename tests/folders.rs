@@ -758,3 +758,45 @@ fn bad_inputs_exit_2_without_a_panic_or_a_file_left_behind() {
         assert!(!Path::new("/.s6.tmp").exists());
     }
 }
+
+/// A sweep refused because another process holds one of its runs leaves the folder's
+/// sweep.toml as it was (it used to be replaced before the refusal).
+#[test]
+fn a_refused_sweep_leaves_the_sweep_file_as_it_was() {
+    let tmp = tempfile::tempdir().unwrap();
+    let one = "types = \"1R\"\nseeds = \"0\"\n[base]\ngenerations = 1\ntrial_steps = 40\n[[variant]]\nname = \"a\"\n";
+    let two = format!("{one}[[variant]]\nname = \"b\"\n[variant.model]\nhip_torque_limit = 50\n");
+    let (f1, f2) = (tmp.path().join("one.toml"), tmp.path().join("two.toml"));
+    std::fs::write(&f1, one).unwrap();
+    std::fs::write(&f2, two).unwrap();
+    let out = tmp.path().join("sw");
+    let o = gaswalk(&[
+        "sweep",
+        f1.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let before = std::fs::read(out.join("sweep.toml")).unwrap();
+    // another writer holds variant a's run
+    let _held =
+        gaswalk::files::FolderLock::take(&out.join("a").join("1R").join("seed0"), false, "a test")
+            .unwrap();
+    let o = gaswalk(&[
+        "sweep",
+        f2.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(
+        std::fs::read(out.join("sweep.toml")).unwrap(),
+        before,
+        "sweep.toml unchanged"
+    );
+}

@@ -124,8 +124,24 @@ impl Active {
 
 /// Run (or resume) every plan; finished runs are skipped unless `force`.
 pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<StudySummary> {
-    let started = Instant::now();
-    let mut summary = StudySummary::default();
+    prepare(plans, force)?.run(verbosity)
+}
+
+/// Every run folder of a study locked and checked, nothing written yet: what
+/// [`prepare`] returns and [`Prepared::run`] carries out. A command that has more to write
+/// (a sweep's copy of its file) writes it between the two, so that a refusal changes nothing.
+pub struct Prepared {
+    checked: Vec<(
+        RunPlan,
+        RunDir,
+        crate::files::FolderLock,
+        Decision,
+        Option<RunState>,
+    )>,
+}
+
+/// Lock and check every run folder of `plans` (see [`run_all`]).
+pub fn prepare(plans: &[RunPlan], force: bool) -> Result<Prepared> {
     // First every folder is locked and checked, and every checkpoint that a resumption or
     // an extension needs is read and checked, so that a refusal (a damaged checkpoint, other
     // settings, another seed) leaves every folder as it was; only then is anything written.
@@ -147,8 +163,30 @@ pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<S
                 Some(dir.load_or_start(plan.spec.clone(), false)?)
             }
         };
-        checked.push((plan, dir, lock, decision, state));
+        checked.push((plan.clone(), dir, lock, decision, state));
     }
+    Ok(Prepared { checked })
+}
+
+impl Prepared {
+    /// Carry out the checked plans.
+    pub fn run(self, verbosity: Verbosity) -> Result<StudySummary> {
+        run_checked(self.checked, verbosity)
+    }
+}
+
+fn run_checked(
+    checked: Vec<(
+        RunPlan,
+        RunDir,
+        crate::files::FolderLock,
+        Decision,
+        Option<RunState>,
+    )>,
+    verbosity: Verbosity,
+) -> Result<StudySummary> {
+    let started = Instant::now();
+    let mut summary = StudySummary::default();
     let mut active: Vec<Active> = Vec::new();
     for (plan, dir, lock, decision, state) in checked {
         dir.remove_temporaries();
