@@ -329,7 +329,7 @@ fn replay_command(
     weights_key: Option<String>,
 ) -> Result<()> {
     let (g, recorded) = read_genome_file(genome)?;
-    let key = weights_key_arg(weights_key, recorded)?;
+    let key = weights_key_arg(weights_key, recorded, &g, genome)?;
     let beside = genome
         .parent()
         .map(|p| p.join("run.json"))
@@ -527,7 +527,28 @@ fn model_listing(preset: Option<&str>) -> Result<String> {
 }
 
 /// The PNN weights key of `--weights-key`, else the one recorded with the genome, else 0:0.
-fn weights_key_arg(arg: Option<String>, recorded: Option<WeightsKey>) -> Result<WeightsKey> {
+fn weights_key_arg(
+    arg: Option<String>,
+    recorded: Option<WeightsKey>,
+    g: &Genome,
+    file: &std::path::Path,
+) -> Result<WeightsKey> {
+    // a 3R/4R result record (peak.json, final_best.json) without its key: the evaluation's
+    // fresh weights are unknown, so 0:0 would replay another trial than the one recorded
+    let fresh_weights = matches!(g.net.family, gaswalk_kernels::nets::Family::Pnn { .. });
+    if arg.is_none() && recorded.is_none() && fresh_weights {
+        let record = files::read_to_string(file)
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .is_some_and(|j| j.get("genome").is_some());
+        if record {
+            return Err(Error::Input(format!(
+                "{}: a {} result record without its `weights_key`: the initial weights of its evaluation cannot be known, so a replay would not give its recorded fitness. Pass --weights-key SEED:EVALUATION",
+                file.display(),
+                g.net.id
+            )));
+        }
+    }
     match arg {
         Some(k) => WeightsKey::parse(&k).ok_or_else(|| {
             Error::Input(format!(
@@ -705,7 +726,7 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             weights_key,
         } => {
             let (g, recorded) = read_genome_file(&genome)?;
-            let key = weights_key_arg(weights_key, recorded)?;
+            let key = weights_key_arg(weights_key, recorded, &g, &genome)?;
             let stem = out.unwrap_or_else(|| {
                 PathBuf::from(format!(
                     "{}-network",

@@ -800,3 +800,42 @@ fn a_refused_sweep_leaves_the_sweep_file_as_it_was() {
         "sweep.toml unchanged"
     );
 }
+
+/// A 3R result record whose `weights_key` was removed is refused by `replay` (it used to
+/// replay silently with key 0:0 and report another fitness); `--weights-key` is accepted.
+#[test]
+fn a_pnn_record_without_its_weights_key_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let peak = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/calibration/runs/t80-c20/3R/seed0/peak.json"
+    );
+    let mut j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(peak).unwrap()).unwrap();
+    j.as_object_mut().unwrap().remove("weights_key");
+    let f = tmp.path().join("peak.json");
+    std::fs::write(&f, j.to_string()).unwrap();
+    let out = tmp.path().join("r");
+    let o = gaswalk(&[
+        "replay",
+        f.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("weights_key") && err.contains("--weights-key"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    let o = gaswalk(&[
+        "replay",
+        f.to_str().unwrap(),
+        "--weights-key",
+        "0:5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
