@@ -71,11 +71,11 @@ impl Default for BipedModel {
             shank_com: 0.24,
             shank_inertia: 0.07,
             hip_stiffness: 300.0,
-            hip_damping: 20.0,
+            hip_damping: 45.0,
             knee_stiffness: 300.0,
-            knee_damping: 20.0,
-            hip_torque_limit: 80.0,
-            knee_torque_limit: 80.0,
+            knee_damping: 45.0,
+            hip_torque_limit: 120.0,
+            knee_torque_limit: 120.0,
             stop_stiffness: 2000.0,
             stop_damping: 50.0,
             hip_min: -120.0 * deg,
@@ -189,7 +189,7 @@ pub fn family_damping(stiffness: f64) -> f64 {
 pub const PRESETS: &[Preset] = &[
     Preset {
         name: "calibrated",
-        doc: "the default: for now version 2's calibrated body (80 N m limit, 300 N m/rad, 20 N m s/rad; docs/calibration/v2), until version 3's calibration (docs/calibration) has chosen",
+        doc: "the default: the body chosen by version 3's calibration (docs/calibration: t120-c45, 120 N m limit, 300 N m/rad, 45 N m s/rad; the lowest L3 of 20 candidates, 1.200)",
         constants: &[],
     },
     Preset {
