@@ -95,3 +95,34 @@ fn the_version_2_preset_is_the_committed_version_2_body() {
     );
     assert_eq!(ours["model"], committed["model"]);
 }
+
+/// Version 2's ablation sweep pins version 2's body, so that its committed runs reproduce
+/// whatever the default is; the version 3 rerun's file runs on the default body.
+#[test]
+fn the_ablation_sweeps_pin_their_bodies() {
+    let v2 = committed("docs/ablation/sweep.toml");
+    let v3 = committed("docs/ablation/sweep-v3.toml");
+    assert_eq!(v2.variants.len(), 13);
+    assert_eq!(v3.variants.len(), 13);
+    let body_v2 = BipedModel::preset("calibrated-v2").unwrap();
+    for (a, b) in v2.variants.iter().zip(&v3.variants) {
+        assert_eq!(a.name, b.name);
+        let mut expect = body_v2.clone();
+        expect.fall_height = a.settings.eval.model.fall_height;
+        assert_eq!(a.settings.eval.model, expect, "{}", a.name);
+        let mut default = BipedModel::default();
+        default.fall_height = b.settings.eval.model.fall_height;
+        assert_eq!(b.settings.eval.model, default, "{}", b.name);
+    }
+    // the committed default run of version 2's ablation is version 2's study
+    let committed_run: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("docs/ablation/runs/fall-hip/1R/seed0/run.json"),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    assert_eq!(committed_run["model"]["hip_damping"], 20.0);
+    assert_eq!(committed_run["model"]["hip_torque_limit"], 80.0);
+}
