@@ -131,14 +131,18 @@ pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<S
 /// [`prepare`] returns and [`Prepared::run`] carries out. A command that has more to write
 /// (a sweep's copy of its file) writes it between the two, so that a refusal changes nothing.
 pub struct Prepared {
-    checked: Vec<(
-        RunPlan,
-        RunDir,
-        crate::files::FolderLock,
-        Decision,
-        Option<RunState>,
-    )>,
+    checked: Vec<CheckedRun>,
 }
+
+/// One run folder after the checks: its plan, folder, lock, decision and starting state
+/// (None: finished, nothing to do).
+type CheckedRun = (
+    RunPlan,
+    RunDir,
+    crate::files::FolderLock,
+    Decision,
+    Option<RunState>,
+);
 
 /// Lock and check every run folder of `plans` (see [`run_all`]).
 pub fn prepare(plans: &[RunPlan], force: bool) -> Result<Prepared> {
@@ -175,16 +179,7 @@ impl Prepared {
     }
 }
 
-fn run_checked(
-    checked: Vec<(
-        RunPlan,
-        RunDir,
-        crate::files::FolderLock,
-        Decision,
-        Option<RunState>,
-    )>,
-    verbosity: Verbosity,
-) -> Result<StudySummary> {
+fn run_checked(checked: Vec<CheckedRun>, verbosity: Verbosity) -> Result<StudySummary> {
     let started = Instant::now();
     let mut summary = StudySummary::default();
     let mut active: Vec<Active> = Vec::new();
