@@ -110,8 +110,10 @@ fn the_ablation_sweeps_pin_their_bodies() {
         let mut expect = body_v2.clone();
         expect.fall_height = a.settings.eval.model.fall_height;
         assert_eq!(a.settings.eval.model, expect, "{}", a.name);
-        let mut default = BipedModel::default();
-        default.fall_height = b.settings.eval.model.fall_height;
+        let default = BipedModel {
+            fall_height: b.settings.eval.model.fall_height,
+            ..BipedModel::default()
+        };
         assert_eq!(b.settings.eval.model, default, "{}", b.name);
     }
     // the committed default run of version 2's ablation is version 2's study
