@@ -39,6 +39,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     written
 }
 
+/// Create a folder the user asked for: a path that cannot be one (under a regular file, no
+/// permission) is an input error (exit 2) saying so; other failures stay run errors.
+pub fn create_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| path_err(dir, e))
+}
+
 /// A path the user gave that cannot be written (a file where a folder is wanted, no
 /// permission): an input error (exit 2) saying what was expected; other I/O failures while
 /// running (a full disk) stay run errors.

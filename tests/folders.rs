@@ -839,3 +839,33 @@ fn a_pnn_record_without_its_weights_key_is_refused() {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+/// An output path under a regular file is a bad path (exit 2, said so), for `draw` and
+/// `report --out` as for the other commands (it was exit 1, "File exists").
+#[test]
+fn an_output_under_a_regular_file_exits_2() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("a-file");
+    std::fs::write(&file, b"x").unwrap();
+    let peak = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/results/runs/6R/seed0/peak.json"
+    );
+    let results = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/results/runs");
+    let under = file.join("out");
+    for args in [
+        vec!["draw", peak, "--out", under.to_str().unwrap()],
+        vec![
+            "report",
+            results,
+            "--no-figures",
+            "--out",
+            under.to_str().unwrap(),
+        ],
+    ] {
+        let o = gaswalk(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("cannot write there"), "{err}");
+    }
+}

@@ -413,7 +413,7 @@ pub fn write_report_summary(
         })
     });
     let paper = paper_rows();
-    std::fs::create_dir_all(out).map_err(|e| crate::error::io_err(out, e))?;
+    crate::files::create_dir(out)?;
     // what a killed report left half-written (figures are renamed into place when complete)
     crate::files::remove_temporaries(out);
     crate::files::remove_temporaries(&out.join("figures"));

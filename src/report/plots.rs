@@ -50,7 +50,7 @@ trait Figure {
 fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<()> {
     register_font();
     if let Some(d) = stem.parent() {
-        std::fs::create_dir_all(d).map_err(|e| crate::error::io_err(d, e))?;
+        crate::files::create_dir(d)?;
     }
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");

@@ -142,7 +142,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
             dir.display()
         )));
     }
-    std::fs::create_dir_all(out).map_err(|e| crate::error::io_err(out, e))?;
+    crate::files::create_dir(out)?;
     let expected_runs = crate::settings::parse_types(&sweep.types)?.len()
         * crate::settings::parse_seeds(&sweep.seeds)?.len();
     let mut md = String::new();
