@@ -59,7 +59,7 @@ enum Command {
         #[arg(long = "type")]
         net_type: String,
         /// Seed of the genome's random stream.
-        #[arg(long, default_value_t = 0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
         seed: u64,
     },
     /// Print a genome file's decoded network: connections, time constants, emitters, rules.
@@ -77,7 +77,7 @@ enum Command {
         #[arg(long = "type")]
         net_type: String,
         /// Seed of the run (every random stream is keyed by type and seed).
-        #[arg(long, default_value_t = 0)]
+        #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
         seed: u64,
         #[command(flatten)]
         common: CommonArgs,
@@ -121,7 +121,7 @@ enum Command {
         genome: PathBuf,
         /// Seconds to simulate (default: until the trial ends, by a fall or after 20 s). Past a
         /// fall the biped is simulated on and every output marks where the trial ended.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         seconds: Option<f64>,
         /// Output folder (default: replay-<file stem>).
         #[arg(long)]
@@ -152,7 +152,7 @@ enum Command {
         #[arg(long)]
         shard: Option<String>,
         /// SIMD lane width 1, 8 or 16 for every variant (results do not depend on it).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         lane_width: Option<usize>,
         /// Start over even where runs are finished or have a checkpoint.
         #[arg(long)]
@@ -241,7 +241,7 @@ struct GridArgs {
     #[arg(long, default_value = "all")]
     types: String,
     /// Seeds: inclusive ranges and commas, e.g. 0-4,7.
-    #[arg(long, default_value = "0-9")]
+    #[arg(long, allow_negative_numbers = true, default_value = "0-9")]
     seeds: String,
     /// Take shard K of N of the runs (default: from SLURM_ARRAY_TASK_* when set).
     #[arg(long)]
@@ -252,7 +252,7 @@ struct GridArgs {
 #[derive(clap::Args, Debug)]
 struct CommonArgs {
     /// Generations after generation 0 (default 200).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     generations: Option<u64>,
     /// How tournaments are grouped for evaluation: `exact` (the default: bit-identical to
     /// the paper's sequential GA) or `generation` (all 100 of a pseudo-generation at once,
@@ -263,7 +263,7 @@ struct CommonArgs {
     #[arg(long)]
     config: Option<PathBuf>,
     /// SIMD lane width 1, 8 or 16 (results do not depend on it).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     lane_width: Option<usize>,
     /// Start over even if the run is finished or has a checkpoint.
     #[arg(long)]

@@ -869,3 +869,18 @@ fn an_output_under_a_regular_file_exits_2() {
         assert!(err.contains("cannot write there"), "{err}");
     }
 }
+
+/// A negative value names its option (it was "unexpected argument '-1'").
+#[test]
+fn a_negative_option_value_names_the_option() {
+    for (args, option) in [
+        (vec!["evolve", "--type", "1R", "--seed", "-1"], "--seed"),
+        (vec!["study", "--generations", "-5"], "--generations"),
+        (vec!["study", "--lane-width", "-8"], "--lane-width"),
+    ] {
+        let o = gaswalk(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(option), "{args:?}: {err}");
+    }
+}
