@@ -884,3 +884,19 @@ fn a_negative_option_value_names_the_option() {
         assert!(err.contains(option), "{args:?}: {err}");
     }
 }
+
+/// An empty final_best.json is not a finished result: a rerun notices it and rewrites the
+/// run's files from its checkpoint, identical to what they were.
+#[test]
+fn an_empty_final_best_is_rewritten_by_the_rerun() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = fast_config(tmp.path());
+    let dir = tmp.path().join("r");
+    assert!(run(&evolve_args(&dir, &cfg, 3)).status.success());
+    let before = std::fs::read(dir.join("final_best.json")).unwrap();
+    std::fs::write(dir.join("final_best.json"), b"").unwrap();
+    let o = run(&evolve_args(&dir, &cfg, 3));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not a finished result"));
+    assert_eq!(std::fs::read(dir.join("final_best.json")).unwrap(), before);
+}

@@ -498,6 +498,12 @@ impl RunDir {
         if !self.is_finished() {
             return Ok(Decision::StartOrResume);
         }
+        // a final_best.json that is not a result (empty, truncated) does not make the run
+        // finished: it resumes from its checkpoint, which rewrites the final files
+        if let Err(e) = read_champion(&self.file("final_best.json")) {
+            crate::say!("{e}: not a finished result; the run resumes from its checkpoint");
+            return Ok(Decision::StartOrResume);
+        }
         let path = self.file("run.json");
         let saved: Json = serde_json::from_str(&read_to_string(&path)?).map_err(|e| {
             Error::Input(format!(
