@@ -687,7 +687,7 @@ pub fn write_report_summary(
     if figures {
         let curves: Vec<plots::Curve> = types_res.iter().map(curve_of).collect();
         plots::fitness_curves(&out.join("fitness_curves"), &curves)?;
-        let _ = writeln!(md, "\n## Figures\n\n![fitness curves](fitness_curves.png)\n\nFitness curves: mean over runs of the best fitness so far (line) and its range over runs (band).\n");
+        let _ = writeln!(md, "\n## Figures\n\n![fitness curves](fitness_curves.png)\n\nFitness curves: mean over runs of the best fitness so far (line) and its range over runs (band). The dashed line is the paper's Table 2 peak of the type, a maximum over its runs: compare it with the top of the band, not with the mean.\n");
         let gasnets: Vec<&TypeResult> = types_res
             .iter()
             .filter(|t| ["6R", "10I", "11I"].contains(&t.net.id))
