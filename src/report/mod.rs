@@ -407,9 +407,14 @@ pub fn write_report_summary(
     types_res.par_iter_mut().for_each(|t| {
         t.runs.par_iter_mut().for_each(|r| {
             let (gait, census) = analyse_trial(&r.peak, &r.eval);
+            // the final best is often the peak's own evaluation: its trial is the same
+            r.final_census = Some(if r.final_best.evaluation == r.peak.evaluation {
+                census.clone()
+            } else {
+                analyse_trial(&r.final_best, &r.eval).1
+            });
             r.gait = Some(gait);
             r.census = Some(census);
-            r.final_census = Some(analyse_trial(&r.final_best, &r.eval).1);
         })
     });
     let paper = paper_rows();
