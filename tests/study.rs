@@ -345,23 +345,30 @@ fn assert_valid_markdown_tables(md: &str) {
     assert!(tables > 0 || !md.contains('|'));
 }
 
-#[test]
-fn reproduce_with_a_reduced_setting_makes_the_whole_report() {
-    let tmp = tempfile::tempdir().unwrap();
-    let cfg = tmp.path().join("ci.toml");
-    std::fs::write(&cfg, "trial_steps = 80\n").unwrap();
-    let out = tmp.path().join("results");
-    let o = gaswalk(&[
-        "reproduce",
-        "--seeds",
-        "0-1",
-        "--generations",
-        "2",
+/// `gaswalk reproduce` with trials of `steps` network steps and `args`, into `dir/results`.
+fn reproduce_small(
+    dir: &Path,
+    steps: usize,
+    args: &[&str],
+) -> (std::process::Output, std::path::PathBuf) {
+    let cfg = dir.join("ci.toml");
+    std::fs::write(&cfg, format!("trial_steps = {steps}\n")).unwrap();
+    let out = dir.join("results");
+    let mut all = vec!["reproduce"];
+    all.extend_from_slice(args);
+    all.extend([
         "--config",
         cfg.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
     ]);
+    (gaswalk(&all), out)
+}
+
+#[test]
+fn reproduce_with_a_reduced_setting_makes_the_whole_report() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (o, out) = reproduce_small(tmp.path(), 80, &["--seeds", "0-1", "--generations", "2"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let md = std::fs::read_to_string(out.join("report").join("report.md")).unwrap();
     assert!(md.contains("28 finished runs of 14 types"), "{md}");
@@ -407,22 +414,11 @@ fn reproduce_with_a_reduced_setting_makes_the_whole_report() {
 #[test]
 fn report_of_one_type_and_one_seed() {
     let tmp = tempfile::tempdir().unwrap();
-    let cfg = tmp.path().join("ci.toml");
-    std::fs::write(&cfg, "trial_steps = 40\n").unwrap();
-    let out = tmp.path().join("results");
-    let o = gaswalk(&[
-        "reproduce",
-        "--types",
-        "6R",
-        "--seeds",
-        "0",
-        "--generations",
-        "1",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (o, out) = reproduce_small(
+        tmp.path(),
+        40,
+        &["--types", "6R", "--seeds", "0", "--generations", "1"],
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let md = std::fs::read_to_string(out.join("report").join("report.md")).unwrap();
     assert!(md.contains("1 finished runs of 1 types"), "{md}");
