@@ -210,6 +210,20 @@ fn generation_group(cr: &mut Criterion) {
             bench.iter(|| black_box(evaluate_genomes(&genomes, 0, 0, &settings)))
         });
     }
+    // 1,000 random genomes of each type (streams 0..999 of seed 0), the batch that
+    // python/bench.py evaluates through the Python module: the same work, side by side
+    for net in types::all() {
+        let genomes: Vec<Genome> = (0..1000)
+            .map(|i| {
+                let mut rng = Stream::new(net.id, 0, Purpose::InitialPopulation, i);
+                Genome::random(net, &Readings::default(), &mut rng)
+            })
+            .collect();
+        g.throughput(Throughput::Elements(genomes.len() as u64));
+        g.bench_function(BenchmarkId::new("random_1000", net.id), |bench| {
+            bench.iter(|| black_box(evaluate_genomes(&genomes, 0, 0, &settings)))
+        });
+    }
     g.finish();
 }
 

@@ -136,6 +136,9 @@ enum Command {
         /// recorded in a peak.json / final_best.json, else 0:0 for a bare genome.
         #[arg(long)]
         weights_key: Option<String>,
+        /// Write only trajectory.csv and summary.json (no figures, no animation).
+        #[arg(long)]
+        no_figures: bool,
     },
     /// One study per variant of a sweep file (e.g. docs/calibration/sweep.toml), into
     /// <out>/<variant>/; resumable and shardable like `study`. Then `gaswalk report <out>`.
@@ -320,14 +323,25 @@ pub fn print_types() -> String {
     s
 }
 
-fn replay_command(
-    genome: &std::path::Path,
+/// The options of `replay`, as given.
+struct ReplayOptions {
     seconds: Option<f64>,
     out: Option<PathBuf>,
     config: Option<PathBuf>,
     frame_times: Option<Vec<f64>>,
     weights_key: Option<String>,
-) -> Result<()> {
+    figures: bool,
+}
+
+fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
+    let ReplayOptions {
+        seconds,
+        out,
+        config,
+        frame_times,
+        weights_key,
+        figures,
+    } = o;
     let (g, recorded) = read_genome_file(genome)?;
     let key = weights_key_arg(weights_key, recorded, &g, genome)?;
     let beside = genome
@@ -416,6 +430,29 @@ fn replay_command(
         "{} ({}): fitness {:.3} m{ending}",
         g.net.id, g.net.name, rep.fitness
     );
+    // the trial's result in full precision, for scripts (the title rounds it)
+    let summary = serde_json::json!({
+        "type": g.net.id,
+        "weights_key": key.to_string(),
+        "fitness": rep.fitness,
+        "ending": match rep.ended_at {
+            None => "completed",
+            Some(_) if rep.exploded => "exploded",
+            Some(_) => "fell",
+        },
+        "duration_s": rep.duration(&eval),
+        "network_steps": rep.ended_at.unwrap_or(eval.steps),
+        "substeps": rep.substeps,
+    });
+    files::write_atomic(
+        &out.join("summary.json"),
+        crate::run::pretty(&summary).as_bytes(),
+    )?;
+    if !figures {
+        crate::say!("{title}");
+        crate::say!("wrote {}/trajectory.csv, summary.json", out.display());
+        return Ok(());
+    }
     use crate::report::plots;
     let frames = frame_steps.unwrap_or_else(|| crate::report::frame_indices(end + 1, 8));
     plots::joint_angles(
@@ -436,7 +473,7 @@ fn replay_command(
         plots::animation_svg(samples, &eval.model, 2, &title).as_bytes(),
     )?;
     crate::say!("{title}");
-    crate::say!("wrote {}/trajectory.csv, figure1_joint_angles.png/.svg, figure2_stick_frames.png/.svg, animation.svg", out.display());
+    crate::say!("wrote {}/trajectory.csv, summary.json, figure1_joint_angles.png/.svg, figure2_stick_frames.png/.svg, animation.svg", out.display());
     Ok(())
 }
 
@@ -698,7 +735,18 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             config,
             frames,
             weights_key,
-        } => replay_command(&genome, seconds, out, config, frames, weights_key),
+            no_figures,
+        } => replay_command(
+            &genome,
+            ReplayOptions {
+                seconds,
+                out,
+                config,
+                frame_times: frames,
+                weights_key,
+                figures: !no_figures,
+            },
+        ),
         Command::Reproduce(args) => {
             args.run()?;
             let path = crate::report::write_report(

@@ -3,7 +3,8 @@
 //!
 //! Modules, one concept each:
 //! - [`genome`], [`phenotype`], [`readings`], [`rng`]: genomes, their decoding, the contested
-//!   readings and the random streams;
+//!   readings and the random streams; [`encoding`]: genomes as points of a box, for
+//!   continuous optimisers (the Python module's `Encoding`);
 //! - [`evolution`]: trials, lane pools, the GA, runs and studies;
 //! - [`sweep`], [`report`], [`replay`]: many studies, their tables and figures, one genome again;
 //! - [`simulate`]: the biped alone under a schedule of rest angles;
@@ -15,6 +16,7 @@
 
 pub mod cli;
 pub mod config;
+pub mod encoding;
 pub mod error;
 pub mod evolution;
 pub mod files;

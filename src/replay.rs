@@ -62,7 +62,7 @@ pub fn replay(g: &Genome, key: WeightsKey, s: &EvalSettings, steps: usize) -> Re
             substeps = (step - 1) * per_step + within.min(per_step);
         }
         if fitness.is_none() && (ended_at.is_some() || step == s.steps) {
-            fitness = Some(Outcome::of_lane(&body, 0).fitness);
+            fitness = Some(Outcome::of_lane(&body, 0, step).fitness);
         }
         if step <= steps {
             samples.push(sample(

@@ -212,6 +212,7 @@ pub struct Sample {
     pub qd: [f64; 7],
     pub foot: [f64; 4], // foot_l_x, foot_l_z, foot_r_x, foot_r_z
     pub contact: [f64; 2],
+    pub rest: [f64; 4], // rad, spring rest angles [hip l, hip r, knee l, knee r] (not in the CSV)
     pub energy: f64,
     pub status: f64,
 }
@@ -247,6 +248,7 @@ pub fn sample<L: SinCos>(
             k.foot_z[1].extract(i),
         ],
         contact: [touching(k.foot_z[0]), touching(k.foot_z[1])],
+        rest: b.rest.map(|v| v.extract(i)),
         energy: ke.extract(i) + pe.extract(i),
         status: b.status.extract(i),
     }

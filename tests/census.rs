@@ -26,6 +26,7 @@ fn trajectory(feet: &[(bool, f64, bool, f64)]) -> Vec<Sample> {
                 if r { -0.001 } else { 0.05 },
             ],
             contact: [l as u8 as f64, r as u8 as f64],
+            rest: [0.0; 4],
             energy: 0.0,
             status: 0.0,
         })

@@ -467,6 +467,7 @@ fn synthetic(n: usize, half: usize, speed: f64, alternate: bool) -> Vec<Sample> 
                 qd: [0.0; 7],
                 foot: [0.0; 4],
                 contact: [left_down as u8 as f64, right_down as u8 as f64],
+                rest: [0.0; 4],
                 energy: 0.0,
                 status: 0.0,
             }

@@ -170,7 +170,10 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
                 let Some(tag) = self.owner[l] else { continue };
                 self.steps_done[l] += 1;
                 if self.bodies[c].status.extract(i) != RUNNING || self.steps_done[l] == self.steps {
-                    finished.push((tag, Outcome::of_lane(&self.bodies[c], i)));
+                    finished.push((
+                        tag,
+                        Outcome::of_lane(&self.bodies[c], i, self.steps_done[l]),
+                    ));
                     self.refill(l);
                 }
             }

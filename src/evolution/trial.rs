@@ -54,12 +54,15 @@ pub struct Outcome {
     pub ending: Ending,
     /// s: when the trial ended.
     pub t_end: f64,
+    /// Network steps the trial ran (the step in which it ended, or its full length).
+    pub steps: usize,
 }
 
 impl Outcome {
-    /// The outcome held by sub-lane `i` of a chunk whose trial has ended (or run its length):
-    /// exploded trials and non-finite values get fitness 0 (docs/model.md section 4).
-    pub fn of_lane<L: Lane>(b: &BipedLanes<L>, i: usize) -> Outcome {
+    /// The outcome held by sub-lane `i` of a chunk whose trial has ended (or run its length)
+    /// after `steps` network steps: exploded trials and non-finite values get fitness 0
+    /// (docs/model.md section 4).
+    pub fn of_lane<L: Lane>(b: &BipedLanes<L>, i: usize, steps: usize) -> Outcome {
         let status = b.status.extract(i);
         let ending = if status == EXPLODED {
             Ending::Exploded
@@ -78,6 +81,7 @@ impl Outcome {
             fitness,
             ending,
             t_end: b.t_end.extract(i),
+            steps,
         }
     }
 }

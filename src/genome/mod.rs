@@ -323,16 +323,23 @@ pub fn read_genome_file(
     path: &std::path::Path,
 ) -> Result<(Genome, Option<crate::rng::WeightsKey>)> {
     let text = crate::files::read_to_string(path)?;
-    let ctx = path.display().to_string();
-    let j: Json = serde_json::from_str(&text)
+    parse_genome_text(&text, &path.display().to_string())
+}
+
+/// The text of a genome file (see [`read_genome_file`]); errors start with `ctx`.
+pub fn parse_genome_text(
+    text: &str,
+    ctx: &str,
+) -> Result<(Genome, Option<crate::rng::WeightsKey>)> {
+    let j: Json = serde_json::from_str(text)
         .map_err(|e| Error::Input(format!("{ctx}: not valid JSON: {e}")))?;
     match j.get("genome") {
         Some(_) if j.get("weights_key").is_some() => {
-            let c = crate::run::Champion::from_json(&j, &ctx)?;
+            let c = crate::run::Champion::from_json(&j, ctx)?;
             let key = c.weights_key();
             Ok((c.genome, Some(key)))
         }
-        Some(g) => Ok((Genome::from_json(g, &ctx)?, None)),
-        None => Ok((Genome::from_json(&j, &ctx)?, None)),
+        Some(g) => Ok((Genome::from_json(g, ctx)?, None)),
+        None => Ok((Genome::from_json(&j, ctx)?, None)),
     }
 }

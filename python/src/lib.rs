@@ -1,0 +1,815 @@
+//! `gaswalk._gaswalk`: the compiled half of the Python package `gaswalk` (python/gaswalk).
+//!
+//! A thin layer over the `gaswalk` crate: the same genome files, the same model constants
+//! and readings (validated by the same code, so errors carry the CLI's messages), and the
+//! same lane pool as a study, so an evaluation from Python gives the bits of the CLI's trial
+//! of the same genome and PNN weights key. Every error is a Python exception; the work runs
+//! with the GIL released.
+
+use gaswalk::encoding::Encoding;
+use gaswalk::evaluate::{evaluate, Ending, EvalSettings};
+use gaswalk::genome::{parse_genome_text, types, Genome, Kind, NetType};
+use gaswalk::kernels::biped::model::{PARAMS, PRESETS};
+use gaswalk::phenotype::{decode, Phenotype};
+use gaswalk::readings::{Readings, KEYS as READING_KEYS};
+use gaswalk::rng::{Purpose, Stream, WeightsKey};
+use gaswalk::settings::Settings;
+use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::exceptions::{PyRuntimeWarning, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyString};
+use rayon::prelude::*;
+use std::sync::Arc;
+
+/// The study-config keys an evaluation takes besides the model: the fall height, the GasNet
+/// input reading and the nine readings of `gaswalk::readings`.
+fn is_reading_key(k: &str) -> bool {
+    k == "gasnet_input" || k == "fall" || READING_KEYS.contains(&k)
+}
+
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+fn net_type(id: &str) -> PyResult<&'static NetType> {
+    types::by_id(id).ok_or_else(|| {
+        value_error(format!(
+            "unknown network type `{id}` (gaswalk.types() lists them: {})",
+            types::all()
+                .iter()
+                .map(|t| t.id)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ))
+    })
+}
+
+/// A Python value as a TOML value (for the CLI's config parser).
+fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
+    if v.is_instance_of::<pyo3::types::PyBool>() {
+        return Ok(toml::Value::Boolean(v.extract()?));
+    }
+    if let Ok(i) = v.extract::<i64>() {
+        return Ok(toml::Value::Integer(i));
+    }
+    if let Ok(f) = v.extract::<f64>() {
+        return Ok(toml::Value::Float(f));
+    }
+    if let Ok(s) = v.cast::<PyString>() {
+        return Ok(toml::Value::String(s.extract::<String>()?));
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        let mut t = toml::Table::new();
+        for (k, x) in d.iter() {
+            let k: String = k
+                .extract()
+                .map_err(|_| PyTypeError::new_err(format!("{key}: keys must be strings")))?;
+            let x = to_toml(&x, &k)?;
+            t.insert(k, x);
+        }
+        return Ok(toml::Value::Table(t));
+    }
+    Err(PyTypeError::new_err(format!(
+        "{key}: expected a number, a string or a dict, got {}",
+        v.get_type().name()?
+    )))
+}
+
+/// The `model` argument: None (the default body), a preset's name, or a dict of constants
+/// (with an optional "preset" key), as the `[model]` table of a config file.
+fn model_table(model: Option<&Bound<'_, PyAny>>) -> PyResult<Option<toml::Value>> {
+    let Some(m) = model else { return Ok(None) };
+    if m.is_none() {
+        return Ok(None);
+    }
+    if let Ok(s) = m.cast::<PyString>() {
+        let mut t = toml::Table::new();
+        t.insert("preset".into(), toml::Value::String(s.extract::<String>()?));
+        return Ok(Some(toml::Value::Table(t)));
+    }
+    if m.is_instance_of::<PyDict>() {
+        return Ok(Some(to_toml(m, "model")?));
+    }
+    Err(PyTypeError::new_err(format!(
+        "model: expected None, a preset name or a dict of constants, got {}",
+        m.get_type().name()?
+    )))
+}
+
+/// Evaluation settings from the Python arguments, through the CLI's config parser: the
+/// same checks, the same messages (prefixed `ctx`).
+fn eval_settings(
+    ctx: &str,
+    model: Option<&Bound<'_, PyAny>>,
+    trial_steps: Option<u64>,
+    lane_width: Option<u64>,
+    readings: Option<&Bound<'_, PyDict>>,
+) -> PyResult<EvalSettings> {
+    let mut doc = toml::Table::new();
+    if let Some(t) = model_table(model)? {
+        doc.insert("model".into(), t);
+    }
+    if let Some(n) = trial_steps {
+        doc.insert("trial_steps".into(), toml::Value::Integer(n as i64));
+    }
+    if let Some(w) = lane_width {
+        doc.insert("lane_width".into(), toml::Value::Integer(w as i64));
+    }
+    if let Some(kw) = readings {
+        for (k, v) in kw.iter() {
+            let k: String = k.extract()?;
+            if !is_reading_key(&k) {
+                return Err(PyTypeError::new_err(format!(
+                    "{ctx}: unexpected keyword argument `{k}` (the readings are gasnet_input, fall, {})",
+                    READING_KEYS.join(", ")
+                )));
+            }
+            let v = to_toml(&v, &k)?;
+            doc.insert(k, v);
+        }
+    }
+    let text = toml::to_string(&doc).map_err(value_error)?;
+    Ok(Settings::from_toml(&text, ctx).map_err(value_error)?.eval)
+}
+
+/// A weights key from "SEED:EVALUATION" or a (seed, evaluation) pair.
+fn weights_key(v: &Bound<'_, PyAny>) -> PyResult<WeightsKey> {
+    if let Ok(s) = v.cast::<PyString>() {
+        let s: String = s.extract()?;
+        let s = s.as_str();
+        return WeightsKey::parse(s).ok_or_else(|| {
+            value_error(format!(
+                "weights key must be SEED:EVALUATION (two whole numbers), got `{s}`"
+            ))
+        });
+    }
+    match v.extract::<Vec<u64>>() {
+        Ok(p) if p.len() == 2 => Ok(WeightsKey {
+            seed: p[0],
+            evaluation: p[1],
+        }),
+        _ => Err(PyTypeError::new_err(format!(
+            "weights key must be \"SEED:EVALUATION\" or a (seed, evaluation) pair of non-negative integers, got {}",
+            v.repr()?
+        ))),
+    }
+}
+
+/// A genome: a network type and its genes, as the CLI's genome files hold them.
+#[pyclass(name = "Genome", module = "gaswalk", frozen)]
+#[derive(Clone)]
+struct PyGenome {
+    genome: Genome,
+    /// The PNN weights key recorded with it (a peak.json / final_best.json), if any.
+    recorded_key: Option<WeightsKey>,
+}
+
+#[pymethods]
+impl PyGenome {
+    /// Parse a genome file's text (a bare genome, or a result record such as peak.json with
+    /// its weights key), or the same as a dict.
+    #[staticmethod]
+    fn from_json(py: Python<'_>, source: &Bound<'_, PyAny>) -> PyResult<PyGenome> {
+        let text: String = if let Ok(s) = source.cast::<PyString>() {
+            s.extract::<String>()?
+        } else if source.is_instance_of::<PyDict>() {
+            py.import("json")?
+                .call_method1("dumps", (source,))?
+                .extract()?
+        } else {
+            return Err(PyTypeError::new_err(
+                "Genome.from_json takes the JSON text (str) or a dict",
+            ));
+        };
+        let (genome, recorded_key) = parse_genome_text(&text, "genome").map_err(value_error)?;
+        Ok(PyGenome {
+            genome,
+            recorded_key,
+        })
+    }
+
+    /// Read a genome file (a bare genome, peak.json or final_best.json).
+    #[staticmethod]
+    fn load(path: std::path::PathBuf) -> PyResult<PyGenome> {
+        let (genome, recorded_key) =
+            gaswalk::genome::read_genome_file(&path).map_err(value_error)?;
+        Ok(PyGenome {
+            genome,
+            recorded_key,
+        })
+    }
+
+    /// The genome as the CLI writes it (`gaswalk random-genome`), JSON text.
+    fn to_json(&self) -> String {
+        gaswalk::run::pretty(&self.genome.to_json())
+    }
+
+    /// Write the genome file atomically (a temporary file renamed into place).
+    fn save(&self, path: std::path::PathBuf) -> PyResult<()> {
+        gaswalk::files::write_atomic(&path, self.to_json().as_bytes()).map_err(value_error)
+    }
+
+    /// The network type's id, e.g. "6R".
+    #[getter(r#type)]
+    fn type_id(&self) -> &'static str {
+        self.genome.net.id
+    }
+
+    /// The (seed, evaluation) key recorded with the genome, or None.
+    #[getter]
+    fn weights_key(&self) -> Option<(u64, u64)> {
+        self.recorded_key.map(|k| (k.seed, k.evaluation))
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other
+            .cast::<PyGenome>()
+            .is_ok_and(|o| o.get().genome == self.genome)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<gaswalk.Genome {} ({} nodes, hash {:016x})>",
+            self.genome.net.id,
+            self.genome.net.cells,
+            self.genome.hash()
+        )
+    }
+}
+
+/// Genomes of `type` as the GA draws its initial population: genome i of run `seed` from
+/// its own random stream, for i = first, first + 1, ... (first = 0, n = 100: the initial
+/// population of GA run `seed`). Readings (e.g. tau_exponents="with_6") as keywords.
+#[pyfunction]
+#[pyo3(signature = (r#type, n, seed, first = 0, **readings))]
+fn random_genomes(
+    r#type: &str,
+    n: usize,
+    seed: u64,
+    first: u64,
+    readings: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Vec<PyGenome>> {
+    let eval = eval_settings("gaswalk.random_genomes", None, None, None, readings)?;
+    let net = types::under(net_type(r#type)?, &eval.readings);
+    Ok((first..first + n as u64)
+        .map(|i| {
+            let mut rng = Stream::new(net.id, seed, Purpose::InitialPopulation, i);
+            PyGenome {
+                genome: Genome::random(net, &eval.readings, &mut rng),
+                recorded_key: None,
+            }
+        })
+        .collect())
+}
+
+/// The flat encoding of one network type on the box of its genes' ranges (docs/model.md
+/// section 3, "Flat encoding"): `decode(encode(g)) == g` exactly; discrete genes are bins
+/// of width 1.
+#[pyclass(name = "Encoding", module = "gaswalk", frozen)]
+struct PyEncoding {
+    enc: Encoding,
+}
+
+impl PyEncoding {
+    fn decode_row(&self, x: &[f64]) -> PyResult<Genome> {
+        self.enc.decode(x).map_err(value_error)
+    }
+}
+
+#[pymethods]
+impl PyEncoding {
+    #[new]
+    #[pyo3(signature = (r#type, hybrid_genes = "compact"))]
+    fn new(r#type: &str, hybrid_genes: &str) -> PyResult<PyEncoding> {
+        let mut readings = Readings::default();
+        readings
+            .set("hybrid_genes", hybrid_genes, "gaswalk.Encoding")
+            .map_err(value_error)?;
+        Ok(PyEncoding {
+            enc: Encoding::new(types::under(net_type(r#type)?, &readings)),
+        })
+    }
+    #[getter(r#type)]
+    fn type_id(&self) -> &'static str {
+        self.enc.net.id
+    }
+    /// Number of coordinates.
+    #[getter]
+    fn dim(&self) -> usize {
+        self.enc.dim()
+    }
+    /// Lower end of each coordinate.
+    #[getter]
+    fn lower<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.enc.coordinates.iter().map(|c| c.lower))
+    }
+    /// Upper end of each coordinate.
+    #[getter]
+    fn upper<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.enc.coordinates.iter().map(|c| c.upper))
+    }
+    /// Each coordinate's name, e.g. "node3.weights[5]".
+    #[getter]
+    fn names(&self) -> Vec<String> {
+        self.enc
+            .coordinates
+            .iter()
+            .map(|c| c.name.clone())
+            .collect()
+    }
+    /// True where a coordinate is a discrete gene's bins.
+    #[getter]
+    fn discrete<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_iter(py, self.enc.coordinates.iter().map(|c| c.bins.is_some()))
+    }
+    /// False where a coordinate's gene has no effect on the network.
+    #[getter]
+    fn expressed<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_iter(py, self.enc.coordinates.iter().map(|c| c.expressed))
+    }
+    /// The genome as a point of the box.
+    fn encode<'py>(
+        &self,
+        py: Python<'py>,
+        genome: &Bound<'py, PyGenome>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let x = self.enc.encode(&genome.get().genome).map_err(value_error)?;
+        Ok(PyArray1::from_vec(py, x))
+    }
+    /// The genome at point x (any finite point: clamped, wrapped, binned).
+    fn decode(&self, x: PyReadonlyArray1<'_, f64>) -> PyResult<PyGenome> {
+        let x = x.as_array();
+        let v: Vec<f64> = x.iter().copied().collect();
+        Ok(PyGenome {
+            genome: self.decode_row(&v)?,
+            recorded_key: None,
+        })
+    }
+    /// One genome per row of an (n, dim) array.
+    fn decode_many(&self, x: PyReadonlyArray2<'_, f64>) -> PyResult<Vec<PyGenome>> {
+        rows(&x)
+            .iter()
+            .map(|r| {
+                Ok(PyGenome {
+                    genome: self.decode_row(r)?,
+                    recorded_key: None,
+                })
+            })
+            .collect()
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "<gaswalk.Encoding {} ({} coordinates)>",
+            self.enc.net.id,
+            self.enc.dim()
+        )
+    }
+}
+
+fn rows(x: &PyReadonlyArray2<'_, f64>) -> Vec<Vec<f64>> {
+    x.as_array()
+        .rows()
+        .into_iter()
+        .map(|r| r.iter().copied().collect())
+        .collect()
+}
+
+/// Batched evaluation of one network type's genomes: the study's lane pool (SIMD lanes,
+/// both cores), the same bits as the CLI's trial of each genome.
+#[pyclass(name = "Evaluator", module = "gaswalk", frozen)]
+struct PyEvaluator {
+    net: &'static NetType,
+    eval: EvalSettings,
+    enc: Encoding,
+    pool: Option<Arc<rayon::ThreadPool>>,
+}
+
+#[pymethods]
+impl PyEvaluator {
+    /// `model`: None, a preset name or a dict of constants (as `[model]` in a config);
+    /// `threads`: worker threads (default: rayon's, one per core); `**readings`: the
+    /// study config's reading keys (fall, gasnet_input, pnn_signs, ...).
+    #[new]
+    #[pyo3(signature = (r#type, model = None, trial_steps = 800, lane_width = None, threads = None, **readings))]
+    fn new(
+        r#type: &str,
+        model: Option<&Bound<'_, PyAny>>,
+        trial_steps: u64,
+        lane_width: Option<u64>,
+        threads: Option<usize>,
+        readings: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<PyEvaluator> {
+        let eval = eval_settings(
+            "gaswalk.Evaluator",
+            model,
+            Some(trial_steps),
+            lane_width,
+            readings,
+        )?;
+        let net = types::under(net_type(r#type)?, &eval.readings);
+        let pool = match threads {
+            None => None,
+            Some(0) => return Err(value_error("threads must be at least 1")),
+            Some(n) => Some(Arc::new(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build()
+                    .map_err(value_error)?,
+            )),
+        };
+        Ok(PyEvaluator {
+            net,
+            eval,
+            enc: Encoding::new(net),
+            pool,
+        })
+    }
+
+    #[getter(r#type)]
+    fn type_id(&self) -> &'static str {
+        self.net.id
+    }
+    #[getter]
+    fn trial_steps(&self) -> usize {
+        self.eval.steps
+    }
+    #[getter]
+    fn lane_width(&self) -> usize {
+        self.eval.lane_width
+    }
+    /// The flat encoding of this evaluator's type (what an array passed to evaluate means).
+    #[getter]
+    fn encoding(&self) -> PyEncoding {
+        PyEncoding {
+            enc: self.enc.clone(),
+        }
+    }
+    /// The model constants the trials use, by name (as `gaswalk.model()`).
+    #[getter]
+    fn model<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        model_dict(py, &self.eval.model)
+    }
+
+    /// Fitness (m) of each genome: a list of Genome or an (n, dim) array of the flat
+    /// encoding. `weights_keys` (3R, 4R): one key for all, or one per genome; default: the
+    /// key recorded with a genome, else 0:0, as `gaswalk replay`. With `details=True` a
+    /// dict of arrays: fitness, t_end (s), steps (network steps run), ending.
+    #[pyo3(signature = (genomes, weights_keys = None, details = false))]
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        genomes: &Bound<'py, PyAny>,
+        weights_keys: Option<&Bound<'py, PyAny>>,
+        details: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let (list, recorded) = self.genomes_of(genomes)?;
+        let keys = self.keys_for(list.len(), &recorded, weights_keys)?;
+        let (net, eval) = (self.net, &self.eval);
+        let run = || {
+            let phenotypes: Vec<Phenotype> = list
+                .par_iter()
+                .zip(&keys)
+                .map(|(g, k)| decode(g, &eval.readings, *k))
+                .collect();
+            evaluate(net, &phenotypes, eval).0
+        };
+        let outcomes = py.detach(|| match &self.pool {
+            Some(p) => p.install(run),
+            None => run(),
+        });
+        let exploded = outcomes
+            .iter()
+            .filter(|o| o.ending == Ending::Exploded)
+            .count();
+        if exploded > 0 {
+            let msg = format!(
+                "{exploded} of {} trials blew up (non-finite or exploding physics): fitness 0 (docs/model.md section 4)",
+                outcomes.len()
+            );
+            let category = py.get_type::<PyRuntimeWarning>();
+            PyErr::warn(py, &category, &std::ffi::CString::new(msg).unwrap(), 1)?;
+        }
+        let fitness = PyArray1::from_iter(py, outcomes.iter().map(|o| o.fitness as f32));
+        if !details {
+            return Ok(fitness.into_any());
+        }
+        let d = PyDict::new(py);
+        d.set_item("fitness", fitness)?;
+        d.set_item(
+            "t_end",
+            PyArray1::from_iter(py, outcomes.iter().map(|o| o.t_end)),
+        )?;
+        d.set_item(
+            "steps",
+            PyArray1::from_iter(py, outcomes.iter().map(|o| o.steps as i64)),
+        )?;
+        let endings: Vec<&str> = outcomes.iter().map(|o| ending_name(o.ending)).collect();
+        d.set_item("ending", endings)?;
+        Ok(d.into_any())
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<gaswalk.Evaluator {} ({} steps, lane width {})>",
+            self.net.id, self.eval.steps, self.eval.lane_width
+        )
+    }
+}
+
+impl PyEvaluator {
+    /// The genomes of an evaluate call, with the keys recorded with them.
+    fn genomes_of(
+        &self,
+        genomes: &Bound<'_, PyAny>,
+    ) -> PyResult<(Vec<Genome>, Vec<Option<WeightsKey>>)> {
+        if let Ok(x) = genomes.extract::<PyReadonlyArray2<'_, f64>>() {
+            let list = rows(&x)
+                .iter()
+                .map(|r| self.enc.decode(r).map_err(value_error))
+                .collect::<PyResult<Vec<_>>>()?;
+            let n = list.len();
+            return Ok((list, vec![None; n]));
+        }
+        let Ok(seq) = genomes.cast::<PyList>() else {
+            return Err(PyTypeError::new_err(format!(
+                "evaluate takes a list of gaswalk.Genome or a 2-D float64 array of shape (n, {}), got {}",
+                self.enc.dim(),
+                genomes.get_type().name()?
+            )));
+        };
+        let mut list = Vec::with_capacity(seq.len());
+        let mut recorded = Vec::with_capacity(seq.len());
+        for (i, item) in seq.iter().enumerate() {
+            let g = item
+                .cast::<PyGenome>()
+                .map_err(|_| PyTypeError::new_err(format!("genome {i}: not a gaswalk.Genome")))?;
+            let g = g.get();
+            if g.genome.net != self.net {
+                return Err(value_error(format!(
+                    "genome {i} is of type {}, the evaluator is for {}",
+                    g.genome.net.id, self.net.id
+                )));
+            }
+            list.push(g.genome.clone());
+            recorded.push(g.recorded_key);
+        }
+        Ok((list, recorded))
+    }
+
+    /// One key per genome: as given (one for all, or one each), else recorded, else 0:0.
+    fn keys_for(
+        &self,
+        n: usize,
+        recorded: &[Option<WeightsKey>],
+        given: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Vec<WeightsKey>> {
+        let default = WeightsKey {
+            seed: 0,
+            evaluation: 0,
+        };
+        let Some(given) = given.filter(|g| !g.is_none()) else {
+            return Ok(recorded.iter().map(|k| k.unwrap_or(default)).collect());
+        };
+        if let Ok(k) = weights_key(given) {
+            return Ok(vec![k; n]);
+        }
+        let keys: Vec<WeightsKey> = given
+            .try_iter()
+            .map_err(|_| {
+                PyTypeError::new_err("weights_keys: one key, or a sequence of one key per genome")
+            })?
+            .map(|k| weights_key(&k?))
+            .collect::<PyResult<_>>()?;
+        if keys.len() != n {
+            return Err(value_error(format!(
+                "weights_keys: {} keys for {n} genomes",
+                keys.len()
+            )));
+        }
+        Ok(keys)
+    }
+}
+
+fn ending_name(e: Ending) -> &'static str {
+    match e {
+        Ending::Completed => "completed",
+        Ending::Fell => "fell",
+        Ending::Exploded => "exploded",
+    }
+}
+
+fn model_dict<'py>(
+    py: Python<'py>,
+    m: &gaswalk::kernels::biped::BipedModel,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for p in PARAMS {
+        d.set_item(p.name, m.get(p.name))?;
+    }
+    Ok(d)
+}
+
+/// The model constants (in the units of docs/model.md) of a preset (default: the default
+/// body) with overrides by keyword, validated as a config's `[model]` table.
+#[pyfunction]
+#[pyo3(signature = (preset = None, **overrides))]
+fn model<'py>(
+    py: Python<'py>,
+    preset: Option<&str>,
+    overrides: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let table = PyDict::new(py);
+    if let Some(p) = preset {
+        table.set_item("preset", p)?;
+    }
+    if let Some(o) = overrides {
+        table.update(o.as_mapping())?;
+    }
+    let eval = eval_settings("gaswalk.model", Some(table.as_any()), None, None, None)?;
+    model_dict(py, &eval.model)
+}
+
+/// The model presets: name, description and the constants each sets.
+#[pyfunction]
+fn presets<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+    let out = PyList::empty(py);
+    for p in PRESETS {
+        let d = PyDict::new(py);
+        d.set_item("name", p.name)?;
+        d.set_item("doc", p.doc)?;
+        let c = PyDict::new(py);
+        for (k, v) in p.constants {
+            c.set_item(*k, *v)?;
+        }
+        d.set_item("constants", c)?;
+        out.append(d)?;
+    }
+    Ok(out)
+}
+
+/// The model constants' documentation: name, unit, description, accepted range.
+#[pyfunction]
+fn model_constants<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+    let out = PyList::empty(py);
+    for p in PARAMS {
+        let d = PyDict::new(py);
+        d.set_item("name", p.name)?;
+        d.set_item("unit", p.unit)?;
+        d.set_item("doc", p.doc)?;
+        d.set_item("range", p.range)?;
+        out.append(d)?;
+    }
+    Ok(out)
+}
+
+/// The network types in Table 1 order, each with its gene layout.
+#[pyfunction]
+fn types_<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+    let out = PyList::empty(py);
+    for t in types::all() {
+        let d = PyDict::new(py);
+        d.set_item("id", t.id)?;
+        d.set_item("name", t.name)?;
+        d.set_item("layout", format!("{:?}", t.layout))?;
+        d.set_item("cells", t.cells)?;
+        d.set_item("genes_per_node", t.genes_per_node())?;
+        d.set_item("paper_genes_per_node", t.paper_genes)?;
+        d.set_item("dim", Encoding::new(t).dim())?;
+        d.set_item("note", t.note)?;
+        let genes = PyList::empty(py);
+        for g in &t.genes {
+            let gd = PyDict::new(py);
+            gd.set_item("name", g.name)?;
+            gd.set_item("expressed", g.expressed)?;
+            gd.set_item("doc", g.doc)?;
+            match &g.kind {
+                Kind::Real { lo, hi, .. } => {
+                    gd.set_item("kind", "real")?;
+                    gd.set_item("range", (*lo, *hi))?;
+                }
+                Kind::Angle => {
+                    gd.set_item("kind", "angle")?;
+                    gd.set_item("range", (0.0, std::f64::consts::TAU))?;
+                }
+                Kind::Ordered { values } => {
+                    gd.set_item("kind", "ordered")?;
+                    gd.set_item("values", values.to_vec())?;
+                }
+                Kind::Nominal { labels } => {
+                    gd.set_item("kind", "nominal")?;
+                    gd.set_item("labels", labels.to_vec())?;
+                }
+                Kind::TimeConstant => {
+                    gd.set_item("kind", "time_constant")?;
+                    gd.set_item("f_range", (-10, 10))?;
+                    gd.set_item("r_range", (0.0, 1.0))?;
+                }
+                Kind::Weights { lo, hi } => {
+                    gd.set_item("kind", "weights")?;
+                    gd.set_item("range", (*lo, *hi))?;
+                    gd.set_item("count", t.cells)?;
+                }
+            }
+            genes.append(gd)?;
+        }
+        d.set_item("genes", genes)?;
+        out.append(d)?;
+    }
+    Ok(out)
+}
+
+/// Replay one genome's trial, sampled every network step, as `gaswalk replay` does:
+/// a dict of numpy arrays (t, the 7 coordinates and their rates, feet, contacts, rest
+/// angles, energy, status) and the trial's fitness and ending. Ends where the trial ended
+/// unless `seconds` asks for more (then `trial_end` marks the sample where it ended).
+#[pyfunction]
+#[pyo3(signature = (genome, model = None, trial_steps = 800, weights_key = None, seconds = None, **readings))]
+fn replay<'py>(
+    py: Python<'py>,
+    genome: &Bound<'py, PyGenome>,
+    model: Option<&Bound<'py, PyAny>>,
+    trial_steps: u64,
+    weights_key: Option<&Bound<'py, PyAny>>,
+    seconds: Option<f64>,
+    readings: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let eval = eval_settings("gaswalk.replay", model, Some(trial_steps), None, readings)?;
+    let g = genome.get();
+    let key = match weights_key.filter(|k| !k.is_none()) {
+        Some(k) => self::weights_key(k)?,
+        None => g.recorded_key.unwrap_or(WeightsKey {
+            seed: 0,
+            evaluation: 0,
+        }),
+    };
+    let default_seconds = eval.steps as f64 * eval.model.network_dt;
+    let secs = seconds.unwrap_or(default_seconds);
+    if !(secs > 0.0 && secs <= 3600.0) {
+        return Err(value_error(format!(
+            "seconds must be in (0, 3600], got {secs}"
+        )));
+    }
+    let steps = (secs / eval.model.network_dt).round() as usize;
+    let genome = g.genome.clone();
+    let rep = py.detach(|| gaswalk::replay::replay(&genome, key, &eval, steps));
+    let end = rep.end();
+    let samples = if seconds.is_some() {
+        &rep.samples[..]
+    } else {
+        &rep.samples[..=end.min(rep.samples.len() - 1)]
+    };
+    let d = PyDict::new(py);
+    let col = |f: &dyn Fn(&gaswalk::simulate::Sample) -> f64| {
+        PyArray1::from_iter(py, samples.iter().map(f))
+    };
+    d.set_item("t", col(&|s| s.t))?;
+    let names = gaswalk::simulate::CSV_HEADER.split(',').collect::<Vec<_>>();
+    // the CSV's coordinate columns: x, z, pitch, hip_l, hip_r, knee_l, knee_r, then rates
+    for (j, name) in names[2..9].iter().enumerate() {
+        d.set_item(*name, col(&|s| s.q[j]))?;
+    }
+    for (j, name) in names[9..16].iter().enumerate() {
+        d.set_item(*name, col(&|s| s.qd[j]))?;
+    }
+    for (j, name) in names[16..20].iter().enumerate() {
+        d.set_item(*name, col(&|s| s.foot[j]))?;
+    }
+    d.set_item("contact_l", col(&|s| s.contact[0]))?;
+    d.set_item("contact_r", col(&|s| s.contact[1]))?;
+    for (j, name) in ["rest_hip_l", "rest_hip_r", "rest_knee_l", "rest_knee_r"]
+        .iter()
+        .enumerate()
+    {
+        d.set_item(*name, col(&|s| s.rest[j]))?;
+    }
+    d.set_item("energy", col(&|s| s.energy))?;
+    d.set_item("status", col(&|s| s.status))?;
+    d.set_item("fitness", rep.fitness)?;
+    d.set_item(
+        "ending",
+        match rep.ended_at {
+            None => "completed",
+            Some(_) if rep.exploded => "exploded",
+            Some(_) => "fell",
+        },
+    )?;
+    d.set_item("duration_s", rep.duration(&eval))?;
+    d.set_item("trial_end", end)?;
+    d.set_item("weights_key", (key.seed, key.evaluation))?;
+    Ok(d)
+}
+
+#[pymodule]
+fn _gaswalk(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyGenome>()?;
+    m.add_class::<PyEncoding>()?;
+    m.add_class::<PyEvaluator>()?;
+    m.add_function(wrap_pyfunction!(types_, m)?)?;
+    m.add_function(wrap_pyfunction!(model, m)?)?;
+    m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(model_constants, m)?)?;
+    m.add_function(wrap_pyfunction!(random_genomes, m)?)?;
+    m.add_function(wrap_pyfunction!(replay, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
