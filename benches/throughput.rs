@@ -211,7 +211,7 @@ fn generation_group(cr: &mut Criterion) {
         });
     }
     // 1,000 random genomes of each type (streams 0..999 of seed 0), the batch that
-    // python/bench.py evaluates through the Python module: the same work, side by side
+    // python/benches/bench.py evaluates through the Python module: the same work, side by side
     for net in types::all() {
         let genomes: Vec<Genome> = (0..1000)
             .map(|i| {

@@ -196,13 +196,26 @@ def main(argv):
                 "ga_peak_m", "ga_final_best_m"])
     w.writerows(rows)
     write_atomic(a.out.with_suffix(".csv"), buf.getvalue())
-    md = [f"Command: `python docs/examples/cma_vs_ga.py --types {a.types} --seeds {a.seeds} --budget {a.budget}`",
-          f"(gaswalk {gaswalk.__version__}, default body and trial; GA runs from {a.results.name}).", "",
+    try:
+        ga_from = a.results.resolve().relative_to(REPO)
+    except ValueError:
+        ga_from = a.results
+    md = ["# CMA-ES against the paper's GA, one budget", "",
+          "One optimiser (CMA-ES, the `cma` package, default population size, initial step 0.25 of each",
+          "coordinate's range, `bounds` on the box, start uniform at random in the box) on one budget",
+          f"({a.budget} trials per run, one GA run's) against the GA's runs of the committed study, on the",
+          "same body, trial and fitness. Peak: the best trial of a run. Final best: the best trial of",
+          "CMA-ES's last full generation, against the GA's fittest cell of the final population (the GA",
+          "keeps its best, CMA-ES samples around its mean, so the two final figures measure different",
+          "things; the peaks compare like with like). p: two-sided exact Mann-Whitney U over the seeds.",
+          "A result of this set-up, not a verdict on CMA-ES: other step sizes, restarts or budgets may differ.", "",
+          f"Command: `python docs/examples/cma_vs_ga.py --types {a.types} --seeds {a.seeds} --budget {a.budget}`",
+          f"(gaswalk {gaswalk.__version__}, default body and trial; GA runs from `{ga_from}`).", "",
           "| type | dim | CMA-ES popsize | median peak CMA-ES / GA (m) | p (peaks) | median final best CMA-ES / GA (m) | p (final bests) | CMA-ES wall time |",
           "|---|---|---|---|---|---|---|---|"]
     for s in summary:
         md.append(f"| {s['type']} | {s['dim']} | {s['popsize']} | {s['cma_peak']:.3f} / {s['ga_peak']:.3f} | "
-                  f"{s['p_peak']:.4f} | {s['cma_final']:.3f} / {s['ga_final']:.3f} | {s['p_final']:.4f} | {s['seconds']:.0f} s |")
+                  f"{s['p_peak']:.2g} | {s['cma_final']:.3f} / {s['ga_final']:.3f} | {s['p_final']:.2g} | {s['seconds']:.0f} s |")
     md += ["", "Per seed (m):", "", "| type | seed | CMA-ES peak | CMA-ES final best | GA peak | GA final best |",
            "|---|---|---|---|---|---|"]
     md += [f"| {r[0]} | {r[1]} | {float(r[3]):.3f} | {float(r[5]):.3f} | {float(r[6]):.3f} | {float(r[7]):.3f} |" for r in rows]

@@ -462,21 +462,45 @@ impl PyEvaluator {
         weights_keys: Option<&Bound<'py, PyAny>>,
         details: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let (list, recorded) = self.genomes_of(genomes)?;
-        let keys = self.keys_for(list.len(), &recorded, weights_keys)?;
-        let (net, eval) = (self.net, &self.eval);
-        let run = || {
-            let phenotypes: Vec<Phenotype> = list
-                .par_iter()
-                .zip(&keys)
-                .map(|(g, k)| decode(g, &eval.readings, *k))
-                .collect();
-            evaluate(net, &phenotypes, eval).0
+        let batch = self.batch_of(genomes)?;
+        let keys = self.keys_for(batch.len(), &batch.recorded(), weights_keys)?;
+        let (net, eval, enc) = (self.net, &self.eval, &self.enc);
+        // decoding, too, runs without the GIL and on every core: the genomes are borrowed
+        // from frozen Python objects (immutable; `batch` holds a reference to each until the
+        // call returns) or copied rows of the array
+        let (genomes, rows): (Vec<&Genome>, &[Vec<f64>]) = match &batch {
+            Batch::Genomes(list) => (list.iter().map(|g| &g.get().genome).collect(), &[]),
+            Batch::Rows(r) => (Vec::new(), r),
         };
-        let outcomes = py.detach(|| match &self.pool {
-            Some(p) => p.install(run),
-            None => run(),
-        });
+        let run = || -> Result<Vec<gaswalk::evaluate::Outcome>, String> {
+            let phenotypes: Vec<Phenotype> = if rows.is_empty() {
+                genomes
+                    .par_iter()
+                    .zip(&keys)
+                    .map(|(g, k)| decode(g, &eval.readings, *k))
+                    .collect()
+            } else {
+                // one pass per row: the flat point to its genome to its phenotype
+                let results: Vec<Result<Phenotype, String>> = rows
+                    .par_iter()
+                    .zip(&keys)
+                    .map(|(r, k)| enc.decode(r).map(|g| decode(&g, &eval.readings, *k)))
+                    .collect();
+                // the first bad row in order, whatever the threads did
+                results
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, r)| r.map_err(|e| format!("row {i}: {e}")))
+                    .collect::<Result<_, _>>()?
+            };
+            Ok(evaluate(net, &phenotypes, eval).0)
+        };
+        let outcomes = py
+            .detach(|| match &self.pool {
+                Some(p) => p.install(run),
+                None => run(),
+            })
+            .map_err(value_error)?;
         let exploded = outcomes
             .iter()
             .filter(|o| o.ending == Ending::Exploded)
@@ -517,18 +541,19 @@ impl PyEvaluator {
 }
 
 impl PyEvaluator {
-    /// The genomes of an evaluate call, with the keys recorded with them.
-    fn genomes_of(
-        &self,
-        genomes: &Bound<'_, PyAny>,
-    ) -> PyResult<(Vec<Genome>, Vec<Option<WeightsKey>>)> {
+    /// The genomes of an evaluate call: borrowed Genome objects, or the rows of an array.
+    fn batch_of<'py>(&self, genomes: &Bound<'py, PyAny>) -> PyResult<Batch<'py>> {
         if let Ok(x) = genomes.extract::<PyReadonlyArray2<'_, f64>>() {
-            let list = rows(&x)
-                .iter()
-                .map(|r| self.enc.decode(r).map_err(value_error))
-                .collect::<PyResult<Vec<_>>>()?;
-            let n = list.len();
-            return Ok((list, vec![None; n]));
+            let rows = rows(&x);
+            if let Some(r) = rows.first().filter(|r| r.len() != self.enc.dim()) {
+                return Err(value_error(format!(
+                    "type {} has {} coordinates, got an array of {} columns",
+                    self.net.id,
+                    self.enc.dim(),
+                    r.len()
+                )));
+            }
+            return Ok(Batch::Rows(rows));
         }
         let Ok(seq) = genomes.cast::<PyList>() else {
             return Err(PyTypeError::new_err(format!(
@@ -538,22 +563,20 @@ impl PyEvaluator {
             )));
         };
         let mut list = Vec::with_capacity(seq.len());
-        let mut recorded = Vec::with_capacity(seq.len());
         for (i, item) in seq.iter().enumerate() {
             let g = item
-                .cast::<PyGenome>()
+                .cast_into::<PyGenome>()
                 .map_err(|_| PyTypeError::new_err(format!("genome {i}: not a gaswalk.Genome")))?;
-            let g = g.get();
-            if g.genome.net != self.net {
+            let net = g.get().genome.net;
+            if net != self.net {
                 return Err(value_error(format!(
                     "genome {i} is of type {}, the evaluator is for {}",
-                    g.genome.net.id, self.net.id
+                    net.id, self.net.id
                 )));
             }
-            list.push(g.genome.clone());
-            recorded.push(g.recorded_key);
+            list.push(g);
         }
-        Ok((list, recorded))
+        Ok(Batch::Genomes(list))
     }
 
     /// One key per genome: as given (one for all, or one each), else recorded, else 0:0.
@@ -587,6 +610,29 @@ impl PyEvaluator {
             )));
         }
         Ok(keys)
+    }
+}
+
+/// The genomes of one evaluate call.
+enum Batch<'py> {
+    /// The caller's Genome objects (held, so that none is freed while the GIL is released).
+    Genomes(Vec<Bound<'py, PyGenome>>),
+    /// Rows of the flat encoding, decoded without the GIL.
+    Rows(Vec<Vec<f64>>),
+}
+
+impl Batch<'_> {
+    fn len(&self) -> usize {
+        match self {
+            Batch::Genomes(l) => l.len(),
+            Batch::Rows(r) => r.len(),
+        }
+    }
+    fn recorded(&self) -> Vec<Option<WeightsKey>> {
+        match self {
+            Batch::Genomes(l) => l.iter().map(|g| g.get().recorded_key).collect(),
+            Batch::Rows(r) => vec![None; r.len()],
+        }
     }
 }
 

@@ -108,7 +108,7 @@ def test_results_do_not_depend_on_threads_lane_width_or_batch(type_id):
 
 
 def test_the_gil_is_released_during_an_evaluation():
-    genomes = gaswalk.random_genomes("6R", 600, seed=4)
+    genomes = gaswalk.random_genomes("6R", 4000, seed=4)
     ev = gaswalk.Evaluator("6R", threads=1)
     ticks = []
     done = threading.Event()
