@@ -187,24 +187,29 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
         finished
     }
 
-    /// Move the busy lanes to the front (in order) and drop the empty chunks at the end.
+    /// Drop the empty chunks at the end: the busy lanes beyond the chunks still needed move
+    /// into the idle lanes before them (the fewest lane moves; a lane's trial does not
+    /// depend on where it runs).
     fn compact(&mut self) {
         let w = L::WIDTH;
         let body_stride = biped::lanes_per_chunk::<L>();
-        let mut kept = 0usize;
-        for l in 0..self.lanes() {
+        let kept = self.owner.iter().filter(|o| o.is_some()).count();
+        let keep_lanes = kept.div_ceil(w) * w;
+        let holes: Vec<usize> = (0..keep_lanes)
+            .filter(|&l| self.owner[l].is_none())
+            .collect();
+        let mut holes = holes.into_iter();
+        for l in keep_lanes..self.lanes() {
             if self.owner[l].is_none() {
                 continue;
             }
-            if kept != l {
-                soa::move_lane(biped::flat_mut(&mut self.bodies), body_stride, l, kept);
-                soa::move_lane(&mut self.nets, self.lay.stride, l, kept);
-                self.owner[kept] = self.owner[l].take();
-                self.steps_done[kept] = self.steps_done[l];
-                let c = &mut self.bodies[l / w];
-                c.status = c.status.replace(l % w, IDLE);
-            }
-            kept += 1;
+            let to = holes
+                .next()
+                .expect("as many holes below as busy lanes above");
+            soa::move_lane(biped::flat_mut(&mut self.bodies), body_stride, l, to);
+            soa::move_lane(&mut self.nets, self.lay.stride, l, to);
+            self.owner[to] = self.owner[l].take();
+            self.steps_done[to] = self.steps_done[l];
         }
         let chunks = kept.div_ceil(w);
         self.bodies.truncate(chunks);

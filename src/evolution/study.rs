@@ -42,6 +42,9 @@ pub struct StudySummary {
     pub runs_skipped: usize,
     pub evaluations: u64,
     pub seconds: f64,
+    /// s: from the first worker finding no group left to the end (the other workers' pools
+    /// spread over it only while they hold two chunks or more).
+    pub tail_seconds: f64,
     pub usage: Usage,
     pub warnings: u64,
 }
@@ -49,7 +52,7 @@ pub struct StudySummary {
 impl StudySummary {
     pub fn closing_line(&self) -> String {
         format!(
-            "{} run(s) done, {} already finished; {} evaluations in {:.1} s = {:.0} evaluations/s; {:.1} M trial steps = {:.2} M/s; lane utilisation {:.1} % (useful / computed lane-steps); {} physics warning(s)",
+            "{} run(s) done, {} already finished; {} evaluations in {:.1} s = {:.0} evaluations/s; {:.1} M trial steps = {:.2} M/s; lane utilisation {:.1} % (useful / computed lane-steps); {:.1} s after the first worker ran out of groups; {} physics warning(s)",
             self.runs_done,
             self.runs_skipped,
             self.evaluations,
@@ -58,6 +61,7 @@ impl StudySummary {
             self.usage.useful_lane_steps as f64 * 1e-6,
             self.usage.useful_lane_steps as f64 * 1e-6 / self.seconds.max(1e-9),
             100.0 * self.usage.utilisation(),
+            self.tail_seconds,
             self.warnings
         )
     }
@@ -257,6 +261,7 @@ fn run_checked(checked: Vec<CheckedRun>, verbosity: Verbosity) -> Result<StudySu
     // Workers that found the queue empty; the pools still running then spread their steps
     // over them, so the study's last groups do not run on one core.
     let idle = AtomicUsize::new(0);
+    let first_idle: Mutex<Option<Instant>> = Mutex::new(None);
     rayon::scope(|scope| {
         for _ in 0..workers {
             scope.spawn(|_| {
@@ -267,6 +272,10 @@ fn run_checked(checked: Vec<CheckedRun>, verbosity: Verbosity) -> Result<StudySu
                     outcomes.lock().expect("outcome lock").push(result);
                 }
                 idle.fetch_add(1, Ordering::Relaxed);
+                first_idle
+                    .lock()
+                    .expect("idle lock")
+                    .get_or_insert_with(Instant::now);
             });
         }
     });
@@ -282,6 +291,10 @@ fn run_checked(checked: Vec<CheckedRun>, verbosity: Verbosity) -> Result<StudySu
         summary.usage.add(g.usage);
     }
     summary.seconds = started.elapsed().as_secs_f64();
+    summary.tail_seconds = first_idle
+        .into_inner()
+        .expect("idle lock")
+        .map_or(0.0, |t| t.elapsed().as_secs_f64());
     Ok(summary)
 }
 
@@ -360,7 +373,45 @@ fn partition(active: Vec<Active>, want: usize) -> Vec<Vec<Active>> {
         let tail = groups[k].split_off(len / 2);
         groups.push(tail);
     }
+    longest_first(&mut groups);
     groups
+}
+
+/// Within each stretch of groups of the same settings (a study, or one variant of a sweep,
+/// whose order is kept), the costliest types first, so that the study ends on short
+/// groups and no worker waits long for the last one. Cost: the lane block of the type's
+/// network (its parameters and state, growing with the synapses a step updates); the
+/// order changes no result.
+fn longest_first(groups: &mut [Vec<Active>]) {
+    let cost = |g: &Vec<Active>| {
+        let spec = &g[0].plan.spec;
+        crate::phenotype::layout_for(spec.net, spec.eval.gasnet_input, &spec.eval.readings).stride
+    };
+    let same_settings = |a: &Vec<Active>, b: &Vec<Active>| {
+        let (a, b) = (&a[0].plan.spec, &b[0].plan.spec);
+        (
+            a.generations,
+            a.batching,
+            &a.eval.model,
+            a.eval.steps,
+            a.eval.readings,
+        ) == (
+            b.generations,
+            b.batching,
+            &b.eval.model,
+            b.eval.steps,
+            b.eval.readings,
+        ) && a.eval.gasnet_input == b.eval.gasnet_input
+    };
+    let mut start = 0;
+    while start < groups.len() {
+        let mut end = start + 1;
+        while end < groups.len() && same_settings(&groups[start], &groups[end]) {
+            end += 1;
+        }
+        groups[start..end].sort_by_key(|g| std::cmp::Reverse(cost(g)));
+        start = end;
+    }
 }
 
 fn run_group(group: Vec<Active>, progress: &Progress, idle: &AtomicUsize) -> Result<GroupSummary> {
