@@ -498,16 +498,27 @@ fn sweep_command(
     };
     let plans = sw.plans(out, shard)?;
     let mut _hold = vec![files::FolderLock::take(out, true, "a sweep")?];
+    // variant folders this sweep makes, removed again if it is refused
+    let mut made = Vec::new();
     for v in &sw.variants {
-        _hold.push(files::FolderLock::take(
-            &out.join(&v.name),
-            true,
-            "a sweep",
-        )?);
+        let folder = out.join(&v.name);
+        let top = files::first_missing(&folder);
+        _hold.push(files::FolderLock::take(&folder, true, "a sweep")?);
+        if let Some(top) = top {
+            made.push((top, folder));
+        }
     }
     // every run folder locked and checked first: a sweep refused there (another process
     // holds a run, a damaged checkpoint) leaves the folder's sweep.toml as it was
-    let prepared = study::prepare(&plans, force)?;
+    let prepared = match study::prepare(&plans, force) {
+        Ok(p) => p,
+        Err(e) => {
+            for (top, folder) in made.iter().rev() {
+                files::remove_made_folders(folder, top);
+            }
+            return Err(e);
+        }
+    };
     crate::sweep::claim_folder(out, &sw, &text, force)?;
     crate::say!(
         "sweep of {} variant(s): {} runs into {}{} (finished runs are kept; interrupted ones resume)",
@@ -647,6 +658,7 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
         } => {
             let text = files::read_to_string(&scenario)?;
             let sc = simulate::Scenario::parse(&text, &scenario.display().to_string())?;
+            sc.check_size(every_substep, &scenario.display().to_string())?;
             let traj = simulate::run::<Widest>(&sc, &simulate::initial_states(&sc), every_substep);
             let csv = simulate::to_csv(&traj);
             match out {
@@ -705,7 +717,7 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
                 )));
             }
             // a report reads a consistent folder: no study or sweep may be writing it
-            let _hold = files::FolderLock::take(&results, false, "a report")?;
+            let _hold = files::FolderLock::take_for_reading(&results, "a report")?;
             let path = if results.join(crate::sweep::SWEEP_FILE).is_file() {
                 // a sweep folder: every variant's report and the sweep's tables
                 if compare.is_some() {

@@ -20,6 +20,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let name = path
         .file_name()
         .ok_or_else(|| Error::Run(format!("{}: not a file path", path.display())))?;
+    remove_stale_temporaries(dir, &name.to_string_lossy());
     let tmp = dir.join(format!(
         ".{}.tmp{}",
         name.to_string_lossy(),
@@ -45,6 +46,23 @@ pub fn create_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| path_err(dir, e))
 }
 
+/// Create (truncate) a file the command writes: a path that cannot be written is an input
+/// error naming the folder, as for [`create_dir`].
+pub fn create_file(path: &Path) -> Result<std::fs::File> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::File::create(path).map_err(|e| match e.kind() {
+        // the folder exists (the caller made it) but takes no new file (/proc, /sys)
+        std::io::ErrorKind::NotFound => Error::Input(format!(
+            "{}: cannot write there ({e}); give a path to a writable folder",
+            dir.display()
+        )),
+        _ => path_err(dir, e),
+    })
+}
+
 /// A path the user gave that cannot be written (a file where a folder is wanted, no
 /// permission): an input error (exit 2) saying what was expected; other I/O failures while
 /// running (a full disk) stay run errors.
@@ -58,6 +76,59 @@ fn path_err(dir: &Path, e: std::io::Error) -> Error {
             ))
         }
         _ => io_err(dir, e),
+    }
+}
+
+/// Remove the temporary files of `name` (`.<name>.tmp<pid>`) that a killed writer left in
+/// `dir`: only those whose process is gone (no `/proc/<pid>`), so a live writer of the same
+/// file keeps its own. Where `/proc` does not exist nothing is removed.
+fn remove_stale_temporaries(dir: &Path, name: &str) {
+    let prefix = format!(".{name}.tmp");
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let file = e.file_name();
+        let Some(pid) = file.to_str().and_then(|f| f.strip_prefix(&prefix)) else {
+            continue;
+        };
+        if pid.parse::<u32>().is_ok() && !Path::new("/proc").join(pid).exists() {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
+/// The topmost folder on `path` that does not exist yet (the first one `create_dir_all`
+/// would make), if any.
+pub fn first_missing(path: &Path) -> Option<std::path::PathBuf> {
+    let mut missing = None;
+    for a in path.ancestors().filter(|a| !a.as_os_str().is_empty()) {
+        if a.exists() {
+            break;
+        }
+        missing = Some(a.to_path_buf());
+    }
+    missing
+}
+
+/// Undo the folders a refused command made, while it still holds `leaf`'s lock: `leaf`
+/// if it holds nothing but its `.lock`, then every folder above it up to `top` that is
+/// empty. A folder holding anything else is left as it is.
+pub fn remove_made_folders(leaf: &Path, top: &Path) {
+    let only_lock = std::fs::read_dir(leaf)
+        .map(|entries| entries.flatten().all(|e| e.file_name() == ".lock"))
+        .unwrap_or(false);
+    if !only_lock {
+        return;
+    }
+    let _ = std::fs::remove_file(leaf.join(".lock"));
+    for a in leaf.ancestors() {
+        if std::fs::remove_dir(a).is_err() || a == top {
+            break;
+        }
     }
 }
 
@@ -136,6 +207,47 @@ impl FolderLock {
             let _ = (&file).write_all(format!("{}\n", std::process::id()).as_bytes());
         }
         Ok(FolderLock { _file: file })
+    }
+
+    /// A reader's hold on a folder (a report on a results folder): exclusive, as
+    /// [`FolderLock::take`], but a folder this process cannot write (a read-only mount, no
+    /// permission) is read without creating anything in it: its `.lock`, if there is one, is
+    /// locked through a read-only handle (a writer holding it is refused as before); without
+    /// one no gaswalk process can be writing there, so there is nothing to hold.
+    pub fn take_for_reading(folder: &Path, what: &str) -> Result<Option<FolderLock>> {
+        use std::io::ErrorKind::{PermissionDenied, ReadOnlyFilesystem};
+        if !folder.is_dir() {
+            return Err(Error::Input(format!(
+                "{}: no such folder",
+                folder.display()
+            )));
+        }
+        let path = folder.join(".lock");
+        let writable = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path);
+        match writable {
+            Ok(f) => drop(f),
+            Err(e) if matches!(e.kind(), PermissionDenied | ReadOnlyFilesystem) => {
+                if !path.exists() {
+                    return Ok(None);
+                }
+                let file = std::fs::File::open(&path).map_err(|e| io_err(&path, e))?;
+                return match file.try_lock() {
+                    Ok(()) => Ok(Some(FolderLock { _file: file })),
+                    Err(std::fs::TryLockError::WouldBlock) => Err(Error::Input(format!(
+                        "{}: in use by another gaswalk process ({what} refused); wait for it to finish",
+                        folder.display()
+                    ))),
+                    Err(std::fs::TryLockError::Error(e)) => Err(io_err(&path, e)),
+                };
+            }
+            Err(_) => {}
+        }
+        FolderLock::take(folder, false, what).map(Some)
     }
 }
 

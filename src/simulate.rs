@@ -311,6 +311,39 @@ pub fn run<L: SinCos>(
     out
 }
 
+/// The most trajectory rows (lanes x samples) one `simulate` records: each is held in
+/// memory as a sample and as a CSV line (about 500 bytes together), so 10 million take
+/// about 5 GB.
+pub const MAX_ROWS: u64 = 10_000_000;
+
+impl Scenario {
+    /// Rows the scenario records: every lane at t = 0 and after every network step (or
+    /// every substep).
+    pub fn rows(&self, every_substep: bool) -> u64 {
+        let steps = (self.duration_s / self.model.dt).round() as u64;
+        let every = if every_substep {
+            1
+        } else {
+            self.model.substeps() as u64
+        };
+        self.lanes as u64 * (steps.div_ceil(every) + 1)
+    }
+
+    /// Refuse a scenario whose trajectory would not fit in memory, before it runs.
+    pub fn check_size(&self, every_substep: bool, context: &str) -> crate::error::Result<()> {
+        let rows = self.rows(every_substep);
+        if rows > MAX_ROWS {
+            return input(format!(
+                "{context}: {} lanes x {} samples = {rows} trajectory rows, above the {MAX_ROWS} that one simulate records (they are held in memory); use fewer lanes, a shorter duration_s{}",
+                self.lanes,
+                rows / self.lanes as u64,
+                if every_substep { " or no --every-substep" } else { "" }
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// The scenario's start state for every lane.
 pub fn initial_states(sc: &Scenario) -> Vec<([f64; 7], [f64; 7])> {
     let standing = BipedLanes::<f64>::standing(&sc.model);

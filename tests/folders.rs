@@ -900,3 +900,221 @@ fn an_empty_final_best_is_rewritten_by_the_rerun() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("not a finished result"));
     assert_eq!(std::fs::read(dir.join("final_best.json")).unwrap(), before);
 }
+
+#[test]
+fn a_simulation_too_large_for_memory_is_refused_before_it_runs() {
+    // inside each key's own limits, together 100000 lanes x 144001 samples
+    let dir = tempfile::tempdir().unwrap();
+    let sc = dir.path().join("big.toml");
+    std::fs::write(&sc, "duration_s = 3600.0\nlanes = 100000\n").unwrap();
+    let out = dir.path().join("big.csv");
+    let started = Instant::now();
+    let o = gaswalk(&[
+        "simulate",
+        sc.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("trajectory rows") && err.contains("fewer lanes"),
+        "{err}"
+    );
+    assert!(
+        started.elapsed() < Duration::from_secs(10),
+        "refused before running"
+    );
+    assert!(!out.exists());
+    // the same with a size that fits runs
+    std::fs::write(&sc, "duration_s = 1.0\nlanes = 3\n").unwrap();
+    let o = gaswalk(&[
+        "simulate",
+        sc.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        std::fs::read_to_string(&out).unwrap().lines().count(),
+        1 + 3 * 41
+    );
+}
+
+#[test]
+fn a_killed_writers_temporary_is_removed_by_the_next_write_of_that_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let sc = dir.path().join("s.toml");
+    std::fs::write(&sc, "duration_s = 0.5\n").unwrap();
+    let out = dir.path().join("s.csv");
+    // a temporary of a process that cannot exist (above Linux's pid limit), one of a live
+    // process (pid 1), and one of another file
+    let dead = dir.path().join(".s.csv.tmp4999999");
+    let live = dir.path().join(".s.csv.tmp1");
+    let other = dir.path().join(".t.csv.tmp4999999");
+    for p in [&dead, &live, &other] {
+        std::fs::write(p, "partial").unwrap();
+    }
+    let o = gaswalk(&[
+        "simulate",
+        sc.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.exists());
+    assert!(!dead.exists(), "a dead writer's temporary is removed");
+    assert!(live.exists(), "a live writer's temporary is kept");
+    assert!(other.exists(), "another file's temporary is kept");
+}
+
+#[test]
+fn drawing_into_a_folder_that_takes_no_file_exits_2_with_one_line() {
+    // /sys takes no new file even for root (a permission test would not bind as root)
+    if !Path::new("/sys/kernel").is_dir() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let g = dir.path().join("g.json");
+    let o = gaswalk(&["random-genome", "--type", "6R"]);
+    std::fs::write(&g, &o.stdout).unwrap();
+    let o = gaswalk(&["draw", g.to_str().unwrap(), "--out", "/sys/gaswalk-network"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("/sys: cannot write there"), "{err}");
+    assert!(
+        !err.contains("Os {") && !err.contains("Error("),
+        "no debug dump: {err}"
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+}
+
+#[test]
+fn a_report_reads_a_read_only_results_folder_into_a_writable_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("c.toml");
+    std::fs::write(&cfg, "trial_steps = 40\n").unwrap();
+    let study = dir.path().join("study");
+    let o = gaswalk(&[
+        "study",
+        "--types",
+        "1R",
+        "--seeds",
+        "0",
+        "--generations",
+        "2",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        study.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // a read-only copy: a tmpfs remounted read-only (root ignores file modes, not mounts)
+    let ro = dir.path().join("ro");
+    std::fs::create_dir(&ro).unwrap();
+    let mount = |args: &[&str]| {
+        Command::new("mount")
+            .args(args)
+            .status()
+            .is_ok_and(|s| s.success())
+    };
+    if !mount(&[
+        "-t",
+        "tmpfs",
+        "-o",
+        "size=20m",
+        "tmpfs",
+        ro.to_str().unwrap(),
+    ]) {
+        eprintln!("skipped: this machine does not let the test mount a tmpfs");
+        return;
+    }
+    let copied = Command::new("cp")
+        .args([
+            "-r",
+            &format!("{}/.", study.display()),
+            ro.to_str().unwrap(),
+        ])
+        .status()
+        .unwrap();
+    assert!(copied.success());
+    std::fs::remove_file(ro.join(".lock")).ok();
+    let remounted = mount(&["-o", "remount,ro", ro.to_str().unwrap()]);
+    let out = dir.path().join("report");
+    let o = gaswalk(&[
+        "report",
+        ro.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--no-figures",
+    ]);
+    let _ = Command::new("umount").arg(&ro).status();
+    assert!(remounted, "remount read-only");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("report.md").is_file());
+}
+
+#[test]
+fn a_refused_study_leaves_no_folder_it_made() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = fast_config(dir.path());
+    let out = dir.path().join("out");
+    // run 3 of the plan has a damaged checkpoint: the study is refused there, after it has
+    // locked (and so made) the folders of runs 1 and 2
+    std::fs::create_dir_all(out.join("1R/seed2")).unwrap();
+    std::fs::write(out.join("1R/seed2/checkpoint.json"), "garbage").unwrap();
+    let o = gaswalk(&[
+        "study",
+        "--types",
+        "1R,2R",
+        "--seeds",
+        "0-2",
+        "--generations",
+        "2",
+        "--config",
+        &cfg,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(!out.join("1R/seed0").exists() && !out.join("1R/seed1").exists());
+    assert!(!out.join("2R").exists());
+    assert_eq!(
+        std::fs::read_to_string(out.join("1R/seed2/checkpoint.json")).unwrap(),
+        "garbage",
+        "the folder it did not make is untouched"
+    );
+    // the same through a sweep: its new variant folders go too
+    let sweep = dir.path().join("s.toml");
+    std::fs::write(
+        &sweep,
+        "types = \"1R\"\nseeds = \"0-2\"\n[base]\ngenerations = 2\ntrial_steps = 120\n[[variant]]\nname = \"a\"\n[[variant]]\nname = \"b\"\n",
+    )
+    .unwrap();
+    let sw = dir.path().join("sw");
+    std::fs::create_dir_all(sw.join("b/1R/seed1")).unwrap();
+    std::fs::write(sw.join("b/1R/seed1/checkpoint.json"), "garbage").unwrap();
+    let o = gaswalk(&[
+        "sweep",
+        sweep.to_str().unwrap(),
+        "--out",
+        sw.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        !sw.join("a").exists(),
+        "variant a's folder was made by the refused sweep"
+    );
+    assert!(!sw.join("b/1R/seed0").exists());
+    assert!(sw.join("b/1R/seed1/checkpoint.json").exists());
+}

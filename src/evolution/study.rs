@@ -154,24 +154,57 @@ pub fn prepare(plans: &[RunPlan], force: bool) -> Result<Prepared> {
     // an extension needs is read and checked, so that a refusal (a damaged checkpoint, other
     // settings, another seed) leaves every folder as it was; only then is anything written.
     let mut checked = Vec::new();
-    for plan in plans {
-        let dir = RunDir::new(&plan.dir);
-        let lock = dir.lock()?;
-        let decision = dir.decide(&plan.spec, force)?;
-        let state = match decision {
-            Decision::Finished => None,
-            Decision::Replace => Some(RunState::new(plan.spec.clone())),
-            Decision::Extend | Decision::StartOrResume => {
-                if decision == Decision::Extend && !dir.checkpoint_path().exists() {
-                    crate::say!(
-                        "{}: finished without a checkpoint; extending it recomputes every generation from 0 (the same results, more time)",
-                        plan.dir.display()
-                    );
-                }
-                Some(dir.load_or_start(plan.spec.clone(), false)?)
+    // run folders this call made (the topmost new folder, the run folder), so that a
+    // refusal leaves no empty folders holding only a lock file
+    let mut made: Vec<(PathBuf, PathBuf)> = Vec::new();
+    let mut held = Vec::new();
+    let refused = (|| {
+        for plan in plans {
+            let dir = RunDir::new(&plan.dir);
+            let new_top = crate::files::first_missing(&plan.dir);
+            let lock = dir.lock()?;
+            if let Some(top) = new_top {
+                made.push((top, plan.dir.clone()));
             }
-        };
-        checked.push((plan.clone(), dir, lock, decision, state));
+            let decision = dir.decide(&plan.spec, force);
+            let decision = match decision {
+                Ok(d) => d,
+                Err(e) => {
+                    held.push(lock);
+                    return Err(e);
+                }
+            };
+            let state = match decision {
+                Decision::Finished => None,
+                Decision::Replace => Some(RunState::new(plan.spec.clone())),
+                Decision::Extend | Decision::StartOrResume => {
+                    if decision == Decision::Extend && !dir.checkpoint_path().exists() {
+                        crate::say!(
+                            "{}: finished without a checkpoint; extending it recomputes every generation from 0 (the same results, more time)",
+                            plan.dir.display()
+                        );
+                    }
+                    match dir.load_or_start(plan.spec.clone(), false) {
+                        Ok(s) => Some(s),
+                        Err(e) => {
+                            held.push(lock);
+                            return Err(e);
+                        }
+                    }
+                }
+            };
+            checked.push((plan.clone(), dir, lock, decision, state));
+        }
+        Ok(())
+    })();
+    if let Err(e) = refused {
+        // still holding every lock taken: nobody else can be using these folders
+        for (top, leaf) in made.iter().rev() {
+            crate::files::remove_made_folders(leaf, top);
+        }
+        drop(held);
+        drop(checked);
+        return Err(e);
     }
     Ok(Prepared { checked })
 }

@@ -31,10 +31,17 @@ pub fn register_font() {
 
 fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> Error + '_ {
     move |e| {
-        Error::Run(format!(
-            "{}: could not draw the figure: {e}",
-            path.display()
-        ))
+        // plotters reports an I/O failure as a debug dump of nested errors: keep the OS's
+        // own words when they are in it
+        let text = e.to_string();
+        let os = text
+            .split_once("message: \"")
+            .and_then(|(_, rest)| rest.split_once('"'))
+            .map(|(m, _)| m.to_string());
+        Error::Run(match os {
+            Some(m) => format!("{}: could not write the figure ({m})", path.display()),
+            None => format!("{}: could not draw the figure: {text}", path.display()),
+        })
     }
 }
 
@@ -64,6 +71,8 @@ fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<()> {
             .map_or("figure".into(), |n| n.to_string_lossy()),
         std::process::id()
     ));
+    // the folder must take the file before anything is drawn (a clear message, exit 2)
+    drop(crate::files::create_file(&tmp)?);
     let drawn = (|| {
         {
             let root = BitMapBackend::new(&tmp, size).into_drawing_area();
