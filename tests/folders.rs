@@ -406,12 +406,24 @@ fn a_forced_run_killed_midway_is_never_taken_for_a_finished_one() {
             );
             continue;
         }
-        // the next plain command treats it as unfinished and completes it
+        // the next plain command never takes it for finished: it completes the forced run
+        // or (the same settings) restores the run set aside; either way the old bytes
         let o = run(&evolve_args(&dir, &cfg, 8));
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(o.status.success(), "{err}");
-        assert!(err.contains("1 run(s) done"), "{err}");
+        assert!(
+            err.contains("1 run(s) done") || err.contains("restoring it"),
+            "{err}"
+        );
         assert!(!dir.join(".replaced").exists());
+        let now: Vec<Vec<u8>> = RESULTS
+            .iter()
+            .map(|f| std::fs::read(dir.join(f)).unwrap())
+            .collect();
+        assert!(
+            now == old,
+            "after {delay_ms} ms: the rerun's files are the run's"
+        );
     }
     let fresh = tmp.path().join("fresh");
     assert!(run(&evolve_args(&fresh, &cfg, 8)).status.success());
@@ -1117,4 +1129,92 @@ fn a_refused_study_leaves_no_folder_it_made() {
     );
     assert!(!sw.join("b/1R/seed0").exists());
     assert!(sw.join("b/1R/seed1/checkpoint.json").exists());
+}
+
+/// An interrupted `--force` with other settings: the original command gets its finished
+/// run back, byte for byte; a second interrupted force does not mix its files with the
+/// first's; the forced command resumes the forced run from its checkpoint; other settings
+/// are refused.
+#[test]
+fn an_interrupted_force_leaves_the_old_run_restorable() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = fast_config(tmp.path());
+    let other = tmp.path().join("other.toml");
+    std::fs::write(&other, "trial_steps = 100\n").unwrap();
+    let dir = tmp.path().join("r");
+    let original = evolve_args(&dir, &cfg, 6);
+    assert!(run(&original).status.success());
+    let read_results = || -> Vec<Vec<u8>> {
+        RESULTS
+            .iter()
+            .map(|f| std::fs::read(dir.join(f)).unwrap())
+            .collect()
+    };
+    let old = read_results();
+    let mut forced = evolve_args(&dir, other.to_str().unwrap(), 400);
+    forced.push("--force".into());
+    // a force killed once it has set the old run aside and started its own
+    let kill_started = |args: &[String]| {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+            .args(args)
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let started = Instant::now();
+        while !(dir.join(".replaced/SET_ASIDE_DONE").exists() && dir.join("run.json").exists())
+            && started.elapsed() < Duration::from_secs(60)
+        {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        std::thread::sleep(Duration::from_millis(50));
+        child.kill().ok();
+        assert!(
+            !child.wait().unwrap().success(),
+            "killed before it finished"
+        );
+    };
+    kill_started(&forced);
+    assert!(dir.join(".replaced/final_best.json").exists());
+    assert!(
+        !dir.join("final_best.json").exists(),
+        "never taken for finished"
+    );
+    kill_started(&forced);
+    // a third setting without --force: refused, naming where the old run is
+    let third = tmp.path().join("third.toml");
+    std::fs::write(&third, "trial_steps = 90\n").unwrap();
+    let o = run(&evolve_args(&dir, third.to_str().unwrap(), 6));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(".replaced") && err.contains("--force"),
+        "{err}"
+    );
+    // the original command restores the finished run
+    let o = run(&original);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("restoring it"), "{err}");
+    assert!(
+        read_results() == old,
+        "the restored run is the original, byte for byte"
+    );
+    assert!(!dir.join(".replaced").exists());
+    // a force killed after its checkpoint of generation 3 (the checkpoint of the same
+    // settings' 3-generation run, put in place): the forced command without --force
+    // resumes it, and the result is the forced settings' own run
+    let part = tmp.path().join("part");
+    assert!(run(&evolve_args(&part, other.to_str().unwrap(), 3))
+        .status
+        .success());
+    kill_started(&forced);
+    std::fs::copy(part.join("checkpoint.json"), dir.join("checkpoint.json")).unwrap();
+    let mut resumed = evolve_args(&dir, other.to_str().unwrap(), 12);
+    let o = run(&resumed);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!dir.join(".replaced").exists());
+    let fresh = tmp.path().join("fresh");
+    resumed = evolve_args(&fresh, other.to_str().unwrap(), 12);
+    assert!(run(&resumed).status.success());
+    same_results(&dir, &fresh);
 }

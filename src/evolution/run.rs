@@ -407,6 +407,19 @@ pub const RESULT_FILES: [&str; 4] = [
 ];
 /// Where --force keeps the files it replaces until the new run finishes.
 const REPLACED: &str = ".replaced";
+/// Written into `.replaced/` once every old file is in it: from then on `.replaced/` holds
+/// the finished run and the folder itself the forced run's partial files (the journal of a
+/// force, docs: ARCHITECTURE.md "File safety").
+const SET_ASIDE_DONE: &str = "SET_ASIDE_DONE";
+/// Files a force moves aside (and a restore brings back), the checkpoint last.
+const SET_ASIDE_FILES: [&str; 6] = [
+    "run.json",
+    "generations.csv",
+    "peak.json",
+    "final_best.json",
+    "timing.csv",
+    "checkpoint.json",
+];
 
 /// What a command does with a run folder (decided before anything is written).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -462,6 +475,14 @@ pub fn differing_settings(a: &Json, b: &Json, prefix: &str, out: &mut Vec<String
     }
 }
 
+/// Remove a file that may not exist.
+fn remove_if_there(path: &Path) -> Result<()> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(io_err(path, e)),
+        _ => Ok(()),
+    }
+}
+
 impl RunDir {
     pub fn new(path: impl Into<PathBuf>) -> RunDir {
         RunDir { path: path.into() }
@@ -495,6 +516,7 @@ impl RunDir {
         if force {
             return Ok(Decision::Replace);
         }
+        self.settle_interrupted_force(spec)?;
         if !self.is_finished() {
             return Ok(Decision::StartOrResume);
         }
@@ -533,20 +555,102 @@ impl RunDir {
     }
 
     /// --force: move the old results and checkpoint into `.replaced/` (removed when the new
-    /// run finishes), so a forced run killed midway is never taken for a finished one.
+    /// run finishes), so a forced run killed midway is never taken for a finished one, and
+    /// the old run can be restored until then. A force after an interrupted one keeps the
+    /// finished run already set aside and drops the interrupted force's partial files.
     pub fn set_aside(&self) -> Result<()> {
         let aside = self.file(REPLACED);
-        let names = RESULT_FILES
-            .iter()
-            .chain(["checkpoint.json", "timing.csv"].iter());
-        for name in names {
+        if aside.join(SET_ASIDE_DONE).exists() {
+            for name in SET_ASIDE_FILES {
+                remove_if_there(&self.file(name))?;
+            }
+            return Ok(());
+        }
+        for name in SET_ASIDE_FILES {
             let from = self.file(name);
             if from.exists() {
                 std::fs::create_dir_all(&aside).map_err(|e| io_err(&aside, e))?;
                 std::fs::rename(&from, aside.join(name)).map_err(|e| io_err(&from, e))?;
             }
         }
+        if aside.is_dir() {
+            write_atomic(
+                &aside.join(SET_ASIDE_DONE),
+                b"the finished run a --force replaces\n",
+            )?;
+        }
         Ok(())
+    }
+
+    /// A plain command on a folder whose `--force` was interrupted: with the old run's
+    /// settings it gets the old run back (restored from `.replaced/`); with the forced run's
+    /// settings it resumes the forced run (which clears `.replaced/` when it finishes);
+    /// with others it is refused, saying how to get either.
+    fn settle_interrupted_force(&self, spec: &RunSpec) -> Result<()> {
+        let aside = self.file(REPLACED);
+        if !aside.is_dir() {
+            return Ok(());
+        }
+        if !aside.join(SET_ASIDE_DONE).exists() {
+            // killed while setting the old files aside: nothing of the new run exists yet
+            return self.restore_set_aside();
+        }
+        let asked = spec.to_json();
+        let settings_of = |path: &Path, key: Option<&str>| -> Option<Json> {
+            let j: Json = serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
+            match key {
+                Some(k) => j.get(k).cloned(),
+                None => Some(j),
+            }
+        };
+        let old = settings_of(&aside.join("run.json"), None);
+        if let Some(old) = &old {
+            let same = differing_settings_but_generations(old, &asked).is_empty()
+                && old.get("generations") == asked.get("generations");
+            if same {
+                crate::say!(
+                    "{}: an interrupted --force left the finished run in .replaced/; restoring it",
+                    self.path.display()
+                );
+                return self.restore_set_aside();
+            }
+        }
+        if let Some(cp) = settings_of(&self.checkpoint_path(), Some("settings")) {
+            if differing_settings_but_generations(&cp, &asked).is_empty() {
+                return Ok(()); // the forced run resumes
+            }
+        }
+        let with = old
+            .as_ref()
+            .map(|o| differing_settings_but_generations(o, &asked).join("; "))
+            .unwrap_or_default();
+        input(format!(
+            "{}: a --force of this run was interrupted; the finished run it was replacing is kept in {}/ (it differs from what was asked: {with}). Rerun its own command to restore it, or add --force to replace it",
+            self.path.display(),
+            aside.display()
+        ))
+    }
+
+    /// Bring the set-aside run back: the partial files of the interrupted force go, the old
+    /// files return (the checkpoint last), `.replaced/` goes.
+    fn restore_set_aside(&self) -> Result<()> {
+        let aside = self.file(REPLACED);
+        // after the set-aside finished, every such file here is the interrupted force's;
+        // before, the ones here are the old run's own, not yet moved
+        let partial_here = aside.join(SET_ASIDE_DONE).exists();
+        for name in SET_ASIDE_FILES {
+            if partial_here || aside.join(name).exists() {
+                remove_if_there(&self.file(name))?;
+            }
+        }
+        for name in SET_ASIDE_FILES {
+            let from = aside.join(name);
+            if from.exists() {
+                std::fs::rename(&from, self.file(name)).map_err(|e| io_err(&from, e))?;
+            }
+        }
+        remove_if_there(&aside.join(SET_ASIDE_DONE))?;
+        std::fs::remove_dir(&aside).map_err(|e| io_err(&aside, e))
     }
 
     /// Extension: the run is no longer finished until its new last generation.
