@@ -510,16 +510,27 @@ fn sweep_command(
     }
     // every run folder locked and checked first: a sweep refused there (another process
     // holds a run, a damaged checkpoint) leaves the folder's sweep.toml as it was
+    let undo_variants = || {
+        for (top, folder) in made.iter().rev() {
+            files::remove_made_folders(folder, top);
+        }
+    };
     let prepared = match study::prepare(&plans, force) {
         Ok(p) => p,
         Err(e) => {
-            for (top, folder) in made.iter().rev() {
-                files::remove_made_folders(folder, top);
-            }
+            undo_variants();
             return Err(e);
         }
     };
-    crate::sweep::claim_folder(out, &sw, &text, force)?;
+    // sweeps starting at once (shards, or another sweep file) compare and write sweep.toml
+    // one at a time: the second sees the first's file, and one that differs is refused
+    let claimed = files::FolderLock::wait_for_claim(out)
+        .and_then(|_claim| crate::sweep::claim_folder(out, &sw, &text, force));
+    if let Err(e) = claimed {
+        prepared.abandon();
+        undo_variants();
+        return Err(e);
+    }
     crate::say!(
         "sweep of {} variant(s): {} runs into {}{} (finished runs are kept; interrupted ones resume)",
         sw.variants.len(),

@@ -156,6 +156,22 @@ pub struct FolderLock {
 }
 
 impl FolderLock {
+    /// The sweep folder's claim: an exclusive lock on `<folder>/.claim.lock`, waited for
+    /// (it is held only while a sweep compares and writes its `sweep.toml`), so that two
+    /// sweeps starting at once on one folder check and write that file one after the other.
+    pub fn wait_for_claim(folder: &Path) -> Result<FolderLock> {
+        let path = folder.join(".claim.lock");
+        let file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(|e| io_err(&path, e))?;
+        file.lock().map_err(|e| io_err(&path, e))?;
+        Ok(FolderLock { _file: file })
+    }
+
     /// Exclusive (`shared = false`: one writer of a run folder, or a report) or shared (a
     /// study's hold on its results folder, which other studies may share). A lock held by
     /// another process is an input error naming the folder and that process.

@@ -1218,3 +1218,117 @@ fn an_interrupted_force_leaves_the_old_run_restorable() {
     assert!(run(&resumed).status.success());
     same_results(&dir, &fresh);
 }
+
+#[test]
+fn a_report_with_a_missing_compare_folder_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = fast_config(dir.path());
+    let study = dir.path().join("study");
+    let o = gaswalk(&[
+        "study",
+        "--types",
+        "1R",
+        "--seeds",
+        "0",
+        "--generations",
+        "2",
+        "--config",
+        &cfg,
+        "--out",
+        study.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = dir.path().join("report");
+    let missing = dir.path().join("missing");
+    let o = gaswalk(&[
+        "report",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--no-figures",
+        "--compare",
+        missing.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("missing"), "{err}");
+    assert!(!out.exists(), "no report file written before the refusal");
+}
+
+/// Two sweep files that differ only in trial_steps, started at once on one folder as
+/// shards (so that neither meets the other's runs): one claims the folder, the other is
+/// refused and leaves no run of its own; the winner's file then completes the folder.
+#[test]
+fn two_sweeps_racing_on_one_folder_leave_it_to_the_winner() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep_text = |steps: u32| {
+        format!("types = \"1R\"\nseeds = \"0-3\"\n[base]\ngenerations = 1\ntrial_steps = {steps}\n[[variant]]\nname = \"v\"\n")
+    };
+    let (a, b) = (dir.path().join("a.toml"), dir.path().join("b.toml"));
+    std::fs::write(&a, sweep_text(40)).unwrap();
+    std::fs::write(&b, sweep_text(60)).unwrap();
+    for race in 0..6 {
+        let out = dir.path().join(format!("race{race}"));
+        let spawn = |file: &Path, shard: &str| {
+            Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+                .args([
+                    "sweep",
+                    file.to_str().unwrap(),
+                    "--out",
+                    out.to_str().unwrap(),
+                    "--shard",
+                    shard,
+                ])
+                .stdout(Stdio::null())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap()
+        };
+        let (pa, pb) = (spawn(&a, "1/2"), spawn(&b, "2/2"));
+        let (oa, ob) = (
+            pa.wait_with_output().unwrap(),
+            pb.wait_with_output().unwrap(),
+        );
+        let (ca, cb) = (oa.status.code(), ob.status.code());
+        assert!(
+            (ca == Some(0) && cb == Some(2)) || (ca == Some(2) && cb == Some(0)),
+            "race {race}: exactly one wins ({ca:?}, {cb:?}): {} {}",
+            String::from_utf8_lossy(&oa.stderr),
+            String::from_utf8_lossy(&ob.stderr)
+        );
+        let (winner, steps, other_shard) = if ca == Some(0) {
+            (&a, 40, "2/2")
+        } else {
+            (&b, 60, "1/2")
+        };
+        assert_eq!(
+            std::fs::read_to_string(out.join("sweep.toml")).unwrap(),
+            std::fs::read_to_string(winner).unwrap(),
+            "race {race}: sweep.toml is the winner's"
+        );
+        // every run folder there is the winner's
+        for e in std::fs::read_dir(out.join("v/1R")).unwrap().flatten() {
+            let run = std::fs::read_to_string(e.path().join("run.json"))
+                .unwrap_or_else(|_| panic!("race {race}: {} holds no run", e.path().display()));
+            assert!(
+                run.contains(&format!("\"trial_steps\": {steps}")),
+                "race {race}: {run}"
+            );
+        }
+        // and the winner's file completes the folder
+        let o = gaswalk(&[
+            "sweep",
+            winner.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--shard",
+            other_shard,
+        ]);
+        assert!(
+            o.status.success(),
+            "race {race}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert_eq!(std::fs::read_dir(out.join("v/1R")).unwrap().count(), 4);
+    }
+}

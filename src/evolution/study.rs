@@ -136,6 +136,8 @@ pub fn run_all(plans: &[RunPlan], force: bool, verbosity: Verbosity) -> Result<S
 /// (a sweep's copy of its file) writes it between the two, so that a refusal changes nothing.
 pub struct Prepared {
     checked: Vec<CheckedRun>,
+    /// The folders [`prepare`] made for its locks (topmost new folder, run folder).
+    made: Vec<(PathBuf, PathBuf)>,
 }
 
 /// One run folder after the checks: its plan, folder, lock, decision and starting state
@@ -206,10 +208,18 @@ pub fn prepare(plans: &[RunPlan], force: bool) -> Result<Prepared> {
         drop(checked);
         return Err(e);
     }
-    Ok(Prepared { checked })
+    Ok(Prepared { checked, made })
 }
 
 impl Prepared {
+    /// Give the plans up (a later check refused them): the folders made for the locks go
+    /// again, while the locks are still held; nothing else was written.
+    pub fn abandon(self) {
+        for (top, leaf) in self.made.iter().rev() {
+            crate::files::remove_made_folders(leaf, top);
+        }
+    }
+
     /// Carry out the checked plans.
     pub fn run(self, verbosity: Verbosity) -> Result<StudySummary> {
         run_checked(self.checked, verbosity)

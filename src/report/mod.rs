@@ -399,6 +399,9 @@ pub fn write_report_summary(
     if !allow_mixed {
         check_one_experiment(&types_res)?;
     }
+    // the folder to compare with is read before anything is written: a bad --compare
+    // leaves no report behind
+    let other = compare.map(|d| load(d).map(|r| (d, r))).transpose()?;
     for c in &complaints {
         crate::say!("warning: {c}");
     }
@@ -673,8 +676,7 @@ pub fn write_report_summary(
     }
 
     // ---- another results folder (e.g. the other batching mode) ----
-    if let Some(other_dir) = compare {
-        let (other, other_complaints) = load(other_dir)?;
+    if let Some((other_dir, (other, other_complaints))) = other {
         for c in &other_complaints {
             crate::say!("warning: {c}");
         }
