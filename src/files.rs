@@ -79,10 +79,11 @@ fn path_err(dir: &Path, e: std::io::Error) -> Error {
     }
 }
 
-/// Remove the temporary files of `name` (`.<name>.tmp<pid>`) that a killed writer left in
-/// `dir`: only those whose process is gone (no `/proc/<pid>`), so a live writer of the same
-/// file keeps its own. Where `/proc` does not exist nothing is removed.
-fn remove_stale_temporaries(dir: &Path, name: &str) {
+/// Remove the temporary files of `name` (`.<name>.tmp<pid>`, or `.<name>.tmp<pid>.png` for
+/// a figure) that a killed writer left in `dir`: only those whose process is gone (no
+/// `/proc/<pid>`), so a live writer of the same file keeps its own. Where `/proc` does not
+/// exist nothing is removed.
+pub fn remove_stale_temporaries(dir: &Path, name: &str) {
     let prefix = format!(".{name}.tmp");
     if !Path::new("/proc/self").exists() {
         return;
@@ -92,7 +93,11 @@ fn remove_stale_temporaries(dir: &Path, name: &str) {
     };
     for e in entries.flatten() {
         let file = e.file_name();
-        let Some(pid) = file.to_str().and_then(|f| f.strip_prefix(&prefix)) else {
+        let Some(pid) = file
+            .to_str()
+            .and_then(|f| f.strip_prefix(&prefix))
+            .map(|rest| rest.strip_suffix(".png").unwrap_or(rest))
+        else {
             continue;
         };
         if pid.parse::<u32>().is_ok() && !Path::new("/proc").join(pid).exists() {

@@ -1332,3 +1332,36 @@ fn two_sweeps_racing_on_one_folder_leave_it_to_the_winner() {
         assert_eq!(std::fs::read_dir(out.join("v/1R")).unwrap().count(), 4);
     }
 }
+
+#[test]
+fn a_figure_that_hits_a_file_size_limit_leaves_nothing_and_says_so_in_one_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let g = dir.path().join("g.json");
+    std::fs::write(&g, gaswalk(&["random-genome", "--type", "6R"]).stdout).unwrap();
+    let out = dir.path().join("fig");
+    std::fs::create_dir(&out).unwrap();
+    // what a killed draw left: removed by the next draw of that figure
+    let stale = out.join(".net.png.tmp4999999.png");
+    std::fs::write(&stale, "partial").unwrap();
+    // 20 kB for any file; SIGXFSZ ignored, so the write fails with EFBIG instead
+    let script = format!(
+        "trap '' XFSZ; ulimit -f 20; exec {} draw {} --out {}",
+        env!("CARGO_BIN_EXE_gaswalk"),
+        g.display(),
+        out.join("net").display()
+    );
+    let o = Command::new("bash").args(["-c", &script]).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("could not write the figure (File too large"),
+        "{err}"
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    let left: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    assert!(left.is_empty(), "no figure, no temporary: {left:?}");
+}

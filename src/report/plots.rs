@@ -34,10 +34,11 @@ fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> Error + '_ {
         // plotters reports an I/O failure as a debug dump of nested errors: keep the OS's
         // own words when they are in it
         let text = e.to_string();
-        let os = text
-            .split_once("message: \"")
-            .and_then(|(_, rest)| rest.split_once('"'))
-            .map(|(m, _)| m.to_string());
+        let os = ["message: \"", "error: \""].iter().find_map(|key| {
+            text.split_once(key)
+                .and_then(|(_, rest)| rest.split_once('"'))
+                .map(|(m, _)| m.to_string())
+        });
         Error::Run(match os {
             Some(m) => format!("{}: could not write the figure ({m})", path.display()),
             None => format!("{}: could not draw the figure: {text}", path.display()),
@@ -72,6 +73,9 @@ fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<()> {
         std::process::id()
     ));
     // the folder must take the file before anything is drawn (a clear message, exit 2)
+    if let Some(name) = png.file_name() {
+        crate::files::remove_stale_temporaries(dir, &name.to_string_lossy());
+    }
     drop(crate::files::create_file(&tmp)?);
     let drawn = (|| {
         {
