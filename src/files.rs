@@ -5,6 +5,28 @@ use crate::error::{io_err, Error, Result};
 use std::io::Write;
 use std::path::Path;
 
+/// `std::fs::rename`, the one step that makes every write of gaswalk take effect. For the
+/// misuse tests (tests/misuse.rs) the environment variable `GASWALK_ABORT_AT_RENAME=N`
+/// makes the process abort, as a kill would, just before its N-th rename (1-based); unset,
+/// it costs one atomic increment.
+pub fn rename(from: &Path, to: &Path) -> std::io::Result<()> {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    use std::sync::OnceLock;
+    static ABORT_AT: OnceLock<Option<u64>> = OnceLock::new();
+    static RENAMES: AtomicU64 = AtomicU64::new(0);
+    let at = ABORT_AT.get_or_init(|| {
+        std::env::var("GASWALK_ABORT_AT_RENAME")
+            .ok()
+            .and_then(|v| v.parse().ok())
+    });
+    if let Some(n) = at {
+        if RENAMES.fetch_add(1, Ordering::SeqCst) + 1 == *n {
+            std::process::abort();
+        }
+    }
+    std::fs::rename(from, to)
+}
+
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     if path.is_dir() {
         return Err(Error::Input(format!(
@@ -31,7 +53,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         f.write_all(bytes).map_err(|e| io_err(&tmp, e))?;
         f.sync_all().map_err(|e| io_err(&tmp, e))?;
         drop(f);
-        std::fs::rename(&tmp, path).map_err(|e| io_err(path, e))
+        rename(&tmp, path).map_err(|e| io_err(path, e))
     })();
     if written.is_err() {
         // no temporary file outlives a failed write

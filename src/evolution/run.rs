@@ -570,7 +570,7 @@ impl RunDir {
             let from = self.file(name);
             if from.exists() {
                 std::fs::create_dir_all(&aside).map_err(|e| io_err(&aside, e))?;
-                std::fs::rename(&from, aside.join(name)).map_err(|e| io_err(&from, e))?;
+                crate::files::rename(&from, &aside.join(name)).map_err(|e| io_err(&from, e))?;
             }
         }
         if aside.is_dir() {
@@ -646,11 +646,11 @@ impl RunDir {
         for name in SET_ASIDE_FILES {
             let from = aside.join(name);
             if from.exists() {
-                std::fs::rename(&from, self.file(name)).map_err(|e| io_err(&from, e))?;
+                crate::files::rename(&from, &self.file(name)).map_err(|e| io_err(&from, e))?;
             }
         }
-        remove_if_there(&aside.join(SET_ASIDE_DONE))?;
-        std::fs::remove_dir(&aside).map_err(|e| io_err(&aside, e))
+        // what is left is the journal's own: the mark, or a killed write of it
+        std::fs::remove_dir_all(&aside).map_err(|e| io_err(&aside, e))
     }
 
     /// Extension: the run is no longer finished until its new last generation.

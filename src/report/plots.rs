@@ -87,7 +87,7 @@ fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<()> {
         std::fs::File::open(&tmp)
             .and_then(|f| f.sync_all())
             .map_err(|e| crate::error::io_err(&png, e))?;
-        std::fs::rename(&tmp, &png).map_err(|e| crate::error::io_err(&png, e))
+        crate::files::rename(&tmp, &png).map_err(|e| crate::error::io_err(&png, e))
     })();
     if drawn.is_err() {
         let _ = std::fs::remove_file(&tmp);
