@@ -728,25 +728,39 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
                 )));
             }
             // a report reads a consistent folder: no study or sweep may be writing it
+            let lock_was_there = results.join(".lock").exists();
             let _hold = files::FolderLock::take_for_reading(&results, "a report")?;
-            let path = if results.join(crate::sweep::SWEEP_FILE).is_file() {
-                // a sweep folder: every variant's report and the sweep's tables
-                if compare.is_some() {
-                    return Err(Error::Input(
-                        "--compare is for a study folder; a sweep report compares its variants itself".into(),
-                    ));
+            let written = (|| {
+                if results.join(crate::sweep::SWEEP_FILE).is_file() {
+                    // a sweep folder: every variant's report and the sweep's tables
+                    if compare.is_some() {
+                        return Err(Error::Input(
+                            "--compare is for a study folder; a sweep report compares its variants itself".into(),
+                        ));
+                    }
+                    let out = out.clone().unwrap_or_else(|| results.clone());
+                    crate::report::sweep::write_sweep_report(&results, &out, !no_figures)
+                } else {
+                    let out = out.clone().unwrap_or_else(|| results.join("report"));
+                    crate::report::write_report(
+                        &results,
+                        &out,
+                        !no_figures,
+                        compare.as_deref(),
+                        allow_mixed,
+                    )
                 }
-                let out = out.unwrap_or_else(|| results.clone());
-                crate::report::sweep::write_sweep_report(&results, &out, !no_figures)?
-            } else {
-                let out = out.unwrap_or_else(|| results.join("report"));
-                crate::report::write_report(
-                    &results,
-                    &out,
-                    !no_figures,
-                    compare.as_deref(),
-                    allow_mixed,
-                )?
+            })();
+            let path = match written {
+                Ok(p) => p,
+                Err(e) => {
+                    // a refused report leaves the folder as it found it: the lock file it
+                    // made goes again, while it is still held
+                    if !lock_was_there {
+                        let _ = std::fs::remove_file(results.join(".lock"));
+                    }
+                    return Err(e);
+                }
             };
             crate::say!("report written to {}", path.display());
             Ok(())

@@ -1365,3 +1365,35 @@ fn a_figure_that_hits_a_file_size_limit_leaves_nothing_and_says_so_in_one_line()
         .collect();
     assert!(left.is_empty(), "no figure, no temporary: {left:?}");
 }
+
+#[test]
+fn a_refused_report_leaves_no_lock_file_behind() {
+    let dir = tempfile::tempdir().unwrap();
+    let empty = dir.path().join("not-results");
+    std::fs::create_dir(&empty).unwrap();
+    std::fs::write(empty.join("notes.txt"), "mine").unwrap();
+    let out = dir.path().join("rep");
+    let o = gaswalk(&[
+        "report",
+        empty.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--no-figures",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let left: Vec<_> = std::fs::read_dir(&empty)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    assert_eq!(
+        left,
+        vec![std::ffi::OsString::from("notes.txt")],
+        "the folder as it was"
+    );
+}
