@@ -176,6 +176,17 @@ pub fn remove_temporaries(dir: &Path) {
     }
 }
 
+/// A lock file opened for reading and writing, made if missing, never truncated (its text
+/// names the holder).
+fn open_lock_file(path: &Path) -> std::io::Result<std::fs::File> {
+    std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(path)
+}
+
 /// An OS file lock on a folder (`<folder>/.lock`), held until dropped; the kernel releases
 /// it when the process ends, so a lock left by a killed process is taken over at once.
 pub struct FolderLock {
@@ -188,13 +199,7 @@ impl FolderLock {
     /// sweeps starting at once on one folder check and write that file one after the other.
     pub fn wait_for_claim(folder: &Path) -> Result<FolderLock> {
         let path = folder.join(".claim.lock");
-        let file = std::fs::OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(&path)
-            .map_err(|e| io_err(&path, e))?;
+        let file = open_lock_file(&path).map_err(|e| io_err(&path, e))?;
         file.lock().map_err(|e| io_err(&path, e))?;
         Ok(FolderLock { _file: file })
     }
@@ -210,18 +215,12 @@ impl FolderLock {
             ))
         })?;
         let path = folder.join(".lock");
-        let file = std::fs::OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(&path)
-            .map_err(|e| {
-                Error::Input(format!(
-                    "{}: cannot open its lock file ({e}); give a writable folder",
-                    folder.display()
-                ))
-            })?;
+        let file = open_lock_file(&path).map_err(|e| {
+            Error::Input(format!(
+                "{}: cannot open its lock file ({e}); give a writable folder",
+                folder.display()
+            ))
+        })?;
         let got = if shared {
             file.try_lock_shared()
         } else {
@@ -266,12 +265,7 @@ impl FolderLock {
             )));
         }
         let path = folder.join(".lock");
-        let writable = std::fs::OpenOptions::new()
-            .read(true)
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(&path);
+        let writable = open_lock_file(&path);
         match writable {
             Ok(f) => drop(f),
             Err(e) if matches!(e.kind(), PermissionDenied | ReadOnlyFilesystem) => {
