@@ -5,6 +5,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
+mod common;
+use common::temporaries;
+
 const RESULTS: [&str; 4] = [
     "run.json",
     "generations.csv",
@@ -46,6 +49,16 @@ fn evolve_args(out: &Path, cfg: &str, generations: u32) -> Vec<String> {
     .collect()
 }
 
+/// The command was refused as bad input: exit 2 (its message shown if not).
+fn assert_refused(o: &Output) {
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
 fn run(args: &[String]) -> Output {
     gaswalk(&args.iter().map(String::as_str).collect::<Vec<_>>())
 }
@@ -61,23 +74,6 @@ fn same_results(a: &Path, b: &Path) {
             b.display()
         );
     }
-}
-
-/// Files a command left that are temporary.
-fn temporaries(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if p.file_name().unwrap().to_string_lossy().contains(".tmp") {
-                out.push(p);
-            }
-        }
-    }
-    out
 }
 
 fn wait_for_generations(dir: &Path, n: usize, child: &mut std::process::Child) {
@@ -275,12 +271,7 @@ fn a_finished_run_with_other_settings_is_refused_naming_the_setting() {
         "--out",
         res.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(2),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_refused(&o);
     assert!(String::from_utf8_lossy(&o.stderr).contains("trunk_mass"));
     // and a report refuses to pool runs of one type made with different settings
     let pool = tmp.path().join("pool");
@@ -355,12 +346,7 @@ fn an_extension_refused_for_a_damaged_checkpoint_keeps_the_finished_run() {
     let text = std::fs::read(&cp).unwrap();
     std::fs::write(&cp, &text[..text.len() / 2]).unwrap();
     let o = run(&evolve_args(&dir, &cfg, 6));
-    assert_eq!(
-        o.status.code(),
-        Some(2),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_refused(&o);
     assert!(String::from_utf8_lossy(&o.stderr).contains("checkpoint.json"));
     for (f, bytes) in RESULTS.iter().zip(&old) {
         assert_eq!(&std::fs::read(dir.join(f)).unwrap(), bytes, "{f} unchanged");
@@ -800,12 +786,7 @@ fn a_refused_sweep_leaves_the_sweep_file_as_it_was() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(2),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_refused(&o);
     assert_eq!(
         std::fs::read(out.join("sweep.toml")).unwrap(),
         before,
@@ -1088,12 +1069,7 @@ fn a_refused_study_leaves_no_folder_it_made() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(2),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_refused(&o);
     assert!(!out.join("1R/seed0").exists() && !out.join("1R/seed1").exists());
     assert!(!out.join("2R").exists());
     assert_eq!(
@@ -1117,12 +1093,7 @@ fn a_refused_study_leaves_no_folder_it_made() {
         "--out",
         sw.to_str().unwrap(),
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(2),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_refused(&o);
     assert!(
         !sw.join("a").exists(),
         "variant a's folder was made by the refused sweep"
@@ -1380,12 +1351,7 @@ fn a_refused_report_leaves_no_lock_file_behind() {
         out.to_str().unwrap(),
         "--no-figures",
     ]);
-    assert_eq!(
-        o.status.code(),
-        Some(2),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert_refused(&o);
     let left: Vec<_> = std::fs::read_dir(&empty)
         .unwrap()
         .flatten()

@@ -6,6 +6,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod common;
+use common::temporaries;
+
 const RESULTS: [&str; 4] = [
     "run.json",
     "generations.csv",
@@ -61,22 +64,6 @@ fn copy_dir(from: &Path, to: &Path) {
         .status()
         .unwrap()
         .success());
-}
-
-fn temporaries(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if p.file_name().unwrap().to_string_lossy().contains(".tmp") {
-                out.push(p);
-            }
-        }
-    }
-    out
 }
 
 struct Setup {
