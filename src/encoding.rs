@@ -92,8 +92,8 @@ impl Encoding {
         }
         let bin = |k: usize| k as f64 + 0.5;
         let mut x = Vec::with_capacity(self.dim());
-        for node in &g.nodes {
-            for v in node {
+        for node in g.values() {
+            for v in &node {
                 match v {
                     Value::Real(r) => x.push(*r),
                     Value::Index(k) => x.push(bin(*k)),
@@ -156,12 +156,7 @@ impl Encoding {
             }
             nodes.push(node);
         }
-        let g = Genome {
-            net: self.net,
-            nodes,
-        };
-        g.validate()?;
-        Ok(g)
+        Genome::from_values(self.net, &nodes)
     }
 }
 
@@ -214,7 +209,7 @@ mod tests {
         ] {
             x[te] = v;
             let g = enc.decode(&x).unwrap();
-            assert_eq!(g.gene(0, "te"), &Value::Index(want), "x = {v}");
+            assert_eq!(g.gene(0, "te"), Value::Index(want), "x = {v}");
         }
         let bias = enc
             .coordinates
@@ -223,7 +218,7 @@ mod tests {
             .unwrap();
         x[bias] = 1e9;
         let hi = enc.coordinates[bias].upper;
-        assert_eq!(enc.decode(&x).unwrap().gene(0, "bias"), &Value::Real(hi));
+        assert_eq!(enc.decode(&x).unwrap().gene(0, "bias"), Value::Real(hi));
         x[bias] = f64::NAN;
         let e = enc.decode(&x).unwrap_err();
         assert!(e.contains("node1.bias"), "{e}");
@@ -243,7 +238,7 @@ mod tests {
         for (v, want) in [(0.2, -10), (10.5, 0), (20.9, 10), (21.0, 10)] {
             x[f] = v;
             match enc.decode(&x).unwrap().gene(0, "tau") {
-                Value::Tau { f, .. } => assert_eq!(*f, want, "x = {v}"),
+                Value::Tau { f, .. } => assert_eq!(f, want, "x = {v}"),
                 other => panic!("{other:?}"),
             }
         }

@@ -64,8 +64,22 @@ fn in_arc(bearing: f64, orientation: f64, extent: f64) -> bool {
 pub fn arc_connections(positions: &[DVec2], arcs: &[[f64; 6]], rec: &[usize]) -> Vec<f64> {
     let n = positions.len();
     let mut w = vec![0.0; n * n];
+    arc_connections_into(positions, |i| arcs[i], |i| rec[i], &mut w);
+    w
+}
+
+/// [`arc_connections`] into `w` ([j*n+i], zeroed here), with node i's arcs and rec gene
+/// read by `arcs(i)` and `rec(i)`: no allocation (once per evaluation).
+fn arc_connections_into(
+    positions: &[DVec2],
+    arcs: impl Fn(usize) -> [f64; 6],
+    rec: impl Fn(usize) -> usize,
+    w: &mut [f64],
+) {
+    let n = positions.len();
+    w.fill(0.0);
     for i in 0..n {
-        let [er, ee, eo, ir, ie, io] = arcs[i];
+        let [er, ee, eo, ir, ie, io] = arcs(i);
         for j in 0..n {
             if j == i {
                 continue;
@@ -88,66 +102,87 @@ pub fn arc_connections(positions: &[DVec2], arcs: &[[f64; 6]], rec: &[usize]) ->
             }
             w[j * n + i] = v;
         }
-        w[i * n + i] = match rec[i] {
+        w[i * n + i] = match rec(i) {
             1 => 1.0,
             2 => -1.0,
             _ => 0.0,
         };
     }
-    w
 }
 
 /// e^(-2 d / r_j) for d < r_j (eq. 16), j != i.
 pub fn gas_falloff(positions: &[DVec2], emitters: &[Emitter]) -> Vec<f64> {
     let n = positions.len();
     let mut f = vec![0.0; n * n];
+    gas_falloff_into(positions, emitters, &mut f);
+    f
+}
+
+/// [`gas_falloff`] into `f` ([j*n+i], every entry written).
+fn gas_falloff_into(positions: &[DVec2], emitters: &[Emitter], f: &mut [f64]) {
+    let n = positions.len();
     for j in 0..n {
         for i in 0..n {
             let d = positions[i].distance(positions[j]);
-            if i != j && d < emitters[j].radius {
-                f[j * n + i] = (-2.0 * d / emitters[j].radius).exp();
-            }
+            f[j * n + i] = if i != j && d < emitters[j].radius {
+                (-2.0 * d / emitters[j].radius).exp()
+            } else {
+                0.0
+            };
         }
     }
-    f
 }
 
 /// Decode a genome for one evaluation: `readings` decide the contested details, `key` the
 /// fresh PNN weights (ignored by the other families).
 pub fn decode(g: &Genome, readings: &Readings, key: WeightsKey) -> Phenotype {
+    let mut p = Phenotype::empty(g.net);
+    decode_into(g, readings, key, &mut p);
+    p
+}
+
+/// [`decode`] into `p`, whose vectors are reused: once they have grown to the type's size,
+/// decoding allocates nothing (the lane pool decodes every child into one scratch
+/// phenotype).
+pub fn decode_into(g: &Genome, readings: &Readings, key: WeightsKey, p: &mut Phenotype) {
     let net = g.net;
     let n = net.cells;
     // Genes by position, looked up by name once per genome rather than once per node.
     let at = |name: &str| net.gene_index(name);
     // a gene the type must have, given the others it has (eta with rule, y with x, ...)
     let need = |name: &str| at(name).unwrap_or_else(|| panic!("{} has no gene {name}", net.id));
-    let real = |i: usize, k: usize| g.nodes[i][k].real();
-    let index = |i: usize, k: usize| g.nodes[i][k].index();
+    let real = |i: usize, k: usize| g.real(i, k);
+    let index = |i: usize, k: usize| g.index(i, k);
     let [bias, tau, rule, sign, k, x, te] = ["bias", "tau", "rule", "sign", "k", "x", "te"].map(at);
     let eta = rule.map(|_| need("eta"));
     let y = x.map(|_| need("y"));
     let emitter = te.map(|te| (te, need("ce"), need("s"), need("emission_radius")));
-    let mut p = Phenotype {
-        net,
-        n,
-        weights: vec![0.0; n * n],
-        bias: vec![0.0; n],
-        tau: vec![1.0; n],
-        sign: vec![1.0; n],
-        rule: vec![0; n],
-        eta: vec![0.0; n],
-        gain_index: vec![6; n],
-        positions: vec![DVec2::ZERO; n],
-        emitters: Vec::new(),
-        falloff: vec![0.0; n * n],
-        plastic0: vec![0.0; n * n],
+    p.net = net;
+    p.n = n;
+    let refill = |v: &mut Vec<f64>, len: usize, x: f64| {
+        v.clear();
+        v.resize(len, x);
     };
+    refill(&mut p.weights, n * n, 0.0);
+    refill(&mut p.bias, n, 0.0);
+    refill(&mut p.tau, n, 1.0);
+    refill(&mut p.sign, n, 1.0);
+    p.rule.clear();
+    p.rule.resize(n, 0);
+    refill(&mut p.eta, n, 0.0);
+    p.gain_index.clear();
+    p.gain_index.resize(n, 6);
+    p.positions.clear();
+    p.positions.resize(n, DVec2::ZERO);
+    p.emitters.clear();
+    refill(&mut p.falloff, n * n, 0.0);
+    refill(&mut p.plastic0, n * n, 0.0);
     for i in 0..n {
         if let Some(b) = bias {
             p.bias[i] = real(i, b);
         }
         if let Some(t) = tau {
-            p.tau[i] = g.nodes[i][t].tau();
+            p.tau[i] = g.tau(i, t);
         }
         if let (Some(r), Some(e)) = (rule, eta) {
             p.rule[i] = index(i, r);
@@ -175,7 +210,7 @@ pub fn decode(g: &Genome, readings: &Readings, key: WeightsKey) -> Phenotype {
         Family::Ctrnn | Family::CtrnnPnn => {
             let weights = need("weights");
             for i in 0..n {
-                let w = g.nodes[i][weights].weights(); // node i's incoming weights w_ji
+                let w = g.weights(i, weights); // node i's incoming weights w_ji
                 for j in 0..n {
                     if net.family == Family::Ctrnn {
                         p.weights[j * n + i] = w[j];
@@ -202,10 +237,14 @@ pub fn decode(g: &Genome, readings: &Readings, key: WeightsKey) -> Phenotype {
                 "inh_orientation",
             ]
             .map(need);
-            let arcs: Vec<[f64; 6]> = (0..n).map(|i| arc_genes.map(|k| real(i, k))).collect();
             let rec_gene = need("rec");
-            let rec: Vec<usize> = (0..n).map(|i| index(i, rec_gene)).collect();
-            let mut w = arc_connections(&p.positions, &arcs, &rec);
+            let w = &mut p.weights;
+            arc_connections_into(
+                &p.positions,
+                |i| arc_genes.map(|k| real(i, k)),
+                |i| index(i, rec_gene),
+                w,
+            );
             if readings.arc_direction == ArcDirection::Outputs {
                 // node j's arcs select its outputs: the connection i -> j of the input reading
                 for j in 0..n {
@@ -228,19 +267,24 @@ pub fn decode(g: &Genome, readings: &Readings, key: WeightsKey) -> Phenotype {
                     }
                 }
             }
-            p.weights = w;
         }
     }
     if !p.emitters.is_empty() {
-        p.falloff = gas_falloff(&p.positions, &p.emitters);
+        gas_falloff_into(&p.positions, &p.emitters, &mut p.falloff);
     }
-    p
 }
 
 impl Phenotype {
     /// The flat parameter block of one lane, in the layout's order (length `state_start`).
     pub fn params(&self, lay: &Layout) -> Vec<f32> {
         let mut out = vec![0.0f32; lay.state_start];
+        self.params_into(lay, &mut out);
+        out
+    }
+
+    /// [`Phenotype::params`] into `out` (length `state_start`; every slot written).
+    pub fn params_into(&self, lay: &Layout, out: &mut [f32]) {
+        out.fill(0.0);
         let mut put = |offset: usize, values: &mut dyn Iterator<Item = f64>| {
             if offset != NONE {
                 for (k, v) in values.enumerate() {
@@ -288,16 +332,39 @@ impl Phenotype {
             &mut self.emitters.iter().map(|e| 1.0 / e.build_up),
         );
         put(lay.plastic0, &mut self.plastic0.iter().copied());
-        out
     }
 
     /// A whole lane block at the start of a trial: the parameters, then every state at 0
     /// and the plastic weights at their initial values.
     pub fn trial_block(&self, lay: &Layout) -> Vec<f32> {
-        let mut block = self.params(lay);
-        block.resize(lay.stride, 0.0);
-        lay.reset(&mut block);
+        let mut block = vec![0.0; lay.stride];
+        self.trial_block_into(lay, &mut block);
         block
+    }
+
+    /// [`Phenotype::trial_block`] into `block` (length `stride`; every slot written).
+    pub fn trial_block_into(&self, lay: &Layout, block: &mut [f32]) {
+        self.params_into(lay, &mut block[..lay.state_start]);
+        lay.reset(block);
+    }
+
+    /// A phenotype of no genome yet, for [`decode_into`] to fill.
+    pub fn empty(net: &'static NetType) -> Phenotype {
+        Phenotype {
+            net,
+            n: 0,
+            weights: Vec::new(),
+            bias: Vec::new(),
+            tau: Vec::new(),
+            sign: Vec::new(),
+            rule: Vec::new(),
+            eta: Vec::new(),
+            gain_index: Vec::new(),
+            positions: Vec::new(),
+            emitters: Vec::new(),
+            falloff: Vec::new(),
+            plastic0: Vec::new(),
+        }
     }
 
     /// A person-readable account of the decoded network.

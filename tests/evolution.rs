@@ -69,7 +69,7 @@ fn principal_fittest_rule_and_weakest_replacement() {
             assert_ne!(o.target, o.members.principal);
             // a mutated copy: differs from the principal in at most round(0.2 N) nodes
             let diff = (0..16)
-                .filter(|&i| o.child.nodes[i] != pop[o.members.principal].nodes[i])
+                .filter(|&i| o.child.node(i) != pop[o.members.principal].node(i))
                 .count();
             assert!(diff <= net.mutated_nodes());
         } else {
@@ -99,15 +99,50 @@ fn mutation_touches_exactly_round_of_a_fifth_of_the_nodes_and_stays_in_range() {
             assert_eq!(sorted.len(), k, "{}: distinct nodes", net.id);
             for i in 0..net.cells {
                 if !touched.contains(&i) {
-                    assert_eq!(
-                        g.nodes[i], before.nodes[i],
-                        "{}: node {i} untouched",
-                        net.id
-                    );
+                    assert_eq!(g.node(i), before.node(i), "{}: node {i} untouched", net.id);
                 }
             }
             assert!(g.validate().is_ok(), "{}: {:?}", net.id, g.validate());
         }
+    }
+}
+
+#[test]
+fn a_flat_genome_round_trips_and_refuses_a_fractional_index() {
+    let r = Readings::default();
+    for net in types::all() {
+        let g = Genome::random(
+            net,
+            &r,
+            &mut Stream::new(net.id, 3, Purpose::InitialPopulation, 0),
+        );
+        let flat = g.to_flat();
+        assert_eq!(flat.len(), net.cells * net.node_width(), "{}", net.id);
+        assert_eq!(Genome::from_flat(net, &flat).unwrap(), g, "{}", net.id);
+        // node by node, through the values of the JSON file's form, the same numbers
+        assert_eq!(
+            Genome::from_values(net, &g.values()).unwrap(),
+            g,
+            "{}",
+            net.id
+        );
+        let discrete = net.genes.iter().position(|s| {
+            matches!(
+                s.kind,
+                gaswalk::genome::Kind::Nominal { .. } | gaswalk::genome::Kind::Ordered { .. }
+            )
+        });
+        if let Some(k) = discrete {
+            let mut bad = flat.clone();
+            bad[net.node_width() + net.gene_offset(k)] += 0.5; // node 2's index
+            let e = Genome::from_flat(net, &bad).unwrap_err();
+            assert!(
+                e.contains("node 2") && e.contains("not a whole number"),
+                "{}: {e}",
+                net.id
+            );
+        }
+        assert!(Genome::from_flat(net, &flat[1..]).is_err());
     }
 }
 
@@ -128,10 +163,10 @@ fn crossover_cuts_between_nodes() {
     let mut rng = Stream::new(net.id, 2, Purpose::Tournament, 0);
     for _ in 0..2000 {
         let c = ga::crossover(&a, &b, &mut rng);
-        let from_a: Vec<bool> = (0..16).map(|i| c.nodes[i] == a.nodes[i]).collect();
+        let from_a: Vec<bool> = (0..16).map(|i| c.node(i) == a.node(i)).collect();
         for i in 0..16 {
             assert!(
-                c.nodes[i] == a.nodes[i] || c.nodes[i] == b.nodes[i],
+                c.node(i) == a.node(i) || c.node(i) == b.node(i),
                 "node {i} comes whole from a parent"
             );
         }
@@ -239,8 +274,10 @@ fn run_pipelined(
     let mut pick = Stream::new("test", seed, Purpose::Tournament, 0);
     let mut most_in_flight = 0;
     let mut overlapped_generation_0 = false;
+    let mut issued = Vec::new();
     while !st.finished() {
-        for e in pipe.issue(&st) {
+        pipe.issue(&st, &mut issued);
+        for &e in &issued {
             flying.push((e, pipe.genome(e).clone()));
         }
         if st.evaluations >= POPULATION as u64 {

@@ -370,7 +370,7 @@ fn center_crossing_biases_follow_eq_4() {
         &Readings::default(),
         &mut Stream::new(net.id, 1, Purpose::InitialPopulation, 0),
     );
-    for node in &g.nodes {
+    for node in &g.values() {
         let w = node[net.gene_index("weights").unwrap()].weights();
         let b = node[net.gene_index("bias").unwrap()].real();
         assert_eq!(b, -w.iter().sum::<f64>() / 2.0);
@@ -427,7 +427,7 @@ fn pnn_initial_weights_are_drawn_per_evaluation_not_per_genome() {
 }
 
 fn extreme_genome(net: &'static gaswalk::genome::NetType, high: bool) -> Genome {
-    let nodes = (0..net.cells)
+    let nodes: Vec<Vec<Value>> = (0..net.cells)
         .map(|_| {
             net.genes
                 .iter()
@@ -455,7 +455,7 @@ fn extreme_genome(net: &'static gaswalk::genome::NetType, high: bool) -> Genome 
                 .collect()
         })
         .collect();
-    Genome { net, nodes }
+    Genome::from_values(net, &nodes).unwrap()
 }
 
 #[test]

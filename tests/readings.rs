@@ -60,7 +60,7 @@ fn pnn_signs_two_nodes_by_hand() {
         &mut Stream::new("3R", 0, Purpose::InitialPopulation, 0),
     );
     let sign = net.gene_index("sign").unwrap();
-    g.nodes[1][sign] = Value::Index(1); // "-1"
+    g.set(1, sign, &Value::Index(1)).unwrap(); // "-1"
     assert_eq!(decode(&g, &r, KEY).sign[1], 1.0);
     let signed = Readings {
         pnn_signs: PnnSigns::Outgoing,
@@ -158,7 +158,7 @@ fn pair(id: &str) -> Genome {
     );
     let set = |g: &mut Genome, node: usize, name: &str, v: f64| {
         let k = net.gene_index(name).unwrap();
-        g.nodes[node][k] = Value::Real(v);
+        g.set(node, k, &Value::Real(v)).unwrap();
     };
     for i in 0..16 {
         set(&mut g, i, "exc_radius", 0.0);
@@ -241,7 +241,7 @@ fn center_crossing_clipped_or_not() {
             &clipped,
             &mut Stream::new("2R", 1, Purpose::InitialPopulation, k),
         );
-        for (na, nc) in a.nodes.iter().zip(&c.nodes) {
+        for (na, nc) in a.values().iter().zip(&c.values()) {
             let theta = -na[w].weights().iter().sum::<f64>() / 2.0;
             assert_eq!(na[b].real(), theta);
             assert_eq!(nc[b].real(), theta.clamp(-2.0, 2.0));
@@ -269,8 +269,8 @@ fn mutation_shape(readings: &Readings) -> (usize, usize, usize) {
         let mut rng = Stream::new("1R", 2, Purpose::Tournament, k);
         let nodes = ga::mutate(&mut h, net, readings, &mut rng);
         for i in nodes {
-            let w = g.nodes[i][wi] != h.nodes[i][wi];
-            let other = (0..net.genes.len()).any(|x| x != wi && g.nodes[i][x] != h.nodes[i][x]);
+            let w = g.value(i, wi) != h.value(i, wi);
+            let other = (0..net.genes.len()).any(|x| x != wi && g.value(i, x) != h.value(i, x));
             match (w, other) {
                 (true, false) => weights_only += 1,
                 (false, true) => other_only += 1,
@@ -318,9 +318,9 @@ fn real_mutation_fixed_steps_or_gaussian() {
         let mut rng = Stream::new("test", 0, Purpose::Tournament, 0);
         let mut s = Vec::new();
         for _ in 0..20_000 {
-            let mut v = Value::Real(0.0);
+            let mut v = [0.0];
             ga::mutate_gene(&kind, &mut v, how, &mut rng);
-            s.push(v.real());
+            s.push(v[0]);
         }
         steps.push(s);
     }
@@ -351,7 +351,7 @@ fn tau_exponent_sets_printed_or_with_6() {
                     r,
                     &mut Stream::new("1R", 4, Purpose::InitialPopulation, k),
                 )
-                .nodes
+                .values()
             })
             .map(|n| match n[ti] {
                 Value::Tau { f, .. } => f,
@@ -392,8 +392,8 @@ fn hybrid_genes_compact_or_the_gasnet_block() {
             &block,
             &mut Stream::new(id, 0, Purpose::InitialPopulation, 0),
         );
-        let nodes12 = g16
-            .nodes
+        let nodes12: Vec<Vec<Value>> = g16
+            .values()
             .iter()
             .map(|n| {
                 net.genes
@@ -402,10 +402,7 @@ fn hybrid_genes_compact_or_the_gasnet_block() {
                     .collect()
             })
             .collect();
-        let g12 = Genome {
-            net,
-            nodes: nodes12,
-        };
+        let g12 = Genome::from_values(net, &nodes12).unwrap();
         let (p16, p12) = (
             decode(&g16, &block, KEY),
             decode(&g12, &Readings::default(), KEY),

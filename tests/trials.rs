@@ -30,9 +30,9 @@ fn short(width: usize) -> EvalSettings {
 /// Every unexpressed gene of every node moved to another value (the sign genes of 3R and
 /// 4R are unexpressed too under the default reading).
 fn scramble_unexpressed(g: &Genome, rng: &mut Stream) -> (Genome, usize) {
-    let mut h = g.clone();
+    let mut nodes = g.values();
     let mut changed = 0;
-    for node in h.nodes.iter_mut() {
+    for node in nodes.iter_mut() {
         for (spec, v) in g.net.genes.iter().zip(node.iter_mut()) {
             if spec.expressed && spec.name != "sign" {
                 continue;
@@ -49,7 +49,7 @@ fn scramble_unexpressed(g: &Genome, rng: &mut Stream) -> (Genome, usize) {
             changed += 1;
         }
     }
-    (h, changed)
+    (Genome::from_values(g.net, &nodes).unwrap(), changed)
 }
 
 #[test]
@@ -123,7 +123,7 @@ fn pnn_sign_genes_act_only_under_the_signed_reading() {
     };
     let s = decode(&g, &signed, key).sign;
     let sign_gene = net.gene_index("sign").unwrap();
-    for (i, node) in g.nodes.iter().enumerate() {
+    for (i, node) in g.values().iter().enumerate() {
         let expected = if node[sign_gene].index() == 0 {
             1.0
         } else {
@@ -141,9 +141,9 @@ fn streams_are_keyed_by_type_so_6r_and_7r_start_apart() {
     let b = ga::initial_population(types::by_id("7R").unwrap(), 0, &r);
     // the two types have the same genes; only the stream key tells them apart
     assert_eq!(a[0].net.genes.len(), b[0].net.genes.len());
-    let x = a[0].nodes[0][0].real();
-    assert_ne!(x, b[0].nodes[0][0].real());
-    assert!(a.iter().zip(&b).all(|(g, h)| g.nodes != h.nodes));
+    let x = a[0].real(0, 0);
+    assert_ne!(x, b[0].real(0, 0));
+    assert!(a.iter().zip(&b).all(|(g, h)| g.to_flat() != h.to_flat()));
     // and the same type and seed always gives the same population
     assert_eq!(
         a,

@@ -38,7 +38,8 @@ pub struct Engine<L: SinCos, T> {
     nets: Vec<L>,         // [chunk * lay.stride] network parameters and state
     owner: Vec<Option<T>>, // [lane] whose genome the lane holds
     steps_done: Vec<usize>, // [lane] network steps of the lane's current trial
-    queue: VecDeque<(T, Vec<f32>)>, // genomes waiting: tag and parameter block
+    queue: VecDeque<(T, Vec<f32>)>, // genomes waiting: tag and lane block [lay.stride]
+    spare: Vec<Vec<f32>>, // lane blocks already loaded into lanes, for reuse (no allocation)
     pub usage: Usage,
     /// Other rayon workers are idle: spread even a small pool's step over them.
     pub others_idle: bool,
@@ -64,13 +65,19 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
             owner: Vec::new(),
             steps_done: Vec::new(),
             queue: VecDeque::new(),
+            spare: Vec::new(),
             usage: Usage::default(),
             others_idle: false,
         }
     }
 
     pub fn submit(&mut self, tag: T, p: &Phenotype) {
-        self.queue.push_back((tag, p.trial_block(&self.lay)));
+        let mut block = self
+            .spare
+            .pop()
+            .unwrap_or_else(|| vec![0.0; self.lay.stride]);
+        p.trial_block_into(&self.lay, &mut block);
+        self.queue.push_back((tag, block));
     }
 
     /// Genomes queued or in a lane.
@@ -94,6 +101,7 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
                     l,
                     &self.fresh_body,
                 );
+                self.spare.push(block);
                 self.owner[l] = Some(tag);
                 self.steps_done[l] = 0;
             }
@@ -130,13 +138,17 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
         }
     }
 
-    /// Advance every busy lane by one network step; returns the genomes that finished.
-    pub fn step(&mut self) -> Vec<(T, Outcome)> {
+    /// Advance every busy lane by one network step; `finished` (cleared first) receives the
+    /// genomes whose trials ended. Allocates nothing once the pool and its spare blocks have
+    /// grown to their size (tests/allocations.rs).
+    pub fn step(&mut self, finished: &mut Vec<(T, Outcome)>) {
+        finished.clear();
         self.grow();
+        finished.reserve(self.lanes()); // at most every lane ends: no growth mid-step
         let w = L::WIDTH;
         let busy = self.owner.iter().filter(|o| o.is_some()).count();
         if busy == 0 {
-            return Vec::new();
+            return;
         }
         self.usage.useful_lane_steps += busy as u64;
         self.usage.computed_lane_steps += self.lanes() as u64;
@@ -156,7 +168,6 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
                 network_step(model, lay, b, n);
             }
         }
-        let mut finished = Vec::new();
         for c in 0..self.bodies.len() {
             // A lane that ran its full length gets its last check (idempotent for the others).
             let full = (0..w).any(|i| {
@@ -184,7 +195,6 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
                 self.compact();
             }
         }
-        finished
     }
 
     /// Drop the empty chunks at the end: the busy lanes beyond the chunks still needed move
@@ -195,17 +205,16 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
         let body_stride = biped::lanes_per_chunk::<L>();
         let kept = self.owner.iter().filter(|o| o.is_some()).count();
         let keep_lanes = kept.div_ceil(w) * w;
-        let holes: Vec<usize> = (0..keep_lanes)
-            .filter(|&l| self.owner[l].is_none())
-            .collect();
-        let mut holes = holes.into_iter();
+        let mut next_hole = 0; // idle lanes below keep_lanes are found in order
         for l in keep_lanes..self.lanes() {
             if self.owner[l].is_none() {
                 continue;
             }
-            let to = holes
-                .next()
-                .expect("as many holes below as busy lanes above");
+            while self.owner[next_hole].is_some() {
+                next_hole += 1;
+            }
+            let to = next_hole;
+            debug_assert!(to < keep_lanes, "as many holes below as busy lanes above");
             soa::move_lane(biped::flat_mut(&mut self.bodies), body_stride, l, to);
             soa::move_lane(&mut self.nets, self.lay.stride, l, to);
             self.owner[to] = self.owner[l].take();

@@ -59,8 +59,10 @@ fn evaluate_with<L: SinCos>(
         engine.submit(i, p);
     }
     let mut out = vec![None; phenotypes.len()];
+    let mut finished = Vec::new();
     while engine.in_flight() > 0 {
-        for (i, o) in engine.step() {
+        engine.step(&mut finished);
+        for &(i, o) in &finished {
             out[i] = Some(o);
         }
     }

@@ -2,7 +2,7 @@
 //! found by short random walks, the principal-fittest rule, single-point crossover between
 //! nodes and mutation by gene kind. Pure logic: no I/O, no evaluation.
 
-use crate::genome::{Genome, Kind, NetType, Value};
+use crate::genome::{Genome, Kind, NetType};
 use crate::readings::{Readings, RealMutation, WeightMutation};
 use crate::rng::{Purpose, Stream};
 use std::f64::consts::TAU;
@@ -176,12 +176,10 @@ pub fn weakest(cells: impl IntoIterator<Item = usize>, fitness: &[f64]) -> Optio
 /// Single-point crossover between nodes: a cut uniform over the N-1 inner points; nodes
 /// before the cut from one parent, after from the other; which parent first, at random.
 pub fn crossover(a: &Genome, b: &Genome, rng: &mut Stream) -> Genome {
-    let n = a.nodes.len();
+    let n = a.net.cells;
     let cut = 1 + rng.below(n - 1);
     let (first, second) = if rng.chance(0.5) { (a, b) } else { (b, a) };
-    let mut nodes = first.nodes[..cut].to_vec();
-    nodes.extend_from_slice(&second.nodes[cut..]);
-    Genome { net: a.net, nodes }
+    Genome::spliced(first, second, cut)
 }
 
 /// +/- 4 % of `range` with probability 0.2, else +/- 1 %; sign uniform. The Gaussian
@@ -201,7 +199,7 @@ fn real_step(range: f64, how: RealMutation, rng: &mut Stream) -> f64 {
 /// gene chosen uniformly is mutated by its kind, and the node's weight vector (if any) has
 /// every weight moved. Returns the mutated nodes.
 pub fn mutate(g: &mut Genome, net: &NetType, readings: &Readings, rng: &mut Stream) -> Vec<usize> {
-    let n = g.nodes.len();
+    let n = net.cells;
     let k = net.mutated_nodes();
     // k distinct nodes: a partial Fisher-Yates shuffle
     let mut idx: Vec<usize> = (0..n).collect();
@@ -210,70 +208,81 @@ pub fn mutate(g: &mut Genome, net: &NetType, readings: &Readings, rng: &mut Stre
         idx.swap(i, j);
     }
     let weights_apart = readings.weight_mutation == WeightMutation::AllWeights;
-    let params: Vec<usize> = (0..net.genes.len())
-        .filter(|&i| !weights_apart || !matches!(net.genes[i].kind, Kind::Weights { .. }))
-        .collect();
+    // the weight vector (a type has at most one), moved apart from the gene drawn
     let weight_gene = net
         .genes
         .iter()
         .position(|s| matches!(s.kind, Kind::Weights { .. }))
         .filter(|_| weights_apart);
+    let drawn_from = net.genes.len() - weight_gene.is_some() as usize;
     let how = readings.real_mutation;
     for &node in &idx[..k] {
-        let gi = params[rng.below(params.len())];
-        mutate_gene(&net.genes[gi].kind, &mut g.nodes[node][gi], how, rng);
+        // the r-th gene other than the weight vector
+        let r = rng.below(drawn_from);
+        let gi = match weight_gene {
+            Some(w) if r >= w => r + 1,
+            _ => r,
+        };
+        mutate_gene(&net.genes[gi].kind, g.gene_mut(node, gi), how, rng);
         if let Some(wi) = weight_gene {
-            mutate_gene(&net.genes[wi].kind, &mut g.nodes[node][wi], how, rng);
+            mutate_gene(&net.genes[wi].kind, g.gene_mut(node, wi), how, rng);
         }
     }
     idx.truncate(k);
     idx
 }
 
-/// Mutate one gene by its kind (a weight vector: every weight moves).
-pub fn mutate_gene(kind: &Kind, v: &mut Value, how: RealMutation, rng: &mut Stream) {
-    match (kind, v) {
-        (Kind::Real { lo, hi, step_range }, Value::Real(x)) => {
+/// Mutate one gene by its kind, given as its numbers in a flat genome (a weight vector:
+/// every weight moves; an index or a time constant's exponent is a whole number).
+pub fn mutate_gene(kind: &Kind, numbers: &mut [f64], how: RealMutation, rng: &mut Stream) {
+    match kind {
+        Kind::Real { lo, hi, step_range } => {
+            let x = &mut numbers[0];
             *x = (*x + real_step(*step_range, how, rng)).clamp(*lo, *hi)
         }
-        (Kind::Angle, Value::Real(x)) => *x = (*x + real_step(TAU, how, rng)).rem_euclid(TAU),
-        (Kind::Weights { lo, hi }, Value::Weights(w)) => {
-            for x in w.iter_mut() {
+        Kind::Angle => {
+            let x = &mut numbers[0];
+            *x = (*x + real_step(TAU, how, rng)).rem_euclid(TAU)
+        }
+        Kind::Weights { lo, hi } => {
+            for x in numbers.iter_mut() {
                 *x = (*x + real_step(hi - lo, how, rng)).clamp(*lo, *hi);
             }
         }
-        (Kind::Ordered { values }, Value::Index(i)) => {
-            let count = values.len();
-            if rng.chance(0.8) {
-                *i = if rng.chance(0.5) {
-                    (*i + 1).min(count - 1)
+        Kind::Ordered { values } => {
+            let (i, count) = (numbers[0] as usize, values.len());
+            let moved = if rng.chance(0.8) {
+                if rng.chance(0.5) {
+                    (i + 1).min(count - 1)
                 } else {
                     i.saturating_sub(1)
-                };
+                }
             } else {
-                *i = redraw_other(*i, count, rng);
-            }
+                redraw_other(i, count, rng)
+            };
+            numbers[0] = moved as f64;
         }
-        (Kind::Nominal { labels }, Value::Index(i)) => {
-            let count = labels.len();
-            if rng.chance(0.8) {
-                *i = if rng.chance(0.5) {
-                    (*i + 1) % count
+        Kind::Nominal { labels } => {
+            let (i, count) = (numbers[0] as usize, labels.len());
+            let moved = if rng.chance(0.8) {
+                if rng.chance(0.5) {
+                    (i + 1) % count
                 } else {
-                    (*i + count - 1) % count
-                };
+                    (i + count - 1) % count
+                }
             } else {
-                *i = redraw_other(*i, count, rng);
-            }
+                redraw_other(i, count, rng)
+            };
+            numbers[0] = moved as f64;
         }
-        (Kind::TimeConstant, Value::Tau { f, r }) => {
+        Kind::TimeConstant => {
             if rng.chance(0.2) {
-                *f = (*f + if rng.chance(0.5) { 1 } else { -1 }).clamp(-10, 10);
+                let f = numbers[0] as i32;
+                numbers[0] = (f + if rng.chance(0.5) { 1 } else { -1 }).clamp(-10, 10) as f64;
             } else {
-                *r = rng.uniform();
+                numbers[1] = rng.uniform();
             }
         }
-        (kind, v) => panic!("gene {v:?} does not match its kind {kind:?}"),
     }
 }
 

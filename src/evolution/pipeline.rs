@@ -46,6 +46,9 @@ pub struct Pipeline {
     next_tournament: u64,
     /// Whether the initial population has been issued (a fresh run only).
     initial_issued: bool,
+    /// Scratch of [`Pipeline::issue`], kept so that issuing allocates nothing once grown.
+    candidates: Vec<(u64, Members)>,
+    issued_now: Vec<(u64, ga::Offspring)>,
 }
 
 impl Pipeline {
@@ -54,12 +57,12 @@ impl Pipeline {
         self.open.len()
     }
 
-    /// Issue every evaluation that may start now; returns their evaluation indices (their
-    /// genomes: [`Pipeline::genome`]).
-    pub fn issue(&mut self, state: &RunState) -> Vec<u64> {
-        let mut out = Vec::new();
+    /// Issue every evaluation that may start now; `out` (cleared first) receives their
+    /// evaluation indices (their genomes: [`Pipeline::genome`]).
+    pub fn issue(&mut self, state: &RunState, out: &mut Vec<u64>) {
+        out.clear();
         if state.finished() {
-            return out;
+            return;
         }
         let p = POPULATION as u64;
         // generation 0: the whole initial population at once (runs resume only at
@@ -67,18 +70,18 @@ impl Pipeline {
         if state.evaluations < p && !self.initial_issued {
             self.initial_issued = true;
             for (i, g) in state.population.iter().enumerate() {
-                self.open_one(i as u64, g.clone(), i, &mut out);
+                self.open_one(i as u64, g.clone(), i, out);
             }
         }
         if state.spec.batching == Batching::Generation {
             if state.evaluations >= p && self.open.is_empty() {
                 if let Pending::Offspring(batch) = state.pending() {
                     for (k, o) in batch.into_iter().enumerate() {
-                        self.open_one(state.evaluations + k as u64, o.child, o.target, &mut out);
+                        self.open_one(state.evaluations + k as u64, o.child, o.target, out);
                     }
                 }
             }
-            return out;
+            return;
         }
         let total = state.spec.generations * p;
         // the oldest tournament not committed
@@ -98,16 +101,17 @@ impl Pipeline {
         let reads = |m: &Members| [m.principal, m.others[0], m.others[1]];
         let net = state.spec.net;
         let seed = state.spec.seed;
-        let mut still_waiting = VecDeque::new();
-        let mut issued_now: Vec<(u64, ga::Offspring)> = Vec::new();
-        let candidates: Vec<(u64, Members)> = self.waiting.drain(..).collect();
+        // tournaments still waiting go back into `self.waiting`, in order
+        let mut candidates = std::mem::take(&mut self.candidates);
+        let mut issued_now = std::mem::take(&mut self.issued_now);
+        candidates.extend(self.waiting.drain(..));
         let fresh = (self.next_tournament.max(first_open)..limit).map(|n| {
             (
                 n,
                 ga::draw_members(&mut ga::tournament_stream(net, seed, n)),
             )
         });
-        for (n, m) in candidates.into_iter().chain(fresh) {
+        for (n, m) in candidates.drain(..).chain(fresh) {
             while let Some((_, o)) = issued_before.next_if(|(&e, _)| e < p + n) {
                 match o.outcome {
                     Some(back) => {
@@ -127,7 +131,7 @@ impl Pipeline {
                 if let Some(c) = weakest_settled {
                     unsettled[c] = true;
                 }
-                still_waiting.push_back((n, m));
+                self.waiting.push_back((n, m));
                 continue;
             }
             let o = ga::tournament_on(seed, n, &state.spec.eval.readings, |c| genome[c], &fitness);
@@ -135,12 +139,12 @@ impl Pipeline {
             issued_now.push((n, o));
         }
         drop(issued_before);
-        for (n, o) in issued_now {
-            self.open_one(p + n, o.child, o.target, &mut out);
+        for (n, o) in issued_now.drain(..) {
+            self.open_one(p + n, o.child, o.target, out);
         }
         self.next_tournament = self.next_tournament.max(limit);
-        self.waiting = still_waiting;
-        out
+        self.candidates = candidates;
+        self.issued_now = issued_now;
     }
 
     /// The genome of issued evaluation `e`.

@@ -7,7 +7,7 @@
 use super::trial::Usage;
 use crate::engine::Engine;
 use crate::error::Result;
-use crate::phenotype::{decode, WeightsKey};
+use crate::phenotype::{decode_into, Phenotype, WeightsKey};
 use crate::pipeline::Pipeline;
 use crate::run::{Decision, RunDir, RunSpec, RunState};
 use gaswalk_kernels::SinCos;
@@ -480,16 +480,22 @@ fn run_group_with<L: SinCos>(
     let mut summary = GroupSummary::default();
     // runs whose state changed since they last issued work
     let mut dirty: Vec<usize> = (0..runs.len()).collect();
+    // every child is decoded into this one phenotype, then into a lane block of the pool
+    let mut scratch = Phenotype::empty(spec0.net);
+    let mut finished = Vec::new();
+    let mut issued = Vec::new();
     loop {
         for &r in &dirty {
             let a = &runs[r];
-            for e in pipes[r].issue(&a.state) {
+            pipes[r].issue(&a.state, &mut issued);
+            for &e in &issued {
                 let key = WeightsKey {
                     seed: a.plan.spec.seed,
                     evaluation: e,
                 };
                 let g = pipes[r].genome(e);
-                engine.submit((r, e), &decode(g, &a.plan.spec.eval.readings, key));
+                decode_into(g, &a.plan.spec.eval.readings, key, &mut scratch);
+                engine.submit((r, e), &scratch);
             }
         }
         dirty.clear();
@@ -497,7 +503,8 @@ fn run_group_with<L: SinCos>(
             break;
         }
         engine.others_idle = idle.load(Ordering::Relaxed) > 0;
-        for ((r, e), o) in engine.step() {
+        engine.step(&mut finished);
+        for &((r, e), o) in &finished {
             pipes[r].deliver(e, o);
             if !dirty.contains(&r) {
                 dirty.push(r);

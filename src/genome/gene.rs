@@ -87,6 +87,48 @@ pub fn pow10(f: i32) -> f64 {
 }
 
 impl Kind {
+    /// Numbers the gene takes in a flat genome of `n` nodes (docs/model.md section 3, "Flat
+    /// genomes"): a time constant f then r, a weight vector its n weights, the rest one.
+    pub fn width(&self, n: usize) -> usize {
+        match self {
+            Kind::TimeConstant => 2,
+            Kind::Weights { .. } => n,
+            _ => 1,
+        }
+    }
+
+    /// The value a gene's numbers hold (`flat.len()` is [`Kind::width`]).
+    pub fn read(&self, flat: &[f64]) -> Value {
+        match self {
+            Kind::Real { .. } | Kind::Angle => Value::Real(flat[0]),
+            Kind::Ordered { .. } | Kind::Nominal { .. } => Value::Index(flat[0] as usize),
+            Kind::TimeConstant => Value::Tau {
+                f: flat[0] as i32,
+                r: flat[1],
+            },
+            Kind::Weights { .. } => Value::Weights(flat.to_vec()),
+        }
+    }
+
+    /// A value as the gene's numbers, appended to `out`; Err if it is not of this kind (or,
+    /// for a weight vector, not of `n` weights).
+    pub fn write(&self, v: &Value, n: usize, out: &mut Vec<f64>) -> Result<(), String> {
+        match (self, v) {
+            (Kind::Real { .. } | Kind::Angle, Value::Real(x)) => out.push(*x),
+            (Kind::Ordered { .. } | Kind::Nominal { .. }, Value::Index(i)) => out.push(*i as f64),
+            (Kind::TimeConstant, Value::Tau { f, r }) => out.extend([*f as f64, *r]),
+            (Kind::Weights { .. }, Value::Weights(w)) if w.len() == n => out.extend_from_slice(w),
+            (Kind::Weights { .. }, Value::Weights(w)) => {
+                return Err(format!(
+                    "has {} weights, the network has {n} nodes",
+                    w.len()
+                ))
+            }
+            (kind, v) => return Err(format!("value {v:?} does not fit a gene of kind {kind:?}")),
+        }
+        Ok(())
+    }
+
     /// Is `v` a legal value of this kind, for a network of `n` nodes? Err says why not.
     pub fn check(&self, v: &Value, n: usize) -> Result<(), String> {
         match (self, v) {

@@ -16,8 +16,10 @@ use std::f64::consts::TAU;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Genome {
     pub net: &'static NetType,
-    /// `nodes[i][g]`: gene g (in the type's gene order) of node i (0-based; the paper's i+1).
-    pub nodes: Vec<Vec<Value>>,
+    /// Every gene's numbers, node after node, each node's genes in the type's order
+    /// (docs/model.md section 3, "Flat genomes"): one allocation per genome, so that a
+    /// child is one copy. [cells * net.node_width()]
+    values: Vec<f64>,
 }
 
 /// A uniformly random value of a gene kind (docs/model.md section 5, initial population).
@@ -45,63 +47,185 @@ impl Genome {
     pub fn random(net: &'static NetType, readings: &Readings, rng: &mut Stream) -> Genome {
         let n = net.cells;
         let exponents = readings.tau_exponent_set();
-        let mut nodes: Vec<Vec<Value>> = (0..n)
-            .map(|_| {
-                net.genes
-                    .iter()
-                    .map(|g| random_value(&g.kind, n, exponents, rng))
-                    .collect()
-            })
-            .collect();
+        let mut values = Vec::with_capacity(n * net.node_width());
+        for _ in 0..n {
+            for g in &net.genes {
+                let v = random_value(&g.kind, n, exponents, rng);
+                g.kind
+                    .write(&v, n, &mut values)
+                    .expect("a value of the gene's kind");
+            }
+        }
+        let mut g = Genome { net, values };
         if net.center_crossing {
             let (w, b) = (
                 net.gene_index("weights").unwrap(),
                 net.gene_index("bias").unwrap(),
             );
-            for node in nodes.iter_mut() {
+            for i in 0..n {
                 // eq. 4: theta_i = -(sum_j w_ji) / 2, over node i's incoming weights
-                let sum: f64 = node[w].weights().iter().sum();
+                let sum: f64 = g.weights(i, w).iter().sum();
                 let theta = -sum / 2.0;
-                node[b] = Value::Real(match readings.center_crossing {
+                g.gene_mut(i, b)[0] = match readings.center_crossing {
                     CenterCrossing::Unclipped => theta,
                     CenterCrossing::Clipped => theta.clamp(-2.0, 2.0),
-                });
+                };
             }
         }
-        Genome { net, nodes }
+        g
     }
 
-    pub fn gene(&self, node: usize, name: &str) -> &Value {
-        &self.nodes[node][self
-            .net
-            .gene_index(name)
-            .unwrap_or_else(|| panic!("{} has no gene {name}", self.net.id))]
-    }
-
-    /// Every gene within its kind's range; Err names the first that is not.
-    pub fn validate(&self) -> std::result::Result<(), String> {
-        if self.nodes.len() != self.net.cells {
+    /// A genome from its values, node by node (`nodes[i][k]`: gene k of node i), validated.
+    pub fn from_values(
+        net: &'static NetType,
+        nodes: &[Vec<Value>],
+    ) -> std::result::Result<Genome, String> {
+        if nodes.len() != net.cells {
             return Err(format!(
                 "type {} has {} nodes, the genome has {}",
-                self.net.id,
-                self.net.cells,
-                self.nodes.len()
+                net.id,
+                net.cells,
+                nodes.len()
             ));
         }
-        for (i, node) in self.nodes.iter().enumerate() {
-            if node.len() != self.net.genes.len() {
+        let mut values = Vec::with_capacity(net.cells * net.node_width());
+        for (i, node) in nodes.iter().enumerate() {
+            if node.len() != net.genes.len() {
                 return Err(format!(
                     "node {} has {} genes, type {} needs {}",
                     i + 1,
                     node.len(),
-                    self.net.id,
-                    self.net.genes.len()
+                    net.id,
+                    net.genes.len()
                 ));
             }
-            for (spec, v) in self.net.genes.iter().zip(node) {
+            for (spec, v) in net.genes.iter().zip(node) {
                 spec.kind
-                    .check(v, self.net.cells)
+                    .check(v, net.cells)
+                    .and_then(|()| spec.kind.write(v, net.cells, &mut values))
                     .map_err(|e| format!("node {}, gene `{}`: {e}", i + 1, spec.name))?;
+            }
+        }
+        Ok(Genome { net, values })
+    }
+
+    /// Node `i`'s numbers (0-based; the paper's i+1): its genes in the type's order.
+    pub fn node(&self, i: usize) -> &[f64] {
+        let w = self.net.node_width();
+        &self.values[i * w..(i + 1) * w]
+    }
+
+    /// The numbers of gene `k` (in the type's gene order) of node `i`.
+    pub fn gene_numbers(&self, i: usize, k: usize) -> &[f64] {
+        let start = i * self.net.node_width() + self.net.gene_offset(k);
+        &self.values[start..start + self.net.genes[k].kind.width(self.net.cells)]
+    }
+
+    /// The same, to change in place (mutation keeps every number in its kind's range).
+    pub fn gene_mut(&mut self, i: usize, k: usize) -> &mut [f64] {
+        let start = i * self.net.node_width() + self.net.gene_offset(k);
+        let width = self.net.genes[k].kind.width(self.net.cells);
+        &mut self.values[start..start + width]
+    }
+
+    /// Gene `k` of node `i` as a value.
+    pub fn value(&self, i: usize, k: usize) -> Value {
+        self.net.genes[k].kind.read(self.gene_numbers(i, k))
+    }
+
+    /// Set gene `k` of node `i`; Err if the value is not of the gene's kind or range.
+    pub fn set(&mut self, i: usize, k: usize, v: &Value) -> std::result::Result<(), String> {
+        let kind = &self.net.genes[k].kind;
+        let mut numbers = Vec::with_capacity(kind.width(self.net.cells));
+        kind.check(v, self.net.cells)
+            .and_then(|()| kind.write(v, self.net.cells, &mut numbers))?;
+        self.gene_mut(i, k).copy_from_slice(&numbers);
+        Ok(())
+    }
+
+    /// Every gene as values, node by node (the form [`Genome::from_values`] takes).
+    pub fn values(&self) -> Vec<Vec<Value>> {
+        (0..self.net.cells)
+            .map(|i| {
+                (0..self.net.genes.len())
+                    .map(|k| self.value(i, k))
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Gene `name` of node `i` as a value.
+    pub fn gene(&self, node: usize, name: &str) -> Value {
+        let k = self
+            .net
+            .gene_index(name)
+            .unwrap_or_else(|| panic!("{} has no gene {name}", self.net.id));
+        self.value(node, k)
+    }
+
+    /// A real or angle gene.
+    pub fn real(&self, i: usize, k: usize) -> f64 {
+        self.gene_numbers(i, k)[0]
+    }
+
+    /// An ordered or nominal gene's index.
+    pub fn index(&self, i: usize, k: usize) -> usize {
+        self.gene_numbers(i, k)[0] as usize
+    }
+
+    /// A time constant gene's tau = 1 + r 10^f (eq. 1).
+    pub fn tau(&self, i: usize, k: usize) -> f64 {
+        let fr = self.gene_numbers(i, k);
+        1.0 + fr[1] * gene::pow10(fr[0] as i32)
+    }
+
+    /// A weight vector gene: node i's incoming weights w_1i..w_Ni.
+    pub fn weights(&self, i: usize, k: usize) -> &[f64] {
+        self.gene_numbers(i, k)
+    }
+
+    /// Crossover's child: nodes `..cut` of `first`, the rest of `second` (one copy).
+    pub fn spliced(first: &Genome, second: &Genome, cut: usize) -> Genome {
+        let at = cut * first.net.node_width();
+        let mut values = Vec::with_capacity(first.values.len());
+        values.extend_from_slice(&first.values[..at]);
+        values.extend_from_slice(&second.values[at..]);
+        Genome {
+            net: first.net,
+            values,
+        }
+    }
+
+    /// Every gene within its kind's range; Err names the first that is not.
+    pub fn validate(&self) -> std::result::Result<(), String> {
+        let net = self.net;
+        if self.values.len() != net.cells * net.node_width() {
+            return Err(format!(
+                "type {} takes {} numbers, the genome has {}",
+                net.id,
+                net.cells * net.node_width(),
+                self.values.len()
+            ));
+        }
+        for i in 0..net.cells {
+            for (k, spec) in net.genes.iter().enumerate() {
+                let numbers = self.gene_numbers(i, k);
+                // an index, or a time constant's exponent f, is a whole number (an index >= 0)
+                let integral = match spec.kind {
+                    Kind::Ordered { .. } | Kind::Nominal { .. } => {
+                        numbers[0].fract() == 0.0 && numbers[0] >= 0.0
+                    }
+                    Kind::TimeConstant => numbers[0].fract() == 0.0,
+                    _ => true,
+                };
+                let problem = if integral {
+                    spec.kind.check(&spec.kind.read(numbers), net.cells).err()
+                } else {
+                    Some(format!("{} is not a whole number", numbers[0]))
+                };
+                if let Some(e) = problem {
+                    return Err(format!("node {}, gene `{}`: {e}", i + 1, spec.name));
+                }
             }
         }
         Ok(())
@@ -110,18 +234,20 @@ impl Genome {
     /// The genome hash that keys the initial PNN weights (docs/model.md section 5): SplitMix64 folded over the
     /// type and every gene's bit pattern in node order.
     pub fn hash(&self) -> u64 {
-        let mut words = Vec::with_capacity(self.nodes.len() * 24);
+        let mut words = Vec::with_capacity(self.values.len() + self.net.id.len());
         words.extend(self.net.id.bytes().map(u64::from));
-        for node in &self.nodes {
-            for v in node {
-                match v {
-                    Value::Real(x) => words.push(x.to_bits()),
-                    Value::Index(i) => words.push(*i as u64),
-                    Value::Tau { f, r } => {
-                        words.push(*f as i64 as u64);
-                        words.push(r.to_bits());
+        for i in 0..self.net.cells {
+            for (k, spec) in self.net.genes.iter().enumerate() {
+                let numbers = self.gene_numbers(i, k);
+                match spec.kind {
+                    Kind::Ordered { .. } | Kind::Nominal { .. } => {
+                        words.push(numbers[0] as usize as u64)
                     }
-                    Value::Weights(w) => words.extend(w.iter().map(|x| x.to_bits())),
+                    Kind::TimeConstant => {
+                        words.push(numbers[0] as i32 as i64 as u64);
+                        words.push(numbers[1].to_bits());
+                    }
+                    _ => words.extend(numbers.iter().map(|x| x.to_bits())),
                 }
             }
         }
@@ -129,67 +255,36 @@ impl Genome {
     }
 
     /// Every gene value as one flat list of numbers, in node and gene order (time constants
-    /// as f, r; weight vectors expanded). The compact form used in checkpoints.
+    /// as f, r; weight vectors expanded): the genome's own storage, the compact form used in
+    /// checkpoints.
     pub fn to_flat(&self) -> Vec<f64> {
-        let mut out = Vec::new();
-        for node in &self.nodes {
-            for v in node {
-                match v {
-                    Value::Real(x) => out.push(*x),
-                    Value::Index(i) => out.push(*i as f64),
-                    Value::Tau { f, r } => {
-                        out.push(*f as f64);
-                        out.push(*r);
-                    }
-                    Value::Weights(w) => out.extend_from_slice(w),
-                }
-            }
-        }
-        out
+        self.values.clone()
     }
 
     /// Inverse of [`Genome::to_flat`], validated.
     pub fn from_flat(net: &'static NetType, flat: &[f64]) -> std::result::Result<Genome, String> {
-        let mut it = flat.iter().copied();
-        let mut next = || it.next().ok_or_else(|| "too few values".to_string());
-        let mut nodes = Vec::with_capacity(net.cells);
-        for _ in 0..net.cells {
-            let mut node = Vec::with_capacity(net.genes.len());
-            for spec in &net.genes {
-                node.push(match spec.kind {
-                    Kind::Real { .. } | Kind::Angle => Value::Real(next()?),
-                    Kind::Ordered { .. } | Kind::Nominal { .. } => Value::Index(next()? as usize),
-                    Kind::TimeConstant => Value::Tau {
-                        f: next()? as i32,
-                        r: next()?,
-                    },
-                    Kind::Weights { .. } => Value::Weights(
-                        (0..net.cells)
-                            .map(|_| next())
-                            .collect::<std::result::Result<_, _>>()?,
-                    ),
-                });
-            }
-            nodes.push(node);
+        let want = net.cells * net.node_width();
+        if flat.len() < want {
+            return Err("too few values".into());
         }
-        if it.next().is_some() {
+        if flat.len() > want {
             return Err("too many values".into());
         }
-        let g = Genome { net, nodes };
+        let g = Genome {
+            net,
+            values: flat.to_vec(),
+        };
         g.validate()?;
         Ok(g)
     }
 
     pub fn to_json(&self) -> Json {
-        let nodes: Vec<Json> = self
-            .nodes
-            .iter()
-            .enumerate()
-            .map(|(i, node)| {
+        let nodes: Vec<Json> = (0..self.net.cells)
+            .map(|i| {
                 let mut m = Map::new();
                 m.insert("node".into(), json!(i + 1));
-                for (spec, v) in self.net.genes.iter().zip(node) {
-                    let j = match (&spec.kind, v) {
+                for (k, spec) in self.net.genes.iter().enumerate() {
+                    let j = match (&spec.kind, &self.value(i, k)) {
                         (Kind::Nominal { labels }, Value::Index(k)) => json!(labels[*k]),
                         (_, Value::Real(x)) => json!(x),
                         (_, Value::Index(k)) => json!(k),
@@ -310,9 +405,7 @@ impl Genome {
             }
             nodes.push(node);
         }
-        let g = Genome { net, nodes };
-        g.validate().map_err(bad)?;
-        Ok(g)
+        Genome::from_values(net, &nodes).map_err(bad)
     }
 }
 

@@ -50,11 +50,33 @@ pub struct NetType {
     pub paper_genes: usize,
     /// Where and why our count differs from the paper's (empty when it does not).
     pub note: &'static str,
+    /// The flat genome's layout, worked out on first use from `genes` (which are fixed
+    /// once a type is built): numbers per node, and where each gene starts in a node.
+    flat: OnceLock<(usize, Vec<usize>)>,
 }
 
 impl NetType {
     pub fn gene_index(&self, name: &str) -> Option<usize> {
         self.genes.iter().position(|g| g.name == name)
+    }
+    fn flat(&self) -> &(usize, Vec<usize>) {
+        self.flat.get_or_init(|| {
+            let mut offsets = Vec::with_capacity(self.genes.len());
+            let mut width = 0;
+            for g in &self.genes {
+                offsets.push(width);
+                width += g.kind.width(self.cells);
+            }
+            (width, offsets)
+        })
+    }
+    /// Numbers per node in a flat genome: every gene's [`Kind::width`].
+    pub fn node_width(&self) -> usize {
+        self.flat().0
+    }
+    /// Where gene `k` starts among a node's numbers in a flat genome.
+    pub fn gene_offset(&self, k: usize) -> usize {
+        self.flat().1[k]
     }
     /// Genes per node as Table 1 counts them: a weight vector counts one gene per weight.
     pub fn genes_per_node(&self) -> usize {
@@ -340,6 +362,7 @@ fn build() -> Vec<NetType> {
         genes,
         paper_genes,
         note,
+        flat: OnceLock::new(),
     };
     let mut pnn4 = pnn_genes();
     for mut g in gasnet_geometry() {
