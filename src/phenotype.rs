@@ -2,6 +2,7 @@
 //! readable description (for `gaswalk inspect`) and the flat parameter block a kernel lane
 //! is loaded from.
 
+use crate::genome::gene::pow10;
 use crate::genome::types::{ETAS, GAINS};
 use crate::genome::{Genome, NetType};
 use crate::readings::{ArcDirection, PnnPresynaptic, PnnSigns, Readings, RecurrentWeights};
@@ -147,12 +148,13 @@ pub fn decode(g: &Genome, readings: &Readings, key: WeightsKey) -> Phenotype {
 pub fn decode_into(g: &Genome, readings: &Readings, key: WeightsKey, p: &mut Phenotype) {
     let net = g.net;
     let n = net.cells;
-    // Genes by position, looked up by name once per genome rather than once per node.
-    let at = |name: &str| net.gene_index(name);
+    // Genes by where they sit in a node's numbers, looked up by name once per genome.
+    let at = |name: &str| net.gene_index(name).map(|k| net.gene_offset(k));
     // a gene the type must have, given the others it has (eta with rule, y with x, ...)
     let need = |name: &str| at(name).unwrap_or_else(|| panic!("{} has no gene {name}", net.id));
-    let real = |i: usize, k: usize| g.real(i, k);
-    let index = |i: usize, k: usize| g.index(i, k);
+    let (numbers, width) = (g.numbers(), net.node_width());
+    let real = |i: usize, at: usize| numbers[i * width + at];
+    let index = |i: usize, at: usize| numbers[i * width + at] as usize;
     let [bias, tau, rule, sign, k, x, te] = ["bias", "tau", "rule", "sign", "k", "x", "te"].map(at);
     let eta = rule.map(|_| need("eta"));
     let y = x.map(|_| need("y"));
@@ -182,7 +184,8 @@ pub fn decode_into(g: &Genome, readings: &Readings, key: WeightsKey, p: &mut Phe
             p.bias[i] = real(i, b);
         }
         if let Some(t) = tau {
-            p.tau[i] = g.tau(i, t);
+            // eq. 1: tau = 1 + r 10^f, the gene's numbers f then r
+            p.tau[i] = 1.0 + real(i, t + 1) * pow10(real(i, t) as i32);
         }
         if let (Some(r), Some(e)) = (rule, eta) {
             p.rule[i] = index(i, r);
@@ -210,7 +213,7 @@ pub fn decode_into(g: &Genome, readings: &Readings, key: WeightsKey, p: &mut Phe
         Family::Ctrnn | Family::CtrnnPnn => {
             let weights = need("weights");
             for i in 0..n {
-                let w = g.weights(i, weights); // node i's incoming weights w_ji
+                let w = &numbers[i * width + weights..][..n]; // node i's incoming weights w_ji
                 for j in 0..n {
                     if net.family == Family::Ctrnn {
                         p.weights[j * n + i] = w[j];

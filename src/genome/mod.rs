@@ -109,6 +109,12 @@ impl Genome {
         Ok(Genome { net, values })
     }
 
+    /// Every gene's numbers, node after node (node i's start at `i * net.node_width()`, gene
+    /// k's `net.gene_offset(k)` further on).
+    pub fn numbers(&self) -> &[f64] {
+        &self.values
+    }
+
     /// Node `i`'s numbers (0-based; the paper's i+1): its genes in the type's order.
     pub fn node(&self, i: usize) -> &[f64] {
         let w = self.net.node_width();
