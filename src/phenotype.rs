@@ -2,7 +2,7 @@
 //! readable description (for `gaswalk inspect`) and the flat parameter block a kernel lane
 //! is loaded from.
 
-use crate::genome::gene::pow10;
+use crate::genome::gene::time_constant;
 use crate::genome::types::{ETAS, GAINS};
 use crate::genome::{Genome, NetType};
 use crate::readings::{ArcDirection, PnnPresynaptic, PnnSigns, Readings, RecurrentWeights};
@@ -185,7 +185,7 @@ pub fn decode_into(g: &Genome, readings: &Readings, key: WeightsKey, p: &mut Phe
         }
         if let Some(t) = tau {
             // eq. 1: tau = 1 + r 10^f, the gene's numbers f then r
-            p.tau[i] = 1.0 + real(i, t + 1) * pow10(real(i, t) as i32);
+            p.tau[i] = time_constant(real(i, t) as i32, real(i, t + 1));
         }
         if let (Some(r), Some(e)) = (rule, eta) {
             p.rule[i] = index(i, r);

@@ -46,6 +46,16 @@ pub const TAU_EXPONENTS: [i32; 10] = [-10, -8, -6, -4, -2, 0, 2, 4, 8, 10];
 pub const TAU_EXPONENTS_WITH_6: [i32; 11] = [-10, -8, -6, -4, -2, 0, 2, 4, 6, 8, 10];
 
 impl Value {
+    /// The value's numbers in a flat genome (docs/model.md section 3, "Flat genomes"),
+    /// appended to `out`; [`Kind::check`] it first.
+    pub fn append_numbers(&self, out: &mut Vec<f64>) {
+        match self {
+            Value::Real(x) => out.push(*x),
+            Value::Index(i) => out.push(*i as f64),
+            Value::Tau { f, r } => out.extend([*f as f64, *r]),
+            Value::Weights(w) => out.extend_from_slice(w),
+        }
+    }
     pub fn real(&self) -> f64 {
         match self {
             Value::Real(v) => *v,
@@ -67,10 +77,15 @@ impl Value {
     /// tau = 1 + r 10^f (eq. 1), with 10^f by exact repeated multiplication.
     pub fn tau(&self) -> f64 {
         match self {
-            Value::Tau { f, r } => 1.0 + r * pow10(*f),
+            Value::Tau { f, r } => time_constant(*f, *r),
             other => panic!("gene is not a time constant: {other:?}"),
         }
     }
+}
+
+/// tau = 1 + r 10^f (eq. 1).
+pub fn time_constant(f: i32, r: f64) -> f64 {
+    1.0 + r * pow10(f)
 }
 
 /// 10^f for integer f, the same bits on every platform (no libm).
@@ -108,25 +123,6 @@ impl Kind {
             },
             Kind::Weights { .. } => Value::Weights(flat.to_vec()),
         }
-    }
-
-    /// A value as the gene's numbers, appended to `out`; Err if it is not of this kind (or,
-    /// for a weight vector, not of `n` weights).
-    pub fn write(&self, v: &Value, n: usize, out: &mut Vec<f64>) -> Result<(), String> {
-        match (self, v) {
-            (Kind::Real { .. } | Kind::Angle, Value::Real(x)) => out.push(*x),
-            (Kind::Ordered { .. } | Kind::Nominal { .. }, Value::Index(i)) => out.push(*i as f64),
-            (Kind::TimeConstant, Value::Tau { f, r }) => out.extend([*f as f64, *r]),
-            (Kind::Weights { .. }, Value::Weights(w)) if w.len() == n => out.extend_from_slice(w),
-            (Kind::Weights { .. }, Value::Weights(w)) => {
-                return Err(format!(
-                    "has {} weights, the network has {n} nodes",
-                    w.len()
-                ))
-            }
-            (kind, v) => return Err(format!("value {v:?} does not fit a gene of kind {kind:?}")),
-        }
-        Ok(())
     }
 
     /// Is `v` a legal value of this kind, for a network of `n` nodes? Err says why not.

@@ -51,9 +51,7 @@ impl Genome {
         for _ in 0..n {
             for g in &net.genes {
                 let v = random_value(&g.kind, n, exponents, rng);
-                g.kind
-                    .write(&v, n, &mut values)
-                    .expect("a value of the gene's kind");
+                v.append_numbers(&mut values);
             }
         }
         let mut g = Genome { net, values };
@@ -102,8 +100,8 @@ impl Genome {
             for (spec, v) in net.genes.iter().zip(node) {
                 spec.kind
                     .check(v, net.cells)
-                    .and_then(|()| spec.kind.write(v, net.cells, &mut values))
                     .map_err(|e| format!("node {}, gene `{}`: {e}", i + 1, spec.name))?;
+                v.append_numbers(&mut values);
             }
         }
         Ok(Genome { net, values })
@@ -143,8 +141,8 @@ impl Genome {
     pub fn set(&mut self, i: usize, k: usize, v: &Value) -> std::result::Result<(), String> {
         let kind = &self.net.genes[k].kind;
         let mut numbers = Vec::with_capacity(kind.width(self.net.cells));
-        kind.check(v, self.net.cells)
-            .and_then(|()| kind.write(v, self.net.cells, &mut numbers))?;
+        kind.check(v, self.net.cells)?;
+        v.append_numbers(&mut numbers);
         self.gene_mut(i, k).copy_from_slice(&numbers);
         Ok(())
     }
@@ -172,17 +170,6 @@ impl Genome {
     /// A real or angle gene.
     pub fn real(&self, i: usize, k: usize) -> f64 {
         self.gene_numbers(i, k)[0]
-    }
-
-    /// An ordered or nominal gene's index.
-    pub fn index(&self, i: usize, k: usize) -> usize {
-        self.gene_numbers(i, k)[0] as usize
-    }
-
-    /// A time constant gene's tau = 1 + r 10^f (eq. 1).
-    pub fn tau(&self, i: usize, k: usize) -> f64 {
-        let fr = self.gene_numbers(i, k);
-        1.0 + fr[1] * gene::pow10(fr[0] as i32)
     }
 
     /// A weight vector gene: node i's incoming weights w_1i..w_Ni.
