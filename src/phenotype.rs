@@ -69,8 +69,8 @@ pub fn arc_connections(positions: &[DVec2], arcs: &[[f64; 6]], rec: &[usize]) ->
     w
 }
 
-/// [`arc_connections`] into `w` ([j*n+i], zeroed here), with node i's arcs and rec gene
-/// read by `arcs(i)` and `rec(i)`: no allocation (once per evaluation).
+/// [`arc_connections`] into `w` ([j*n+i], zeroed by the caller), with node i's arcs and rec
+/// gene read by `arcs(i)` and `rec(i)`: no allocation (once per evaluation).
 fn arc_connections_into(
     positions: &[DVec2],
     arcs: impl Fn(usize) -> [f64; 6],
@@ -78,7 +78,6 @@ fn arc_connections_into(
     w: &mut [f64],
 ) {
     let n = positions.len();
-    w.fill(0.0);
     for i in 0..n {
         let [er, ee, eo, ir, ie, io] = arcs(i);
         for j in 0..n {
@@ -119,19 +118,23 @@ pub fn gas_falloff(positions: &[DVec2], emitters: &[Emitter]) -> Vec<f64> {
     f
 }
 
-/// [`gas_falloff`] into `f` ([j*n+i], every entry written).
+/// [`gas_falloff`] into `f` ([j*n+i], zeroed by the caller).
 fn gas_falloff_into(positions: &[DVec2], emitters: &[Emitter], f: &mut [f64]) {
     let n = positions.len();
     for j in 0..n {
         for i in 0..n {
             let d = positions[i].distance(positions[j]);
-            f[j * n + i] = if i != j && d < emitters[j].radius {
-                (-2.0 * d / emitters[j].radius).exp()
-            } else {
-                0.0
-            };
+            if i != j && d < emitters[j].radius {
+                f[j * n + i] = (-2.0 * d / emitters[j].radius).exp();
+            }
         }
     }
+}
+
+/// `v` as `len` copies of `x`, in its own memory (no allocation once it has grown).
+fn refill<T: Clone>(v: &mut Vec<T>, len: usize, x: T) {
+    v.clear();
+    v.resize(len, x);
 }
 
 /// Decode a genome for one evaluation: `readings` decide the contested details, `key` the
@@ -161,21 +164,14 @@ pub fn decode_into(g: &Genome, readings: &Readings, key: WeightsKey, p: &mut Phe
     let emitter = te.map(|te| (te, need("ce"), need("s"), need("emission_radius")));
     p.net = net;
     p.n = n;
-    let refill = |v: &mut Vec<f64>, len: usize, x: f64| {
-        v.clear();
-        v.resize(len, x);
-    };
     refill(&mut p.weights, n * n, 0.0);
     refill(&mut p.bias, n, 0.0);
     refill(&mut p.tau, n, 1.0);
     refill(&mut p.sign, n, 1.0);
-    p.rule.clear();
-    p.rule.resize(n, 0);
+    refill(&mut p.rule, n, 0);
     refill(&mut p.eta, n, 0.0);
-    p.gain_index.clear();
-    p.gain_index.resize(n, 6);
-    p.positions.clear();
-    p.positions.resize(n, DVec2::ZERO);
+    refill(&mut p.gain_index, n, 6);
+    refill(&mut p.positions, n, DVec2::ZERO);
     p.emitters.clear();
     refill(&mut p.falloff, n * n, 0.0);
     refill(&mut p.plastic0, n * n, 0.0);
