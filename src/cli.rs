@@ -4,9 +4,11 @@
 use crate::error::{io_err, Error, Result};
 use crate::files;
 use crate::ga::Batching;
-use crate::genome::{read_genome_file, types, Genome, NetType};
+use crate::genome::{types, Genome, NetType};
 use crate::phenotype::{decode, WeightsKey};
 use crate::readings::Readings;
+use crate::records::genome_file::{open_genome, Evaluation, GenomeFile, Given};
+use crate::records::summary::ReplaySummary;
 use crate::rng::{Purpose, Stream};
 use crate::settings::{self, Settings};
 use crate::simulate;
@@ -14,12 +16,12 @@ use crate::study::{self, RunPlan, Verbosity};
 use clap::{Parser, Subcommand};
 use gaswalk_kernels::Widest;
 use std::ffi::OsString;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Parser, Debug)]
 #[command(
     name = "gaswalk",
-    version,
+    version = crate::records::version_line(),
     about = "Evolve neural controllers for a planar biped (McHale & Husbands reproduction)",
     after_help = "Examples:\n  gaswalk reproduce                         # the whole study and its report (the main job)\n  gaswalk evolve --type 6R --seed 0         # one run\n  gaswalk report results                    # the report of a results folder\n  gaswalk help <COMMAND>                    # a command's options and examples"
 )]
@@ -67,6 +69,13 @@ enum Command {
     Inspect {
         /// A genome file: a peak.json / final_best.json, or a bare genome (random-genome).
         genome: PathBuf,
+        /// Settings file (its readings decide the connections); default: the record's own
+        /// settings (or its run.json), else the defaults for a bare genome.
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Key SEED:EVALUATION of the 3R/4R initial weights (default: the recorded key, else 0:0).
+        #[arg(long)]
+        weights_key: Option<String>,
     },
     /// One evolutionary run of one network type and seed.
     #[command(
@@ -116,17 +125,19 @@ enum Command {
         after_help = "Example: gaswalk replay docs/results/runs/6R/seed0/peak.json --frames 1,1.5,2 --out replay-6R"
     )]
     Replay {
-        /// A genome file: a peak.json / final_best.json (with its weights key and, beside it,
-        /// its run.json), or a bare genome.
+        /// A genome file: a peak.json / final_best.json (which carries its settings and
+        /// weights key; an older one reads the run.json beside it), or a bare genome.
         genome: PathBuf,
         /// Seconds to simulate (default: until the trial ends, by a fall or after 20 s). Past a
         /// fall the biped is simulated on and every output marks where the trial ended.
         #[arg(long, allow_negative_numbers = true)]
         seconds: Option<f64>,
-        /// Output folder (default: replay-<file stem>).
+        /// Output folder (default: replay-<type>-seed<seed>-<record> for a record,
+        /// replay-<file stem> for a bare genome).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Settings file; default: the run.json beside the genome, else the defaults.
+        /// Settings file; default: the record's own settings (or the run.json beside an older
+        /// record), else the defaults for a bare genome. The recorded fitness is printed beside.
         #[arg(long)]
         config: Option<PathBuf>,
         /// Times (s) of the Figure 2 frames, e.g. 0.5,1,1.5 (default: 8 frames over the first 4 s).
@@ -169,9 +180,13 @@ enum Command {
     Draw {
         /// A genome file (peak.json, final_best.json, or a bare genome).
         genome: PathBuf,
-        /// Output path without extension (default: <genome file stem>-network).
+        /// Output path without extension; the name is kept as given, dots and all (default:
+        /// <type>-seed<seed>-<record>-network for a record, <file stem>-network otherwise).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Settings file (its readings decide the connections); default: the record's own.
+        #[arg(long)]
+        config: Option<PathBuf>,
         /// Key SEED:EVALUATION of the 3R/4R initial weights shown (default: the recorded key, else 0:0).
         #[arg(long)]
         weights_key: Option<String>,
@@ -333,6 +348,38 @@ struct ReplayOptions {
     figures: bool,
 }
 
+/// A genome file opened with what the user gave beside it: the one path by which replay,
+/// draw and inspect learn the settings and weights key (records::genome_file).
+fn open_for_evaluation(
+    genome: &Path,
+    config: Option<&Path>,
+    weights_key: Option<String>,
+) -> Result<(GenomeFile, Evaluation)> {
+    let file = open_genome(genome)?;
+    let settings = match config {
+        Some(c) => Some((
+            Settings::from_toml(&files::read_to_string(c)?, &c.display().to_string())?.eval,
+            format!("--config {}", c.display()),
+        )),
+        None => None,
+    };
+    let weights_key = weights_key.map(|k| parse_weights_key(&k)).transpose()?;
+    let ev = file.evaluation(Given {
+        settings,
+        weights_key,
+    })?;
+    Ok((file, ev))
+}
+
+/// `--weights-key SEED:EVALUATION`.
+fn parse_weights_key(k: &str) -> Result<WeightsKey> {
+    WeightsKey::parse(k).ok_or_else(|| {
+        Error::Input(format!(
+            "--weights-key must be SEED:EVALUATION (two whole numbers), got `{k}`"
+        ))
+    })
+}
+
 fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
     let ReplayOptions {
         seconds,
@@ -342,23 +389,8 @@ fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
         weights_key,
         figures,
     } = o;
-    let (g, recorded) = read_genome_file(genome)?;
-    let key = weights_key_arg(weights_key, recorded, &g, genome)?;
-    let beside = genome
-        .parent()
-        .map(|p| p.join("run.json"))
-        .filter(|p| p.exists());
-    let eval = match (&config, &beside) {
-        (Some(c), _) => {
-            Settings::from_toml(&files::read_to_string(c)?, &c.display().to_string())?.eval
-        }
-        (None, Some(run)) => {
-            let j: serde_json::Value = serde_json::from_str(&files::read_to_string(run)?)
-                .map_err(|e| Error::Input(format!("{}: {e}", run.display())))?;
-            crate::report::eval_from_run_json(&j, &run.display().to_string())?
-        }
-        (None, None) => Settings::default().eval,
-    };
+    let (file, ev) = open_for_evaluation(genome, config.as_deref(), weights_key)?;
+    let (g, key, eval) = (&ev.genome, ev.key, &ev.eval);
     let seconds_given = seconds.is_some();
     let seconds = seconds.unwrap_or(eval.steps as f64 * eval.model.network_dt);
     if !(seconds > 0.0 && seconds <= 3600.0) {
@@ -367,22 +399,53 @@ fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
         )));
     }
     let steps = (seconds / eval.model.network_dt).round() as usize;
-    let out = out.unwrap_or_else(|| {
-        PathBuf::from(format!(
-            "replay-{}",
-            genome
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .unwrap_or("genome")
-        ))
-    });
-    // every argument checked before anything is written
+    let out = out.unwrap_or_else(|| PathBuf::from(format!("replay-{}", file.output_stem())));
+    // every argument checked before anything is written (the frames once the trial's end is known)
+    if out.is_file() {
+        return Err(Error::Input(format!(
+            "--out {}: is a file; give a folder for the replay's files",
+            out.display()
+        )));
+    }
+    // a folder holding another genome's replay is not written into (its figures would sit
+    // beside this one's trajectory)
+    let hash = format!("{:016x}", g.hash());
+    if let Some(other) = std::fs::read_to_string(out.join("summary.json"))
+        .ok()
+        .and_then(|t| crate::records::summary::genome_hash_of(&t))
+        .filter(|h| *h != hash)
+    {
+        return Err(Error::Input(format!(
+            "--out {}: holds the replay of another genome (hash {other}); give another --out folder",
+            out.display()
+        )));
+    }
+    let rep = crate::replay::replay(g, key, eval, steps);
+    let compared = ev.check_fitness(&file.source, rep.fitness)?;
+    let end = rep.end();
+    // by default every output stops where the trial ended; with --seconds past a fall the
+    // biped is simulated on, and every output says where the trial ended
+    let past_end = seconds_given && rep.ended_at.is_some_and(|e| e + 1 < rep.samples.len());
+    let samples = if past_end {
+        &rep.samples[..]
+    } else {
+        &rep.samples[..=end.min(rep.samples.len() - 1)]
+    };
+    // --frames within what is drawn: the trial up to its end (a fall), or all that was
+    // simulated with --seconds past it
     let frame_steps: Option<Vec<usize>> = match &frame_times {
         Some(times) => {
-            let last = steps as f64 * eval.model.network_dt;
-            if let Some(t) = times.iter().find(|t| !(**t >= 0.0 && **t <= last)) {
+            let last = samples.last().map_or(0.0, |s| s.t);
+            if let Some(t) = times.iter().find(|t| !(**t >= 0.0 && **t <= last + 1e-9)) {
+                let why = match rep.ended_at {
+                    Some(_) if !past_end => format!(
+                        "the trial fell at {:.2} s; pass --seconds to simulate on past the fall",
+                        rep.duration(eval)
+                    ),
+                    _ => "the replay's length".into(),
+                };
                 return Err(Error::Input(format!(
-                    "--frames: time {t} s is outside the replay (0 to {last} s)"
+                    "--frames: time {t} s is outside the replay (0 to {last:.3} s: {why})"
                 )));
             }
             if times.is_empty() || times.len() > 24 {
@@ -397,22 +460,6 @@ fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
         }
         None => None,
     };
-    if out.is_file() {
-        return Err(Error::Input(format!(
-            "--out {}: is a file; give a folder for the replay's files",
-            out.display()
-        )));
-    }
-    let rep = crate::replay::replay(&g, key, &eval, steps);
-    let end = rep.end();
-    // by default every output stops where the trial ended; with --seconds past a fall the
-    // biped is simulated on, and every output says where the trial ended
-    let past_end = seconds_given && rep.ended_at.is_some_and(|e| e + 1 < rep.samples.len());
-    let samples = if past_end {
-        &rep.samples[..]
-    } else {
-        &rep.samples[..=end.min(rep.samples.len() - 1)]
-    };
     files::write_atomic(
         &out.join("trajectory.csv"),
         simulate::to_csv(&[samples.to_vec()]).as_bytes(),
@@ -420,10 +467,10 @@ fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
     let ending = match rep.ended_at {
         Some(_) if past_end => format!(
             ", fell at {:.2} s; simulated on to {:.2} s (after the trial: marked)",
-            rep.duration(&eval),
+            rep.duration(eval),
             samples.last().map_or(0.0, |s| s.t)
         ),
-        Some(_) => format!(", fell at {:.2} s", rep.duration(&eval)),
+        Some(_) => format!(", fell at {:.2} s", rep.duration(eval)),
         None => ", upright at the end".into(),
     };
     let title = format!(
@@ -431,23 +478,29 @@ fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
         g.net.id, g.net.name, rep.fitness
     );
     // the trial's result in full precision, for scripts (the title rounds it)
-    let summary = serde_json::json!({
-        "type": g.net.id,
-        "weights_key": key.to_string(),
-        "fitness": rep.fitness,
-        "ending": match rep.ended_at {
+    let summary = ReplaySummary {
+        format: crate::records::FORMAT,
+        genome_file: file.source.clone(),
+        genome_hash: hash,
+        net_type: g.net.id.into(),
+        weights_key: key.to_string(),
+        settings_from: ev.settings_from.describe(),
+        fitness: rep.fitness,
+        recorded_fitness: file.record.as_ref().map(|r| r.champion.fitness),
+        ending: match rep.ended_at {
             None => "completed",
             Some(_) if rep.exploded => "exploded",
             Some(_) => "fell",
         },
-        "duration_s": rep.duration(&eval),
-        "network_steps": rep.ended_at.unwrap_or(eval.steps),
-        "substeps": rep.substeps,
-    });
-    files::write_atomic(
-        &out.join("summary.json"),
-        crate::run::pretty(&summary).as_bytes(),
-    )?;
+        duration_s: rep.duration(eval),
+        network_steps: rep.ended_at.unwrap_or(eval.steps),
+        substeps: rep.substeps,
+        made_by: crate::records::MadeBy::this_build(),
+    };
+    files::write_atomic(&out.join("summary.json"), summary.to_text().as_bytes())?;
+    if let Some(line) = &compared {
+        crate::say!("{line}");
+    }
     if !figures {
         crate::say!("{title}");
         crate::say!("wrote {}/trajectory.csv, summary.json", out.display());
@@ -585,42 +638,6 @@ fn model_listing(preset: Option<&str>) -> Result<String> {
     Ok(s)
 }
 
-/// The PNN weights key of `--weights-key`, else the one recorded with the genome, else 0:0.
-fn weights_key_arg(
-    arg: Option<String>,
-    recorded: Option<WeightsKey>,
-    g: &Genome,
-    file: &std::path::Path,
-) -> Result<WeightsKey> {
-    // a 3R/4R result record (peak.json, final_best.json) without its key: the evaluation's
-    // fresh weights are unknown, so 0:0 would replay another trial than the one recorded
-    let fresh_weights = matches!(g.net.family, gaswalk_kernels::nets::Family::Pnn { .. });
-    if arg.is_none() && recorded.is_none() && fresh_weights {
-        let record = files::read_to_string(file)
-            .ok()
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-            .is_some_and(|j| j.get("genome").is_some());
-        if record {
-            return Err(Error::Input(format!(
-                "{}: a {} result record without its `weights_key`: the initial weights of its evaluation cannot be known, so a replay would not give its recorded fitness. Pass --weights-key SEED:EVALUATION",
-                file.display(),
-                g.net.id
-            )));
-        }
-    }
-    match arg {
-        Some(k) => WeightsKey::parse(&k).ok_or_else(|| {
-            Error::Input(format!(
-                "--weights-key must be SEED:EVALUATION (two whole numbers), got `{k}`"
-            ))
-        }),
-        None => Ok(recorded.unwrap_or(WeightsKey {
-            seed: 0,
-            evaluation: 0,
-        })),
-    }
-}
-
 fn stdout(text: &str) -> Result<()> {
     use std::io::Write;
     std::io::stdout()
@@ -667,6 +684,9 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             out,
             every_substep,
         } => {
+            if let Some(p) = &out {
+                files::refuse_overwriting_input(p, &[&scenario])?;
+            }
             let text = files::read_to_string(&scenario)?;
             let sc = simulate::Scenario::parse(&text, &scenario.display().to_string())?;
             sc.check_size(every_substep, &scenario.display().to_string())?;
@@ -684,13 +704,19 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             let g = Genome::random(net, &Readings::default(), &mut rng);
             stdout(&crate::run::pretty(&g.to_json()))
         }
-        Command::Inspect { genome } => {
-            let (g, key) = read_genome_file(&genome)?;
-            let key = key.unwrap_or(WeightsKey {
-                seed: 0,
-                evaluation: 0,
-            });
-            stdout(&decode(&g, &Readings::default(), key).describe())
+        Command::Inspect {
+            genome,
+            config,
+            weights_key,
+        } => {
+            let (file, ev) = open_for_evaluation(&genome, config.as_deref(), weights_key)?;
+            let head = format!(
+                "{}: decoded under {}\n",
+                file.source,
+                ev.settings_from.describe()
+            );
+            let p = decode(&ev.genome, &ev.eval.readings, ev.key);
+            stdout(&(head + &p.describe(&ev.eval.readings, ev.key)))
         }
         Command::Evolve {
             net_type: id,
@@ -808,40 +834,32 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
         Command::Draw {
             genome,
             out,
+            config,
             weights_key,
         } => {
-            let (g, recorded) = read_genome_file(&genome)?;
-            let key = weights_key_arg(weights_key, recorded, &g, &genome)?;
-            let stem = out.unwrap_or_else(|| {
-                PathBuf::from(format!(
-                    "{}-network",
-                    genome
-                        .file_stem()
-                        .and_then(|s| s.to_str())
-                        .unwrap_or("genome")
-                ))
-            });
+            let (file, ev) = open_for_evaluation(&genome, config.as_deref(), weights_key)?;
+            let stem =
+                out.unwrap_or_else(|| PathBuf::from(format!("{}-network", file.output_stem())));
             if stem.is_dir() {
                 return Err(Error::Input(format!(
                     "--out {}: is a folder; give a file path without extension",
                     stem.display()
                 )));
             }
-            // the readings of the run beside the genome, if any (they decide connections)
-            let beside = genome
-                .parent()
-                .map(|p| p.join("run.json"))
-                .filter(|p| p.exists());
-            let readings = match beside {
-                Some(run) => {
-                    let j: serde_json::Value = serde_json::from_str(&files::read_to_string(&run)?)
-                        .map_err(|e| Error::Input(format!("{}: {e}", run.display())))?;
-                    crate::report::eval_from_run_json(&j, &run.display().to_string())?.readings
-                }
-                None => Readings::default(),
-            };
-            let p = decode(&g, &readings, key);
-            let title = format!("{} ({}), {}", g.net.id, g.net.name, genome.display());
+            for ext in ["png", "svg"] {
+                let mut name = stem.as_os_str().to_owned();
+                name.push(format!(".{ext}"));
+                let mut inputs = vec![genome.as_path()];
+                inputs.extend(config.as_deref());
+                files::refuse_overwriting_input(Path::new(&name), &inputs)?;
+            }
+            let p = decode(&ev.genome, &ev.eval.readings, ev.key);
+            let title = format!(
+                "{} ({}), {}",
+                ev.genome.net.id,
+                ev.genome.net.name,
+                genome.display()
+            );
             crate::report::plots::network_diagram(
                 &stem,
                 &crate::report::plots::NetDiagram { title, p: &p },

@@ -49,7 +49,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         std::process::id()
     ));
     let written = (|| {
-        let mut f = std::fs::File::create(&tmp).map_err(|e| path_err(dir, e))?;
+        // a leftover of an earlier process with this pid (dead: ours is the live one) goes;
+        // then the temporary is created exclusively, never opened through a planted link
+        let _ = std::fs::remove_file(&tmp);
+        let mut o = std::fs::OpenOptions::new();
+        o.write(true).create_new(true);
+        no_follow(&mut o);
+        let mut f = o.open(&tmp).map_err(|e| path_err(dir, e))?;
         f.write_all(bytes).map_err(|e| io_err(&tmp, e))?;
         f.sync_all().map_err(|e| io_err(&tmp, e))?;
         drop(f);
@@ -91,7 +97,8 @@ pub fn create_file(path: &Path) -> Result<std::fs::File> {
 fn path_err(dir: &Path, e: std::io::Error) -> Error {
     use std::io::ErrorKind::*;
     match e.kind() {
-        PermissionDenied | NotADirectory | AlreadyExists | ReadOnlyFilesystem => {
+        // NotFound: a folder that cannot be made where it was asked (/proc/x, a vanished mount)
+        PermissionDenied | NotADirectory | AlreadyExists | ReadOnlyFilesystem | NotFound => {
             Error::Input(format!(
                 "{}: cannot write there ({e}); give a path to a writable folder",
                 dir.display()
@@ -177,14 +184,68 @@ pub fn remove_temporaries(dir: &Path) {
 }
 
 /// A lock file opened for reading and writing, made if missing, never truncated (its text
-/// names the holder).
+/// names the holder). It is opened without following a symlink (`O_NOFOLLOW`), and anything
+/// but a regular file where a lock belongs (a symlink, a folder, a FIFO, a device) is
+/// refused naming it: a lock file planted in a shared results folder can never redirect
+/// gaswalk's writes into another file (ARCHITECTURE.md, "File safety").
 fn open_lock_file(path: &Path) -> std::io::Result<std::fs::File> {
-    std::fs::OpenOptions::new()
-        .read(true)
-        .write(true)
-        .create(true)
-        .truncate(false)
-        .open(path)
+    refuse_non_regular(path)?;
+    let mut o = std::fs::OpenOptions::new();
+    o.read(true).write(true).create(true).truncate(false);
+    no_follow(&mut o);
+    let f = o.open(path)?;
+    if !f.metadata()?.is_file() {
+        return Err(not_regular(path));
+    }
+    Ok(f)
+}
+
+/// Open without following a final symlink, where the platform can.
+fn no_follow(o: &mut std::fs::OpenOptions) {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        o.custom_flags(libc::O_NOFOLLOW);
+    }
+    #[cfg(not(unix))]
+    let _ = o;
+}
+
+fn not_regular(path: &Path) -> std::io::Error {
+    std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        format!(
+            "{} is not a regular file (a symlink or another kind of file where gaswalk keeps its own file); remove it",
+            path.display()
+        ),
+    )
+}
+
+/// An error if `path` exists and is anything but a regular file (checked without
+/// following a symlink).
+fn refuse_non_regular(path: &Path) -> std::io::Result<()> {
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if !m.file_type().is_file() => Err(not_regular(path)),
+        _ => Ok(()),
+    }
+}
+
+/// A path gaswalk writes into a results folder (a result, a mark, a lock) that is there
+/// already as anything but a regular file: an input error (exit 2) naming it.
+pub fn check_own_file(path: &Path) -> Result<()> {
+    refuse_non_regular(path).map_err(|e| Error::Input(e.to_string()))
+}
+
+/// A folder gaswalk makes inside a results folder (`.replaced/`) that is there already as
+/// anything but a real folder (a file, a symlink to elsewhere): an input error naming it.
+pub fn check_own_folder(path: &Path) -> Result<()> {
+    match std::fs::symlink_metadata(path) {
+        Ok(m) if !m.file_type().is_dir() => Err(Error::Input(format!(
+            "{} is not a folder (a file or a symlink where gaswalk keeps its own folder); remove it",
+            path.display()
+        ))),
+        _ => Ok(()),
+    }
 }
 
 /// An OS file lock on a folder (`<folder>/.lock`), held until dropped; the kernel releases
@@ -199,7 +260,7 @@ impl FolderLock {
     /// sweeps starting at once on one folder check and write that file one after the other.
     pub fn wait_for_claim(folder: &Path) -> Result<FolderLock> {
         let path = folder.join(".claim.lock");
-        let file = open_lock_file(&path).map_err(|e| io_err(&path, e))?;
+        let file = open_lock_file(&path).map_err(|e| lock_err(&path, e))?;
         file.lock().map_err(|e| io_err(&path, e))?;
         Ok(FolderLock { _file: file })
     }
@@ -215,12 +276,7 @@ impl FolderLock {
             ))
         })?;
         let path = folder.join(".lock");
-        let file = open_lock_file(&path).map_err(|e| {
-            Error::Input(format!(
-                "{}: cannot open its lock file ({e}); give a writable folder",
-                folder.display()
-            ))
-        })?;
+        let file = open_lock_file(&path).map_err(|e| lock_err(&path, e))?;
         let got = if shared {
             file.try_lock_shared()
         } else {
@@ -268,11 +324,17 @@ impl FolderLock {
         let writable = open_lock_file(&path);
         match writable {
             Ok(f) => drop(f),
+            Err(e) if e.kind() == std::io::ErrorKind::InvalidInput || is_symlink_loop(&e) => {
+                return Err(lock_err(&path, e))
+            }
             Err(e) if matches!(e.kind(), PermissionDenied | ReadOnlyFilesystem) => {
                 if !path.exists() {
                     return Ok(None);
                 }
-                let file = std::fs::File::open(&path).map_err(|e| io_err(&path, e))?;
+                let mut o = std::fs::OpenOptions::new();
+                o.read(true);
+                no_follow(&mut o);
+                let file = o.open(&path).map_err(|e| lock_err(&path, e))?;
                 return match file.try_lock() {
                     Ok(()) => Ok(Some(FolderLock { _file: file })),
                     Err(std::fs::TryLockError::WouldBlock) => Err(Error::Input(format!(
@@ -285,6 +347,57 @@ impl FolderLock {
             Err(_) => {}
         }
         FolderLock::take(folder, false, what).map(Some)
+    }
+}
+
+/// `O_NOFOLLOW` on a symlink fails with ELOOP.
+fn is_symlink_loop(e: &std::io::Error) -> bool {
+    #[cfg(unix)]
+    {
+        e.raw_os_error() == Some(libc::ELOOP)
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = e;
+        false
+    }
+}
+
+/// A lock file that cannot be opened: an input error (exit 2) naming it.
+fn lock_err(path: &Path, e: std::io::Error) -> Error {
+    if is_symlink_loop(&e) || e.kind() == std::io::ErrorKind::InvalidInput {
+        Error::Input(format!(
+            "{}: a symlink or another kind of file where gaswalk keeps its lock file; refused (remove it, and check who made it)",
+            path.display()
+        ))
+    } else {
+        Error::Input(format!(
+            "{}: cannot open this lock file ({e}); give a writable folder",
+            path.display()
+        ))
+    }
+}
+
+/// Refuse an output path that is one of the command's inputs (the same file by any
+/// spelling or link), before anything is written.
+pub fn refuse_overwriting_input(out: &Path, inputs: &[&Path]) -> Result<()> {
+    let same = |a: &Path, b: &Path| match (std::fs::metadata(a), std::fs::metadata(b)) {
+        #[cfg(unix)]
+        (Ok(x), Ok(y)) => {
+            use std::os::unix::fs::MetadataExt;
+            x.dev() == y.dev() && x.ino() == y.ino()
+        }
+        #[cfg(not(unix))]
+        (Ok(_), Ok(_)) => a.canonicalize().ok() == b.canonicalize().ok(),
+        _ => false,
+    };
+    match inputs.iter().find(|i| same(out, i)) {
+        Some(i) => Err(Error::Input(format!(
+            "--out {}: is the input {}; give another output path",
+            out.display(),
+            i.display()
+        ))),
+        None => Ok(()),
     }
 }
 

@@ -23,6 +23,7 @@ pub mod files;
 pub mod genome;
 pub mod phenotype;
 pub mod readings;
+pub mod records;
 pub mod replay;
 pub mod report;
 pub mod rng;

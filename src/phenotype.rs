@@ -92,7 +92,8 @@ fn arc_connections_into(
             if dist > er && dist > ir {
                 continue; // out of both arcs' reach: no connection, and no bearing needed
             }
-            let bearing = d.y.atan2(d.x).rem_euclid(TAU);
+            // libm's atan2, not the platform's: the same bearing bits on every platform
+            let bearing = libm::atan2(d.y, d.x).rem_euclid(TAU);
             let mut v = 0.0;
             if dist <= er && in_arc(bearing, eo, ee) {
                 v += 1.0;
@@ -125,7 +126,7 @@ fn gas_falloff_into(positions: &[DVec2], emitters: &[Emitter], f: &mut [f64]) {
         for i in 0..n {
             let d = positions[i].distance(positions[j]);
             if i != j && d < emitters[j].radius {
-                f[j * n + i] = (-2.0 * d / emitters[j].radius).exp();
+                f[j * n + i] = libm::exp(-2.0 * d / emitters[j].radius); // pinned libm
             }
         }
     }
@@ -366,8 +367,9 @@ impl Phenotype {
         }
     }
 
-    /// A person-readable account of the decoded network.
-    pub fn describe(&self) -> String {
+    /// A person-readable account of the decoded network, decoded under `readings` as the
+    /// evaluation `key` (docs/model.md section 5: the fresh PNN weights it draws).
+    pub fn describe(&self, readings: &Readings, key: WeightsKey) -> String {
         use crate::genome::types::{CE, RULES, TE};
         use std::fmt::Write;
         let n = self.n;
@@ -425,7 +427,15 @@ impl Phenotype {
                 );
             }
             if matches!(net.family, Family::Pnn { .. }) {
-                let _ = writeln!(s, "  outgoing sign {:+}", self.sign[i]);
+                let _ = match readings.pnn_signs {
+                    PnnSigns::Outgoing => {
+                        writeln!(s, "  outgoing sign {:+} (pnn_signs = outgoing)", self.sign[i])
+                    }
+                    PnnSigns::None => writeln!(
+                        s,
+                        "  every synapse excitatory (pnn_signs = none: the sign gene is carried, not expressed)"
+                    ),
+                };
             }
             let inputs: Vec<String> = (0..n)
                 .filter(|&j| self.weights[j * n + i] != 0.0)
@@ -456,7 +466,7 @@ impl Phenotype {
             } else {
                 let _ = writeln!(
                     s,
-                    "  fully connected; initial incoming weights in [0, 0.1] (genome-keyed)"
+                    "  fully connected; initial incoming weights drawn fresh in [0, 0.1] for each evaluation (this one: weights key {key}); the rules below change them during the trial"
                 );
             }
             if let Some(e) = self.emitters.get(i) {

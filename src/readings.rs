@@ -8,6 +8,11 @@
 
 use crate::error::{input, Result};
 
+/// The exponents f of eq. 1 drawn at initialisation (the paper's list, as printed).
+pub const TAU_EXPONENTS: [i32; 10] = [-10, -8, -6, -4, -2, 0, 2, 4, 8, 10];
+/// The same list with the 6 it lacks (the reading `tau_exponents = "with_6"`).
+pub const TAU_EXPONENTS_WITH_6: [i32; 11] = [-10, -8, -6, -4, -2, 0, 2, 4, 6, 8, 10];
+
 macro_rules! reading {
     ($(#[$doc:meta])* $name:ident { $( $(#[$vdoc:meta])* $variant:ident = $text:literal ),+ $(,)? }) => {
         $(#[$doc])*
@@ -244,8 +249,8 @@ impl Readings {
     /// The exponents f of eq. 1 drawn at initialisation.
     pub fn tau_exponent_set(&self) -> &'static [i32] {
         match self.tau_exponents {
-            TauExponents::Printed => &crate::genome::gene::TAU_EXPONENTS,
-            TauExponents::With6 => &crate::genome::gene::TAU_EXPONENTS_WITH_6,
+            TauExponents::Printed => &TAU_EXPONENTS,
+            TauExponents::With6 => &TAU_EXPONENTS_WITH_6,
         }
     }
 }

@@ -60,11 +60,12 @@ impl Stream {
     pub fn below(&mut self, n: usize) -> usize {
         ((self.uniform() * n as f64) as usize).min(n - 1)
     }
-    /// Standard normal by Box-Muller (one of the pair; f64 ln, sqrt and cos from std).
+    /// Standard normal by Box-Muller (one of the pair). ln and cos come from the pinned `libm`
+    /// crate, not the platform's libm, so the draws are the same bits on every platform.
     pub fn normal(&mut self) -> f64 {
         let u1 = 1.0 - self.uniform(); // (0, 1]
         let u2 = self.uniform();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+        (-2.0 * libm::log(u1)).sqrt() * libm::cos(std::f64::consts::TAU * u2)
     }
     /// True with probability p.
     pub fn chance(&mut self, p: f64) -> bool {

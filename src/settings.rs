@@ -3,11 +3,78 @@
 
 use crate::config::apply_model_table;
 use crate::error::{input, Error, Result};
-use crate::evolution::trial::EvalSettings;
-use crate::ga::Batching;
-use crate::readings;
+use crate::genome::NetType;
+use crate::readings::{self, Readings};
+use gaswalk_kernels::biped::BipedModel;
 use gaswalk_kernels::biped::FallHeight;
 use gaswalk_kernels::nets::GasNetInput;
+
+pub const GRID: usize = 10;
+pub const POPULATION: usize = GRID * GRID;
+
+/// How tournaments are grouped into evaluation batches (docs/model.md section 5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Batching {
+    /// Bit-identical to the sequential algorithm.
+    Exact,
+    /// All 100 tournaments of a pseudo-generation drawn against its starting population.
+    Generation,
+}
+
+impl Batching {
+    pub fn name(self) -> &'static str {
+        match self {
+            Batching::Exact => "exact",
+            Batching::Generation => "generation",
+        }
+    }
+    pub fn parse(s: &str) -> Option<Batching> {
+        match s {
+            "exact" => Some(Batching::Exact),
+            "generation" => Some(Batching::Generation),
+            _ => None,
+        }
+    }
+}
+
+/// Settings that decide an evaluation's result.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EvalSettings {
+    pub model: BipedModel,
+    pub gasnet_input: GasNetInput,
+    /// The other contested readings of the paper (the fall height is in `model`).
+    pub readings: Readings,
+    /// Network steps per trial (800 = 20 s).
+    pub steps: usize,
+    /// SIMD lane width: 1, 8 or 16 (results are identical; only speed differs).
+    pub lane_width: usize,
+}
+
+impl Default for EvalSettings {
+    fn default() -> Self {
+        EvalSettings {
+            model: BipedModel::default(),
+            gasnet_input: GasNetInput::Paper,
+            readings: Readings::default(),
+            steps: 800,
+            lane_width: if cfg!(target_feature = "avx512f") {
+                16
+            } else {
+                8
+            },
+        }
+    }
+}
+
+/// Everything that decides a run's results.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSpec {
+    pub net: &'static NetType,
+    pub seed: u64,
+    pub generations: u64,
+    pub batching: Batching,
+    pub eval: EvalSettings,
+}
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Settings {
@@ -97,6 +164,21 @@ pub fn from_toml_text<T: serde::de::DeserializeOwned>(text: &str, ctx: &str) -> 
 pub const GASNET_INPUTS: [&str; 3] = ["paper", "source_input", "original"];
 /// The values of `fall`, the default first.
 pub const FALLS: [&str; 2] = ["com", "hip"];
+
+pub fn gasnet_input_name(g: GasNetInput) -> &'static str {
+    match g {
+        GasNetInput::Paper => "paper",
+        GasNetInput::SourceInput => "source_input",
+        GasNetInput::Original => "original",
+    }
+}
+
+pub fn fall_name(f: FallHeight) -> &'static str {
+    match f {
+        FallHeight::Com => "com",
+        FallHeight::Hip => "hip",
+    }
+}
 
 pub fn parse_gasnet_input(s: &str) -> Option<GasNetInput> {
     match s {

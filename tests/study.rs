@@ -1,11 +1,9 @@
 //! The study and its report: shards, batched runs equal runs alone, the report's tables on a
-//! fixture whose numbers are known, statistics and the cyclic-gait detector.
+//! real small study checked against numbers recomputed from its folders, statistics and the cyclic-gait detector.
 
-use gaswalk::genome::{types, Genome};
-use gaswalk::readings::Readings;
+use gaswalk::genome::types;
 use gaswalk::report::cyclic::analyse;
 use gaswalk::report::stats::{mann_whitney, ranks, spearman};
-use gaswalk::rng::{Purpose, Stream};
 use gaswalk::settings::{shard_from_slurm, Settings};
 use gaswalk::simulate::Sample;
 use std::path::Path;
@@ -118,64 +116,87 @@ fn runs_batched_together_equal_runs_alone() {
     );
 }
 
-/// A results folder whose fitness values are chosen: type k (Table 1 order) seed s (0..5)
-/// has peak `k + 1 + s / 10` and final best `k + 1 + s / 20`, except 3R, given the lowest
-/// values.
-fn write_fixture(root: &Path) {
-    let settings = std::fs::read_to_string(root.join("run.json.template")).unwrap();
-    for (k, net) in types::all().iter().enumerate() {
-        for s in 0..5u64 {
-            let dir = root.join(net.id).join(format!("seed{s}"));
-            std::fs::create_dir_all(&dir).unwrap();
-            let base = if net.id == "3R" { 0.05 } else { (k + 1) as f64 };
-            let (peak, fin) = (base + s as f64 / 10.0, base + s as f64 / 20.0);
-            let g = Genome::random(
-                net,
-                &Readings::default(),
-                &mut Stream::new(net.id, s, Purpose::InitialPopulation, k as u64),
-            );
-            let champ = |f: f64| {
-                serde_json::json!({"fitness": f, "generation": 2, "evaluation": 250,
-                    "weights_key": {"type": net.id, "seed": s, "evaluation": 250},
-                    "genome": g.to_json()})
-                .to_string()
-            };
-            std::fs::write(
-                dir.join("run.json"),
-                settings
-                    .replace("\"6R\"", &format!("\"{}\"", net.id))
-                    .replace("\"seed\": 0", &format!("\"seed\": {s}")),
+/// A real small study as the report's fixture (every type, 5 seeds, 1 generation of 80-step
+/// trials): the report replays every record and refuses numbers its genome does not give, so
+/// a fixture's fitnesses must be real. The tables are checked against values recomputed
+/// here from the run folders.
+fn real_fixture(tmp: &Path) -> std::path::PathBuf {
+    let root = tmp.join("results");
+    let cfg = tmp.join("fast.toml");
+    std::fs::write(&cfg, "trial_steps = 80\n").unwrap();
+    let out = gaswalk(&[
+        "study",
+        "--seeds",
+        "0-4",
+        "--generations",
+        "1",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        root.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    root
+}
+
+/// The recorded fitness of a champion record.
+fn fitness_of(path: &Path) -> f64 {
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    j["fitness"].as_f64().unwrap()
+}
+
+/// A type's id, the recorded peaks and the recorded final bests of its runs.
+type Recorded = (&'static str, Vec<f64>, Vec<f64>);
+
+/// Per type (Table 1 order): the recorded peaks and final bests of the seeds present.
+fn recorded(root: &Path) -> Vec<Recorded> {
+    types::all()
+        .iter()
+        .map(|net| {
+            let seeds: Vec<_> = (0..5)
+                .map(|s| root.join(net.id).join(format!("seed{s}")))
+                .filter(|d| d.is_dir())
+                .collect();
+            (
+                net.id,
+                seeds
+                    .iter()
+                    .map(|d| fitness_of(&d.join("peak.json")))
+                    .collect(),
+                seeds
+                    .iter()
+                    .map(|d| fitness_of(&d.join("final_best.json")))
+                    .collect(),
             )
-            .unwrap();
-            std::fs::write(dir.join("generations.csv"), format!("generation,evaluations,best,mean,median,peak,warnings\n0,100,{fin},0,0,{},0\n1,200,{fin},0,0,{peak},0\n", peak / 2.0)).unwrap();
-            std::fs::write(dir.join("peak.json"), champ(peak)).unwrap();
-            std::fs::write(dir.join("final_best.json"), champ(fin)).unwrap();
-        }
+        })
+        .collect()
+}
+
+fn max(v: &[f64]) -> f64 {
+    v.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+}
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+/// The verdict line the report must print for a criterion computed here.
+fn verdict(holds: bool) -> &'static str {
+    if holds {
+        "**holds"
+    } else {
+        "**does not hold"
     }
 }
 
 #[test]
 fn report_of_a_fixture_results_folder() {
     let tmp = tempfile::tempdir().unwrap();
-    let root = tmp.path().join("results");
-    // A real run.json to copy the settings from.
-    let cfg = tmp.path().join("fast.toml");
-    std::fs::write(&cfg, "trial_steps = 80\ngenerations = 1\n").unwrap();
-    let one = tmp.path().join("one");
-    assert!(gaswalk(&[
-        "evolve",
-        "--type",
-        "6R",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        one.to_str().unwrap()
-    ])
-    .status
-    .success());
-    std::fs::create_dir_all(&root).unwrap();
-    std::fs::copy(one.join("run.json"), root.join("run.json.template")).unwrap();
-    write_fixture(&root);
+    let root = real_fixture(tmp.path());
     // one partial run: must be reported as such, not counted
     let partial = root.join("1R").join("seed7");
     std::fs::create_dir_all(&partial).unwrap();
@@ -211,43 +232,65 @@ fn report_of_a_fixture_results_folder() {
             .len();
         assert!(len > 100, "{f} is not empty");
     }
+    let data = recorded(&root);
+    let of = |id: &str| data.iter().find(|d| d.0 == id).unwrap();
     let t2 = std::fs::read_to_string(rep.join("table2.csv")).unwrap();
-    let row = |id: &str| -> Vec<String> {
-        t2.lines()
+    let row = |t: &str, id: &str| -> Vec<String> {
+        t.lines()
             .find(|l| l.starts_with(&format!("{id},")))
             .unwrap()
             .split(',')
             .map(String::from)
             .collect()
     };
-    // 14I is type 14: peaks 14.0 .. 14.4: peak 14.4, rank 1; SD of (14.0, ..., 14.4) = 0.158114
-    let r = row("14I");
+    // Table 2: runs, peak (the max of the recorded peaks), its rank among the 14, the SD
+    let (_, peaks14, _) = of("14I");
+    let r = row(&t2, "14I");
     assert_eq!(r[2], "5");
-    assert!((r[3].parse::<f64>().unwrap() - 14.4).abs() < 1e-12);
-    assert_eq!(r[4], "1");
-    assert!((r[7].parse::<f64>().unwrap() - 0.158_113_883_008_418_97).abs() < 1e-9);
-    assert_eq!(row("3R")[4], "14");
+    assert_eq!(r[3].parse::<f64>().unwrap(), max(peaks14));
+    let m = mean(peaks14);
+    let sd = (peaks14.iter().map(|p| (p - m) * (p - m)).sum::<f64>() / 4.0).sqrt();
+    assert!(
+        (r[7].parse::<f64>().unwrap() - sd).abs() < 1e-9,
+        "sample SD"
+    );
+    let higher = data.iter().filter(|d| max(&d.1) > max(peaks14)).count();
+    let ties = data.iter().filter(|d| max(&d.1) == max(peaks14)).count();
+    let rank = higher as f64 + (ties as f64 + 1.0) / 2.0;
+    assert_eq!(
+        r[4].parse::<f64>().unwrap(),
+        rank,
+        "rank among the 14 peaks"
+    );
+    // Table 3: mean and median of 1R's final bests
     let t3 = std::fs::read_to_string(rep.join("table3.csv")).unwrap();
-    let r1 = t3
-        .lines()
-        .find(|l| l.starts_with("1R,"))
-        .unwrap()
-        .split(',')
-        .map(String::from)
-        .collect::<Vec<_>>();
-    assert!(
-        (r1[3].parse::<f64>().unwrap() - 1.1).abs() < 1e-12,
-        "mean of 1.0, 1.05, ..., 1.2"
-    );
-    assert!(
-        (r1[7].parse::<f64>().unwrap() - 1.1).abs() < 1e-12,
-        "median"
-    );
+    let r1 = row(&t3, "1R");
+    let finals = &of("1R").2;
+    assert!((r1[3].parse::<f64>().unwrap() - mean(finals)).abs() < 1e-12);
+    let mut sorted = finals.clone();
+    sorted.sort_by(f64::total_cmp);
+    assert_eq!(r1[7].parse::<f64>().unwrap(), sorted[2], "median of five");
+    // two principal results, judged here from the same numbers
     let pr = std::fs::read_to_string(rep.join("principal_results.md")).unwrap();
     assert_eq!(pr.matches("\n## ").count(), 11);
-    assert!(pr.contains("## 5. 3R is the worst\n\nCriterion: 3R has the lowest peak and the lowest mean of all 14.\n\n**holds.**"), "{pr}");
-    assert!(pr.contains("## 3. 2R and 1R have the two highest Table 3 means\n\nCriterion: 2R and 1R have the two highest Table 3 means.\n\n**does not hold.**"));
     assert_eq!(pr.matches("Criterion: ").count(), 11);
+    let lowest = |f: &dyn Fn(&Recorded) -> f64| {
+        data.iter()
+            .filter(|d| d.0 != "3R")
+            .all(|d| f(d) > f(of("3R")))
+    };
+    let worst = lowest(&|d| max(&d.1)) && lowest(&|d| mean(&d.2));
+    let five = "## 5. 3R is the worst\n\nCriterion: 3R has the lowest peak and the lowest mean of all 14.\n\n";
+    assert!(pr.contains(&format!("{five}{}", verdict(worst))), "{pr}");
+    let mut means: Vec<(f64, &str)> = data.iter().map(|d| (mean(&d.2), d.0)).collect();
+    means.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let top2 = [means[0].1, means[1].1];
+    let three_holds = top2.contains(&"2R") && top2.contains(&"1R");
+    let three = "## 3. 2R and 1R have the two highest Table 3 means\n\nCriterion: 2R and 1R have the two highest Table 3 means.\n\n";
+    assert!(
+        pr.contains(&format!("{three}{}", verdict(three_holds))),
+        "{pr}"
+    );
     // the Spearman line and the replication ceiling are there
     let md = std::fs::read_to_string(rep.join("report.md")).unwrap();
     assert!(md.contains("Spearman rank correlation") && md.contains("Replication ceiling"));
@@ -276,17 +319,22 @@ fn report_of_a_fixture_results_folder() {
     );
     let pr = std::fs::read_to_string(few.join("principal_results.md")).unwrap();
     assert!(
-        pr.contains("## 5. 3R is the worst\n\nCriterion: 3R has the lowest peak and the lowest mean of all 14.\n\n**cannot be judged.** too few"),
+        pr.contains(&format!("{five}**cannot be judged.** too few")),
         "{pr}"
     );
     assert!(pr.contains("3R (n = 2)"), "{pr}");
     // a statement over all 14 types cannot be judged either; one about 2R and 1R still can
     assert!(
-        pr.contains("## 3. 2R and 1R have the two highest Table 3 means\n\nCriterion: 2R and 1R have the two highest Table 3 means.\n\n**cannot be judged.**"),
+        pr.contains(&format!("{three}**cannot be judged.**")),
         "{pr}"
     );
+    let (p2, p1) = (of("2R"), of("1R"));
+    let four_holds = max(&p2.1) > max(&p1.1) && mean(&p2.2) > mean(&p1.2);
     assert!(
-        pr.contains("## 4. 2R beats 1R marginally\n\nCriterion: 2R's peak and mean both exceed 1R's.\n\n**holds.**"),
+        pr.contains(&format!(
+            "## 4. 2R beats 1R marginally\n\nCriterion: 2R's peak and mean both exceed 1R's.\n\n{}",
+            verdict(four_holds)
+        )),
         "{pr}"
     );
 }

@@ -273,13 +273,14 @@ fn replay_of_every_saved_peak_gives_its_recorded_fitness() {
     for net in types::all() {
         let run = out.join(net.id).join("seed0");
         for file in ["peak.json", "final_best.json"] {
-            let (g, key) = gaswalk::genome::read_genome_file(&run.join(file)).unwrap();
-            let key = key.expect("the record carries its weights key");
-            let j: serde_json::Value =
-                serde_json::from_str(&std::fs::read_to_string(run.join("run.json")).unwrap())
-                    .unwrap();
-            let eval = gaswalk::report::eval_from_run_json(&j, "test").unwrap();
-            let rep = gaswalk::replay::replay(&g, key, &eval, eval.steps);
+            // the record's own settings and key, as every surface opens it
+            let file_ = gaswalk::records::genome_file::open_genome(&run.join(file)).unwrap();
+            let ev = file_.evaluation(Default::default()).unwrap();
+            assert_eq!(
+                ev.settings_from,
+                gaswalk::records::genome_file::SettingsFrom::Record
+            );
+            let rep = gaswalk::replay::replay(&ev.genome, ev.key, &ev.eval, ev.eval.steps);
             assert_eq!(
                 rep.fitness.to_bits(),
                 champion_fitness(&run.join(file)).to_bits(),

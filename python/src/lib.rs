@@ -8,10 +8,11 @@
 
 use gaswalk::encoding::Encoding;
 use gaswalk::evaluate::{evaluate, Ending, EvalSettings};
-use gaswalk::genome::{parse_genome_text, types, Genome, Kind, NetType};
+use gaswalk::genome::{types, Genome, Kind, NetType};
 use gaswalk::kernels::biped::model::{PARAMS, PRESETS};
 use gaswalk::phenotype::{decode, Phenotype};
 use gaswalk::readings::{Readings, KEYS as READING_KEYS};
+use gaswalk::records::genome_file::{open_genome, parse_genome_file, GenomeFile, Given};
 use gaswalk::rng::{Purpose, Stream, WeightsKey};
 use gaswalk::settings::Settings;
 use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2};
@@ -160,8 +161,21 @@ fn weights_key(v: &Bound<'_, PyAny>) -> PyResult<WeightsKey> {
 #[derive(Clone)]
 struct PyGenome {
     genome: Genome,
-    /// The PNN weights key recorded with it (a peak.json / final_best.json), if any.
-    recorded_key: Option<WeightsKey>,
+    /// The file it came from, with its record (fitness, weights key, settings) if any: the
+    /// library's one reading of genome files (gaswalk::records::genome_file).
+    file: GenomeFile,
+}
+
+impl PyGenome {
+    fn of(file: GenomeFile) -> PyGenome {
+        PyGenome {
+            genome: file.genome.clone(),
+            file,
+        }
+    }
+    fn bare(genome: Genome) -> PyGenome {
+        PyGenome::of(GenomeFile::bare(genome))
+    }
 }
 
 #[pymethods]
@@ -181,22 +195,15 @@ impl PyGenome {
                 "Genome.from_json takes the JSON text (str) or a dict",
             ));
         };
-        let (genome, recorded_key) = parse_genome_text(&text, "genome").map_err(value_error)?;
-        Ok(PyGenome {
-            genome,
-            recorded_key,
-        })
+        Ok(PyGenome::of(
+            parse_genome_file(&text, "genome", None).map_err(value_error)?,
+        ))
     }
 
     /// Read a genome file (a bare genome, peak.json or final_best.json).
     #[staticmethod]
     fn load(path: std::path::PathBuf) -> PyResult<PyGenome> {
-        let (genome, recorded_key) =
-            gaswalk::genome::read_genome_file(&path).map_err(value_error)?;
-        Ok(PyGenome {
-            genome,
-            recorded_key,
-        })
+        Ok(PyGenome::of(open_genome(&path).map_err(value_error)?))
     }
 
     /// The genome as the CLI writes it (`gaswalk random-genome`), JSON text.
@@ -218,7 +225,16 @@ impl PyGenome {
     /// The (seed, evaluation) key recorded with the genome, or None.
     #[getter]
     fn weights_key(&self) -> Option<(u64, u64)> {
-        self.recorded_key.map(|k| (k.seed, k.evaluation))
+        self.file
+            .record
+            .as_ref()
+            .map(|r| (r.champion.seed, r.champion.evaluation))
+    }
+
+    /// The fitness recorded with it (a peak.json / final_best.json), or None.
+    #[getter]
+    fn recorded_fitness(&self) -> Option<f64> {
+        self.file.record.as_ref().map(|r| r.champion.fitness)
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
@@ -254,10 +270,7 @@ fn random_genomes(
     Ok((first..first + n as u64)
         .map(|i| {
             let mut rng = Stream::new(net.id, seed, Purpose::InitialPopulation, i);
-            PyGenome {
-                genome: Genome::random(net, &eval.readings, &mut rng),
-                recorded_key: None,
-            }
+            PyGenome::bare(Genome::random(net, &eval.readings, &mut rng))
         })
         .collect())
 }
@@ -340,21 +353,13 @@ impl PyEncoding {
     fn decode(&self, x: PyReadonlyArray1<'_, f64>) -> PyResult<PyGenome> {
         let x = x.as_array();
         let v: Vec<f64> = x.iter().copied().collect();
-        Ok(PyGenome {
-            genome: self.decode_row(&v)?,
-            recorded_key: None,
-        })
+        Ok(PyGenome::bare(self.decode_row(&v)?))
     }
     /// One genome per row of an (n, dim) array.
     fn decode_many(&self, x: PyReadonlyArray2<'_, f64>) -> PyResult<Vec<PyGenome>> {
         rows(&x)
             .iter()
-            .map(|r| {
-                Ok(PyGenome {
-                    genome: self.decode_row(r)?,
-                    recorded_key: None,
-                })
-            })
+            .map(|r| Ok(PyGenome::bare(self.decode_row(r)?)))
             .collect()
     }
     fn __repr__(&self) -> String {
@@ -463,7 +468,7 @@ impl PyEvaluator {
         details: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let batch = self.batch_of(genomes)?;
-        let keys = self.keys_for(batch.len(), &batch.recorded(), weights_keys)?;
+        let keys = self.keys_for(batch.len(), || batch.recorded(), weights_keys)?;
         let (net, eval, enc) = (self.net, &self.eval, &self.enc);
         // decoding, too, runs without the GIL and on every core: the genomes are borrowed
         // from frozen Python objects (immutable; `batch` holds a reference to each until the
@@ -583,15 +588,11 @@ impl PyEvaluator {
     fn keys_for(
         &self,
         n: usize,
-        recorded: &[Option<WeightsKey>],
+        recorded: impl FnOnce() -> PyResult<Vec<WeightsKey>>,
         given: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Vec<WeightsKey>> {
-        let default = WeightsKey {
-            seed: 0,
-            evaluation: 0,
-        };
         let Some(given) = given.filter(|g| !g.is_none()) else {
-            return Ok(recorded.iter().map(|k| k.unwrap_or(default)).collect());
+            return recorded();
         };
         if let Ok(k) = weights_key(given) {
             return Ok(vec![k; n]);
@@ -628,10 +629,14 @@ impl Batch<'_> {
             Batch::Rows(r) => r.len(),
         }
     }
-    fn recorded(&self) -> Vec<Option<WeightsKey>> {
+    /// Each genome's own key (recorded, else 0:0); a 3R/4R record without its key raises.
+    fn recorded(&self) -> PyResult<Vec<WeightsKey>> {
         match self {
-            Batch::Genomes(l) => l.iter().map(|g| g.get().recorded_key).collect(),
-            Batch::Rows(r) => vec![None; r.len()],
+            Batch::Genomes(l) => l
+                .iter()
+                .map(|g| g.get().file.weights_key(None).map_err(value_error))
+                .collect(),
+            Batch::Rows(r) => Ok(vec![gaswalk::records::genome_file::NO_KEY; r.len()]),
         }
     }
 }
@@ -769,25 +774,42 @@ fn types_<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
 /// angles, energy, status) and the trial's fitness and ending. Ends where the trial ended
 /// unless `seconds` asks for more (then `trial_end` marks the sample where it ended).
 #[pyfunction]
-#[pyo3(signature = (genome, model = None, trial_steps = 800, weights_key = None, seconds = None, **readings))]
+#[pyo3(signature = (genome, model = None, trial_steps = None, weights_key = None, seconds = None, **readings))]
+#[allow(clippy::too_many_arguments)]
 fn replay<'py>(
     py: Python<'py>,
     genome: &Bound<'py, PyGenome>,
     model: Option<&Bound<'py, PyAny>>,
-    trial_steps: u64,
+    trial_steps: Option<u64>,
     weights_key: Option<&Bound<'py, PyAny>>,
     seconds: Option<f64>,
     readings: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let eval = eval_settings("gaswalk.replay", model, Some(trial_steps), None, readings)?;
+    // the record's own settings unless any are given (as `gaswalk replay` without --config)
+    let given_any = model.is_some_and(|m| !m.is_none())
+        || trial_steps.is_some()
+        || readings.is_some_and(|r| !r.is_empty());
+    let settings = if given_any {
+        Some((
+            eval_settings("gaswalk.replay", model, trial_steps, None, readings)?,
+            "the settings given to gaswalk.replay".to_string(),
+        ))
+    } else {
+        None
+    };
     let g = genome.get();
     let key = match weights_key.filter(|k| !k.is_none()) {
-        Some(k) => self::weights_key(k)?,
-        None => g.recorded_key.unwrap_or(WeightsKey {
-            seed: 0,
-            evaluation: 0,
-        }),
+        Some(k) => Some(self::weights_key(k)?),
+        None => None,
     };
+    let ev = g
+        .file
+        .evaluation(Given {
+            settings,
+            weights_key: key,
+        })
+        .map_err(value_error)?;
+    let (key, eval) = (ev.key, &ev.eval);
     let default_seconds = eval.steps as f64 * eval.model.network_dt;
     let secs = seconds.unwrap_or(default_seconds);
     if !(secs > 0.0 && secs <= 3600.0) {
@@ -797,7 +819,10 @@ fn replay<'py>(
     }
     let steps = (secs / eval.model.network_dt).round() as usize;
     let genome = g.genome.clone();
-    let rep = py.detach(|| gaswalk::replay::replay(&genome, key, &eval, steps));
+    let rep = py.detach(|| gaswalk::replay::replay(&genome, key, eval, steps));
+    // under the record's own settings a different fitness raises, naming both numbers
+    ev.check_fitness(&g.file.source, rep.fitness)
+        .map_err(value_error)?;
     let end = rep.end();
     let samples = if seconds.is_some() {
         &rep.samples[..]
@@ -839,7 +864,12 @@ fn replay<'py>(
             Some(_) => "fell",
         },
     )?;
-    d.set_item("duration_s", rep.duration(&eval))?;
+    d.set_item("duration_s", rep.duration(eval))?;
+    d.set_item("settings_from", ev.settings_from.describe())?;
+    d.set_item(
+        "recorded_fitness",
+        g.file.record.as_ref().map(|r| r.champion.fitness),
+    )?;
     d.set_item("trial_end", end)?;
     d.set_item("weights_key", (key.seed, key.evaluation))?;
     Ok(d)

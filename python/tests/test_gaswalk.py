@@ -181,6 +181,59 @@ def test_genome_files_move_between_the_cli_and_python(tmp_path):
     assert (tmp_path / "g.json").read_text() == text
 
 
+def _odd_record(tmp_path):
+    """A 6R record of non-default readings and body (arcs on the outputs, friction 0.7, 120
+    steps) copied out of its run folder."""
+    (tmp_path / "odd.toml").write_text(
+        'trial_steps = 120\narc_direction = "outputs"\n[model]\nfriction_mu = 0.7\n'
+    )
+    run = tmp_path / "run"
+    subprocess.run(
+        [str(BIN), "evolve", "--type", "6R", "--seed", "4", "--generations", "2",
+         "--config", str(tmp_path / "odd.toml"), "--out", str(run)],
+        check=True, capture_output=True,
+    )
+    away = tmp_path / "away"
+    away.mkdir()
+    (away / "peak.json").write_text((run / "peak.json").read_text())
+    return away / "peak.json"
+
+
+@pytest.mark.skipif(not BIN.exists(), reason="needs `cargo build --release` first")
+def test_python_and_the_cli_replay_a_record_alike(tmp_path):
+    peak = _odd_record(tmp_path)
+    summary = cli_replay(peak, tmp_path / "cli")
+    g = gaswalk.Genome.load(peak)
+    r = gaswalk.replay(g)
+    assert r["fitness"] == summary["fitness"] == g.recorded_fitness
+    assert r["settings_from"] == summary["settings_from"] == "the record's own settings"
+    # the same trajectory, sample for sample, as the CLI's trajectory.csv
+    rows = (tmp_path / "cli" / "trajectory.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    xs = [float(l.split(",")[header.index("x")]) for l in rows[1:]]
+    assert np.array_equal(np.array(xs), r["x"])
+    # where the CLI refuses, Python raises: an edited fitness, a keyless 3R record, an old
+    # record away from its run.json
+    rec = json.loads(peak.read_text())
+    rec["fitness"] += 1.0
+    with pytest.raises(ValueError, match="the record says"):
+        gaswalk.replay(gaswalk.Genome.from_json(json.dumps(rec)))
+    old = json.loads(peak.read_text())
+    for k in ["format", "record", "type", "seed", "settings", "made_by"]:
+        del old[k]
+    with pytest.raises(ValueError, match="--config"):
+        gaswalk.replay(gaswalk.Genome.from_json(old))
+    keyless = {"fitness": 0.5, "genome": json.loads(gaswalk.random_genomes("3R", 1, 0)[0].to_json())}
+    with pytest.raises(ValueError, match="weights_key"):
+        gaswalk.replay(gaswalk.Genome.from_json(keyless))
+    with pytest.raises(ValueError, match="weights_key"):
+        gaswalk.Evaluator("3R").evaluate([gaswalk.Genome.from_json(keyless)])
+    # settings given: evaluated under them, the recorded number beside
+    mine = gaswalk.replay(g, trial_steps=120)
+    assert mine["recorded_fitness"] == g.recorded_fitness
+    assert mine["settings_from"] == "the settings given to gaswalk.replay"
+
+
 ERRORS = [
     (lambda: gaswalk.Evaluator("99R"), ValueError, "unknown network type `99R`"),
     (lambda: gaswalk.Encoding("x"), ValueError, "unknown network type"),

@@ -7,33 +7,9 @@ use crate::readings::{Readings, RealMutation, WeightMutation};
 use crate::rng::{Purpose, Stream};
 use std::f64::consts::TAU;
 
-pub const GRID: usize = 10;
-pub const POPULATION: usize = GRID * GRID;
+pub use crate::settings::{GRID, POPULATION};
 
-/// How tournaments are grouped into evaluation batches (docs/model.md section 5).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Batching {
-    /// Bit-identical to the sequential algorithm.
-    Exact,
-    /// All 100 tournaments of a pseudo-generation drawn against its starting population.
-    Generation,
-}
-
-impl Batching {
-    pub fn name(self) -> &'static str {
-        match self {
-            Batching::Exact => "exact",
-            Batching::Generation => "generation",
-        }
-    }
-    pub fn parse(s: &str) -> Option<Batching> {
-        match s {
-            "exact" => Some(Batching::Exact),
-            "generation" => Some(Batching::Generation),
-            _ => None,
-        }
-    }
-}
+pub use crate::settings::Batching;
 
 /// The three cells of a tournament, in draw order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -336,13 +312,7 @@ pub fn next_batch(
     batch
 }
 
-/// Per-generation statistics of a population.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Stats {
-    pub best: f64,
-    pub mean: f64,
-    pub median: f64,
-}
+pub use crate::records::generations::Stats;
 
 pub fn stats(fitness: &[f64]) -> Stats {
     let mut s = fitness.to_vec();

@@ -1,20 +1,22 @@
 //! One evolutionary run: its settings, its whole state (population, fitness, counters,
 //! history, peak), how it advances batch by batch, and its files (results, checkpoint).
 
-use super::trial::{Ending, EvalSettings, Outcome};
+use super::trial::{Ending, Outcome};
 use crate::error::io_err;
 use crate::error::{input, Error, Result};
 use crate::files::{read_to_string, write_atomic, FolderLock};
-use crate::ga::{self, Batching, Offspring, Stats, POPULATION};
-use crate::genome::{Genome, NetType};
+use crate::ga::{self, Offspring, POPULATION};
+use crate::genome::Genome;
 use crate::phenotype::WeightsKey;
-use gaswalk_kernels::biped::model::PARAMS;
-use gaswalk_kernels::biped::FallHeight;
-use gaswalk_kernels::nets::GasNetInput;
+use crate::records::checkpoint::Checkpoint;
+use crate::records::run_record::{self, differing_settings_but_generations};
 use serde_json::{json, Value as Json};
 use std::path::{Path, PathBuf};
 
-pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+pub use crate::records::champion::{read_champion, Champion, Which};
+pub use crate::records::generations::GenerationRecord;
+pub use crate::records::pretty;
+pub use crate::settings::RunSpec;
 
 /// Generations between checkpoints, at least.
 pub const CHECKPOINT_EVERY: u64 = 5;
@@ -32,123 +34,15 @@ pub fn checkpoint_due(state: &RunState, last_written: Option<std::time::Instant>
             && last_written.is_none_or(|t| t.elapsed().as_secs_f64() >= CHECKPOINT_SECONDS))
 }
 
-/// Everything that decides a run's results.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RunSpec {
-    pub net: &'static NetType,
-    pub seed: u64,
-    pub generations: u64,
-    pub batching: Batching,
-    pub eval: EvalSettings,
-}
-
-pub fn gasnet_input_name(g: GasNetInput) -> &'static str {
-    match g {
-        GasNetInput::Paper => "paper",
-        GasNetInput::SourceInput => "source_input",
-        GasNetInput::Original => "original",
-    }
-}
-
-pub fn fall_name(f: FallHeight) -> &'static str {
-    match f {
-        FallHeight::Com => "com",
-        FallHeight::Hip => "hip",
-    }
-}
-
 impl RunSpec {
-    /// run.json: every setting that decides the results, and the version.
+    /// run.json: every setting that decides the results, and the build (records::run_record).
     pub fn to_json(&self) -> Json {
-        let mut model = serde_json::Map::new();
-        for p in PARAMS {
-            let v = self.eval.model.get(p.name).expect("listed parameter");
-            model.insert(p.name.into(), json!(v));
-        }
-        let mut readings = serde_json::Map::new();
-        for (k, v) in self.eval.readings.entries() {
-            readings.insert(k.into(), json!(v));
-        }
-        json!({
-            "gaswalk_version": VERSION,
-            "type": self.net.id,
-            "seed": self.seed,
-            "generations": self.generations,
-            "batching": self.batching.name(),
-            "gasnet_input": gasnet_input_name(self.eval.gasnet_input),
-            "fall": fall_name(self.eval.model.fall_height),
-            "readings": Json::Object(readings),
-            "trial_steps": self.eval.steps,
-            "population": POPULATION,
-            "model": Json::Object(model),
-        })
+        run_record::run_json(self)
     }
-}
-
-/// A genome with where it came from.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Champion {
-    pub fitness: f64,
-    pub genome: Genome,
-    /// The run's seed.
-    pub seed: u64,
-    /// Evaluation index (0-based) that produced it; generation = evaluation / 100.
-    pub evaluation: u64,
-}
-
-impl Champion {
-    /// The key of the evaluation's fresh PNN weights (docs/model.md section 5): replaying with it gives the
-    /// recorded fitness.
-    pub fn weights_key(&self) -> WeightsKey {
-        WeightsKey {
-            seed: self.seed,
-            evaluation: self.evaluation,
-        }
+    /// The settings object alone (run.json without provenance), as champion records embed it.
+    pub fn settings_json(&self) -> Json {
+        run_record::settings_json(self)
     }
-    pub fn to_json(&self) -> Json {
-        json!({
-            "fitness": self.fitness,
-            "generation": self.evaluation / POPULATION as u64,
-            "evaluation": self.evaluation,
-            "weights_key": {"type": self.genome.net.id, "seed": self.seed, "evaluation": self.evaluation},
-            "genome": self.genome.to_json(),
-        })
-    }
-    pub fn from_json(j: &Json, ctx: &str) -> Result<Champion> {
-        let bad = || Error::Input(format!("{ctx}: malformed champion record"));
-        let genome = Genome::from_json(j.get("genome").ok_or_else(bad)?, ctx)?;
-        let evaluation = j.get("evaluation").and_then(Json::as_u64).ok_or_else(bad)?;
-        let key = j.get("weights_key").ok_or_else(|| {
-            Error::Input(format!(
-                "{ctx}: no `weights_key` (a file of gaswalk before version 2 of the model); replay the bare genome with --weights-key SEED:EVALUATION"
-            ))
-        })?;
-        let seed = key.get("seed").and_then(Json::as_u64).ok_or_else(bad)?;
-        if key.get("evaluation").and_then(Json::as_u64) != Some(evaluation)
-            || key.get("type").and_then(Json::as_str) != Some(genome.net.id)
-        {
-            return input(format!(
-                "{ctx}: `weights_key` disagrees with the record's evaluation or genome type"
-            ));
-        }
-        Ok(Champion {
-            fitness: j.get("fitness").and_then(Json::as_f64).ok_or_else(bad)?,
-            seed,
-            evaluation,
-            genome,
-        })
-    }
-}
-
-/// One line of generations.csv.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct GenerationRecord {
-    pub generation: u64,
-    pub evaluations: u64,
-    pub stats: Stats,
-    pub peak: f64,
-    /// Evaluations so far whose physics blew up (fitness 0).
-    pub warnings: u64,
 }
 
 /// The whole state of a run between batches.
@@ -302,98 +196,47 @@ impl RunState {
         }
     }
 
-    fn checkpoint_json(&self) -> Json {
-        json!({
-            "settings": self.spec.to_json(),
-            "evaluations": self.evaluations,
-            "warnings": self.warnings,
-            "fitness": self.fitness,
-            "born": self.born,
-            "population": self.population.iter().map(Genome::to_flat).collect::<Vec<_>>(),
-            "peak": self.peak.as_ref().map(Champion::to_json),
-            "history": self.history.iter().map(|h| json!([h.generation, h.evaluations, h.stats.best, h.stats.mean, h.stats.median, h.peak, h.warnings])).collect::<Vec<_>>(),
-        })
+    fn checkpoint(&self) -> Checkpoint {
+        Checkpoint {
+            settings: self.spec.settings_json(),
+            evaluations: self.evaluations,
+            warnings: self.warnings,
+            fitness: self.fitness.clone(),
+            born: self.born.clone(),
+            population: self.population.iter().map(Genome::to_flat).collect(),
+            peak: self.peak.clone(),
+            history: self.history.clone(),
+        }
     }
 
-    fn from_checkpoint(spec: RunSpec, j: &Json, ctx: &str) -> Result<RunState> {
+    fn from_checkpoint(spec: RunSpec, cp: Checkpoint, ctx: &str) -> Result<RunState> {
         let bad = |what: &str| {
             Error::Input(format!(
                 "{ctx}: malformed checkpoint ({what}); delete it to start the run afresh"
             ))
         };
-        let nums = |key: &str| -> Result<Vec<f64>> {
-            j.get(key)
-                .and_then(Json::as_array)
-                .ok_or_else(|| bad(key))?
-                .iter()
-                .map(|v| v.as_f64().ok_or_else(|| bad(key)))
-                .collect()
-        };
-        let population = j
-            .get("population")
-            .and_then(Json::as_array)
-            .ok_or_else(|| bad("population"))?
+        let population = cp
+            .population
             .iter()
-            .map(|g| {
-                let flat: Option<Vec<f64>> = g
-                    .as_array()
-                    .and_then(|a| a.iter().map(Json::as_f64).collect());
-                Genome::from_flat(spec.net, &flat.ok_or_else(|| bad("population"))?)
-                    .map_err(|e| bad(&format!("population: {e}")))
+            .map(|flat| {
+                Genome::from_flat(spec.net, flat).map_err(|e| bad(&format!("population: {e}")))
             })
             .collect::<Result<Vec<_>>>()?;
-        let fitness = nums("fitness")?;
-        let born: Vec<u64> = nums("born")?.into_iter().map(|v| v as u64).collect();
-        if population.len() != POPULATION || fitness.len() != POPULATION || born.len() != POPULATION
+        if population.len() != POPULATION
+            || cp.fitness.len() != POPULATION
+            || cp.born.len() != POPULATION
         {
             return Err(bad("population size"));
         }
-        let mut history = Vec::new();
-        for h in j
-            .get("history")
-            .and_then(Json::as_array)
-            .ok_or_else(|| bad("history"))?
-        {
-            let a: Vec<f64> = h
-                .as_array()
-                .ok_or_else(|| bad("history"))?
-                .iter()
-                .map(|v| v.as_f64().unwrap_or(f64::NAN))
-                .collect();
-            if a.len() != 7 {
-                return Err(bad("history"));
-            }
-            history.push(GenerationRecord {
-                generation: a[0] as u64,
-                evaluations: a[1] as u64,
-                stats: Stats {
-                    best: a[2],
-                    mean: a[3],
-                    median: a[4],
-                },
-                peak: a[5],
-                warnings: a[6] as u64,
-            });
-        }
-        let peak = match j.get("peak") {
-            Some(Json::Null) | None => None,
-            Some(p) => Some(Champion::from_json(p, ctx)?),
-        };
         Ok(RunState {
             spec,
             population,
-            fitness,
-            born,
-            evaluations: j
-                .get("evaluations")
-                .and_then(Json::as_u64)
-                .ok_or_else(|| bad("evaluations"))?,
-            history,
-            peak,
-            warnings: j
-                .get("warnings")
-                .and_then(Json::as_u64)
-                .ok_or_else(|| bad("warnings"))?,
+            fitness: cp.fitness,
+            born: cp.born,
+            evaluations: cp.evaluations,
+            history: cp.history,
+            peak: cp.peak,
+            warnings: cp.warnings,
         })
     }
 }
@@ -434,45 +277,9 @@ pub enum Decision {
     Replace,
 }
 
-/// Settings that differ between two run.json objects, the generation count aside.
-pub fn differing_settings_but_generations(a: &Json, b: &Json) -> Vec<String> {
-    let strip = |j: &Json| {
-        let mut j = j.clone();
-        if let Some(o) = j.as_object_mut() {
-            o.remove("generations");
-        }
-        j
-    };
-    let mut diff = Vec::new();
-    differing_settings(&strip(a), &strip(b), "", &mut diff);
-    diff
-}
-
 /// A run's folder and its files.
 pub struct RunDir {
     pub path: PathBuf,
-}
-
-/// Names of settings whose values differ between two run.json objects.
-pub fn differing_settings(a: &Json, b: &Json, prefix: &str, out: &mut Vec<String>) {
-    match (a, b) {
-        (Json::Object(x), Json::Object(y)) => {
-            for (k, v) in x {
-                match y.get(k) {
-                    Some(w) => differing_settings(v, w, &format!("{prefix}{k}."), out),
-                    None => out.push(format!("{prefix}{k}")),
-                }
-            }
-            for k in y.keys().filter(|k| !x.contains_key(*k)) {
-                out.push(format!("{prefix}{k}"));
-            }
-        }
-        _ if a != b => out.push(format!(
-            "{} (saved: {a}, asked: {b})",
-            prefix.trim_end_matches('.')
-        )),
-        _ => {}
-    }
 }
 
 /// Remove a file that may not exist.
@@ -513,6 +320,7 @@ impl RunDir {
     /// finished run with other settings (the generations aside) is refused, naming each;
     /// with fewer generations it is extended, with more refused.
     pub fn decide(&self, spec: &RunSpec, force: bool) -> Result<Decision> {
+        self.check_obstacles()?;
         if force {
             return Ok(Decision::Replace);
         }
@@ -534,7 +342,7 @@ impl RunDir {
             ))
         })?;
         let now = spec.to_json();
-        let diff = differing_settings_but_generations(&saved, &now);
+        let diff = differing_settings_but_generations(&saved, &now, ("saved", "asked"));
         if !diff.is_empty() {
             return input(format!(
                 "{}: this finished run was made with other settings: {}. Use the same settings, another --out folder, or --force to replace it",
@@ -543,6 +351,17 @@ impl RunDir {
             ));
         }
         let had = saved.get("generations").and_then(Json::as_u64).unwrap_or(0);
+        // a damaged history (cut, emptied, edited) is not a finished result either: the
+        // checkpoint rewrites it
+        if had == spec.generations {
+            if let Err(why) = self.check_history(had) {
+                crate::say!(
+                    "{}: {why}; the run resumes from its checkpoint, which rewrites it",
+                    self.path.display()
+                );
+                return Ok(Decision::StartOrResume);
+            }
+        }
         match had.cmp(&spec.generations) {
             std::cmp::Ordering::Equal => Ok(Decision::Finished),
             std::cmp::Ordering::Less => Ok(Decision::Extend),
@@ -552,6 +371,19 @@ impl RunDir {
                 spec.generations
             )),
         }
+    }
+
+    /// Entries that would make a write or rename of this run fail or go elsewhere: a
+    /// `.replaced` that is not a folder (a file, a symlink), a result, checkpoint or mark that
+    /// is not a regular file. Checked in [`RunDir::decide`], before a study's first write.
+    fn check_obstacles(&self) -> Result<()> {
+        let aside = self.file(REPLACED);
+        crate::files::check_own_folder(&aside)?;
+        for name in SET_ASIDE_FILES.iter().chain(&["machine.json"]) {
+            crate::files::check_own_file(&self.file(name))?;
+            crate::files::check_own_file(&aside.join(name))?;
+        }
+        crate::files::check_own_file(&aside.join(SET_ASIDE_DONE))
     }
 
     /// --force: move the old results and checkpoint into `.replaced/` (removed when the new
@@ -605,8 +437,7 @@ impl RunDir {
         };
         let old = settings_of(&aside.join("run.json"), None);
         if let Some(old) = &old {
-            let same = differing_settings_but_generations(old, &asked).is_empty()
-                && old.get("generations") == asked.get("generations");
+            let same = run_record::differing_settings(old, &asked, ("saved", "asked")).is_empty();
             if same {
                 crate::say!(
                     "{}: an interrupted --force left the finished run in .replaced/; restoring it",
@@ -616,13 +447,13 @@ impl RunDir {
             }
         }
         if let Some(cp) = settings_of(&self.checkpoint_path(), Some("settings")) {
-            if differing_settings_but_generations(&cp, &asked).is_empty() {
+            if differing_settings_but_generations(&cp, &asked, ("saved", "asked")).is_empty() {
                 return Ok(()); // the forced run resumes
             }
         }
         let with = old
             .as_ref()
-            .map(|o| differing_settings_but_generations(o, &asked).join("; "))
+            .map(|o| run_record::differing_settings(o, &asked, ("kept", "asked")).join("; "))
             .unwrap_or_default();
         input(format!(
             "{}: a --force of this run was interrupted; the finished run it was replacing is kept in {}/ (it differs from what was asked: {with}). Rerun its own command to restore it, or add --force to replace it",
@@ -653,6 +484,16 @@ impl RunDir {
         std::fs::remove_dir_all(&aside).map_err(|e| io_err(&aside, e))
     }
 
+    /// Why a finished run's generations.csv is not its complete history, if it is not.
+    fn check_history(&self, generations: u64) -> std::result::Result<(), String> {
+        let path = self.file("generations.csv");
+        let text = std::fs::read_to_string(&path).map_err(|e| format!("generations.csv: {e}"))?;
+        let history = crate::records::generations::parse_csv(&text, "generations.csv")
+            .map_err(|e| e.to_string())?;
+        let peak = read_champion(&self.file("peak.json")).map_err(|e| e.to_string())?;
+        crate::records::generations::check_complete(&history, generations, peak.fitness)
+    }
+
     /// Extension: the run is no longer finished until its new last generation.
     pub fn reopen(&self) -> Result<()> {
         let f = self.file("final_best.json");
@@ -672,13 +513,12 @@ impl RunDir {
             return Ok(RunState::new(spec));
         }
         let ctx = cp.display().to_string();
-        let j: Json = serde_json::from_str(&read_to_string(&cp)?).map_err(|e| {
-            Error::Input(format!(
-                "{ctx}: not valid JSON ({e}); delete it to start the run afresh"
-            ))
-        })?;
-        let saved = j.get("settings").cloned().unwrap_or(Json::Null);
-        let diff = differing_settings_but_generations(&saved, &spec.to_json());
+        let checkpoint = Checkpoint::parse(&read_to_string(&cp)?, &ctx)?;
+        let diff = differing_settings_but_generations(
+            &checkpoint.settings,
+            &spec.to_json(),
+            ("saved", "asked"),
+        );
         if !diff.is_empty() {
             return input(format!(
                 "{}: the checkpoint was made with other settings: {}. Use the same settings, another --out folder, or --force to start over",
@@ -686,7 +526,7 @@ impl RunDir {
                 diff.join("; ")
             ));
         }
-        let state = RunState::from_checkpoint(spec, &j, &ctx)?;
+        let state = RunState::from_checkpoint(spec, checkpoint, &ctx)?;
         if state.evaluations > state.total_evaluations() {
             return input(format!(
                 "{}: the checkpoint is past generation {} already; ask for at least --generations {}",
@@ -715,19 +555,7 @@ impl RunDir {
     /// it, with the same results; the files on disk never list a generation the checkpoint
     /// does not hold.
     pub fn write_generation(&self, state: &RunState, timing: &[(u64, f64)]) -> Result<()> {
-        let mut csv = String::from("generation,evaluations,best,mean,median,peak,warnings\n");
-        for h in &state.history {
-            csv.push_str(&format!(
-                "{},{},{},{},{},{},{}\n",
-                h.generation,
-                h.evaluations,
-                h.stats.best,
-                h.stats.mean,
-                h.stats.median,
-                h.peak,
-                h.warnings
-            ));
-        }
+        let csv = crate::records::generations::to_csv(&state.history);
         write_atomic(&self.file("generations.csv"), csv.as_bytes())?;
         let mut t = String::from("generation,seconds\n");
         for (g, s) in timing {
@@ -735,19 +563,25 @@ impl RunDir {
         }
         write_atomic(&self.file("timing.csv"), t.as_bytes())?;
         if let Some(p) = &state.peak {
-            write_atomic(&self.file("peak.json"), pretty(&p.to_json()).as_bytes())?;
+            let record = p.to_record(Which::Peak, &state.spec.settings_json());
+            write_atomic(&self.file("peak.json"), pretty(&record).as_bytes())?;
         }
         if state.finished() {
             write_atomic(
                 &self.file("final_best.json"),
-                pretty(&state.final_best().to_json()).as_bytes(),
+                pretty(
+                    &state
+                        .final_best()
+                        .to_record(Which::FinalBest, &state.spec.settings_json()),
+                )
+                .as_bytes(),
             )?;
         }
         // The checkpoint (the whole population, ~370 kB of JSON): writing it every generation
         // cost about a tenth of a study's time.
         write_atomic(
             &self.checkpoint_path(),
-            state.checkpoint_json().to_string().as_bytes(),
+            state.checkpoint().to_text().as_bytes(),
         )?;
         Ok(())
     }
@@ -766,12 +600,6 @@ impl RunDir {
             .filter(|(g, _)| *g < done)
             .collect()
     }
-}
-
-pub fn pretty(j: &Json) -> String {
-    let mut s = serde_json::to_string_pretty(j).expect("JSON values serialise");
-    s.push('\n');
-    s
 }
 
 /// machine.json: what ran it (not a result).
@@ -798,7 +626,7 @@ pub fn machine_json(threads: usize, lane_width: usize) -> Json {
         features.push("avx512f");
     }
     json!({
-        "gaswalk_version": VERSION,
+        "made_by": crate::records::MadeBy::this_build(),
         "cpu": cpu,
         "threads": threads,
         "lane_width": lane_width,
@@ -806,12 +634,4 @@ pub fn machine_json(threads: usize, lane_width: usize) -> Json {
         "arch": std::env::consts::ARCH,
         "os": std::env::consts::OS,
     })
-}
-
-/// Read a run folder's results (for the report).
-pub fn read_champion(path: &Path) -> Result<Champion> {
-    let ctx = path.display().to_string();
-    let j: Json = serde_json::from_str(&read_to_string(path)?)
-        .map_err(|e| Error::Input(format!("{ctx}: not valid JSON: {e}")))?;
-    Champion::from_json(&j, &ctx)
 }

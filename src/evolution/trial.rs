@@ -2,39 +2,10 @@
 //! lane accounting. Below both the lane pool ([`super::engine`]) and the evaluation entry
 //! points ([`super::evaluate`]), which both use them.
 
-use crate::readings::Readings;
-use gaswalk_kernels::biped::{BipedLanes, BipedModel, EXPLODED, FELL};
-use gaswalk_kernels::nets::GasNetInput;
+use gaswalk_kernels::biped::{BipedLanes, EXPLODED, FELL};
 use gaswalk_kernels::Lane;
 
-/// Settings that decide an evaluation's result.
-#[derive(Clone, Debug, PartialEq)]
-pub struct EvalSettings {
-    pub model: BipedModel,
-    pub gasnet_input: GasNetInput,
-    /// The other contested readings of the paper (the fall height is in `model`).
-    pub readings: Readings,
-    /// Network steps per trial (800 = 20 s).
-    pub steps: usize,
-    /// SIMD lane width: 1, 8 or 16 (results are identical; only speed differs).
-    pub lane_width: usize,
-}
-
-impl Default for EvalSettings {
-    fn default() -> Self {
-        EvalSettings {
-            model: BipedModel::default(),
-            gasnet_input: GasNetInput::Paper,
-            readings: Readings::default(),
-            steps: 800,
-            lane_width: if cfg!(target_feature = "avx512f") {
-                16
-            } else {
-                8
-            },
-        }
-    }
-}
+pub use crate::settings::EvalSettings;
 
 /// How a trial ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

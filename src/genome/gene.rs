@@ -40,10 +40,7 @@ pub struct GeneSpec {
     pub doc: &'static str,
 }
 
-/// The exponents f of eq. 1 drawn at initialisation (the paper's list, as printed).
-pub const TAU_EXPONENTS: [i32; 10] = [-10, -8, -6, -4, -2, 0, 2, 4, 8, 10];
-/// The same list with the 6 it lacks (the reading `tau_exponents = "with_6"`).
-pub const TAU_EXPONENTS_WITH_6: [i32; 11] = [-10, -8, -6, -4, -2, 0, 2, 4, 6, 8, 10];
+pub use crate::readings::{TAU_EXPONENTS, TAU_EXPONENTS_WITH_6};
 
 impl Value {
     /// The value's numbers in a flat genome (docs/model.md section 3, "Flat genomes"),

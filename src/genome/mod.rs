@@ -401,31 +401,3 @@ impl Genome {
         Genome::from_values(net, &nodes).map_err(bad)
     }
 }
-
-/// A genome file: the genome plus optional provenance (fitness, generation, evaluation).
-/// A genome file: a bare genome, or a result record (peak.json, final_best.json) that wraps
-/// it under "genome" beside the `weights_key` of its evaluation (returned when present).
-pub fn read_genome_file(
-    path: &std::path::Path,
-) -> Result<(Genome, Option<crate::rng::WeightsKey>)> {
-    let text = crate::files::read_to_string(path)?;
-    parse_genome_text(&text, &path.display().to_string())
-}
-
-/// The text of a genome file (see [`read_genome_file`]); errors start with `ctx`.
-pub fn parse_genome_text(
-    text: &str,
-    ctx: &str,
-) -> Result<(Genome, Option<crate::rng::WeightsKey>)> {
-    let j: Json = serde_json::from_str(text)
-        .map_err(|e| Error::Input(format!("{ctx}: not valid JSON: {e}")))?;
-    match j.get("genome") {
-        Some(_) if j.get("weights_key").is_some() => {
-            let c = crate::run::Champion::from_json(&j, ctx)?;
-            let key = c.weights_key();
-            Ok((c.genome, Some(key)))
-        }
-        Some(g) => Ok((Genome::from_json(g, ctx)?, None)),
-        None => Ok((Genome::from_json(&j, ctx)?, None)),
-    }
-}

@@ -305,6 +305,7 @@ mod tests {
 
     fn census(steps: usize, duration: f64) -> Census {
         Census {
+            fitness: 0.0,
             class: "steps",
             reason: String::new(),
             steps,

@@ -61,6 +61,8 @@ impl Touchdown {
 /// The census of one trial.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Census {
+    /// m: the replayed trial's fitness (the report holds each record to it).
+    pub fitness: f64,
     pub class: &'static str,
     /// Why the class is `other` (empty otherwise).
     pub reason: String,
@@ -172,6 +174,7 @@ pub fn classify(
 ) -> Census {
     let s = &samples[..(end + 1).min(samples.len())];
     let mut c = Census {
+        fitness,
         class: "other",
         reason: String::new(),
         steps: 0,

@@ -13,12 +13,13 @@ pub mod stats;
 pub mod sweep;
 
 use crate::error::{Error, Result};
-use crate::evolution::trial::EvalSettings;
 use crate::files::{read_to_string, write_atomic, CsvFile};
 use crate::genome::{types, NetType};
+use crate::records::generations::{check_complete, parse_csv};
+use crate::records::run_record::{differing_settings, read_run_record};
 use crate::replay::replay;
 use crate::run::{read_champion, Champion};
-use crate::settings::parse_gasnet_input;
+use crate::settings::EvalSettings;
 use census::Census;
 use cyclic::Gait;
 use rayon::prelude::*;
@@ -117,81 +118,70 @@ pub fn paper_rows() -> std::collections::HashMap<String, PaperRow> {
     rows
 }
 
-/// Evaluation settings of a run from its run.json.
-pub fn eval_from_run_json(j: &Json, ctx: &str) -> Result<EvalSettings> {
-    let bad = |what: &str| Error::Input(format!("{ctx}: run.json has no valid `{what}`"));
-    let mut s = EvalSettings {
-        steps: j
-            .get("trial_steps")
-            .and_then(Json::as_u64)
-            .ok_or_else(|| bad("trial_steps"))? as usize,
-        ..EvalSettings::default()
-    };
-    s.gasnet_input = j
-        .get("gasnet_input")
-        .and_then(Json::as_str)
-        .and_then(parse_gasnet_input)
-        .ok_or_else(|| bad("gasnet_input"))?;
-    if let Some(m) = j.get("model").and_then(Json::as_object) {
-        for (k, v) in m {
-            let v = v.as_f64().ok_or_else(|| bad(k))?;
-            s.model
-                .set(k, v)
-                .map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
-        }
-    }
-    s.model.fall_height = j
-        .get("fall")
-        .and_then(Json::as_str)
-        .and_then(crate::settings::parse_fall)
-        .ok_or_else(|| bad("fall"))?;
-    let readings = j
-        .get("readings")
-        .and_then(Json::as_object)
-        .ok_or_else(|| bad("readings"))?;
-    for (k, v) in readings {
-        let v = v.as_str().ok_or_else(|| bad(k))?;
-        if !s.readings.set(k, v, ctx)? {
-            return Err(bad(k));
-        }
-    }
-    Ok(s)
-}
+pub use crate::records::run_record::eval_from_run_json;
 
+/// A finished run folder read and checked against itself: its run.json names the type and
+/// seed of the folder it is in, and its generations.csv is its complete history ending at
+/// the recorded peak. (That the recorded fitnesses are what the genomes give is checked when
+/// the census replays them: [`drop_unreproduced`].)
 fn read_run(dir: &Path) -> Result<RunResult> {
     let ctx = dir.display().to_string();
-    let settings: Json = serde_json::from_str(&read_to_string(&dir.join("run.json"))?)
-        .map_err(|e| Error::Input(format!("{ctx}/run.json: {e}")))?;
-    let eval = eval_from_run_json(&settings, &ctx)?;
-    let csv = read_to_string(&dir.join("generations.csv"))?;
-    let mut curve = Vec::new();
-    for line in csv.lines().skip(1) {
-        let f: Vec<&str> = line.split(',').collect();
-        let (Some(g), Some(p)) = (
-            f.first().and_then(|v| v.parse().ok()),
-            f.get(5).and_then(|v| v.parse().ok()),
-        ) else {
+    let rec = read_run_record(&dir.join("run.json"))?;
+    let folder = dir.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    let type_folder = dir
+        .parent()
+        .and_then(|p| p.file_name())
+        .and_then(|n| n.to_str())
+        .unwrap_or("");
+    let own = format!("seed{}", rec.seed);
+    if folder != own || type_folder != rec.net.id {
+        return Err(Error::Input(format!(
+            "{ctx}: its run.json is type {} seed {}, which belongs in {}/{own}; a run is tabulated only from its own folder",
+            rec.net.id, rec.seed, rec.net.id
+        )));
+    }
+    let history = parse_csv(
+        &read_to_string(&dir.join("generations.csv"))?,
+        &format!("{ctx}/generations.csv"),
+    )?;
+    let peak = read_champion(&dir.join("peak.json"))?;
+    let final_best = read_champion(&dir.join("final_best.json"))?;
+    check_complete(&history, rec.generations, peak.fitness)
+        .map_err(|why| Error::Input(format!("{ctx}: {why}")))?;
+    for (c, name) in [(&peak, "peak.json"), (&final_best, "final_best.json")] {
+        if c.genome.net.id != rec.net.id || c.seed != rec.seed {
             return Err(Error::Input(format!(
-                "{ctx}/generations.csv: malformed line `{line}`"
+                "{ctx}/{name}: a genome of type {} seed {}, not of this run (type {} seed {})",
+                c.genome.net.id, c.seed, rec.net.id, rec.seed
             )));
-        };
-        curve.push((g, p));
+        }
+    }
+    if final_best.fitness > peak.fitness {
+        return Err(Error::Input(format!(
+            "{ctx}: final_best.json records {} m, above the run's peak {} m",
+            final_best.fitness, peak.fitness
+        )));
     }
     Ok(RunResult {
-        seed: settings.get("seed").and_then(Json::as_u64).unwrap_or(0),
+        seed: rec.seed,
         dir: dir.to_path_buf(),
-        curve,
-        peak: read_champion(&dir.join("peak.json"))?,
-        final_best: read_champion(&dir.join("final_best.json"))?,
-        settings,
-        eval,
+        curve: history
+            .iter()
+            .map(|h| (h.generation as f64, h.peak))
+            .collect(),
+        peak,
+        final_best,
+        settings: rec.json,
+        eval: rec.eval,
         gait: None,
         census: None,
         final_census: None,
     })
 }
 
-/// Every finished run under `root` (`<root>/<type>/seed<k>`), and complaints about the rest.
+/// Every finished run under `root` (`<root>/<type>/seed<k>`), and complaints about the rest:
+/// a partial run, a run that fails a check of [`read_run`], or a second copy of a (type,
+/// seed) is listed under "Not included" with the reason, never tabulated.
 pub fn load(root: &Path) -> Result<(Vec<TypeResult>, Vec<String>)> {
     if !root.is_dir() {
         return Err(Error::Input(format!(
@@ -201,6 +191,7 @@ pub fn load(root: &Path) -> Result<(Vec<TypeResult>, Vec<String>)> {
     }
     let mut out = Vec::new();
     let mut complaints = Vec::new();
+    let mut seen = std::collections::HashSet::new();
     for net in types::all() {
         let tdir = root.join(net.id);
         let Ok(entries) = std::fs::read_dir(&tdir) else {
@@ -212,10 +203,15 @@ pub fn load(root: &Path) -> Result<(Vec<TypeResult>, Vec<String>)> {
             .filter(|p| p.is_dir())
             .collect();
         dirs.sort_by_key(|p| {
-            p.file_name()
+            let name = p
+                .file_name()
                 .and_then(|n| n.to_str())
-                .and_then(|n| n.trim_start_matches("seed").parse::<u64>().ok())
-                .unwrap_or(u64::MAX)
+                .unwrap_or("")
+                .to_string();
+            let seed = name
+                .strip_prefix("seed")
+                .and_then(|n| n.parse::<u64>().ok());
+            (seed.unwrap_or(u64::MAX), name)
         });
         let mut runs = Vec::new();
         for d in dirs {
@@ -227,36 +223,14 @@ pub fn load(root: &Path) -> Result<(Vec<TypeResult>, Vec<String>)> {
                 continue;
             }
             match read_run(&d) {
+                Ok(r) if !seen.insert((net.id, r.seed)) => complaints.push(format!(
+                    "{}: a second run of type {} seed {}",
+                    d.display(),
+                    net.id,
+                    r.seed
+                )),
                 Ok(r) => runs.push(r),
                 Err(e) => complaints.push(format!("{e}")),
-            }
-        }
-        // one row of a table pools runs of one experiment only
-        let without_seed = |j: &Json| {
-            let mut j = j.clone();
-            if let Some(o) = j.as_object_mut() {
-                o.remove("seed");
-            }
-            j
-        };
-        if let Some(first) = runs.first() {
-            for r in &runs[1..] {
-                let mut diff = Vec::new();
-                crate::run::differing_settings(
-                    &without_seed(&first.settings),
-                    &without_seed(&r.settings),
-                    "",
-                    &mut diff,
-                );
-                if !diff.is_empty() {
-                    return Err(Error::Input(format!(
-                        "{} and {}: runs of type {} made with different settings ({}); a table would pool different experiments. Report them from separate results folders",
-                        first.dir.display(),
-                        r.dir.display(),
-                        net.id,
-                        diff.join("; ")
-                    )));
-                }
             }
         }
         if !runs.is_empty() {
@@ -275,6 +249,32 @@ pub fn load(root: &Path) -> Result<(Vec<TypeResult>, Vec<String>)> {
         )));
     }
     Ok((out, complaints))
+}
+
+/// Runs whose recorded peak or final best is not what its genome gives when replayed under
+/// the run's settings (an edited or damaged record): moved out of the tables, each with the
+/// two numbers, into `complaints`.
+fn drop_unreproduced(types_res: &mut Vec<TypeResult>, complaints: &mut Vec<String>) {
+    for t in types_res.iter_mut() {
+        t.runs.retain(|r| {
+            let checks = [
+                ("peak.json", r.peak.fitness, r.census.as_ref()),
+                ("final_best.json", r.final_best.fitness, r.final_census.as_ref()),
+            ];
+            for (name, recorded, census) in checks {
+                let replayed = census.map_or(f64::NAN, |c| c.fitness);
+                if replayed.to_bits() != recorded.to_bits() {
+                    complaints.push(format!(
+                        "{}/{name}: records fitness {recorded} m, but its genome replays to {replayed} m under the run's settings (an edited or damaged record, or a build whose results differ)",
+                        r.dir.display()
+                    ));
+                    return false;
+                }
+            }
+            true
+        });
+    }
+    types_res.retain(|t| !t.runs.is_empty());
 }
 
 /// Ranks, 1 = highest, ties sharing their average (fractional) rank.
@@ -362,8 +362,7 @@ fn check_one_experiment(types_res: &[TypeResult]) -> Result<()> {
     let first = &types_res[0].runs[0];
     let base = experiment_of(&first.settings);
     for r in types_res.iter().flat_map(|t| &t.runs) {
-        let mut diff = Vec::new();
-        crate::run::differing_settings(&base, &experiment_of(&r.settings), "", &mut diff);
+        let diff = differing_settings(&base, &experiment_of(&r.settings), ("first", "this"));
         if !diff.is_empty() {
             return Err(Error::Input(format!(
                 "{} and {}: runs made with different settings ({}); one report is one experiment. Report them from separate folders, or pass --allow-mixed to pool them (each type's settings are then listed)",
@@ -395,16 +394,13 @@ pub fn write_report_summary(
     compare: Option<&Path>,
     allow_mixed: bool,
 ) -> Result<(PathBuf, Summary)> {
-    let (mut types_res, complaints) = load(results_dir)?;
+    let (mut types_res, mut complaints) = load(results_dir)?;
     if !allow_mixed {
         check_one_experiment(&types_res)?;
     }
     // the folder to compare with is read before anything is written: a bad --compare
     // leaves no report behind
     let other = compare.map(|d| load(d).map(|r| (d, r))).transpose()?;
-    for c in &complaints {
-        crate::say!("warning: {c}");
-    }
     // Gait analysis of every run's peak genome and final best (the replay is the
     // evaluator's trial, scalar).
     types_res.par_iter_mut().for_each(|t| {
@@ -420,6 +416,17 @@ pub fn write_report_summary(
             r.census = Some(census);
         })
     });
+    drop_unreproduced(&mut types_res, &mut complaints);
+    if types_res.is_empty() {
+        return Err(Error::Input(format!(
+            "{}: no run passed the checks ({})",
+            results_dir.display(),
+            complaints.join("; ")
+        )));
+    }
+    for c in &complaints {
+        crate::say!("warning: {c}");
+    }
     let paper = paper_rows();
     crate::files::create_dir(out)?;
     // what a killed report left half-written (figures are renamed into place when complete)
@@ -439,7 +446,7 @@ pub fn write_report_summary(
     let _ = writeln!(md, "# gaswalk report\n");
     let _ = writeln!(
         md,
-        "Results folder `{}`: {} finished runs of {} types, {}: {} generations, batching `{}`, GasNet input `{}`, {} network steps per trial, gaswalk {}. Batching mode(s) present: {}.\n",
+        "Results folder `{}`: {} finished runs of {} types, {}: {} generations, batching `{}`, GasNet input `{}`, {} network steps per trial, {}. Batching mode(s) present: {}.\n",
         results_dir.display(),
         total_runs,
         types_res.len(),
@@ -452,7 +459,7 @@ pub fn write_report_summary(
         settings["batching"].as_str().unwrap_or("?"),
         settings["gasnet_input"].as_str().unwrap_or("?"),
         settings["trial_steps"],
-        settings["gaswalk_version"].as_str().unwrap_or("?"),
+        crate::records::made_by_text(settings),
         modes.into_iter().collect::<Vec<_>>().join(", ")
     );
     if allow_mixed {
@@ -462,13 +469,18 @@ pub fn write_report_summary(
             "**Settings per type** (where they differ from the first run's):\n"
         );
         for t in &types_res {
-            let mut diff = Vec::new();
-            crate::run::differing_settings(
-                &base,
-                &experiment_of(&t.runs[0].settings),
-                "",
-                &mut diff,
-            );
+            // every distinct difference among the type's runs (one type may mix as well)
+            let mut diff: Vec<String> = Vec::new();
+            for r in &t.runs {
+                for d in differing_settings(
+                    &base,
+                    &experiment_of(&r.settings),
+                    ("first run", "this run"),
+                ) {
+                    let d = format!("{d} in seed {}", r.seed);
+                    diff.push(d);
+                }
+            }
             let _ = writeln!(
                 md,
                 "- {}: {}",
@@ -785,9 +797,21 @@ fn compare_section(
     b: &[TypeResult],
 ) -> Result<()> {
     let (ma, mb) = (batching_of(a), batching_of(b));
+    // columns named after the folders (their last component, or the whole path where those
+    // are the same), so that two folders of one batching mode stay apart
+    let label = |d: &Path| {
+        d.file_name().map_or(d.display().to_string(), |n| {
+            n.to_string_lossy().into_owned()
+        })
+    };
+    let (la, lb) = if label(a_dir) == label(b_dir) {
+        (a_dir.display().to_string(), b_dir.display().to_string())
+    } else {
+        (label(a_dir), label(b_dir))
+    };
     let _ = writeln!(
         md,
-        "\n## Comparison with `{}` (batching `{mb}`)\n\nOurs (`{}`, batching `{ma}`) beside the other folder's; p: two-sided Mann-Whitney U between the two sets of final bests.\n\n| type | peak ({ma}) | peak ({mb}) | mean ({ma}) | mean ({mb}) | p |\n|---|---|---|---|---|---|",
+        "\n## Comparison with `{}` (batching `{mb}`)\n\nOurs (`{}`, batching `{ma}`) beside the other folder's; p: two-sided Mann-Whitney U between the two sets of final bests.\n\n| type | peak ({la}) | peak ({lb}) | mean ({la}) | mean ({lb}) | p |\n|---|---|---|---|---|---|",
         b_dir.display(),
         a_dir.display()
     );

@@ -60,8 +60,13 @@ fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<()> {
     if let Some(d) = stem.parent() {
         crate::files::create_dir(d)?;
     }
-    let png = stem.with_extension("png");
-    let svg = stem.with_extension("svg");
+    // the stem is a name, dots and all: `net.1` gives net.1.png, not net.png
+    let with = |ext: &str| {
+        let mut name = stem.as_os_str().to_owned();
+        name.push(format!(".{ext}"));
+        std::path::PathBuf::from(name)
+    };
+    let (png, svg) = (with("png"), with("svg"));
     // Both files atomically: the PNG is encoded into a temporary file beside it (named so
     // that the next run of a command removes it if this one is killed), fsynced and renamed;
     // the SVG is drawn into memory and written by write_atomic.

@@ -1,6 +1,48 @@
-//! Helpers shared by the folder tests (tests/folders.rs, tests/misuse.rs).
+//! Helpers shared by the command tests (tests/folders.rs, misuse.rs, records.rs, planted.rs):
+//! one way to run the binary (Slurm variables cleared, two threads) and to hold it to its
+//! exit code.
+
+// each test binary uses its own subset
+#![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// `gaswalk ARGS` run in `dir`, with the Slurm array variables cleared (a test inside a
+/// Slurm job must not be sharded) and two worker threads.
+pub fn gaswalk_in(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        .current_dir(dir)
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("SLURM_ARRAY_TASK_COUNT")
+        .env("RAYON_NUM_THREADS", "2")
+        .args(args)
+        .output()
+        .expect("gaswalk runs")
+}
+
+/// Assert success; the command's stdout and stderr.
+pub fn ok(o: &Output) -> String {
+    assert!(
+        o.status.success(),
+        "exit {:?}: {}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr)
+}
+
+/// Assert a refusal: exit 2 and one error line; the message.
+pub fn refused(o: &Output) -> String {
+    let e = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert_eq!(
+        e.trim().lines().filter(|l| l.contains("error")).count(),
+        1,
+        "one line: {e}"
+    );
+    e
+}
 
 /// Files a command left under `dir` that are temporary (`.tmp` in their name).
 pub fn temporaries(dir: &Path) -> Vec<PathBuf> {

@@ -36,8 +36,8 @@ pub fn mass_matrix(m: &BipedModel, q: &[f64; 7]) -> [[f64; 7]; 7] {
     let mut jw = [0.0; 7];
     jx[0] = 1.0;
     jz[1] = 1.0;
-    jx[2] = -m.trunk_com * p.cos();
-    jz[2] = -m.trunk_com * p.sin();
+    jx[2] = -m.trunk_com * libm::cos(p);
+    jz[2] = -m.trunk_com * libm::sin(p);
     jw[2] = 1.0;
     add(m.trunk_mass, m.trunk_inertia, jx, jz, jw);
     for leg in 0..2 {
@@ -45,7 +45,10 @@ pub fn mass_matrix(m: &BipedModel, q: &[f64; 7]) -> [[f64; 7]; 7] {
         let a1 = p + q[hip];
         let a2 = a1 + q[knee];
         // d(a) = (sin a, -cos a) down a segment; d d(a) / da = (cos a, sin a)
-        let (e1, e2) = ((a1.cos(), a1.sin()), (a2.cos(), a2.sin()));
+        let (e1, e2) = (
+            (libm::cos(a1), libm::sin(a1)),
+            (libm::cos(a2), libm::sin(a2)),
+        );
         // thigh COM = hip + c1 d(a1)
         let (mut jx, mut jz, mut jw) = ([0.0; 7], [0.0; 7], [0.0; 7]);
         jx[0] = 1.0;

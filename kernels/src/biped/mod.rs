@@ -13,6 +13,7 @@
 
 pub mod inertia;
 pub mod model;
+pub mod validate;
 
 use crate::lane::Lane;
 use crate::math::{sin_cos, SinCos};

@@ -1,0 +1,48 @@
+//! Build identity for the records (docs/model.md section 12, "Provenance"): the source commit
+//! this crate was built from, so that every run.json and champion record names the code that
+//! made it. Outside a git checkout (a crates.io package) the commit is "unknown".
+
+use std::process::Command;
+
+fn git(args: &[&str]) -> Option<String> {
+    let out = Command::new("git").args(args).output().ok()?;
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+}
+
+fn main() {
+    // rerun when the checked-out commit, the index or the sources change
+    for p in [
+        ".git/HEAD",
+        ".git/index",
+        "src",
+        "kernels/src",
+        "Cargo.toml",
+    ] {
+        println!("cargo:rerun-if-changed={p}");
+    }
+    if let Some(head) = git(&["symbolic-ref", "-q", "HEAD"]) {
+        println!("cargo:rerun-if-changed=.git/{head}");
+    }
+    let commit = git(&["rev-parse", "--short=12", "HEAD"]).unwrap_or_else(|| "unknown".into());
+    // uncommitted changes to the code (not to docs or results) make the build "-modified"
+    let modified = git(&[
+        "status",
+        "--porcelain",
+        "--untracked-files=no",
+        "--",
+        "src",
+        "kernels/src",
+        "Cargo.toml",
+        "Cargo.lock",
+        "kernels/Cargo.toml",
+    ])
+    .is_some_and(|s| !s.is_empty());
+    let id = if modified && commit != "unknown" {
+        format!("{commit}-modified")
+    } else {
+        commit
+    };
+    println!("cargo:rustc-env=GASWALK_COMMIT={id}");
+}

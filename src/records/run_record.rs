@@ -1,0 +1,216 @@
+//! run.json: every setting that decides a run's results, and who made it.
+//!
+//! The settings part (type, seed, generations, batching, the readings, the trial length,
+//! the body) is what resumption, extension and the report compare; the provenance keys
+//! ([`super::PROVENANCE_KEYS`]) are never compared. The same settings object is embedded in
+//! every champion record written since format 2, so a record carries its own settings.
+
+use super::{format_of, MadeBy, FORMAT};
+use crate::error::{Error, Result};
+use crate::genome::{types, NetType};
+use crate::settings::{
+    fall_name, gasnet_input_name, parse_fall, parse_gasnet_input, Batching, EvalSettings, RunSpec,
+};
+use gaswalk_kernels::biped::model::PARAMS;
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value as Json};
+use std::path::Path;
+
+/// run.json as stored. Format 1 files have `gaswalk_version` and no `format` or `made_by`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunFile {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub format: Option<u64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gaswalk_version: Option<String>,
+    #[serde(rename = "type")]
+    pub net_type: String,
+    pub seed: u64,
+    pub generations: u64,
+    pub batching: String,
+    pub gasnet_input: String,
+    pub fall: String,
+    pub readings: Map<String, Json>,
+    pub trial_steps: u64,
+    pub population: u64,
+    pub model: Map<String, Json>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub made_by: Option<MadeBy>,
+}
+
+/// The settings object of a run (run.json without its provenance), in run.json's key order.
+pub fn settings_json(spec: &RunSpec) -> Json {
+    let mut j = run_json(spec);
+    strip_provenance(&mut j);
+    j
+}
+
+/// run.json of a run this build makes.
+pub fn run_json(spec: &RunSpec) -> Json {
+    let mut model = Map::new();
+    for p in PARAMS {
+        let v = spec.eval.model.get(p.name).expect("listed parameter");
+        model.insert(p.name.into(), Json::from(v));
+    }
+    let mut readings = Map::new();
+    for (k, v) in spec.eval.readings.entries() {
+        readings.insert(k.into(), Json::from(v));
+    }
+    let file = RunFile {
+        format: Some(FORMAT),
+        gaswalk_version: None,
+        net_type: spec.net.id.into(),
+        seed: spec.seed,
+        generations: spec.generations,
+        batching: spec.batching.name().into(),
+        gasnet_input: gasnet_input_name(spec.eval.gasnet_input).into(),
+        fall: fall_name(spec.eval.model.fall_height).into(),
+        readings,
+        trial_steps: spec.eval.steps as u64,
+        population: crate::settings::POPULATION as u64,
+        model,
+        made_by: Some(MadeBy::this_build()),
+    };
+    serde_json::to_value(file).expect("run.json serialises")
+}
+
+/// Remove the keys that say who wrote a record.
+pub fn strip_provenance(j: &mut Json) {
+    if let Some(o) = j.as_object_mut() {
+        for k in super::PROVENANCE_KEYS {
+            o.remove(k);
+        }
+    }
+}
+
+/// A run.json object without its provenance: what two runs compare.
+pub fn settings_of(j: &Json) -> Json {
+    let mut j = j.clone();
+    strip_provenance(&mut j);
+    j
+}
+
+/// Names of settings whose values differ between two settings objects (provenance aside);
+/// each as "key (first: a, second: b)" with the words given for the two sides.
+pub fn differing_settings(a: &Json, b: &Json, words: (&str, &str)) -> Vec<String> {
+    let mut out = Vec::new();
+    diff_into(&settings_of(a), &settings_of(b), "", words, &mut out);
+    out
+}
+
+fn diff_into(a: &Json, b: &Json, prefix: &str, words: (&str, &str), out: &mut Vec<String>) {
+    match (a, b) {
+        (Json::Object(x), Json::Object(y)) => {
+            for (k, v) in x {
+                match y.get(k) {
+                    Some(w) => diff_into(v, w, &format!("{prefix}{k}."), words, out),
+                    None => out.push(format!("{prefix}{k} (only in the {} run)", words.0)),
+                }
+            }
+            for k in y.keys().filter(|k| !x.contains_key(*k)) {
+                out.push(format!("{prefix}{k} (only in the {} run)", words.1));
+            }
+        }
+        _ if a != b => out.push(format!(
+            "{} ({}: {a}, {}: {b})",
+            prefix.trim_end_matches('.'),
+            words.0,
+            words.1
+        )),
+        _ => {}
+    }
+}
+
+/// [`differing_settings`] with the generation count aside (an extension changes only that).
+pub fn differing_settings_but_generations(a: &Json, b: &Json, words: (&str, &str)) -> Vec<String> {
+    let strip = |j: &Json| {
+        let mut j = settings_of(j);
+        if let Some(o) = j.as_object_mut() {
+            o.remove("generations");
+        }
+        j
+    };
+    differing_settings(&strip(a), &strip(b), words)
+}
+
+/// A run.json read back and checked: its type, seed and evaluation settings.
+#[derive(Clone, Debug)]
+pub struct RunRecord {
+    /// The file as read (settings and provenance).
+    pub json: Json,
+    pub net: &'static NetType,
+    pub seed: u64,
+    pub generations: u64,
+    pub batching: Batching,
+    pub eval: EvalSettings,
+    pub format: u64,
+}
+
+impl RunRecord {
+    /// The settings object (without provenance).
+    pub fn settings(&self) -> Json {
+        settings_of(&self.json)
+    }
+}
+
+/// Read run.json (any format this build knows).
+pub fn read_run_record(path: &Path) -> Result<RunRecord> {
+    let ctx = path.display().to_string();
+    parse_run_record(super::read_json(path)?, &ctx)
+}
+
+/// A run.json object (or the settings embedded in a champion record) checked and typed.
+pub fn parse_run_record(json: Json, ctx: &str) -> Result<RunRecord> {
+    let format = format_of(&json, ctx)?;
+    let file: RunFile = serde_json::from_value(json.clone())
+        .map_err(|e| Error::Input(format!("{ctx}: not a run.json record: {e}")))?;
+    let net = types::by_id(&file.net_type).ok_or_else(|| {
+        Error::Input(format!(
+            "{ctx}: unknown network type `{}` (run `gaswalk types` for the list)",
+            file.net_type
+        ))
+    })?;
+    let batching = Batching::parse(&file.batching)
+        .ok_or_else(|| Error::Input(format!("{ctx}: run.json has no valid `batching`")))?;
+    let eval = eval_of(&file, ctx)?;
+    Ok(RunRecord {
+        json,
+        net,
+        seed: file.seed,
+        generations: file.generations,
+        batching,
+        eval,
+        format,
+    })
+}
+
+/// Evaluation settings of a run from its run.json object.
+pub fn eval_from_run_json(j: &Json, ctx: &str) -> Result<EvalSettings> {
+    let file: RunFile = serde_json::from_value(j.clone())
+        .map_err(|e| Error::Input(format!("{ctx}: not a run.json record: {e}")))?;
+    eval_of(&file, ctx)
+}
+
+fn eval_of(file: &RunFile, ctx: &str) -> Result<EvalSettings> {
+    let bad = |what: &str| Error::Input(format!("{ctx}: run.json has no valid `{what}`"));
+    let mut s = EvalSettings {
+        steps: file.trial_steps as usize,
+        ..EvalSettings::default()
+    };
+    s.gasnet_input = parse_gasnet_input(&file.gasnet_input).ok_or_else(|| bad("gasnet_input"))?;
+    for (k, v) in &file.model {
+        let v = v.as_f64().ok_or_else(|| bad(k))?;
+        s.model
+            .set(k, v)
+            .map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
+    }
+    s.model.fall_height = parse_fall(&file.fall).ok_or_else(|| bad("fall"))?;
+    for (k, v) in &file.readings {
+        let v = v.as_str().ok_or_else(|| bad(k))?;
+        if !s.readings.set(k, v, ctx)? {
+            return Err(bad(k));
+        }
+    }
+    Ok(s)
+}

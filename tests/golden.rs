@@ -1,0 +1,535 @@
+//! The golden study: every type, 2 seeds, 3 generations of full 800-step trials. The SHA-256
+//! of every result file is pinned here, so that any change of any bit of any result fails on
+//! any machine (the platform's libm never reaches a fitness: docs/model.md section 12).
+//!
+//! Provenance (`made_by`: crate version, model version, commit) is not a result: it is removed
+//! before hashing, so that a new commit alone does not fail the test. When a change of results
+//! is intended, bump `records::MODEL_VERSION`, say so in CHANGELOG.md and replace the table
+//! with the one this test prints.
+
+use sha2::{Digest, Sha256};
+use std::path::Path;
+use std::process::Command;
+
+/// Pinned 2026-12-18 (AMD EPYC, AVX2, 8 lanes; the default study of that build was
+/// cmp-identical to the one of the build before the libm switch).
+const PINNED: &[(&str, &str)] = &[
+    (
+        "1R/seed0/run.json",
+        "1e3e9c04f763d5b932676e1f5c032f8dc30b56b18d3e37d0bdbb522cc4ed83c0",
+    ),
+    (
+        "1R/seed0/generations.csv",
+        "48821c413dd6081c8534877ec0b9f9ab6f5c44dbf503f86b4452f4c3ba779fb4",
+    ),
+    (
+        "1R/seed0/peak.json",
+        "c9918a1ba6d10f18f043e41d77003a9c247aadd1d4eb90b1e01e257d0cf706af",
+    ),
+    (
+        "1R/seed0/final_best.json",
+        "029100b20a58ea67a10ddcafc96502287ad88ba387299e0f6f6e5321b9771c1c",
+    ),
+    (
+        "1R/seed1/run.json",
+        "3a091098fc1fa027b5220f409e4a95da5015c3c936edb487d11b8793b4d121c8",
+    ),
+    (
+        "1R/seed1/generations.csv",
+        "c4346d2fef4b3a00d7823021789cafa7c8ff59b85e4299b2dc77042ec008ac45",
+    ),
+    (
+        "1R/seed1/peak.json",
+        "222d6dd188134dae1854910f4d920b1aef8337481689816da6e038945e38dabd",
+    ),
+    (
+        "1R/seed1/final_best.json",
+        "6f30021feda7d884e588e9d6f0e5055d6119dd0e26fda1a4542a456879c0431f",
+    ),
+    (
+        "2R/seed0/run.json",
+        "c28585348f210a0f6b76e958a386d8af8e4e0b9bc9c36cd24030c96a2f858094",
+    ),
+    (
+        "2R/seed0/generations.csv",
+        "d209a5798386668f579d2f3128051c57dd328d19e7b2b6a00d7299199f87504e",
+    ),
+    (
+        "2R/seed0/peak.json",
+        "5806f511d97978872360f9963c3852099811773323f3610a9b613bc72de7fe8f",
+    ),
+    (
+        "2R/seed0/final_best.json",
+        "8e36bc1f3086b0da494ea5b984a1f225afe2413f14507afa5b603e1e3af87d4c",
+    ),
+    (
+        "2R/seed1/run.json",
+        "2846709fba236a0a9f4ccc8da53c068d4106f4f54570f50585006219425201b2",
+    ),
+    (
+        "2R/seed1/generations.csv",
+        "bd931369c1655fe3f0de2cc86deabdebe1935c43b327533bb3d4f6e51165921d",
+    ),
+    (
+        "2R/seed1/peak.json",
+        "223630b91ff986fee22528faf12b5e69fe7e7d64d0777bc09a43e4c8b62404d5",
+    ),
+    (
+        "2R/seed1/final_best.json",
+        "ee098909dda535386e38b2151b825bf47bac44540b62d7789ca293c4914470b1",
+    ),
+    (
+        "3R/seed0/run.json",
+        "b5bb8788fe5f4185b0b3a0f59ee33b0f757e5602c8df74ba5892be976c17e5f6",
+    ),
+    (
+        "3R/seed0/generations.csv",
+        "6382370d8d98a5442eac022b5979b3b5d441f4f00524281aab638ff496254f3c",
+    ),
+    (
+        "3R/seed0/peak.json",
+        "ed40a427f89a8dbe632a44539711badf85ae9c73cb75f3de045f7420b3827903",
+    ),
+    (
+        "3R/seed0/final_best.json",
+        "08f3137dfac1b7dea1bee2e4c2f4e8f7b37bc6f81e2dd4dcda155c95ea8952c2",
+    ),
+    (
+        "3R/seed1/run.json",
+        "433de5a42dfc2b3f4d77e46622217b2251912a5dbe7258f57ad7b5fc7e0684f0",
+    ),
+    (
+        "3R/seed1/generations.csv",
+        "d42bb1c42715b36320ecc5bc2dcea694e33254e1d84116d33550aefb8b33c4eb",
+    ),
+    (
+        "3R/seed1/peak.json",
+        "a65b538f4ca3fe47a7c56deec906668e365e00a4b55fbc296e3fe0accbb96733",
+    ),
+    (
+        "3R/seed1/final_best.json",
+        "42672da614b9c28df6c608aadcdf34d823713026ee342efbe84e9906aa52895e",
+    ),
+    (
+        "4R/seed0/run.json",
+        "339e730d7b4e2d0d2df90816593899e60b81caea8223d07de10bbd9ba07f288a",
+    ),
+    (
+        "4R/seed0/generations.csv",
+        "736d47c7aff912df0150bec5f01cae7afe2e719c2a8da0ff6d77f7f43eb2b390",
+    ),
+    (
+        "4R/seed0/peak.json",
+        "2d41c65f221c55ff4048fdcb78d92c41e8c86c36ce8fef9497619b08017ccfaa",
+    ),
+    (
+        "4R/seed0/final_best.json",
+        "7040111c08bb4193e3695694f00122c619b29029b4eb3cc68caa178a5470ccc2",
+    ),
+    (
+        "4R/seed1/run.json",
+        "cd4319a56e44d693f1e608296ff5b1c2f0cac916fb91d20e7639e9ea523ad8ba",
+    ),
+    (
+        "4R/seed1/generations.csv",
+        "071f0c0e4b0161e191a51e6af0872882d9458e7ff956041084d56699dcfb4e0c",
+    ),
+    (
+        "4R/seed1/peak.json",
+        "8bd7b5c19bf6a112d31b243d8d7520a786f355dd529a505130d4d4f1e3da9812",
+    ),
+    (
+        "4R/seed1/final_best.json",
+        "34a47bebacce2aac0fcce4a36d1b990bdc370696a718deff042b3d35791e052f",
+    ),
+    (
+        "5R/seed0/run.json",
+        "30ca1a7df8a1c28c9875f2fa525b91a91f9351143aa9d1e13318a1ae7e666902",
+    ),
+    (
+        "5R/seed0/generations.csv",
+        "8301c64701b97a7f0fbde36288ca5da4f7b1353629d5d9c3a8fa2625445d5f27",
+    ),
+    (
+        "5R/seed0/peak.json",
+        "ab3dd12e9a33bdf56b033de1124452239a4b4c053a85ce613f8a2cdc65787b95",
+    ),
+    (
+        "5R/seed0/final_best.json",
+        "ab8db1baec0a67e35904e68c6f1cc15f58c4c4b4b9da9546345148565f5588a3",
+    ),
+    (
+        "5R/seed1/run.json",
+        "aff0bd6a9e5c03aeb46ddd4c5c8846b89b5eba6d53b90ebb4606622954e3035a",
+    ),
+    (
+        "5R/seed1/generations.csv",
+        "bb9de3532cab80b169371cfed2eda2fd800b53ab9c5262a7ee48a035110bec7d",
+    ),
+    (
+        "5R/seed1/peak.json",
+        "097365eed8ace252c942bd44d5e7bc8dcf08dfcaaa61ba690a51c412152352f0",
+    ),
+    (
+        "5R/seed1/final_best.json",
+        "82778130c686a031aa65d120b62e5af5cecee1062b06bd84c085385cd5f8aca9",
+    ),
+    (
+        "6R/seed0/run.json",
+        "3ebf0fae1de9a8412409149d3d3620f9310c32e376cdfc853708e06e0ba2ddf6",
+    ),
+    (
+        "6R/seed0/generations.csv",
+        "df8558e199f98b30f1cf1bd10fe37444a7eed46fc3f2744d67558d8fbf26d02c",
+    ),
+    (
+        "6R/seed0/peak.json",
+        "e095d657ee250c95816d0f71a086e1df988ce47e053e90350fc13b9e7632ad35",
+    ),
+    (
+        "6R/seed0/final_best.json",
+        "8072a1be41dcd0678e908e515de46feb8500112fce2584c397d33402b0be80be",
+    ),
+    (
+        "6R/seed1/run.json",
+        "43a2295498401d74a2bf2562ba4ef699e3fc33354c46e5bccc61acd97e67879b",
+    ),
+    (
+        "6R/seed1/generations.csv",
+        "8131bbb3b7c9c29f033d0b43ea28c22b40ac683a0b02b07fae3de832ce1f2e15",
+    ),
+    (
+        "6R/seed1/peak.json",
+        "772b33c904e9fd57811f22ee95fef73dd1b9955cc1c52c18cffdf535374dd117",
+    ),
+    (
+        "6R/seed1/final_best.json",
+        "d4fe3a50725a4043b3b94d6257ba19d2b897e0d39ff12410b208aed1717a1fc1",
+    ),
+    (
+        "7R/seed0/run.json",
+        "5bb0aed4f221b9b8cbcd06d030bf03f2f4fe07d0f0ddc3fdb1c599bfacd1afdd",
+    ),
+    (
+        "7R/seed0/generations.csv",
+        "eb232d0c56ec7d2a1d5ac0b25ed23a8a688f14aa02f6ae9a93eb5ea2b9cfc8ad",
+    ),
+    (
+        "7R/seed0/peak.json",
+        "790412e9f52eee9713fdc74fb01216788427ef66f26657c995f6941de04fbec4",
+    ),
+    (
+        "7R/seed0/final_best.json",
+        "adfcfdfebfd6dbc05522fb08ae3fdbced4a3eadaf2ca936fd8d7a672d7a505b3",
+    ),
+    (
+        "7R/seed1/run.json",
+        "66b5a6050440063e75b1358e7eff3486cc189aa1e9548f77b47c608df3824e88",
+    ),
+    (
+        "7R/seed1/generations.csv",
+        "0ef62f8cbbb07846ea898c30ffc6769b346e21a2575e99665c74c21acf74282e",
+    ),
+    (
+        "7R/seed1/peak.json",
+        "7ce98447c7690e56500c5283259a18684ef21482c94c23f0795b94599872fc4e",
+    ),
+    (
+        "7R/seed1/final_best.json",
+        "00940fcef06392a91485835215fb1945de6324d6902ddf2a04423d7ff92db485",
+    ),
+    (
+        "8R/seed0/run.json",
+        "e524edce4a3972bab719eafde54dd1fa5eb6d9eef66e8e8d09fa9d7f922bbed0",
+    ),
+    (
+        "8R/seed0/generations.csv",
+        "2d3b7e07918ff59ca48b38d8983a3756fbdc74b2c2d4ebbeb814affb76453797",
+    ),
+    (
+        "8R/seed0/peak.json",
+        "b69327cf4caba3c38f7353a0bbb6b6fbcd5c9a7cd1543395994d6e0439ebe02c",
+    ),
+    (
+        "8R/seed0/final_best.json",
+        "2bb9def74ad9bdb263d91aca2bc3636d27e21da9f46e8dfaaf44d1485107e93a",
+    ),
+    (
+        "8R/seed1/run.json",
+        "d2b3647da3baa6524660f427014acb7401edbfdcd66ea2dc4db27997526a8d29",
+    ),
+    (
+        "8R/seed1/generations.csv",
+        "bca1b952fc773cd6dbe7b217836ff560342cebbc15a70d77d1c322163bbe2da8",
+    ),
+    (
+        "8R/seed1/peak.json",
+        "b7bd257de76ea9678c411f7bab93c013c57cdcb494f9f346bbde9b8c0e4e0d6a",
+    ),
+    (
+        "8R/seed1/final_best.json",
+        "65d63ed09ad1ce025dd943c7531f67d35041a2631d525c38fa8c8170ed447434",
+    ),
+    (
+        "9R/seed0/run.json",
+        "b59419c42ca84581fb76e9cea920aa849e6e21cd99a2e464380e5bee7d2050fa",
+    ),
+    (
+        "9R/seed0/generations.csv",
+        "db32d02fd4cc794859e0d9285a6631c7590e1ede790b1d7389e2d02185c8943a",
+    ),
+    (
+        "9R/seed0/peak.json",
+        "a4dbcb0d2d181a933380cf446667b41aff2201a7728afb0c7b3c5e70f69717e5",
+    ),
+    (
+        "9R/seed0/final_best.json",
+        "b655f5dea537b864b500d87211195b2356fba2e29aa42a35b0681f8ec6e90a3f",
+    ),
+    (
+        "9R/seed1/run.json",
+        "2a6838aa9248c1b0f3d01e9ae3e65401adb251085542afd1ae3d88e7993b1feb",
+    ),
+    (
+        "9R/seed1/generations.csv",
+        "8b013c9bd1870a889b2f1300f35ecf5d6d57499ec371ed7bc32f0d390375cd49",
+    ),
+    (
+        "9R/seed1/peak.json",
+        "c7d81f1aec5bbee6eb645565a347615f19112861f923a273b8003dd9d79a6566",
+    ),
+    (
+        "9R/seed1/final_best.json",
+        "e55dbca16f9f81d836189550e5039ff17d2d312e9bc93ee8d75a341186fabeea",
+    ),
+    (
+        "10I/seed0/run.json",
+        "ee711fb2a7a6f60b7ab47946d139df7b930dfafd605e6fdc49cad73174f1d6cd",
+    ),
+    (
+        "10I/seed0/generations.csv",
+        "c5dca0886aba88a5ada8611a5290e49f9b3fccf94b08cba96c9c103fb51b7f78",
+    ),
+    (
+        "10I/seed0/peak.json",
+        "fe0ba6b35987f3f83a80e7425a85fdd2353b9c1d9b0f4d73bb85970432e17238",
+    ),
+    (
+        "10I/seed0/final_best.json",
+        "3d28d8664f252ab695454ee0a21f56dea27f1ac93f1da02ba9e11a746d47ee38",
+    ),
+    (
+        "10I/seed1/run.json",
+        "95d45762f847a02edfa31b0baaad3b6ae7acb955a83ffff8e18d3081417013e2",
+    ),
+    (
+        "10I/seed1/generations.csv",
+        "701776b46843d1b858ab2018eb42decc5a4e183517846f55125ec59dae630f8a",
+    ),
+    (
+        "10I/seed1/peak.json",
+        "d26dfef1cec31fe6ae46329dd733565946a74bcf9078f0a00fddb395ae1b37e2",
+    ),
+    (
+        "10I/seed1/final_best.json",
+        "34b14f9a3b9f75fe057dddfc6f004f380fccd04780dff879be2cda68a6a099f9",
+    ),
+    (
+        "11I/seed0/run.json",
+        "53a7dc445bac69d68508280184fa9298a7637fc15f5b1e4b11131f439d1c2c33",
+    ),
+    (
+        "11I/seed0/generations.csv",
+        "b0e1655617a287997b142f61bc66020d4ea71373a79a9b78a7c6711aaf6e4ade",
+    ),
+    (
+        "11I/seed0/peak.json",
+        "046f18972dcc413458fc5630f02844503a382a928a476a508ffd77e0d3372a16",
+    ),
+    (
+        "11I/seed0/final_best.json",
+        "a75311740ced177fb0f687d6c6a83d58d798c008b01ff89c04a55bddf536b50a",
+    ),
+    (
+        "11I/seed1/run.json",
+        "d8e1ae3738d2e1bceadecfc7450b3b139aca3d3dfefbbfffae4f8d1f87b10da8",
+    ),
+    (
+        "11I/seed1/generations.csv",
+        "f76b1cf11ce170d95a2addddc086247e82bf465364c0d5feeaca00ab188902a5",
+    ),
+    (
+        "11I/seed1/peak.json",
+        "3a1b888326a08fafa740ad99faa562e97926f857a410785aef9b2721fa0759cb",
+    ),
+    (
+        "11I/seed1/final_best.json",
+        "850120b6d838d5f6b1f0ad19a45769211695e7f22748c15be406b9f04016fcdb",
+    ),
+    (
+        "12I/seed0/run.json",
+        "0e15667fc13c8caabdd53af6b904849cb4a6122e8c28c8093ef4cc1b4581db3f",
+    ),
+    (
+        "12I/seed0/generations.csv",
+        "6834a9dd67a4ab0f351210fa12b10a170b30be6e23f77e49bc923ed7ef747e98",
+    ),
+    (
+        "12I/seed0/peak.json",
+        "74dbf562dc761d7367f816b2cfca170c1133ea266373f18211fa79f7deb45bbf",
+    ),
+    (
+        "12I/seed0/final_best.json",
+        "53a274bb3ae4b712feb30cd043480f0d5ba88a49744484af0ef79ff8844f086b",
+    ),
+    (
+        "12I/seed1/run.json",
+        "df3da591cdc9de45278bc883d9569ad96cd195cbea965fbb46c7ae1073f5d0f8",
+    ),
+    (
+        "12I/seed1/generations.csv",
+        "6cdae392d730b51d25eae77d71e26103e63e8e7d94b2b705798c5a4892abff61",
+    ),
+    (
+        "12I/seed1/peak.json",
+        "bae780892005e1838969bcc43aac741e95b6e74f682581730385f339b8ea947a",
+    ),
+    (
+        "12I/seed1/final_best.json",
+        "1cff0b4cb7616b60401c87e2b5e553542fe880dc32bf2cc320ef627afa270beb",
+    ),
+    (
+        "13I/seed0/run.json",
+        "a220ad644406ca1d4d8e7194a9cc2a8ee6aeba692c55c4b1721c8e9af77fe37b",
+    ),
+    (
+        "13I/seed0/generations.csv",
+        "cd778991a3679d2b468d5843c89034d8c5baf591943c4aae2799ff967937d568",
+    ),
+    (
+        "13I/seed0/peak.json",
+        "279cbe65f74859e3b89d192ba742b666409870958e6deeb769bfc42190a37aa4",
+    ),
+    (
+        "13I/seed0/final_best.json",
+        "273be26e7df4aa5c5460650b301adefcc53dce45b23be5222c9ca50ba935648d",
+    ),
+    (
+        "13I/seed1/run.json",
+        "4742e9311f25d8f9d4935c6ead1f8a32ea352f0557626dd15cbc03b113b0eafa",
+    ),
+    (
+        "13I/seed1/generations.csv",
+        "31af3ac59bca0f704da3e077c9cfe130a06c8a3e65da4069a9ea2a75ca551e0c",
+    ),
+    (
+        "13I/seed1/peak.json",
+        "6c747d32c5f5b2e8e06b7b960b0274eb335be8c15c44e38edbbb6fe7bc21f55f",
+    ),
+    (
+        "13I/seed1/final_best.json",
+        "64f200547ba87eaf452c0720c53993465f8582280d9615bddf87c698766e96d4",
+    ),
+    (
+        "14I/seed0/run.json",
+        "fbe6c1958db6f2ce4fa51709e647382988fd99134c9d7d3c7bc800fab6374686",
+    ),
+    (
+        "14I/seed0/generations.csv",
+        "ce2a417e419dae2f14f0d9bc3048dcc3804a14950c62060fde13c0687930a1f2",
+    ),
+    (
+        "14I/seed0/peak.json",
+        "e49f8802d6f202a7e492342e4686b35cb318bb3aacdb60751730e26fcce5e3f2",
+    ),
+    (
+        "14I/seed0/final_best.json",
+        "8d8949347583118558dc227023c43c6dc6bc46af8e5e18d6cfe0a3113d15e30c",
+    ),
+    (
+        "14I/seed1/run.json",
+        "be116d9e8a80e848399d1f21507ccd6d49ba27773333b72d42df936200348c5b",
+    ),
+    (
+        "14I/seed1/generations.csv",
+        "16667b760146759c24dee3d447c462e2a3b0f1764b2a0a2af9fadddde9ce3109",
+    ),
+    (
+        "14I/seed1/peak.json",
+        "496fa887c4a0452b5cb40e58b9ab5425af882bde78d337d551c8595e216b3d6a",
+    ),
+    (
+        "14I/seed1/final_best.json",
+        "9886823c1dd1d45b17d642c74e98f24bb9b95ef05244115953cf59feb45c4ea9",
+    ),
+];
+
+/// A result file's bytes with its provenance removed (JSON re-serialised as gaswalk writes it).
+fn result_bytes(path: &Path) -> Vec<u8> {
+    let bytes = std::fs::read(path).unwrap();
+    if path.extension().is_some_and(|e| e == "json") {
+        let mut j: serde_json::Value = serde_json::from_slice(&bytes).unwrap();
+        j.as_object_mut().unwrap().remove("made_by");
+        gaswalk::records::pretty(&j).into_bytes()
+    } else {
+        bytes
+    }
+}
+
+#[test]
+fn the_golden_studys_result_files_are_pinned_bit_for_bit() {
+    // every lane width, each on its own folder: the same pinned bits
+    for width in ["8", "1", "16"] {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("golden");
+        let o = Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+            .env_remove("SLURM_ARRAY_TASK_ID")
+            .env_remove("SLURM_ARRAY_TASK_COUNT")
+            .args([
+                "study",
+                "--seeds",
+                "0-1",
+                "--generations",
+                "3",
+                "--lane-width",
+                width,
+            ])
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        check_pinned(&out, width);
+    }
+}
+
+fn check_pinned(out: &Path, width: &str) {
+    let mut got = Vec::new();
+    for net in gaswalk::genome::types::all() {
+        for seed in 0..2 {
+            for file in gaswalk::run::RESULT_FILES {
+                let rel = format!("{}/seed{seed}/{file}", net.id);
+                let hash = Sha256::digest(result_bytes(&out.join(&rel)));
+                let hex: String = hash.iter().map(|b| format!("{b:02x}")).collect();
+                got.push((rel, hex));
+            }
+        }
+    }
+    let table: String = got
+        .iter()
+        .map(|(f, h)| format!("    (\"{f}\", \"{h}\"),\n"))
+        .collect();
+    let differ: Vec<&str> = got
+        .iter()
+        .zip(PINNED)
+        .filter(|((f, h), (pf, ph))| f != pf || h != ph)
+        .map(|((f, _), _)| f.as_str())
+        .collect();
+    assert!(
+        got.len() == PINNED.len() && differ.is_empty(),
+        "lane width {width}: {} of {} result files differ from the pinned hashes (first: {:?}). If the change of results is intended, bump MODEL_VERSION and pin:\n{table}",
+        differ.len(),
+        got.len(),
+        differ.first()
+    );
+}

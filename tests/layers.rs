@@ -1,0 +1,194 @@
+//! The layer order ARCHITECTURE.md declares, held against the code: every `crate::` (and,
+//! in the kernels, `super::`) reference of a module names a module of a lower layer. A
+//! reference upward (a circle in the module graph) fails, naming the file and the edge.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+/// The modules of one declared order, lowest first: the line of ARCHITECTURE.md that starts
+/// with `label`, e.g. "Layer order: error < files < ...".
+fn declared(label: &str) -> Vec<String> {
+    let arch =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("ARCHITECTURE.md"))
+            .unwrap();
+    let line = arch
+        .lines()
+        .find_map(|l| l.trim().trim_matches('`').strip_prefix(label))
+        .unwrap_or_else(|| panic!("ARCHITECTURE.md declares `{label}`"));
+    line.split('<').map(|m| m.trim().to_string()).collect()
+}
+
+fn rust_files(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The source without comments (doc links name modules without using them).
+fn code(text: &str) -> String {
+    text.lines()
+        .map(|l| match l.find("//") {
+            Some(i) => &l[..i],
+            None => l,
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The identifiers that follow each occurrence of `prefix` (e.g. "crate::" -> "settings").
+fn after<'a>(code: &'a str, prefix: &str) -> Vec<Vec<&'a str>> {
+    code.match_indices(prefix)
+        .filter(|(i, _)| {
+            // a whole path segment: not `gaswalk_crate::`
+            code[..*i]
+                .chars()
+                .last()
+                .is_none_or(|c| !(c.is_alphanumeric() || c == '_'))
+        })
+        .map(|(i, _)| {
+            code[i + prefix.len()..]
+                .split(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':'))
+                .next()
+                .unwrap_or("")
+                .split("::")
+                .filter(|s| !s.is_empty())
+                .collect()
+        })
+        .collect()
+}
+
+/// Check every edge against the order; `module_of` names a file's module, `target` the
+/// module a path names (None: not a module of the order, e.g. a macro).
+fn check(
+    order: &[String],
+    files: &[PathBuf],
+    module_of: impl Fn(&Path) -> Option<String>,
+    target: impl Fn(&Path, &str, &[&str]) -> Option<String>,
+) -> Vec<String> {
+    let rank = |m: &str| order.iter().position(|o| o == m);
+    let mut bad = BTreeSet::new();
+    for f in files {
+        let Some(from) = module_of(f) else { continue };
+        let from_rank = rank(&from).unwrap_or_else(|| {
+            panic!(
+                "{}: module `{from}` is not in the declared order",
+                f.display()
+            )
+        });
+        let text = code(&std::fs::read_to_string(f).unwrap());
+        for prefix in ["crate::", "super::"] {
+            for path in after(&text, prefix) {
+                let Some(to) = target(f, prefix, &path) else {
+                    continue;
+                };
+                if to == from {
+                    continue;
+                }
+                match rank(&to) {
+                    Some(r) if r < from_rank => {}
+                    Some(_) => {
+                        bad.insert(format!(
+                            "{}: {from} -> {to} ({prefix}{})",
+                            f.display(),
+                            path.join("::")
+                        ));
+                    }
+                    None => panic!("{}: `{to}` is not in the declared order", f.display()),
+                }
+            }
+        }
+    }
+    bad.into_iter().collect()
+}
+
+#[test]
+fn the_crate_uses_only_lower_layers() {
+    let order = declared("Layer order:");
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    // the evolution modules are re-exported at the crate root (gaswalk::ga, ...)
+    let evolution = [
+        "ga", "engine", "evaluate", "pipeline", "run", "study", "trial",
+    ];
+    let bad = check(
+        &order,
+        &rust_files(&src),
+        |f| {
+            let rel = f.strip_prefix(&src).unwrap();
+            let top = rel.iter().next()?.to_str()?.trim_end_matches(".rs");
+            (top != "lib" && top != "main").then(|| top.to_string())
+        },
+        |_, prefix, path| {
+            let first = *path.first()?;
+            match (prefix, first) {
+                ("crate::", "say" | "kernels") => None, // a macro; the kernels crate
+                ("crate::", m) if evolution.contains(&m) => Some("evolution".into()),
+                ("crate::", m) => Some(m.to_string()),
+                _ => None, // super:: stays inside a module folder
+            }
+        },
+    );
+    assert!(
+        bad.is_empty(),
+        "references against the layer order:\n{}",
+        bad.join("\n")
+    );
+}
+
+#[test]
+fn the_kernels_use_only_lower_layers() {
+    let order = declared("Kernel layer order:");
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("kernels/src");
+    let biped_parts = ["model", "inertia", "validate"];
+    let bad = check(
+        &order,
+        &rust_files(&src),
+        |f| {
+            let rel = f.strip_prefix(&src).unwrap();
+            let parts: Vec<&str> = rel.iter().filter_map(|p| p.to_str()).collect();
+            match parts.as_slice() {
+                ["lib.rs"] => None,
+                [file] => Some(file.trim_end_matches(".rs").to_string()),
+                ["biped", file] if biped_parts.contains(&file.trim_end_matches(".rs")) => {
+                    Some(file.trim_end_matches(".rs").to_string())
+                }
+                [folder, _] => Some(folder.to_string()),
+                _ => None,
+            }
+        },
+        |f, prefix, path| {
+            let in_biped = f.parent().is_some_and(|p| p.ends_with("biped"));
+            let named = |p: &[&str]| -> Option<String> {
+                match p {
+                    ["biped", part, ..] if biped_parts.contains(part) => Some(part.to_string()),
+                    [first, ..] => Some(first.to_string()),
+                    [] => None,
+                }
+            };
+            match prefix {
+                "crate::" => named(path),
+                // super:: from biped/x.rs names a sibling or biped itself; from nets/ stays in nets
+                _ if in_biped => match path.first() {
+                    Some(p) if biped_parts.contains(p) => Some(p.to_string()),
+                    _ => Some("biped".into()),
+                },
+                _ => None,
+            }
+        },
+    );
+    assert!(
+        bad.is_empty(),
+        "references against the kernel layer order:\n{}",
+        bad.join("\n")
+    );
+}
