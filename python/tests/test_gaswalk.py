@@ -207,11 +207,13 @@ def test_python_and_the_cli_replay_a_record_alike(tmp_path):
     r = gaswalk.replay(g)
     assert r["fitness"] == summary["fitness"] == g.recorded_fitness
     assert r["settings_from"] == summary["settings_from"] == "the record's own settings"
-    # the same trajectory, sample for sample, as the CLI's trajectory.csv
+    # the same trajectory, sample for sample, as the CLI's trajectory.csv (which prints 8
+    # significant digits: a relative 5e-8)
     rows = (tmp_path / "cli" / "trajectory.csv").read_text().splitlines()
     header = rows[0].split(",")
     xs = [float(l.split(",")[header.index("x")]) for l in rows[1:]]
-    assert np.array_equal(np.array(xs), r["x"])
+    assert len(xs) == len(r["x"])
+    assert np.allclose(np.array(xs), r["x"], rtol=1e-7, atol=1e-12)
     # where the CLI refuses, Python raises: an edited fitness, a keyless 3R record, an old
     # record away from its run.json
     rec = json.loads(peak.read_text())
