@@ -293,3 +293,149 @@ fn a_report_killed_at_any_rename_is_completed_by_the_next_report() {
     });
     assert!(renames >= 8, "{renames} renames");
 }
+
+/// `study` over three types and two seeds, into `out`.
+fn study(out: &Path, cfg: &Path, generations: u32, force: bool) -> Vec<String> {
+    let mut a: Vec<String> = [
+        "study",
+        "--types",
+        "1R,6R,12I",
+        "--seeds",
+        "0-1",
+        "--generations",
+        &generations.to_string(),
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    if force {
+        a.push("--force".into());
+    }
+    a
+}
+
+/// The result files of every run of [`study`], in plan order.
+fn study_results(out: &Path) -> Vec<Vec<u8>> {
+    ["1R", "6R", "12I"]
+        .iter()
+        .flat_map(|t| (0..2).map(move |s| out.join(t).join(format!("seed{s}"))))
+        .flat_map(|d| results(&d))
+        .collect()
+}
+
+/// No run folder of [`study`] holds a journal of a force.
+fn no_journal(out: &Path) -> bool {
+    ["1R", "6R", "12I"]
+        .iter()
+        .all(|t| (0..2).all(|s| !out.join(t).join(format!("seed{s}/.replaced")).exists()))
+}
+
+#[test]
+fn a_study_force_killed_anywhere_is_finished_by_its_command_or_undone_by_the_old_one() {
+    let s = setup();
+    let pristine = s.root.join("pristine");
+    assert!(gaswalk(&study(&pristine, &s.cfg_old, 3, false), None)
+        .status
+        .success());
+    let old = study_results(&pristine);
+    let fresh_new = s.root.join("fresh-new");
+    assert!(gaswalk(&study(&fresh_new, &s.cfg_new, 5, false), None)
+        .status
+        .success());
+    let new = study_results(&fresh_new);
+    let other = s.root.join("other.toml");
+    std::fs::write(&other, "trial_steps = 90\n").unwrap();
+    let (work, aside, third) = (
+        s.root.join("work"),
+        s.root.join("aside"),
+        s.root.join("third"),
+    );
+    // 20 kill points spread over the force's ~130 renames (its intents, set-asides, the
+    // runs' checkpoints and results, the clearing)
+    let mut journals = 0;
+    for k in 0..20u64 {
+        let n = 1 + (k * 53 + 7) % 130;
+        copy_dir(&pristine, &work);
+        let o = gaswalk(&study(&work, &s.cfg_new, 5, true), Some(n));
+        if o.status.success() {
+            assert!(
+                study_results(&work) == new,
+                "abort {n}: the force ran through"
+            );
+            continue;
+        }
+        assert!(
+            o.status.code().is_none(),
+            "abort {n}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        journals += usize::from(!no_journal(&work));
+        copy_dir(&work, &aside);
+        copy_dir(&work, &third);
+        // a third command is refused and changes nothing, or (no journal yet) is refused as
+        // finished runs of other settings
+        let before = snapshot_bytes(&third);
+        let o = gaswalk(&study(&third, &other, 5, false), None);
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "abort {n}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(
+            snapshot_bytes(&third) == before,
+            "abort {n}: a refused command changes nothing"
+        );
+        // the old command: the old study, byte for byte
+        let o = gaswalk(&study(&work, &s.cfg_old, 3, false), None);
+        assert!(
+            o.status.success(),
+            "abort {n}: old: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(
+            study_results(&work) == old,
+            "abort {n}: the old study is back"
+        );
+        assert!(no_journal(&work), "abort {n}");
+        // the forced command, without --force: the new study, byte for byte
+        let o = gaswalk(&study(&aside, &s.cfg_new, 5, false), None);
+        assert!(
+            o.status.success(),
+            "abort {n}: new: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(
+            study_results(&aside) == new,
+            "abort {n}: the force is finished"
+        );
+        assert!(no_journal(&aside), "abort {n}");
+        assert!(temporaries(&aside).is_empty(), "abort {n}");
+    }
+    assert!(
+        journals >= 10,
+        "most kills leave a journal to settle ({journals})"
+    );
+}
+
+/// Every file under `dir` but lock files, with its bytes.
+fn snapshot_bytes(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if !p.to_string_lossy().ends_with(".lock") {
+                out.push((p.clone(), std::fs::read(&p).unwrap()));
+            }
+        }
+    }
+    out.sort();
+    out
+}

@@ -350,3 +350,46 @@ fn frames_compare_and_allow_mixed_say_what_they_do() {
         "{md}"
     );
 }
+
+#[test]
+fn a_refusal_after_an_interrupted_force_names_every_difference() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::write(t.join("c.toml"), "trial_steps = 40\n").unwrap();
+    let evolve = |g: &'static str| {
+        vec![
+            "evolve",
+            "--type",
+            "1R",
+            "--generations",
+            g,
+            "--config",
+            "c.toml",
+            "--out",
+            "E",
+        ]
+    };
+    ok(&gaswalk_in(t, &evolve("2")));
+    // a force that differs only in --generations, killed after its set-aside, before its
+    // first checkpoint (rename 1: the intent; 2-7: the six files; 8: the mark)
+    let mut args = evolve("4");
+    args.push("--force");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        .current_dir(t)
+        .env("GASWALK_ABORT_AT_RENAME", "9")
+        .args(&args)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.code().is_none(),
+        "killed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(t.join("E/.replaced/SET_ASIDE_DONE").is_file());
+    let e = refused(&gaswalk_in(t, &evolve("3")));
+    assert!(
+        e.contains("generations (the old run: 2, asked: 3)")
+            && e.contains("generations (the forced run: 4, asked: 3)"),
+        "{e}"
+    );
+}

@@ -254,6 +254,10 @@ const REPLACED: &str = ".replaced";
 /// the finished run and the folder itself the forced run's partial files (the journal of a
 /// force, docs: ARCHITECTURE.md "File safety").
 const SET_ASIDE_DONE: &str = "SET_ASIDE_DONE";
+/// Written into `.replaced/` before anything is moved: the settings the force is to (its
+/// run.json's settings object), so that an interrupted force is finished by its own command
+/// and undone by the old one, whatever the kill point (ARCHITECTURE.md "File safety").
+const FORCE_INTENT: &str = "FORCE_TO.json";
 /// Files a force moves aside (and a restore brings back), the checkpoint last.
 const SET_ASIDE_FILES: [&str; 6] = [
     "run.json",
@@ -278,8 +282,31 @@ pub enum Decision {
 }
 
 /// A run's folder and its files.
+#[derive(Clone, Debug)]
 pub struct RunDir {
     pub path: PathBuf,
+    /// Read the files of the old run an interrupted force set aside (in `.replaced/`), as the
+    /// folder will hold them once restored: `complete` when every old file is there
+    /// (`SET_ASIDE_DONE`), else each file from `.replaced/` if moved, from the folder if not.
+    old_run: Option<(PathBuf, bool)>,
+}
+
+/// What an interrupted `--force` (a journal in `.replaced/`) needs before a decision holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Journal {
+    /// No journal, or nothing to do with it.
+    Keep,
+    /// The old command: bring the old run back from `.replaced/` first.
+    Restore,
+}
+
+/// A run folder's decision and where its state is read from.
+#[derive(Clone, Debug)]
+pub struct Verdict {
+    pub journal: Journal,
+    pub decision: Decision,
+    /// The folder as the decision sees it (the old run's files for a restore).
+    pub view: RunDir,
 }
 
 /// Remove a file that may not exist.
@@ -292,10 +319,25 @@ fn remove_if_there(path: &Path) -> Result<()> {
 
 impl RunDir {
     pub fn new(path: impl Into<PathBuf>) -> RunDir {
-        RunDir { path: path.into() }
+        RunDir {
+            path: path.into(),
+            old_run: None,
+        }
     }
     fn file(&self, name: &str) -> PathBuf {
-        self.path.join(name)
+        match &self.old_run {
+            Some((aside, complete)) if *complete || aside.join(name).exists() => aside.join(name),
+            _ => self.path.join(name),
+        }
+    }
+    /// The folder as it will be once the old run is restored from `.replaced/`.
+    fn old_run_view(&self) -> RunDir {
+        let aside = self.path.join(REPLACED);
+        let complete = aside.join(SET_ASIDE_DONE).exists();
+        RunDir {
+            path: self.path.clone(),
+            old_run: Some((aside, complete)),
+        }
     }
     pub fn checkpoint_path(&self) -> PathBuf {
         self.file("checkpoint.json")
@@ -316,15 +358,105 @@ impl RunDir {
         crate::files::remove_temporaries(&self.path);
     }
 
-    /// Decide what to do with this folder for `spec`, before anything is written: a
-    /// finished run with other settings (the generations aside) is refused, naming each;
-    /// with fewer generations it is extended, with more refused.
-    pub fn decide(&self, spec: &RunSpec, force: bool) -> Result<Decision> {
+    /// Decide what to do with this folder for `spec`, before anything is written (nothing
+    /// here writes: a restore or a set-aside is carried out by the caller once every run of
+    /// the command is decided). A finished run with other settings (the generations aside)
+    /// is refused, naming each; with fewer generations it is extended, with more refused. A
+    /// journal of an interrupted force is settled: the old run's own command restores it,
+    /// the forced command finishes the force, any other is refused.
+    pub fn decide(&self, spec: &RunSpec, force: bool) -> Result<Verdict> {
         self.check_obstacles()?;
+        let keep = |decision| Verdict {
+            journal: Journal::Keep,
+            decision,
+            view: self.clone(),
+        };
         if force {
-            return Ok(Decision::Replace);
+            return Ok(keep(Decision::Replace));
         }
-        self.settle_interrupted_force(spec)?;
+        let aside = self.path.join(REPLACED);
+        if !aside.is_dir() {
+            return Ok(keep(self.decide_plain(spec)?));
+        }
+        let asked = spec.to_json();
+        let read = |p: &Path| -> Option<Json> {
+            serde_json::from_str(&std::fs::read_to_string(p).ok()?).ok()
+        };
+        let old_view = self.old_run_view();
+        let old = read(&old_view.file("run.json"));
+        let done = aside.join(SET_ASIDE_DONE).exists();
+        // the settings the force was to: its intent, else (a journal of gaswalk 0.1.0) the
+        // checkpoint it had made
+        let intent = read(&aside.join(FORCE_INTENT));
+        let legacy = intent.is_none();
+        let forced = intent.or_else(|| {
+            done.then(|| read(&self.path.join("checkpoint.json")))
+                .flatten()
+                .and_then(|cp| cp.get("settings").cloned())
+        });
+        // the forced command: exactly its settings, or its settings with another generation
+        // count once the forced run has a checkpoint to resume or extend (before that, a
+        // third generation count is neither command: refused)
+        let has_checkpoint = done && self.path.join("checkpoint.json").is_file();
+        let is_forced = |f: &Json| {
+            run_record::differing_settings(f, &asked, ("forced", "asked")).is_empty()
+                || ((legacy || has_checkpoint)
+                    && differing_settings_but_generations(f, &asked, ("forced", "asked"))
+                        .is_empty())
+        };
+        let restore = || -> Result<Verdict> {
+            Ok(Verdict {
+                journal: Journal::Restore,
+                decision: old_view.decide_plain(spec)?,
+                view: old_view.clone(),
+            })
+        };
+        if let Some(old) = &old {
+            if run_record::differing_settings(old, &asked, ("saved", "asked")).is_empty() {
+                crate::say!(
+                    "{}: an interrupted --force left the old run in .replaced/; restoring it",
+                    self.path.display()
+                );
+                return restore();
+            }
+        }
+        match &forced {
+            Some(f) if is_forced(f) => {
+                if done {
+                    // the forced run's own files: resume it, or it is finished
+                    Ok(keep(self.decide_plain(spec)?))
+                } else {
+                    // killed before every old file was set aside: finish the set-aside
+                    crate::say!(
+                        "{}: finishing an interrupted --force (the old run stays in .replaced/ until the study finishes)",
+                        self.path.display()
+                    );
+                    Ok(keep(Decision::Replace))
+                }
+            }
+            // a journal of 0.1.0 killed while setting aside: nothing of the forced run exists
+            None if !done => restore(),
+            _ => {
+                let words = |other: &Option<Json>, what: &str| match other {
+                    Some(o) => format!(
+                        "{what} differs from what was asked in: {}",
+                        run_record::differing_settings(o, &asked, (what, "asked")).join("; ")
+                    ),
+                    None => format!("{what}: unknown"),
+                };
+                input(format!(
+                    "{}: a --force of this run was interrupted; the old run is kept in {}/ ({}), the forced run is in the folder ({}). Rerun the old command to restore the old run, the forced command without --force to finish the force, or add --force to start over",
+                    self.path.display(),
+                    aside.display(),
+                    words(&old, "the old run"),
+                    words(&forced, "the forced run"),
+                ))
+            }
+        }
+    }
+
+    /// [`RunDir::decide`] on a folder without a journal (or on the old run's view).
+    fn decide_plain(&self, spec: &RunSpec) -> Result<Decision> {
         if !self.is_finished() {
             return Ok(Decision::StartOrResume);
         }
@@ -377,7 +509,7 @@ impl RunDir {
     /// `.replaced` that is not a folder (a file, a symlink), a result, checkpoint or mark that
     /// is not a regular file. Checked in [`RunDir::decide`], before a study's first write.
     fn check_obstacles(&self) -> Result<()> {
-        let aside = self.file(REPLACED);
+        let aside = self.path.join(REPLACED);
         crate::files::check_own_folder(&aside)?;
         for name in SET_ASIDE_FILES.iter().chain(&["machine.json"]) {
             crate::files::check_own_file(&self.file(name))?;
@@ -391,7 +523,7 @@ impl RunDir {
     /// the old run can be restored until then. A force after an interrupted one keeps the
     /// finished run already set aside and drops the interrupted force's partial files.
     pub fn set_aside(&self) -> Result<()> {
-        let aside = self.file(REPLACED);
+        let aside = self.path.join(REPLACED);
         if aside.join(SET_ASIDE_DONE).exists() {
             for name in SET_ASIDE_FILES {
                 remove_if_there(&self.file(name))?;
@@ -399,85 +531,45 @@ impl RunDir {
             return Ok(());
         }
         for name in SET_ASIDE_FILES {
-            let from = self.file(name);
+            let from = self.path.join(name);
             if from.exists() {
                 std::fs::create_dir_all(&aside).map_err(|e| io_err(&aside, e))?;
                 crate::files::rename(&from, &aside.join(name)).map_err(|e| io_err(&from, e))?;
             }
         }
-        if aside.is_dir() {
-            write_atomic(
-                &aside.join(SET_ASIDE_DONE),
-                b"the finished run a --force replaces\n",
-            )?;
-        }
-        Ok(())
+        write_atomic(
+            &aside.join(SET_ASIDE_DONE),
+            b"the finished run a --force replaces\n",
+        )
     }
 
-    /// A plain command on a folder whose `--force` was interrupted: with the old run's
-    /// settings it gets the old run back (restored from `.replaced/`); with the forced run's
-    /// settings it resumes the forced run (which clears `.replaced/` when it finishes);
-    /// with others it is refused, saying how to get either.
-    fn settle_interrupted_force(&self, spec: &RunSpec) -> Result<()> {
-        let aside = self.file(REPLACED);
-        if !aside.is_dir() {
-            return Ok(());
-        }
-        if !aside.join(SET_ASIDE_DONE).exists() {
-            // killed while setting the old files aside: nothing of the new run exists yet
-            return self.restore_set_aside();
-        }
-        let asked = spec.to_json();
-        let settings_of = |path: &Path, key: Option<&str>| -> Option<Json> {
-            let j: Json = serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
-            match key {
-                Some(k) => j.get(k).cloned(),
-                None => Some(j),
-            }
-        };
-        let old = settings_of(&aside.join("run.json"), None);
-        if let Some(old) = &old {
-            let same = run_record::differing_settings(old, &asked, ("saved", "asked")).is_empty();
-            if same {
-                crate::say!(
-                    "{}: an interrupted --force left the finished run in .replaced/; restoring it",
-                    self.path.display()
-                );
-                return self.restore_set_aside();
-            }
-        }
-        if let Some(cp) = settings_of(&self.checkpoint_path(), Some("settings")) {
-            if differing_settings_but_generations(&cp, &asked, ("saved", "asked")).is_empty() {
-                return Ok(()); // the forced run resumes
-            }
-        }
-        let with = old
-            .as_ref()
-            .map(|o| run_record::differing_settings(o, &asked, ("kept", "asked")).join("; "))
-            .unwrap_or_default();
-        input(format!(
-            "{}: a --force of this run was interrupted; the finished run it was replacing is kept in {}/ (it differs from what was asked: {with}). Rerun its own command to restore it, or add --force to replace it",
-            self.path.display(),
-            aside.display()
-        ))
+    /// The first step of a force, before any run of the command is set aside: record in
+    /// `.replaced/` the settings the force is to.
+    pub fn write_force_intent(&self, spec: &RunSpec) -> Result<()> {
+        let aside = self.path.join(REPLACED);
+        crate::files::create_dir(&aside)?;
+        write_atomic(
+            &aside.join(FORCE_INTENT),
+            pretty(&spec.settings_json()).as_bytes(),
+        )
     }
 
     /// Bring the set-aside run back: the partial files of the interrupted force go, the old
     /// files return (the checkpoint last), `.replaced/` goes.
-    fn restore_set_aside(&self) -> Result<()> {
-        let aside = self.file(REPLACED);
+    pub fn restore_set_aside(&self) -> Result<()> {
+        let aside = self.path.join(REPLACED);
         // after the set-aside finished, every such file here is the interrupted force's;
         // before, the ones here are the old run's own, not yet moved
         let partial_here = aside.join(SET_ASIDE_DONE).exists();
         for name in SET_ASIDE_FILES {
             if partial_here || aside.join(name).exists() {
-                remove_if_there(&self.file(name))?;
+                remove_if_there(&self.path.join(name))?;
             }
         }
         for name in SET_ASIDE_FILES {
             let from = aside.join(name);
             if from.exists() {
-                crate::files::rename(&from, &self.file(name)).map_err(|e| io_err(&from, e))?;
+                crate::files::rename(&from, &self.path.join(name)).map_err(|e| io_err(&from, e))?;
             }
         }
         // what is left is the journal's own: the mark, or a killed write of it
@@ -500,9 +592,10 @@ impl RunDir {
         std::fs::remove_file(&f).map_err(|e| io_err(&f, e))
     }
 
-    /// After a run finished: what --force set aside is no longer needed.
+    /// After every run of a command finished: what --force set aside is no longer needed
+    /// (kept until then, so that the old command can restore the whole study).
     pub fn clear_replaced(&self) {
-        let _ = std::fs::remove_dir_all(self.file(REPLACED));
+        let _ = std::fs::remove_dir_all(self.path.join(REPLACED));
     }
 
     /// Resume from the checkpoint if there is one (refusing other settings; a checkpoint of

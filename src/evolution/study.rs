@@ -9,7 +9,7 @@ use crate::engine::Engine;
 use crate::error::Result;
 use crate::phenotype::{decode_into, Phenotype, WeightsKey};
 use crate::pipeline::Pipeline;
-use crate::run::{Decision, RunDir, RunSpec, RunState};
+use crate::run::{Decision, Journal, RunDir, RunSpec, RunState, Verdict};
 use gaswalk_kernels::SinCos;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -71,7 +71,6 @@ struct Active {
     plan: RunPlan,
     dir: RunDir,
     /// Held while this process works on the run folder.
-    _lock: crate::files::FolderLock,
     state: RunState,
     timing: Vec<(u64, f64)>,
     generation_started: Instant,
@@ -106,7 +105,6 @@ impl Active {
             ));
         }
         if self.state.finished() {
-            self.dir.clear_replaced();
             summary.runs_done += 1;
             summary.warnings += self.state.warnings;
             let n = progress.runs_done.fetch_add(1, Ordering::Relaxed) + 1;
@@ -146,7 +144,7 @@ type CheckedRun = (
     RunPlan,
     RunDir,
     crate::files::FolderLock,
-    Decision,
+    Verdict,
     Option<RunState>,
 );
 
@@ -168,14 +166,14 @@ pub fn prepare(plans: &[RunPlan], force: bool) -> Result<Prepared> {
             if let Some(top) = new_top {
                 made.push((top, plan.dir.clone()));
             }
-            let decision = dir.decide(&plan.spec, force);
-            let decision = match decision {
-                Ok(d) => d,
+            let verdict = match dir.decide(&plan.spec, force) {
+                Ok(v) => v,
                 Err(e) => {
                     held.push(lock);
                     return Err(e);
                 }
             };
+            let decision = verdict.decision;
             let state = match decision {
                 Decision::Finished => None,
                 Decision::Replace => Some(RunState::new(plan.spec.clone())),
@@ -186,7 +184,8 @@ pub fn prepare(plans: &[RunPlan], force: bool) -> Result<Prepared> {
                             plan.dir.display()
                         );
                     }
-                    match dir.load_or_start(plan.spec.clone(), false) {
+                    // the state as the decision saw it (the old run's, for a restore)
+                    match verdict.view.load_or_start(plan.spec.clone(), false) {
                         Ok(s) => Some(s),
                         Err(e) => {
                             held.push(lock);
@@ -195,7 +194,7 @@ pub fn prepare(plans: &[RunPlan], force: bool) -> Result<Prepared> {
                     }
                 }
             };
-            checked.push((plan.clone(), dir, lock, decision, state));
+            checked.push((plan.clone(), dir, lock, verdict, state));
         }
         Ok(())
     })();
@@ -230,13 +229,28 @@ fn run_checked(checked: Vec<CheckedRun>, verbosity: Verbosity) -> Result<StudySu
     let started = Instant::now();
     let mut summary = StudySummary::default();
     let mut active: Vec<Active> = Vec::new();
-    for (plan, dir, lock, decision, state) in checked {
+    // A force is old-or-new across the command: first every forced run records what it is
+    // forced to, then journals are settled (restores, set-asides), and the old runs stay in
+    // `.replaced/` until every run of the command has finished (cleared below).
+    for (plan, dir, _, verdict, _) in &checked {
+        if verdict.decision == Decision::Replace {
+            dir.write_force_intent(&plan.spec)?;
+        }
+    }
+    let folders: Vec<RunDir> = checked.iter().map(|c| c.1.clone()).collect();
+    // every run folder stays locked until the end, when the set-aside runs are cleared
+    let mut locks = Vec::new();
+    for (plan, dir, lock, verdict, state) in checked {
+        locks.push(lock);
         dir.remove_temporaries();
+        if verdict.journal == Journal::Restore {
+            dir.restore_set_aside()?;
+        }
         let Some(state) = state else {
             summary.runs_skipped += 1;
             continue;
         };
-        match decision {
+        match verdict.decision {
             Decision::Replace => dir.set_aside()?,
             Decision::Extend => dir.reopen()?,
             _ => {}
@@ -244,7 +258,6 @@ fn run_checked(checked: Vec<CheckedRun>, verbosity: Verbosity) -> Result<StudySu
         if state.finished() {
             // checkpoint complete but final files missing: rewrite them
             dir.write_generation(&state, &dir.read_timing(state.generations_done()))?;
-            dir.clear_replaced();
             summary.runs_done += 1;
             continue;
         }
@@ -261,7 +274,6 @@ fn run_checked(checked: Vec<CheckedRun>, verbosity: Verbosity) -> Result<StudySu
         active.push(Active {
             plan: plan.clone(),
             dir,
-            _lock: lock,
             state,
             timing,
             generation_started: Instant::now(),
@@ -333,6 +345,11 @@ fn run_checked(checked: Vec<CheckedRun>, verbosity: Verbosity) -> Result<StudySu
         summary.warnings += g.warnings;
         summary.usage.add(g.usage);
     }
+    // every run of the command finished: the runs a force replaced are no longer needed
+    for dir in &folders {
+        dir.clear_replaced();
+    }
+    drop(locks);
     summary.seconds = started.elapsed().as_secs_f64();
     summary.tail_seconds = first_idle
         .into_inner()
