@@ -291,8 +291,56 @@ fn report_of_a_fixture_results_folder() {
         pr.contains(&format!("{three}{}", verdict(three_holds))),
         "{pr}"
     );
-    // the Spearman line and the replication ceiling are there
+    // the robustness census: every run, kept recomputed here from its own columns
+    let rb = std::fs::read_to_string(rep.join("robustness.csv")).unwrap();
+    let mut lines = rb.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header.len(), 13, "{header:?}");
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    assert_eq!(
+        rows.len(),
+        70,
+        "every run of the study (not the partial one)"
+    );
+    for row in &rows {
+        let num = |i: usize| row[i].parse::<f64>().unwrap();
+        let peak = num(2);
+        assert_eq!(
+            peak,
+            fitness_of(
+                &root
+                    .join(&row[0])
+                    .join(format!("seed{}", row[1]))
+                    .join("peak.json")
+            )
+        );
+        if peak > 0.0 {
+            let kept = (3..8)
+                .map(|i| {
+                    if num(i).is_finite() {
+                        (num(i) / peak).max(0.0)
+                    } else {
+                        0.0
+                    }
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                (row[9].parse::<f64>().unwrap() - kept).abs() < 5e-4,
+                "{row:?}"
+            );
+            assert_eq!(row[10], (kept >= 0.8).to_string(), "{row:?}");
+        }
+    }
+    // the report leads with what evolved, and gives every verdict its support
     let md = std::fs::read_to_string(rep.join("report.md")).unwrap();
+    let lead = md.find("## What evolved").expect("a first section");
+    assert!(lead < md.find("## Table 1").unwrap());
+    assert!(md.contains("## Robustness census") && md.contains("GasNets' gaits continue"));
+    assert_eq!(pr.matches("\n\nSupport: ").count(), 11, "{pr}");
+    assert!(pr.contains("The paper's word \"marginally\""));
+    // the Spearman line and the replication ceiling are there
     assert!(md.contains("Spearman rank correlation") && md.contains("Replication ceiling"));
     assert_valid_markdown_tables(&md);
     assert_valid_markdown_tables(&pr);

@@ -49,6 +49,31 @@ impl Ceiling {
     }
 }
 
+impl Ceiling {
+    /// Do the two 5-95 % ranges overlap?
+    pub fn overlaps(&self, other: &Ceiling) -> bool {
+        self.p95 >= other.p05 && other.p95 >= self.p05
+    }
+}
+
+/// Our range beside the ceiling, in words: whether it reaches it, and what that means.
+pub fn in_words(table: &str, ours: &Ceiling, ceiling: &Ceiling) -> String {
+    if !ours.median.is_finite() || !ceiling.median.is_finite() {
+        return format!("{table}: not computed");
+    }
+    if ours.overlaps(ceiling) {
+        format!(
+            "{table}: our range ({:.2} to {:.2}) reaches the ceiling's ({:.2} to {:.2}), so an exact replication could have given our ranks",
+            ours.p05, ours.p95, ceiling.p05, ceiling.p95
+        )
+    } else {
+        format!(
+            "{table}: our range ({:.2} to {:.2}) does not reach the ceiling's ({:.2} to {:.2}), so our study and an exact replication of the paper are unlikely to be the same experiment",
+            ours.p05, ours.p95, ceiling.p05, ceiling.p95
+        )
+    }
+}
+
 fn quantile(sorted: &[f64], q: f64) -> f64 {
     let pos = q * (sorted.len() - 1) as f64;
     let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);

@@ -9,6 +9,7 @@ pub mod census;
 pub mod cyclic;
 pub mod plots;
 pub mod principal;
+pub mod robustness;
 pub mod stats;
 pub mod sweep;
 
@@ -42,6 +43,8 @@ pub struct RunResult {
     pub census: Option<Census>,
     /// The gait census of the final best's trial.
     pub final_census: Option<Census>,
+    /// The peak genome under small changes of the simulation (docs/model.md section 10).
+    pub robustness: Option<robustness::Robustness>,
 }
 
 /// The runs of one type and what the tables need.
@@ -176,6 +179,7 @@ fn read_run(dir: &Path) -> Result<RunResult> {
         gait: None,
         census: None,
         final_census: None,
+        robustness: None,
     })
 }
 
@@ -412,6 +416,12 @@ pub fn write_report_summary(
             } else {
                 analyse_trial(&r.final_best, &r.eval).1
             });
+            r.robustness = Some(robustness::census(
+                &r.peak,
+                &r.eval,
+                census.fitness,
+                census.upright,
+            ));
             r.gait = Some(gait);
             r.census = Some(census);
         })
@@ -462,6 +472,8 @@ pub fn write_report_summary(
         crate::records::made_by_text(settings),
         modes.into_iter().collect::<Vec<_>>().join(", ")
     );
+    // "What evolved" goes here once everything it sums up is computed
+    let lead_at = md.len();
     if allow_mixed {
         let base = experiment_of(settings);
         let _ = writeln!(
@@ -579,13 +591,17 @@ pub fn write_report_summary(
             .collect::<Vec<_>>(),
     );
     let enough_types = types_res.len() >= 5;
+    let rho_words = (
+        ceiling::in_words("Table 2 peaks", &own_range.0, &ceiling.0),
+        ceiling::in_words("Table 3 means", &own_range.1, &ceiling.1),
+    );
     let rho_peak = enough_types.then(|| stats::spearman(&peaks, &paper_peaks));
     let rho_mean = enough_types.then(|| stats::spearman(&means, &paper_means));
     match (rho_peak, rho_mean) {
         (Some(rp), Some(rm)) => {
             let _ = writeln!(
                 md,
-                "\nSpearman rank correlation with the paper over these {} types: Table 2 peaks rho = {:.3}; Table 3 means rho = {:.3}.\n\nReplication ceiling (what an exact replication of the paper would be expected to give; a parametric bootstrap of the paper's own tables, {} replicates: per type, 10 final bests drawn from Normal(Table 3 mean, Table 2 SD) and 10 peaks from Normal(Table 2 peak - 1.539 SD, Table 2 SD), the replicate's Table 2 peak being their maximum and its Table 3 mean their mean): Table 2 peaks rho = {}; Table 3 means rho = {}.\n\nOur own sampling range (how much our rho could move with other draws of our runs; a bootstrap of this study, {} replicates: each type's runs resampled with replacement, its peak and mean recomputed): Table 2 peaks rho = {}; Table 3 means rho = {}. Where our range and the ceiling do not overlap, our study and an exact replication are unlikely to be the same experiment.\n",
+                "\nSpearman rank correlation with the paper over these {} types: Table 2 peaks rho = {:.3}; Table 3 means rho = {:.3}.\n\nReplication ceiling (what an exact replication of the paper would be expected to give; a parametric bootstrap of the paper's own tables, {} replicates: per type, 10 final bests drawn from Normal(Table 3 mean, Table 2 SD) and 10 peaks from Normal(Table 2 peak - 1.539 SD, Table 2 SD), the replicate's Table 2 peak being their maximum and its Table 3 mean their mean): Table 2 peaks rho = {}; Table 3 means rho = {}.\n\nOur own sampling range (how much our rho could move with other draws of our runs; a bootstrap of this study, {} replicates: each type's runs resampled with replacement, its peak and mean recomputed): Table 2 peaks rho = {}; Table 3 means rho = {}. Where our range and the ceiling do not overlap, our study and an exact replication are unlikely to be the same experiment.\n\nIn words: {}. {}.\n",
                 types_res.len(),
                 rp,
                 rm,
@@ -594,7 +610,9 @@ pub fn write_report_summary(
                 ceiling.1.text(),
                 ceiling::OWN_REPLICATES,
                 own_range.0.text(),
-                own_range.1.text()
+                own_range.1.text(),
+                ceiling::in_words("Table 2 peaks", &own_range.0, &ceiling.0),
+                ceiling::in_words("Table 3 means", &own_range.1, &ceiling.1)
             );
         }
         _ => {
@@ -665,25 +683,46 @@ pub fn write_report_summary(
 
     // ---- gaits: the census and the cyclic detector ----
     census_section(&mut md, &out.join("gaits.csv"), &types_res)?;
+    robustness_section(&mut md, &out.join("robustness.csv"), &types_res)?;
 
     // ---- principal results ----
     let pr = principal::judge(&types_res);
+    let support = principal::support(&types_res);
     write_atomic(
         &out.join("principal_results.md"),
-        principal::markdown(&pr).as_bytes(),
+        principal::markdown(&pr, &support).as_bytes(),
     )?;
     let held = pr
         .iter()
         .filter(|r| r.verdict == principal::Verdict::Holds)
         .count();
-    let _ = writeln!(md, "## The paper's principal results on our data\n\n{held} of {} hold. Details: `principal_results.md`.\n\n| # | result | verdict |\n|---|---|---|", pr.len());
-    for r in &pr {
+    let firm = pr
+        .iter()
+        .zip(&support)
+        .filter(|(r, s)| r.verdict == principal::Verdict::Holds && s.holds >= principal::FIRM)
+        .count();
+    let _ = writeln!(md, "## The paper's principal results on our data\n\n{held} of {} hold, {firm} of them with support >= {} (the fraction of {} bootstrap replicates of the runs in which a result holds). Details: `principal_results.md`.\n\n| # | result | verdict | support | changes without |\n|---|---|---|---|---|", pr.len(), principal::FIRM, principal::SUPPORT_REPLICATES);
+    for (r, s) in pr.iter().zip(&support) {
         let _ = writeln!(
             md,
-            "| {} | {} | {} |",
+            "| {} | {} | {} | {:.2} | {} |",
             r.number,
             r.statement,
-            r.verdict.text()
+            r.verdict.text(),
+            s.holds,
+            if s.flips.is_empty() {
+                "-".to_string()
+            } else {
+                s.flips.join(", ")
+            }
+        );
+    }
+    if let Some((v, _)) = pr.iter().find_map(|r| r.second.as_ref()) {
+        let _ = writeln!(
+            md,
+            "\nResult 4 with the paper's word \"marginally\" read as {} (not counted): {}.\n",
+            principal::MARGINALLY,
+            v.text()
         );
     }
 
@@ -728,6 +767,15 @@ pub fn write_report_summary(
         }
         md.push_str(&gallery_md);
     }
+    md.insert_str(
+        lead_at,
+        &what_evolved(
+            &types_res,
+            &pr,
+            &support,
+            enough_types.then_some(&rho_words),
+        ),
+    );
     let path = out.join("report.md");
     write_atomic(&path, md.as_bytes())?;
     let best = types_res
@@ -1043,6 +1091,167 @@ fn census_section(md: &mut String, path: &Path, types_res: &[TypeResult]) -> Res
         .collect::<Vec<_>>()
         .join(", ");
     let _ = writeln!(md, "\nAll {} runs: {totals}.\n", all.len());
+    csv.write(path)
+}
+
+/// The report's first section: what evolved, in a few lines (the census classes, how many
+/// champions stand at the end, when the others fell, how robust they are, how firmly the
+/// verdicts hold, and our rho against the replication ceiling in words).
+fn what_evolved(
+    types_res: &[TypeResult],
+    pr: &[principal::Judgement],
+    support: &[principal::Support],
+    rho_words: Option<&(String, String)>,
+) -> String {
+    let runs: Vec<&RunResult> = types_res.iter().flat_map(|t| &t.runs).collect();
+    let censuses: Vec<&Census> = runs.iter().filter_map(|r| r.census.as_ref()).collect();
+    let mut classes: Vec<(&str, usize)> = Vec::new();
+    for c in &censuses {
+        match classes.iter_mut().find(|(k, _)| *k == c.class) {
+            Some((_, n)) => *n += 1,
+            None => classes.push((c.class, 1)),
+        }
+    }
+    classes.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
+    let upright = censuses.iter().filter(|c| c.upright).count();
+    let falls: Vec<f64> = censuses
+        .iter()
+        .filter(|c| !c.upright)
+        .map(|c| c.duration)
+        .collect();
+    let robust = runs
+        .iter()
+        .filter(|r| r.robustness.as_ref().is_some_and(|x| x.robust()))
+        .count();
+    let held = pr
+        .iter()
+        .filter(|j| j.verdict == principal::Verdict::Holds)
+        .count();
+    let firm = pr
+        .iter()
+        .zip(support)
+        .filter(|(j, s)| j.verdict == principal::Verdict::Holds && s.holds >= principal::FIRM)
+        .count();
+    let mut s = String::from("## What evolved\n\n");
+    let walk = classes
+        .iter()
+        .find(|(k, _)| *k == "walk")
+        .map_or(0, |c| c.1);
+    let _ = writeln!(
+        s,
+        "- {}",
+        if walk == 0 {
+            "**No evolved biped walks**: no champion's gait is classed `walk` (a sustained alternating gait)."
+                .to_string()
+        } else {
+            format!(
+                "{walk} of {} champions walk (class `walk`: a sustained alternating gait).",
+                censuses.len()
+            )
+        }
+    );
+    let _ = writeln!(
+        s,
+        "- Gaits of the {} champions (each run's peak genome; docs/model.md section 10): {}.",
+        censuses.len(),
+        classes
+            .iter()
+            .map(|(k, n)| format!("{n} {k}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "- {upright} of {} stand at the end of the trial; the others fell after a median {:.2} s.",
+        censuses.len(),
+        stats::median(&falls)
+    );
+    let _ = writeln!(
+        s,
+        "- {robust} of {} keep at least {:.0} % of their fitness under every small change of the simulation (robustness census below).",
+        runs.len(),
+        100.0 * robustness::ROBUST
+    );
+    let _ = writeln!(
+        s,
+        "- {held} of the paper's {} principal results hold on our data, {firm} of them with bootstrap support >= {}.",
+        pr.len(),
+        principal::FIRM
+    );
+    if let Some((p, m)) = rho_words {
+        let _ = writeln!(s, "- Rank correlation with the paper: {p}; {m}.");
+    }
+    s.push('\n');
+    s
+}
+
+/// The robustness census: robustness.csv (every run's peak genome under each change) and a
+/// section of report.md (per type the median fraction kept; the extended-trial statement).
+fn robustness_section(md: &mut String, path: &Path, types_res: &[TypeResult]) -> Result<()> {
+    use robustness::{COLUMNS, ROBUST};
+    let mut header = vec!["type", "seed", "peak_m"];
+    header.extend(COLUMNS);
+    header.extend(["kept", "robust", "upright_20s", "upright_40s"]);
+    let mut csv = CsvFile::new(&header);
+    let _ = writeln!(
+        md,
+        "## Robustness census\n\nEvery run's peak genome replayed under small changes of the simulation, one at a time (docs/model.md section 10): the physics step halved (dt 0.5 ms), the friction coefficient 0.7 and 0.9 (0.8 in the run), the ground twice and half as stiff. Kept: the worst of the five ratios changed fitness / fitness, floored at 0; robust: kept >= {ROBUST}. The trial extended to 40 s is reported apart (`robustness.csv` has every number).\n\n| type | runs | median kept | robust | upright at 20 s | of those, at 40 s |\n|---|---|---|---|---|---|"
+    );
+    let mut all = Vec::new();
+    for t in types_res {
+        let rs: Vec<&robustness::Robustness> = t
+            .runs
+            .iter()
+            .filter_map(|r| r.robustness.as_ref())
+            .collect();
+        for (r, rb) in t.runs.iter().zip(&rs) {
+            let mut row = vec![
+                t.net.id.to_string(),
+                r.seed.to_string(),
+                rb.fitness.to_string(),
+            ];
+            row.extend(rb.changed.iter().map(|f| f.to_string()));
+            row.push(rb.kept.map_or(String::new(), |k| format!("{k:.3}")));
+            row.push(rb.robust().to_string());
+            row.push(rb.upright.to_string());
+            row.push(rb.upright_extended.to_string());
+            csv.row(row);
+            all.push((t.net.id, *rb));
+        }
+        let kept = robustness::median(rs.iter().filter_map(|r| r.kept).collect());
+        let up: Vec<&&robustness::Robustness> = rs.iter().filter(|r| r.upright).collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} |",
+            t.net.id,
+            rs.len(),
+            if kept.is_finite() {
+                format!("{kept:.2}")
+            } else {
+                "-".into()
+            },
+            rs.iter().filter(|r| r.robust()).count(),
+            up.len(),
+            up.iter().filter(|r| r.upright_extended).count()
+        );
+    }
+    let robust = all.iter().filter(|(_, r)| r.robust()).count();
+    let kept_all = robustness::median(all.iter().filter_map(|(_, r)| r.kept).collect());
+    let _ = writeln!(
+        md,
+        "\nAll {} champions: median kept {kept_all:.2}; {robust} robust.\n",
+        all.len()
+    );
+    let (holds, evidence) = robustness::extended_statement(&all);
+    let _ = writeln!(
+        md,
+        "**An extra statement, not one of the eleven: \"GasNets' gaits continue when the trial is extended\"** (the paper's conclusion: \"the evolved GasNets discovered more stable gaits (that continued if the trial period was extended)\"). Criterion, written before it was computed (docs/model.md section 10): at least one champion of the GasNet types 6R, 7R, 10I, 11I, 12I is upright at the end of its 20 s trial; at least half of those are still upright at 40 s; and that fraction is at least the other types' (over their champions upright at 20 s, if any). **{}.** {evidence}.\n",
+        match holds {
+            Some(true) => "holds",
+            Some(false) => "does not hold",
+            None => "cannot be judged (no GasNet champion is upright at 20 s)",
+        }
+    );
     csv.write(path)
 }
 

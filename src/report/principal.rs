@@ -4,7 +4,153 @@
 
 use super::stats::mann_whitney;
 use super::TypeResult;
+use crate::genome::NetType;
+use crate::rng::{Purpose, Stream};
+use rayon::prelude::*;
 use std::fmt::Write;
+
+/// Bootstrap replicates of a verdict's support (docs/model.md section 10, "Support"): the
+/// resampling of our own rho range, with its count.
+pub const SUPPORT_REPLICATES: usize = super::ceiling::OWN_REPLICATES;
+/// A result "holds firmly" when it holds in at least this fraction of the replicates.
+pub const FIRM: f64 = 0.8;
+
+/// What a verdict reads of one run: its peak, its final best, whether its peak gait is
+/// cyclic.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunOutcome {
+    pub seed: u64,
+    pub peak: f64,
+    pub final_best: f64,
+    pub cyclic: bool,
+}
+
+/// The runs of one type as the verdicts read them (cheap to resample).
+#[derive(Clone, Debug)]
+pub struct TypeOutcomes {
+    pub net: &'static NetType,
+    pub runs: Vec<RunOutcome>,
+}
+
+impl TypeOutcomes {
+    pub fn of(t: &TypeResult) -> TypeOutcomes {
+        TypeOutcomes {
+            net: t.net,
+            runs: t
+                .runs
+                .iter()
+                .map(|r| RunOutcome {
+                    seed: r.seed,
+                    peak: r.peak.fitness,
+                    final_best: r.final_best.fitness,
+                    cyclic: r.gait.as_ref().is_some_and(|g| g.cyclic),
+                })
+                .collect(),
+        }
+    }
+    fn peaks(&self) -> Vec<f64> {
+        self.runs.iter().map(|r| r.peak).collect()
+    }
+    fn finals(&self) -> Vec<f64> {
+        self.runs.iter().map(|r| r.final_best).collect()
+    }
+    /// Table 2 peak: the maximum of the runs' peaks.
+    fn peak(&self) -> f64 {
+        self.peaks().into_iter().fold(f64::NEG_INFINITY, f64::max)
+    }
+    fn sd(&self) -> f64 {
+        super::stats::sd(&self.peaks())
+    }
+    /// Table 3 mean of the final bests.
+    fn mean(&self) -> f64 {
+        super::stats::mean(&self.finals())
+    }
+    fn cyclic_runs(&self) -> usize {
+        self.runs.iter().filter(|r| r.cyclic).count()
+    }
+}
+
+/// How firmly a verdict holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Support {
+    /// Fraction of the bootstrap replicates in which the result holds.
+    pub holds: f64,
+    /// The runs ("2R seed 9") whose removal alone changes the verdict.
+    pub flips: Vec<String>,
+}
+
+impl Support {
+    pub fn text(&self) -> String {
+        format!(
+            "{:.2} (holds in {:.0} % of {} bootstrap replicates); {}",
+            self.holds,
+            100.0 * self.holds,
+            SUPPORT_REPLICATES,
+            if self.flips.is_empty() {
+                "no single run's removal changes the verdict".to_string()
+            } else {
+                format!("the verdict changes without {}", self.flips.join(", "))
+            }
+        )
+    }
+}
+
+/// The support of every result (docs/model.md section 10): each type's runs resampled with
+/// replacement ([`SUPPORT_REPLICATES`] replicates, fixed streams), and every run left out
+/// once.
+pub fn support(types: &[TypeResult]) -> Vec<Support> {
+    support_of(types.iter().map(TypeOutcomes::of).collect())
+}
+
+/// [`support`] of runs given as outcomes.
+pub fn support_of(base: Vec<TypeOutcomes>) -> Vec<Support> {
+    let verdicts = |t: &[TypeOutcomes]| -> Vec<Verdict> {
+        judge_outcomes(t).into_iter().map(|j| j.verdict).collect()
+    };
+    let original = verdicts(&base);
+    let counts = (0..SUPPORT_REPLICATES)
+        .into_par_iter()
+        .map(|k| {
+            let mut rng = Stream::new("verdict-support", 0, Purpose::Tournament, k as u64);
+            let sample: Vec<TypeOutcomes> = base
+                .iter()
+                .map(|t| TypeOutcomes {
+                    net: t.net,
+                    runs: (0..t.runs.len())
+                        .map(|_| t.runs[rng.below(t.runs.len())])
+                        .collect(),
+                })
+                .collect();
+            verdicts(&sample)
+                .into_iter()
+                .map(|v| usize::from(v == Verdict::Holds))
+                .collect::<Vec<_>>()
+        })
+        .reduce(
+            || vec![0; original.len()],
+            |a, b| a.iter().zip(&b).map(|(x, y)| x + y).collect(),
+        );
+    let mut flips = vec![Vec::new(); original.len()];
+    for (ti, t) in base.iter().enumerate() {
+        for ri in 0..t.runs.len() {
+            let mut without = base.clone();
+            without[ti].runs.remove(ri);
+            for (k, v) in verdicts(&without).into_iter().enumerate() {
+                if v != original[k] {
+                    flips[k].push(format!("{} seed {}", t.net.id, t.runs[ri].seed));
+                }
+            }
+        }
+    }
+    counts
+        .into_iter()
+        .zip(flips)
+        .map(|(c, flips)| Support {
+            holds: c as f64 / SUPPORT_REPLICATES as f64,
+            flips,
+        })
+        .collect()
+}
 
 /// Finished runs a type needs before a statement about it is judged.
 pub const MIN_RUNS: usize = 5;
@@ -32,14 +178,21 @@ pub struct Judgement {
     pub verdict: Verdict,
     /// The numbers on our data that bear on it, and the reason.
     pub evidence: String,
+    /// A second reading of the paper's words, reported beside the frozen criterion and not
+    /// counted (result 4's "marginally"): its verdict and evidence.
+    pub second: Option<(Verdict, String)>,
 }
 
+/// Result 4's second reading of "marginally" (docs/model.md section 10), written down before
+/// its outcome on any study was computed.
+pub const MARGINALLY: &str = "2R's peak and mean both exceed 1R's, 2R's peak is less than 1.5 times 1R's, and MWU finds no significant difference between their final bests";
+
 struct Data<'a> {
-    types: &'a [TypeResult],
+    types: &'a [TypeOutcomes],
 }
 
 impl Data<'_> {
-    fn get(&self, id: &str) -> Option<&TypeResult> {
+    fn get(&self, id: &str) -> Option<&TypeOutcomes> {
         self.types.iter().find(|t| t.net.id == id)
     }
     fn all_present(&self) -> bool {
@@ -55,7 +208,13 @@ fn verdict(ok: bool) -> Verdict {
     }
 }
 
+/// Judge the eleven results on a study's runs.
 pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
+    let outcomes: Vec<TypeOutcomes> = types.iter().map(TypeOutcomes::of).collect();
+    judge_outcomes(&outcomes)
+}
+
+fn judge_outcomes(types: &[TypeOutcomes]) -> Vec<Judgement> {
     let d = Data { types };
     let mut out = Vec::new();
     // the power to judge: every type involved needs MIN_RUNS finished runs (then the
@@ -100,6 +259,7 @@ pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
             statement,
             verdict: verdict_,
             evidence,
+            second: None,
         });
     };
     let pk = |id: &str| d.get(id).map_or(f64::NAN, |t| t.peak());
@@ -328,6 +488,24 @@ pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
             )
         },
     );
+    // result 4's second reading, judged when the frozen one can be
+    if let Some(j4) = out.iter_mut().find(|j| j.number == 4) {
+        if j4.verdict != Verdict::CannotBeJudged {
+            let r = mann_whitney(
+                &d.get("2R").unwrap().finals(),
+                &d.get("1R").unwrap().finals(),
+            );
+            let ratio = pk("2R") / pk("1R");
+            let ok = pk("2R") > pk("1R") && mn("2R") > mn("1R") && ratio < 1.5 && r.p >= 0.05;
+            j4.second = Some((
+                verdict(ok),
+                format!(
+                    "2R's peak is {ratio:.2} times 1R's; Mann-Whitney p = {} (final bests)",
+                    super::stats::p_text(r.p)
+                ),
+            ));
+        }
+    }
     out
 }
 
@@ -346,18 +524,78 @@ pub const CRITERIA: [&str; 11] = [
     "MWU finds no significant difference between 6R and 10I, and their peaks differ by less than 20 %",
 ];
 
-pub fn markdown(j: &[Judgement]) -> String {
-    let mut s = String::from("# The paper's principal results, judged on our data\n\nCriteria: docs/model.md section 10 (peak = Table 2 peak; mean = Table 3 mean; MWU = two-sided Mann-Whitney U on the runs' final bests, alpha 0.05; cyclic = the detector of docs/model.md on each run's peak genome). \"Holds\" needs every part true.\n\n");
-    for r in j {
+pub fn markdown(j: &[Judgement], support: &[Support]) -> String {
+    let firm = j
+        .iter()
+        .zip(support)
+        .filter(|(r, s)| r.verdict == Verdict::Holds && s.holds >= FIRM)
+        .count();
+    let held = j.iter().filter(|r| r.verdict == Verdict::Holds).count();
+    let mut s = format!("# The paper's principal results, judged on our data\n\nCriteria: docs/model.md section 10 (peak = Table 2 peak; mean = Table 3 mean; MWU = two-sided Mann-Whitney U on the runs' final bests, alpha 0.05; cyclic = the detector of docs/model.md on each run's peak genome). \"Holds\" needs every part true.\n\n{held} of {} hold; {firm} of them with support >= {FIRM} (support: the fraction of {SUPPORT_REPLICATES} bootstrap replicates, each type's runs drawn with replacement, in which the result holds; and the runs whose removal alone changes the verdict).\n\n", j.len());
+    for (r, sup) in j.iter().zip(support) {
         let _ = writeln!(
             s,
-            "## {}. {}\n\nCriterion: {}.\n\n**{}.** {}\n",
+            "## {}. {}\n\nCriterion: {}.\n\n**{}.** {}\n\nSupport: {}.\n",
             r.number,
             r.statement,
             CRITERIA.get(r.number - 1).copied().unwrap_or("-"),
             r.verdict.text(),
-            r.evidence
+            r.evidence,
+            sup.text()
         );
+        if let Some((v, e)) = &r.second {
+            let _ = writeln!(
+                s,
+                "The paper's word \"marginally\", read as: {MARGINALLY} (a second reading, not counted above): **{}.** {e}\n",
+                v.text()
+            );
+        }
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn runs(peaks: &[f64], finals: &[f64]) -> Vec<RunOutcome> {
+        peaks
+            .iter()
+            .zip(finals)
+            .enumerate()
+            .map(|(s, (&peak, &final_best))| RunOutcome {
+                seed: s as u64,
+                peak,
+                final_best,
+                cyclic: false,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_verdict_that_rests_on_one_run_has_that_run_named_and_low_support() {
+        let by = |id| crate::genome::types::by_id(id).unwrap();
+        // 2R beats 1R only through seed 9 (peak 3.0, final 2.0)
+        let mut p2 = vec![0.9; 10];
+        let mut f2 = vec![0.45; 10];
+        p2[9] = 3.0;
+        f2[9] = 2.0;
+        let outcomes = vec![
+            TypeOutcomes {
+                net: by("1R"),
+                runs: runs(&[1.0; 10], &[0.5; 10]),
+            },
+            TypeOutcomes {
+                net: by("2R"),
+                runs: runs(&p2, &f2),
+            },
+        ];
+        let s = support_of(outcomes);
+        // result 4 holds in the replicates that draw seed 9 at least once: 1 - 0.9^10 = 0.65
+        assert!((0.6..0.7).contains(&s[3].holds), "{}", s[3].holds);
+        assert_eq!(s[3].flips, vec!["2R seed 9".to_string()]);
+        // result 5 (needs all 14 types) cannot be judged in any replicate: never holds, no flip
+        assert_eq!(s[4].holds, 0.0);
+        assert!(s[4].flips.is_empty());
+    }
 }
