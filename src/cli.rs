@@ -140,7 +140,8 @@ enum Command {
         /// record), else the defaults for a bare genome. The recorded fitness is printed beside.
         #[arg(long)]
         config: Option<PathBuf>,
-        /// Times (s) of the Figure 2 frames, e.g. 0.5,1,1.5 (default: 8 frames over the first 4 s).
+        /// Times (s) of the Figure 2 frames, e.g. 0.5,1,1.5 (default: 8 frames spread over the
+        /// replay, to the trial's end or fall).
         #[arg(long, value_delimiter = ',')]
         frames: Option<Vec<f64>>,
         /// Key SEED:EVALUATION of the fresh initial PNN weights (3R, 4R). Default: the key
@@ -507,7 +508,7 @@ fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
         return Ok(());
     }
     use crate::report::plots;
-    let frames = frame_steps.unwrap_or_else(|| crate::report::frame_indices(end + 1, 8));
+    let frames = frame_steps.unwrap_or_else(|| crate::report::frame_indices(samples.len(), 8));
     plots::joint_angles(
         &out.join("figure1_joint_angles"),
         samples,

@@ -127,7 +127,7 @@ fn synthetic_scoot_and_explosion() {
         .map(|i| (true, i as f64 * 0.0125, true, i as f64 * 0.0125))
         .collect();
     let scoot = census(&slide);
-    assert_eq!(scoot.class, "scoot", "{scoot:?}");
+    assert_eq!(scoot.class, "slide/skip", "{scoot:?}");
     assert!((scoot.slide_travel - 2.0 * 79.0 * 0.0125).abs() < 1e-9);
     // an explosion is `other` with its reason, whatever the trajectory
     let s = trajectory(&alternating(8, 0.5, 8, 0, false));
@@ -197,8 +197,8 @@ const LABELLED: [(&str, &str, &str); 12] = [
     ("docs/ablation/runs/pnn_signs-outgoing/4R/seed0", "hop/run", "crouched bounding: both feet off between landings, the right foot always ahead"),
     ("docs/ablation/runs/pnn_signs-outgoing/4R/seed1", "hop/run", "two-footed hops: both feet leave and land together, flights of 0.3 s"),
     ("docs/ablation/runs/fall-hip/7R/seed8", "walk", "right, left, right, left: four alternating steps, the feet passing, then a collapse into a crouch (trunk tipped back)"),
-    ("docs/ablation/runs/fall-hip/1R/seed6", "scoot", "one right step, then the body slides forward on both feet (the left slides 1 m)"),
-    ("docs/ablation/runs/fall-hip/5R/seed9", "scoot", "one right step, then the left foot slides up 1 m without lifting"),
+    ("docs/ablation/runs/fall-hip/1R/seed6", "slide/skip", "one right step, then the body slides forward on both feet (the left slides 1 m)"),
+    ("docs/ablation/runs/fall-hip/5R/seed9", "slide/skip", "one right step, then the left foot slides up 1 m without lifting"),
     ("docs/ablation/runs/fall-hip/5R/seed8", "shuffle", "a long right step, then the left foot comes up in small touchdowns, never passing"),
 ];
 
@@ -215,4 +215,34 @@ fn version_2_runs_labelled_by_eye() {
         }
     }
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+#[test]
+fn foot_movements_count_what_a_person_sees_including_a_foot_still_in_the_air() {
+    use gaswalk::report::census::foot_moves;
+    // one step by touchdown (left: 0 -> 0.3 m), then the right foot swings 0.25 m forward and
+    // is still in the air when the trial ends: one step, two foot movements
+    let mut f = vec![(true, 0.0, true, 0.0); 3];
+    for k in 1..=4 {
+        f.push((false, 0.075 * k as f64, true, 0.0));
+    }
+    f.extend([(true, 0.3, true, 0.0); 3]);
+    for k in 1..=5 {
+        f.push((true, 0.3, false, 0.05 * k as f64));
+    }
+    let s = trajectory(&f);
+    let c = classify(&s, s.len() - 1, false, 0.25, 1.0, false);
+    assert_eq!(c.steps, 1);
+    assert_eq!(c.foot_moves, 2);
+    assert_eq!(foot_moves(&s), 2);
+    // a shuffle of 5 cm does not count; a lift of one sample is not a flight
+    let small = trajectory(&[
+        (true, 0.0, true, 0.0),
+        (false, 0.02, true, 0.0),
+        (false, 0.04, true, 0.0),
+        (true, 0.05, true, 0.0),
+        (true, 0.05, false, 0.2),
+        (true, 0.05, true, 0.2),
+    ]);
+    assert_eq!(foot_moves(&small), 0);
 }

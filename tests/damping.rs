@@ -25,6 +25,43 @@ fn the_bound_is_the_straight_knee_and_a_finer_grid_agrees() {
     short.dt = 1e-4;
     short.network_dt = 25e-4;
     assert_eq!(inertia_bound(&short).c_max, 700.0);
+    // a body of half the size (lengths x0.5, masses x0.125, inertias x1/32): I_min about
+    // 0.0022 kg m^2, a bound of 2.2 N m s/rad at 1 ms, not 0 (two significant digits)
+    let mut half = m.clone();
+    for (name, f) in [
+        ("trunk_com", 0.5),
+        ("thigh_length", 0.5),
+        ("thigh_com", 0.5),
+        ("shank_length", 0.5),
+        ("shank_com", 0.5),
+        ("trunk_mass", 0.125),
+        ("thigh_mass", 0.125),
+        ("shank_mass", 0.125),
+        ("trunk_inertia", 1.0 / 32.0),
+        ("thigh_inertia", 1.0 / 32.0),
+        ("shank_inertia", 1.0 / 32.0),
+    ] {
+        half.set(name, m.get(name).unwrap() * f).unwrap();
+    }
+    let hb = inertia_bound(&half);
+    assert!(
+        (hb.i_min - b.i_min / 32.0).abs() < 1e-9,
+        "I scales as length^5: {hb:?}"
+    );
+    assert!(hb.c_max > 0.0 && hb.c_max <= hb.i_min / half.dt, "{hb:?}");
+    assert_eq!(
+        gaswalk_kernels::biped::inertia::round_down_significant(hb.i_min / half.dt),
+        hb.c_max
+    );
+    assert_eq!(hb.c_max, 2.2, "{hb:?}");
+    assert_eq!(
+        gaswalk_kernels::biped::inertia::round_down_significant(70.4),
+        70.0
+    );
+    assert_eq!(
+        gaswalk_kernels::biped::inertia::round_down_significant(0.0499),
+        0.049
+    );
 }
 
 #[test]

@@ -108,6 +108,10 @@ pub struct L3 {
     pub s_runs: usize,
     /// D: mean duration (s) of the best runs of the two types with the highest peaks.
     pub d: f64,
+    /// S counted by foot movements instead of touchdowns (`Census::foot_moves`), and its
+    /// runs: a reading reported beside the frozen one, never used to choose.
+    pub s_moves: f64,
+    pub s_moves_runs: usize,
 }
 
 impl L3 {
@@ -117,6 +121,10 @@ impl L3 {
     /// The loss without its duration term (the choice the sweep report gives beside).
     pub fn without_duration(&self) -> f64 {
         self.peaks + self.means + self.steps
+    }
+    /// The loss with S counted by foot movements (reported beside, never used to choose).
+    pub fn with_foot_moves(&self) -> f64 {
+        self.peaks + self.means + (self.s_moves / PAPER_STEPS_AT_1M).ln().abs() + self.duration
     }
 }
 
@@ -134,10 +142,15 @@ fn sorted_term(ours: &[f64], paper: &[f64; 14]) -> f64 {
 /// S: the median number of steps of the peak genomes whose peak lies in [`S_BAND`] (in
 /// [`S_WIDE_BAND`] if fewer than [`S_MIN_RUNS`] lie there), floored at [`S_FLOOR`].
 pub fn steps_near_1m(runs: &[PeakRun]) -> (f64, usize) {
+    counted_near_1m(runs, |c| c.steps)
+}
+
+/// [`steps_near_1m`] with each run's steps counted by `count`.
+pub fn counted_near_1m(runs: &[PeakRun], count: impl Fn(&Census) -> usize) -> (f64, usize) {
     let within = |band: (f64, f64)| -> Vec<f64> {
         runs.iter()
             .filter(|r| r.peak >= band.0 && r.peak <= band.1)
-            .map(|r| r.census.steps as f64)
+            .map(|r| count(&r.census) as f64)
             .collect()
     };
     let mut steps = within(S_BAND);
@@ -180,6 +193,7 @@ pub fn l3(peaks: &[f64], means: &[f64], runs: &[PeakRun]) -> Option<L3> {
         return None;
     }
     let (s, s_runs) = steps_near_1m(runs);
+    let (s_moves, s_moves_runs) = counted_near_1m(runs, |c| c.foot_moves);
     let best = two_best(runs);
     let d = best.iter().map(|r| r.census.duration).sum::<f64>() / best.len().max(1) as f64;
     Some(L3 {
@@ -190,6 +204,8 @@ pub fn l3(peaks: &[f64], means: &[f64], runs: &[PeakRun]) -> Option<L3> {
         s,
         s_runs,
         d,
+        s_moves,
+        s_moves_runs,
     })
 }
 
@@ -306,6 +322,7 @@ mod tests {
     fn census(steps: usize, duration: f64) -> Census {
         Census {
             fitness: 0.0,
+            foot_moves: steps,
             class: "steps",
             reason: String::new(),
             steps,

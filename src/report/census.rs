@@ -1,6 +1,6 @@
 //! The gait census (docs/model.md section 6, gait census): what a fitness was earned by. Every run's
 //! peak genome (and final best) is replayed and its trial classified from the network-step
-//! samples 0..=end: `no step`, `steps`, `walk`, `step-to`, `shuffle`, `hop/run`, `scoot` or
+//! samples 0..=end: `no step`, `steps`, `walk`, `step-to`, `shuffle`, `hop/run`, `slide/skip` or
 //! `other`. Descriptive only: no principal result's verdict reads it.
 //!
 //! Definitions, on the samples (one per 25 ms network step):
@@ -27,7 +27,8 @@ pub const STEP_MIN_M: f64 = 0.1;
 pub const LEAD_M: f64 = 0.05;
 /// Consecutive samples with both feet off that make a flight.
 pub const FLIGHT_SAMPLES: usize = 3;
-/// m: travel from which a run that moves mostly without steps is a scoot.
+/// m: travel from which a run that moves mostly without steps is `slide/skip` (the
+/// specification's `scoot`: its feet travel mostly by sliding or by hops shorter than a step).
 pub const SCOOT_TRAVEL_M: f64 = 0.5;
 /// Fraction of successive steps by alternate feet needed for `walk` or `step-to`.
 pub const ALTERNATION: f64 = 0.8;
@@ -36,7 +37,14 @@ pub const GAIT_STEPS: usize = 4;
 
 /// The classes, in the order the classifier tries them.
 pub const CLASSES: [&str; 8] = [
-    "other", "scoot", "no step", "steps", "hop/run", "walk", "step-to", "shuffle",
+    "other",
+    "slide/skip",
+    "no step",
+    "steps",
+    "hop/run",
+    "walk",
+    "step-to",
+    "shuffle",
 ];
 
 /// One foot's landing (merged ones excluded).
@@ -67,6 +75,10 @@ pub struct Census {
     /// Why the class is `other` (empty otherwise).
     pub reason: String,
     pub steps: usize,
+    /// Forward movements of each foot of at least [`STEP_MIN_M`] from a liftoff, at its next
+    /// touchdown or, still in the air, at the trial's end: the steps a person sees (the
+    /// paper's "around two steps" at 1 m), beside `steps`, which counts touchdowns only.
+    pub foot_moves: usize,
     pub passes: usize,
     /// m: both feet's contact (sliding) and air travel added up.
     pub travel: f64,
@@ -178,6 +190,7 @@ pub fn classify(
         class: "other",
         reason: String::new(),
         steps: 0,
+        foot_moves: 0,
         passes: 0,
         travel: 0.0,
         step_travel: 0.0,
@@ -208,6 +221,7 @@ pub fn classify(
     }
     let tds = touchdowns(s);
     let steps: Vec<&Touchdown> = tds.iter().filter(|t| t.is_step()).collect();
+    c.foot_moves = foot_moves(s);
     // travel: sliding during contact runs, and every touchdown's flight from its liftoff
     for foot in 0..2 {
         let mut run_start: Option<f64> = None;
@@ -247,7 +261,7 @@ pub fn classify(
         1.0
     };
     c.class = if c.travel >= SCOOT_TRAVEL_M && c.step_travel < 0.5 * c.travel {
-        "scoot"
+        "slide/skip"
     } else if c.steps == 0 {
         "no step"
     } else if c.steps < GAIT_STEPS {
@@ -272,6 +286,33 @@ pub fn classify(
         }
     };
     c
+}
+
+/// [`Census::foot_moves`] of samples `s`: per foot (not merged across feet), every flight of
+/// at least [`MIN_OFF_RUN`] samples that ends (at a touchdown, or in the air at the last
+/// sample) at least [`STEP_MIN_M`] ahead of where the foot left the ground.
+pub fn foot_moves(s: &[Sample]) -> usize {
+    let mut n = 0;
+    for foot in 0..2 {
+        let mut off_run = 0usize;
+        let mut liftoff_x = s.first().map_or(0.0, |x| foot_x(x, foot));
+        for (i, x) in s.iter().enumerate() {
+            if touching(x, foot) {
+                if i > 0 && off_run >= MIN_OFF_RUN && foot_x(x, foot) - liftoff_x >= STEP_MIN_M {
+                    n += 1;
+                }
+                off_run = 0;
+                liftoff_x = foot_x(x, foot);
+            } else {
+                off_run += 1;
+            }
+        }
+        let last = s.last().map_or(0.0, |x| foot_x(x, foot));
+        if off_run >= MIN_OFF_RUN && last - liftoff_x >= STEP_MIN_M {
+            n += 1; // still in the air at the end, already this far forward
+        }
+    }
+    n
 }
 
 /// Whether samples `s` hold a flight (both feet off for [`FLIGHT_SAMPLES`] samples in a row).

@@ -1006,11 +1006,13 @@ fn census_section(md: &mut String, path: &Path, types_res: &[TypeResult]) -> Res
         "stride_cv",
         "hip_autocorrelation",
         "verdict",
+        "peak_foot_moves",
+        "final_foot_moves",
     ] {
         header.push(col.to_string());
     }
     let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
-    let _ = writeln!(md, "## Gait census of the runs' peak genomes\n\nEach run's peak genome replayed and its trial classified (docs/model.md section 6, gait census: `no step`, `steps` = 1-3 steps, `walk`, `step-to`, `shuffle`, `hop/run`, `scoot` = travel mostly without steps, `other` = the physics blew up). Time up: until the fall (20 s when upright at the end). Cyclic: the detector of the paper's result 1 (docs/model.md section 6). Per run, peak and final best: `gaits.csv`.\n\n| type | runs | classes | median steps | median time up (s) | upright at the end | cyclic runs |\n|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "## Gait census of the runs' peak genomes\n\nEach run's peak genome replayed and its trial classified (docs/model.md section 6, gait census: `no step`, `steps` = 1-3 steps, `walk`, `step-to`, `shuffle`, `hop/run`, `slide/skip` = travel mostly without steps (sliding feet, hops shorter than a step), `other` = the physics blew up). Time up: until the fall (20 s when upright at the end). Cyclic: the detector of the paper's result 1 (docs/model.md section 6). Foot movements: each foot's forward movements of at least 0.1 m from a liftoff, counted at the next touchdown or, still in the air, at the trial's end (steps count touchdowns only). Per run, peak and final best: `gaits.csv`.\n\n| type | runs | classes | median steps | median foot movements | median time up (s) | upright at the end | cyclic runs |\n|---|---|---|---|---|---|---|---|");
     for t in types_res {
         let cs: Vec<&Census> = t.runs.iter().filter_map(|r| r.census.as_ref()).collect();
         let classes = census::class_counts(cs.iter().map(|c| c.class))
@@ -1019,14 +1021,16 @@ fn census_section(md: &mut String, path: &Path, types_res: &[TypeResult]) -> Res
             .collect::<Vec<_>>()
             .join(", ");
         let steps: Vec<f64> = cs.iter().map(|c| c.steps as f64).collect();
+        let moves: Vec<f64> = cs.iter().map(|c| c.foot_moves as f64).collect();
         let up: Vec<f64> = cs.iter().map(|c| c.duration).collect();
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
             t.net.id,
             t.runs.len(),
             classes,
             plain_number(stats::median(&steps)),
+            plain_number(stats::median(&moves)),
             f2(stats::median(&up)),
             cs.iter().filter(|c| c.upright).count(),
             t.cyclic_runs()
@@ -1073,6 +1077,11 @@ fn census_section(md: &mut String, path: &Path, types_res: &[TypeResult]) -> Res
                 format!("{:.3}", g.stride_cv),
                 format!("{:.3}", g.hip_autocorrelation),
                 g.verdict.clone(),
+                r.census.as_ref().map_or(0, |c| c.foot_moves).to_string(),
+                r.final_census
+                    .as_ref()
+                    .map_or(0, |c| c.foot_moves)
+                    .to_string(),
             ]);
             csv.row(row);
         }
@@ -1091,6 +1100,30 @@ fn census_section(md: &mut String, path: &Path, types_res: &[TypeResult]) -> Res
         .collect::<Vec<_>>()
         .join(", ");
     let _ = writeln!(md, "\nAll {} runs: {totals}.\n", all.len());
+    // the paper's "bipeds that have traveled around 1 meter have typically taken around two
+    // steps", under both counts (S of the calibration's L3, docs/model.md section 11)
+    let peak_runs: Vec<calibration::PeakRun> = types_res
+        .iter()
+        .flat_map(|t| {
+            t.runs.iter().filter_map(move |r| {
+                Some(calibration::PeakRun {
+                    type_order: 0,
+                    type_id: t.net.id,
+                    seed: r.seed,
+                    peak: r.peak.fitness,
+                    census: r.census.clone()?,
+                })
+            })
+        })
+        .collect();
+    let (s, n) = calibration::steps_near_1m(&peak_runs);
+    let (sm, nm) = calibration::counted_near_1m(&peak_runs, |c| c.foot_moves);
+    let _ = writeln!(
+        md,
+        "Near 1 m (the runs whose peak lies in [0.75, 1.25] m, or [0.5, 1.5] m if fewer than 10 do): median steps {} over {n} runs counted by touchdowns, {} over {nm} runs counted by foot movements (the paper: \"bipeds that have traveled around 1 meter have typically taken around two steps\").\n",
+        plain_number(s),
+        plain_number(sm)
+    );
     csv.write(path)
 }
 
@@ -1368,15 +1401,15 @@ fn gallery(out: &Path, types_res: &[TypeResult]) -> Result<String> {
 
 /// Figure 1's readable window: 4 s around Figure 2's frames (s).
 pub fn figure_window(frames: &[usize], dt: f64) -> (f64, f64) {
+    // Figure 1 shows the span of Figure 2's frames (the whole trial by default), at least 1 s
     let first = frames.first().copied().unwrap_or(0) as f64 * dt;
     let last = frames.last().copied().unwrap_or(0) as f64 * dt;
-    let mid = 0.5 * (first + last);
-    let start = (mid - 2.0).max(0.0);
-    (start, start + 4.0)
+    (first, last.max(first + 1.0))
 }
 
-/// `n` frames evenly spread over the first min(len, 4 s) of samples (25 ms apart).
+/// `n` frames evenly spread over all `len` samples: the trial to its end or its fall (or
+/// the window a replay was asked for), so that a 20 s trial shows its last seconds too.
 pub fn frame_indices(len: usize, n: usize) -> Vec<usize> {
-    let span = len.clamp(2, 161) - 1;
+    let span = len.max(2) - 1;
     (0..n).map(|k| k * span / (n - 1).max(1)).collect()
 }

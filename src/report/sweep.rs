@@ -54,6 +54,10 @@ fn choice_v3(md: &mut String, losses: &[(&Variant, L3)], sweep: &Sweep) {
     for (label, value) in [
         ("L3", L3::total as fn(&L3) -> f64),
         ("L3 without its duration term", L3::without_duration),
+        (
+            "L3 with S counted by foot movements (a reading beside, never the choice)",
+            L3::with_foot_moves,
+        ),
     ] {
         let rows: Vec<(&Variant, f64)> = losses.iter().map(|(v, x)| (*v, value(x))).collect();
         let Some(c) = choose_v3(&rows) else { continue };
@@ -230,7 +234,13 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
             super::plain_number(c),
             s.runs,
             if complete { "" } else { " (incomplete)" },
-            l3.map_or("-".into(), |x| format!("{} ({})", super::plain_number(x.s), x.s_runs)),
+            l3.map_or("-".into(), |x| format!(
+                "{} ({}); by foot movements {} ({})",
+                super::plain_number(x.s),
+                x.s_runs,
+                super::plain_number(x.s_moves),
+                x.s_moves_runs
+            )),
             l3.map_or("-".into(), |x| f(x.d, 2)),
             f(l, 3),
             f(s.peak_max, 2),

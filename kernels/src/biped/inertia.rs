@@ -6,15 +6,37 @@
 //! diverges. The effective inertia a joint drives, with every other coordinate free (the
 //! feet off the ground), is I_j = 1 / (M^-1)_jj; its smallest value over the four joints and
 //! over postures within the joint ranges, I_min, bounds the damping: c_max = I_min / h,
-//! rounded down to [`DAMPING_STEP`].
+//! rounded down to [`SIGNIFICANT_DIGITS`] significant digits (70 N m s/rad for the default
+//! body; a body of half the size gets a bound of its own scale, not 0).
 //!
 //! The mass matrix here is assembled independently of the integrator's elimination, from
 //! each body's Jacobian: M = sum_b m_b J_b^T J_b + I_b w_b^T w_b (f64, outside the hot loop).
 
 use super::model::BipedModel;
 
-/// N m s/rad: the damping bound is rounded down to a multiple of this.
-pub const DAMPING_STEP: f64 = 5.0;
+/// The damping bound is I_min / dt rounded down to this many significant digits (version
+/// 3.1; version 3 rounded down to a multiple of 5 N m s/rad, which gave a small body 0).
+pub const SIGNIFICANT_DIGITS: i32 = 2;
+
+/// `x` (> 0) rounded down to [`SIGNIFICANT_DIGITS`] significant digits.
+pub fn round_down_significant(x: f64) -> f64 {
+    if !(x > 0.0 && x.is_finite()) {
+        return 0.0;
+    }
+    // step = 10^(floor(log10 x) - digits + 1), found by exact decades (no libm)
+    let (lo, hi) = (
+        10f64.powi(SIGNIFICANT_DIGITS - 1),
+        10f64.powi(SIGNIFICANT_DIGITS),
+    );
+    let mut step = 1.0;
+    while x / step >= hi {
+        step *= 10.0;
+    }
+    while x / step < lo {
+        step /= 10.0;
+    }
+    (x / step).floor() * step
+}
 /// Grid points per joint over its range when searching for I_min (the ranges' ends included).
 pub const GRID: usize = 9;
 
@@ -112,7 +134,7 @@ pub struct InertiaBound {
     /// The joint (3..=6: hip l, hip r, knee l, knee r) and posture at which it occurs.
     pub joint: usize,
     pub posture: [f64; 7],
-    /// N m s/rad: I_min / dt rounded down to a multiple of [`DAMPING_STEP`].
+    /// N m s/rad: I_min / dt rounded down to [`SIGNIFICANT_DIGITS`] significant digits.
     pub c_max: f64,
 }
 
@@ -160,6 +182,6 @@ pub fn inertia_bound_on(m: &BipedModel, n: usize) -> InertiaBound {
             }
         }
     }
-    best.c_max = (best.i_min / m.dt / DAMPING_STEP).floor() * DAMPING_STEP;
+    best.c_max = round_down_significant(best.i_min / m.dt);
     best
 }

@@ -31,8 +31,8 @@ impl BipedModel {
             ] {
                 if c > bound.c_max {
                     return Err(format!(
-                        "`{name}` = {c} N m s/rad is above the damping bound c_max = {} N m s/rad of this body at dt = {} s (I_min / dt rounded down to {} N m s/rad, I_min = {:.4} kg m^2): the explicit step would make the joint ring; use at most {} (docs/model.md section 1, the damping bound)",
-                        bound.c_max, self.dt, inertia::DAMPING_STEP, bound.i_min, bound.c_max
+                        "`{name}` = {c} N m s/rad is above the damping bound c_max = {} N m s/rad of this body at dt = {} s (I_min / dt rounded down to {} significant digits, I_min = {:.4} kg m^2): the explicit step would make the joint ring; use at most {} (docs/model.md section 1, the damping bound)",
+                        bound.c_max, self.dt, inertia::SIGNIFICANT_DIGITS, bound.i_min, bound.c_max
                     ));
                 }
             }
