@@ -330,6 +330,11 @@ pub struct Summary {
     /// Our own sampling range of the two correlations (a bootstrap of our runs).
     pub own_range: (ceiling::Ceiling, ceiling::Ceiling),
     pub verdicts: Vec<principal::Verdict>,
+    /// Each result's bootstrap support (docs/model.md section 10).
+    pub support: Vec<f64>,
+    /// Champions robust under every small change, and the median fraction kept.
+    pub robust: usize,
+    pub median_kept: f64,
     /// The best peak genome of the study: its mean speed (m/s) and mean stride (m).
     pub best_speed: f64,
     pub best_stride: f64,
@@ -799,6 +804,19 @@ pub fn write_report_summary(
         ceiling,
         own_range,
         verdicts: pr.iter().map(|r| r.verdict).collect(),
+        support: support.iter().map(|s| s.holds).collect(),
+        robust: types_res
+            .iter()
+            .flat_map(|t| &t.runs)
+            .filter(|r| r.robustness.as_ref().is_some_and(|x| x.robust()))
+            .count(),
+        median_kept: robustness::median(
+            types_res
+                .iter()
+                .flat_map(|t| &t.runs)
+                .filter_map(|r| r.robustness.as_ref().and_then(|x| x.kept))
+                .collect(),
+        ),
         best_speed: best.census.as_ref().map_or(f64::NAN, |c| c.speed),
         best_stride: best.gait.as_ref().map_or(f64::NAN, |g| g.mean_stride_m),
         cyclic_fraction: cyclic as f64 / total_runs as f64,

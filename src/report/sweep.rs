@@ -325,7 +325,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     md.push_str(&census_md);
     // ---- the matrix of verdicts ----
     let judged: Vec<&(&Variant, Option<Summary>)> = rows.iter().filter(|r| r.1.is_some()).collect();
-    let _ = write!(md, "\n## Principal results by variant\n\nH = holds, - = does not hold, ? = cannot be judged (the criteria of docs/model.md section 10; statements in any variant's `principal_results.md`).\n\n| result |");
+    let _ = write!(md, "\n## Principal results by variant\n\nH = holds, - = does not hold, ? = cannot be judged (the criteria of docs/model.md section 10; statements in any variant's `principal_results.md`), each with its bootstrap support (the fraction of 2,000 replicates of the variant's runs in which the result holds). The last two rows: the champions robust under every small change of the simulation, and their median fraction kept (each variant's robustness census).\n\n| result |");
     for (v, _) in &judged {
         let _ = write!(md, " {} |", v.name);
     }
@@ -337,19 +337,31 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     for k in 0..11 {
         let _ = write!(md, "| {} |", k + 1);
         for (_, s) in &judged {
-            let v = s.as_ref().expect("judged").verdicts.get(k).copied();
+            let s = s.as_ref().expect("judged");
+            let v = s.verdicts.get(k).copied();
             let _ = write!(
                 md,
-                " {} |",
+                " {} {} |",
                 match v {
                     Some(Verdict::Holds) => "H",
                     Some(Verdict::DoesNotHold) => "-",
                     _ => "?",
-                }
+                },
+                s.support.get(k).map_or("-".into(), |x| format!("{x:.2}"))
             );
         }
         md.push('\n');
     }
+    let _ = write!(md, "| robust |");
+    for (_, s) in &judged {
+        let s = s.as_ref().expect("judged");
+        let _ = write!(md, " {} of {} |", s.robust, s.runs);
+    }
+    let _ = write!(md, "\n| median kept |");
+    for (_, s) in &judged {
+        let _ = write!(md, " {} |", f(s.as_ref().expect("judged").median_kept, 2));
+    }
+    md.push('\n');
     // ---- the calibration's choice ----
     let incomplete: Vec<&str> = rows
         .iter()

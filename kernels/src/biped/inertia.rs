@@ -23,11 +23,9 @@ pub fn round_down_significant(x: f64) -> f64 {
     if !(x > 0.0 && x.is_finite()) {
         return 0.0;
     }
-    // step = 10^(floor(log10 x) - digits + 1), found by exact decades (no libm)
-    let (lo, hi) = (
-        10f64.powi(SIGNIFICANT_DIGITS - 1),
-        10f64.powi(SIGNIFICANT_DIGITS),
-    );
+    // step = 10^(floor(log10 x) - digits + 1), found by decades (no libm, no powi)
+    let lo = (1..SIGNIFICANT_DIGITS).fold(1.0, |p, _| p * 10.0);
+    let hi = lo * 10.0;
     let mut step = 1.0;
     while x / step >= hi {
         step *= 10.0;
@@ -37,6 +35,7 @@ pub fn round_down_significant(x: f64) -> f64 {
     }
     (x / step).floor() * step
 }
+
 /// Grid points per joint over its range when searching for I_min (the ranges' ends included).
 pub const GRID: usize = 9;
 
