@@ -820,24 +820,29 @@ pub fn write_report_summary(
         best_speed: best.census.as_ref().map_or(f64::NAN, |c| c.speed),
         best_stride: best.gait.as_ref().map_or(f64::NAN, |g| g.mean_stride_m),
         cyclic_fraction: cyclic as f64 / total_runs as f64,
-        peak_runs: types_res
-            .iter()
-            .flat_map(|t| {
-                let order = types::all()
-                    .iter()
-                    .position(|n| n.id == t.net.id)
-                    .unwrap_or(0);
-                t.runs.iter().map(move |r| calibration::PeakRun {
-                    type_order: order,
-                    type_id: t.net.id,
-                    seed: r.seed,
-                    peak: r.peak.fitness,
-                    census: r.census.clone().expect("analysed"),
-                })
-            })
-            .collect(),
+        peak_runs: peak_runs(&types_res),
     };
     Ok((path, summary))
+}
+
+/// Every run's peak genome with its census, as the calibration's terms read them.
+fn peak_runs(types_res: &[TypeResult]) -> Vec<calibration::PeakRun> {
+    types_res
+        .iter()
+        .flat_map(|t| {
+            let order = types::all()
+                .iter()
+                .position(|n| n.id == t.net.id)
+                .unwrap_or(0);
+            t.runs.iter().map(move |r| calibration::PeakRun {
+                type_order: order,
+                type_id: t.net.id,
+                seed: r.seed,
+                peak: r.peak.fitness,
+                census: r.census.clone().expect("analysed"),
+            })
+        })
+        .collect()
 }
 
 fn batching_of(t: &[TypeResult]) -> String {
@@ -1120,22 +1125,9 @@ fn census_section(md: &mut String, path: &Path, types_res: &[TypeResult]) -> Res
     let _ = writeln!(md, "\nAll {} runs: {totals}.\n", all.len());
     // the paper's "bipeds that have traveled around 1 meter have typically taken around two
     // steps", under both counts (S of the calibration's L3, docs/model.md section 11)
-    let peak_runs: Vec<calibration::PeakRun> = types_res
-        .iter()
-        .flat_map(|t| {
-            t.runs.iter().filter_map(move |r| {
-                Some(calibration::PeakRun {
-                    type_order: 0,
-                    type_id: t.net.id,
-                    seed: r.seed,
-                    peak: r.peak.fitness,
-                    census: r.census.clone()?,
-                })
-            })
-        })
-        .collect();
-    let (s, n) = calibration::steps_near_1m(&peak_runs);
-    let (sm, nm) = calibration::counted_near_1m(&peak_runs, |c| c.foot_moves);
+    let runs = peak_runs(types_res);
+    let (s, n) = calibration::steps_near_1m(&runs);
+    let (sm, nm) = calibration::counted_near_1m(&runs, |c| c.foot_moves);
     let _ = writeln!(
         md,
         "Near 1 m (the runs whose peak lies in [0.75, 1.25] m, or [0.5, 1.5] m if fewer than 10 do): median steps {} over {n} runs counted by touchdowns, {} over {nm} runs counted by foot movements (the paper: \"bipeds that have traveled around 1 meter have typically taken around two steps\").\n",
