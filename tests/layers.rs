@@ -3,6 +3,8 @@
 //! reference upward (a circle in the module graph) fails, naming the file and the edge.
 
 use std::collections::BTreeSet;
+
+mod common;
 use std::path::{Path, PathBuf};
 
 /// The modules of one declared order, lowest first: the line of ARCHITECTURE.md that starts
@@ -19,20 +21,10 @@ fn declared(label: &str) -> Vec<String> {
 }
 
 fn rust_files(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if p.extension().is_some_and(|x| x == "rs") {
-                out.push(p);
-            }
-        }
-    }
-    out.sort();
-    out
+    common::files_under(dir)
+        .into_iter()
+        .filter(|p| p.extension().is_some_and(|x| x == "rs"))
+        .collect()
 }
 
 /// The source without comments (doc links name modules without using them).

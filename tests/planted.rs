@@ -16,23 +16,17 @@ fn snapshot(dir: &Path) -> Vec<(String, u64)> {
         h.finish()
     };
     let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap().flatten() {
-            let p = e.path();
-            let m = std::fs::symlink_metadata(&p).unwrap();
-            let name = p.strip_prefix(dir).unwrap().display().to_string();
-            if name.ends_with(".lock") && m.is_file() {
-                continue; // a lock's text names its last holder: bookkeeping, not a result
-            }
-            if m.file_type().is_symlink() {
-                let target = std::fs::read_link(&p).unwrap();
-                out.push((name, digest(target.as_os_str().as_encoded_bytes())));
-            } else if m.is_dir() {
-                stack.push(p);
-            } else {
-                out.push((name, digest(&std::fs::read(&p).unwrap())));
-            }
+    for p in common::files_under(dir) {
+        let m = std::fs::symlink_metadata(&p).unwrap();
+        let name = p.strip_prefix(dir).unwrap().display().to_string();
+        if name.ends_with(".lock") && m.is_file() {
+            continue; // a lock's text names its last holder: bookkeeping, not a result
+        }
+        if m.file_type().is_symlink() {
+            let target = std::fs::read_link(&p).unwrap();
+            out.push((name, digest(target.as_os_str().as_encoded_bytes())));
+        } else {
+            out.push((name, digest(&std::fs::read(&p).unwrap())));
         }
     }
     out.sort();

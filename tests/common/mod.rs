@@ -46,17 +46,26 @@ pub fn refused(o: &Output) -> String {
 
 /// Files a command left under `dir` that are temporary (`.tmp` in their name).
 pub fn temporaries(dir: &Path) -> Vec<PathBuf> {
+    files_under(dir)
+        .into_iter()
+        .filter(|p| p.file_name().unwrap().to_string_lossy().contains(".tmp"))
+        .collect()
+}
+
+/// Every file (and symlink, not followed) under `dir`, sorted.
+pub fn files_under(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
         for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
             let p = e.path();
-            if p.is_dir() {
-                stack.push(p);
-            } else if p.file_name().unwrap().to_string_lossy().contains(".tmp") {
-                out.push(p);
+            match std::fs::symlink_metadata(&p) {
+                Ok(m) if m.is_dir() => stack.push(p),
+                Ok(_) => out.push(p),
+                Err(_) => {}
             }
         }
     }
+    out.sort();
     out
 }
