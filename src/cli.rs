@@ -174,7 +174,8 @@ enum Command {
         force: bool,
     },
     /// Draw a genome's network as SVG + PNG: a GasNet on its plane (connections, emission
-    /// radii, sensors, motors), the fully connected types as a weight matrix.
+    /// radii, sensors, motors), the fully connected types as a matrix of what evolved per
+    /// connection; beside either a table of every node's other genes.
     #[command(
         after_help = "Example: gaswalk draw docs/results/runs/6R/seed0/peak.json --out net-6R"
     )]
@@ -192,6 +193,10 @@ enum Command {
         #[arg(long)]
         weights_key: Option<String>,
     },
+    /// Keep a folder of runs as a verified archive (a tarball and a manifest of SHA-256
+    /// hashes): pack it, unpack it, or check a folder (a rerun, too) against the manifest.
+    #[command(subcommand)]
+    Archive(ArchiveCommand),
     /// List the model presets, or the constants of one (`[model] preset = "..."` in a config).
     #[command(after_help = "Example: gaswalk model --preset strong")]
     Model {
@@ -199,6 +204,143 @@ enum Command {
         #[arg(long)]
         preset: Option<String>,
     },
+}
+
+#[derive(Subcommand, Debug)]
+enum ArchiveCommand {
+    /// Archive the run files under a folder (run.json, peak.json, final_best.json,
+    /// generations.csv of every seed<k> folder) into <FOLDER>.tar.xz and list them with their
+    /// hashes in <FOLDER>.manifest. The folder is only read.
+    #[command(after_help = "Example: gaswalk archive pack docs/calibration/runs")]
+    Pack {
+        /// The folder of runs (a study or a sweep).
+        folder: PathBuf,
+        /// The archive to write (default: <FOLDER>.tar.xz).
+        #[arg(long)]
+        archive: Option<PathBuf>,
+        /// The manifest to write (default: <FOLDER>.manifest); the folder and the archive
+        /// must lie in its folder or below.
+        #[arg(long)]
+        manifest: Option<PathBuf>,
+    },
+    /// Extract the archive a manifest names, checking the archive and every file against the
+    /// manifest; files already there with the right bytes are kept, others are refused.
+    #[command(
+        after_help = "Example: gaswalk archive unpack docs/calibration/runs.manifest
+         gaswalk archive unpack docs/calibration/runs.manifest --to cal"
+    )]
+    Unpack {
+        manifest: PathBuf,
+        /// Where to extract (default: the folder the manifest names, beside it).
+        #[arg(long)]
+        to: Option<PathBuf>,
+    },
+    /// Check the run files under a folder against a manifest, without the archive: each is
+    /// identical, has the same results in other bytes (made by another build or record
+    /// format), or differs. Exit 0 when none differs and none is missing.
+    #[command(
+        after_help = "Example: gaswalk sweep docs/calibration/sweep.toml --out cal && gaswalk archive verify docs/calibration/runs.manifest cal"
+    )]
+    Verify {
+        manifest: PathBuf,
+        /// The folder of runs to check.
+        folder: PathBuf,
+        /// Check only the runs the folder holds: a missing file is counted, not an error
+        /// (for a rerun of part of a sweep).
+        #[arg(long)]
+        partial: bool,
+    },
+}
+
+impl ArchiveCommand {
+    fn run(self) -> Result<()> {
+        use crate::archive;
+        match self {
+            ArchiveCommand::Pack {
+                folder,
+                archive: a,
+                manifest,
+            } => {
+                let with = |ext: &str| {
+                    let mut name = folder.as_os_str().to_owned();
+                    name.push(ext);
+                    PathBuf::from(name)
+                };
+                let a = a.unwrap_or_else(|| with(".tar.xz"));
+                let m = manifest.unwrap_or_else(|| with(".manifest"));
+                let p = archive::pack(&folder, &a, &m)?;
+                crate::say!(
+                    "packed {} run files ({} distinct) into {} ({:.1} MB); manifest {}",
+                    p.files,
+                    p.distinct,
+                    a.display(),
+                    p.archive_bytes as f64 / 1e6,
+                    m.display()
+                );
+                Ok(())
+            }
+            ArchiveCommand::Unpack { manifest, to } => {
+                let u = archive::unpack(&manifest, to.as_deref())?;
+                crate::say!(
+                    "{}: {} run files written, {} already there; every file has the bytes {} records",
+                    u.folder.display(),
+                    u.written,
+                    u.already,
+                    manifest.display()
+                );
+                Ok(())
+            }
+            ArchiveCommand::Verify {
+                manifest,
+                folder,
+                partial,
+            } => {
+                let v = archive::verify(&manifest, &folder)?;
+                let show = |what: &str, paths: &[String]| {
+                    for p in paths.iter().take(20) {
+                        crate::say!("  {what}: {p}");
+                    }
+                    if paths.len() > 20 {
+                        crate::say!("  ... and {} more", paths.len() - 20);
+                    }
+                };
+                show("differs", &v.differ);
+                show("missing", &v.missing);
+                show("not in the manifest", &v.extra);
+                crate::say!(
+                    "{}: {} identical, {} with the same results in other bytes, {} differ, {} missing, {} not in the manifest",
+                    folder.display(),
+                    v.identical,
+                    v.same_results,
+                    v.differ.len(),
+                    v.missing.len(),
+                    v.extra.len()
+                );
+                if !v.differ.is_empty() || (!partial && !v.missing.is_empty()) {
+                    return Err(Error::Run(format!(
+                        "{} does not match {}{}",
+                        folder.display(),
+                        manifest.display(),
+                        if v.differ.is_empty() {
+                            " (files missing; --partial checks only those there)"
+                        } else {
+                            ""
+                        }
+                    )));
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+/// The shard `--shard K/N` asks for, else the one of a Slurm job array, else none: resolved
+/// once, here, into the plan the library runs.
+fn shard_of(flag: Option<&str>) -> Result<Option<(usize, usize)>> {
+    match flag {
+        Some(x) => settings::parse_shard(x).map(Some),
+        None => settings::shard_from_slurm(crate::environment::slurm_array_variable),
+    }
 }
 
 /// The arguments of `study` and `reproduce`.
@@ -217,19 +359,10 @@ impl StudyArgs {
     /// Validate into the list of runs, then run them all.
     fn run(&self) -> Result<()> {
         let s = self.common.settings()?;
-        let plans = study::plans(
-            &self.grid.types,
-            &self.grid.seeds,
-            self.grid.shard.as_deref(),
-            &s,
-            &self.out,
-        )?;
+        let shard = shard_of(self.grid.shard.as_deref())?;
+        let plans = study::plans(&self.grid.types, &self.grid.seeds, shard, &s, &self.out)?;
         // studies may share a results folder (shards, Slurm array tasks); a report may not
         let _hold = files::FolderLock::take(&self.out, true, "a study")?;
-        let shard = match self.grid.shard.as_deref() {
-            Some(x) => Some(settings::parse_shard(x)?),
-            None => settings::shard_from_slurm(|k| std::env::var(k).ok())?,
-        };
         if let Some((k, n)) = shard {
             let owned: Vec<String> = plans
                 .iter()
@@ -546,10 +679,7 @@ fn sweep_command(
             v.settings.eval.lane_width = w;
         }
     }
-    let shard = match shard {
-        Some(x) => Some(settings::parse_shard(x)?),
-        None => settings::shard_from_slurm(|k| std::env::var(k).ok())?,
-    };
+    let shard = shard_of(shard)?;
     let plans = sw.plans(out, shard)?;
     let mut _hold = vec![files::FolderLock::take(out, true, "a sweep")?];
     // variant folders this sweep makes, removed again if it is refused
@@ -646,7 +776,87 @@ fn stdout(text: &str) -> Result<()> {
         .map_err(|e| io_err(std::path::Path::new("<stdout>"), e))
 }
 
+/// `gaswalk ARGS`: parse, then run the one command.
 pub fn main(args: Vec<OsString>) -> Result<()> {
+    match parse(args)? {
+        Some(cli) => cli.command.run(),
+        None => Ok(()), // the help or the version, printed
+    }
+}
+
+impl Command {
+    /// The dispatch: each command's plan to the function that carries it out.
+    fn run(self) -> Result<()> {
+        match self {
+            Command::Reproduce(args) => reproduce_command(&args),
+            Command::Study(args) => args.run(),
+            Command::Simulate {
+                scenario,
+                out,
+                every_substep,
+            } => simulate_command(&scenario, out, every_substep),
+            Command::Types => stdout(&print_types()),
+            Command::RandomGenome { net_type, seed } => random_genome_command(&net_type, seed),
+            Command::Inspect {
+                genome,
+                config,
+                weights_key,
+            } => inspect_command(&genome, config.as_deref(), weights_key),
+            Command::Evolve {
+                net_type,
+                seed,
+                common,
+                out,
+            } => evolve_command(&net_type, seed, &common, out),
+            Command::Report {
+                results,
+                out,
+                no_figures,
+                compare,
+                allow_mixed,
+            } => report_command(&results, out, !no_figures, compare.as_deref(), allow_mixed),
+            Command::Replay {
+                genome,
+                seconds,
+                out,
+                config,
+                frames,
+                weights_key,
+                no_figures,
+            } => {
+                let figures = !no_figures;
+                let frame_times = frames;
+                let o = ReplayOptions {
+                    seconds,
+                    out,
+                    config,
+                    frame_times,
+                    weights_key,
+                    figures,
+                };
+                replay_command(&genome, o)
+            }
+            Command::Sweep {
+                sweep,
+                out,
+                shard,
+                lane_width,
+                force,
+            } => sweep_command(&sweep, &out, shard.as_deref(), lane_width, force),
+            Command::Model { preset } => stdout(&model_listing(preset.as_deref())?),
+            Command::Archive(command) => command.run(),
+            Command::Draw {
+                genome,
+                out,
+                config,
+                weights_key,
+            } => draw_command(&genome, out, config.as_deref(), weights_key),
+        }
+    }
+}
+
+/// The command line -> its command, or None when clap printed the help or the version.
+fn parse(args: Vec<OsString>) -> Result<Option<Cli>> {
     // `gaswalk help --help` (or -h): the top-level help, as `gaswalk help` gives it
     let args: Vec<OsString> =
         if args.len() == 3 && args[1] == "help" && (args[2] == "--help" || args[2] == "-h") {
@@ -660,7 +870,7 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             use clap::error::ErrorKind::*;
             if matches!(e.kind(), DisplayHelp | DisplayVersion) {
                 let _ = e.print();
-                return Ok(());
+                return Ok(None);
             }
             if e.kind() == DisplayHelpOnMissingArgumentOrSubcommand {
                 // clap's convention: the usage, and exit code 2
@@ -679,194 +889,154 @@ pub fn main(args: Vec<OsString>) -> Result<()> {
             ));
         }
     };
-    match cli.command {
-        Command::Simulate {
-            scenario,
-            out,
-            every_substep,
-        } => {
-            if let Some(p) = &out {
-                files::refuse_overwriting_input(p, &[&scenario])?;
-            }
-            let text = files::read_to_string(&scenario)?;
-            let sc = simulate::Scenario::parse(&text, &scenario.display().to_string())?;
-            sc.check_size(every_substep, &scenario.display().to_string())?;
-            let traj = simulate::run::<Widest>(&sc, &simulate::initial_states(&sc), every_substep);
-            let csv = simulate::to_csv(&traj);
-            match out {
-                Some(p) => files::write_atomic(&p, csv.as_bytes()),
-                None => stdout(&csv),
-            }
-        }
-        Command::Types => stdout(&print_types()),
-        Command::RandomGenome { net_type: id, seed } => {
-            let net = net_type(&id)?;
-            let mut rng = Stream::new(net.id, seed, Purpose::InitialPopulation, 0);
-            let g = Genome::random(net, &Readings::default(), &mut rng);
-            stdout(&crate::run::pretty(&g.to_json()))
-        }
-        Command::Inspect {
-            genome,
-            config,
-            weights_key,
-        } => {
-            let (file, ev) = open_for_evaluation(&genome, config.as_deref(), weights_key)?;
-            let head = format!(
-                "{}: decoded under {}\n",
-                file.source,
-                ev.settings_from.describe()
-            );
-            let p = decode(&ev.genome, &ev.eval.readings, ev.key);
-            stdout(&(head + &p.describe(&ev.eval.readings, ev.key)))
-        }
-        Command::Evolve {
-            net_type: id,
-            seed,
-            common,
-            out,
-        } => {
-            let net = net_type(&id)?;
-            let s = common.settings()?;
-            let dir = out.unwrap_or_else(|| {
-                PathBuf::from("runs")
-                    .join(net.id)
-                    .join(format!("seed{seed}"))
-            });
-            let plan = RunPlan {
-                spec: study::run_spec(net, seed, &s),
-                dir: dir.clone(),
-            };
-            let summary = study::run_all(&[plan], common.force, Verbosity::EveryGeneration)?;
-            crate::say!("{}", summary.closing_line());
-            crate::say!("results in {}", dir.display());
-            Ok(())
-        }
-        Command::Report {
-            results,
-            out,
-            no_figures,
-            compare,
-            allow_mixed,
-        } => {
-            if !results.is_dir() {
-                return Err(Error::Input(format!(
-                    "{}: no such results folder (run `gaswalk study` or `gaswalk sweep` first)",
-                    results.display()
-                )));
-            }
-            // a report reads a consistent folder: no study or sweep may be writing it
-            let lock_was_there = results.join(".lock").exists();
-            let _hold = files::FolderLock::take_for_reading(&results, "a report")?;
-            let written = (|| {
-                if results.join(crate::sweep::SWEEP_FILE).is_file() {
-                    // a sweep folder: every variant's report and the sweep's tables
-                    if compare.is_some() {
-                        return Err(Error::Input(
-                            "--compare is for a study folder; a sweep report compares its variants itself".into(),
-                        ));
-                    }
-                    let out = out.clone().unwrap_or_else(|| results.clone());
-                    crate::report::sweep::write_sweep_report(&results, &out, !no_figures)
-                } else {
-                    let out = out.clone().unwrap_or_else(|| results.join("report"));
-                    crate::report::write_report(
-                        &results,
-                        &out,
-                        !no_figures,
-                        compare.as_deref(),
-                        allow_mixed,
-                    )
-                }
-            })();
-            let path = match written {
-                Ok(p) => p,
-                Err(e) => {
-                    // a refused report leaves the folder as it found it: the lock file it
-                    // made goes again, while it is still held
-                    if !lock_was_there {
-                        let _ = std::fs::remove_file(results.join(".lock"));
-                    }
-                    return Err(e);
-                }
-            };
-            crate::say!("report written to {}", path.display());
-            Ok(())
-        }
-        Command::Replay {
-            genome,
-            seconds,
-            out,
-            config,
-            frames,
-            weights_key,
-            no_figures,
-        } => replay_command(
-            &genome,
-            ReplayOptions {
-                seconds,
-                out,
-                config,
-                frame_times: frames,
-                weights_key,
-                figures: !no_figures,
-            },
-        ),
-        Command::Reproduce(args) => {
-            args.run()?;
-            let path = crate::report::write_report(
-                &args.out,
-                &args.out.join("report"),
-                true,
-                None,
-                false,
-            )?;
-            crate::say!("report: {}", path.display());
-            Ok(())
-        }
-        Command::Study(args) => args.run(),
-        Command::Sweep {
-            sweep,
-            out,
-            shard,
-            lane_width,
-            force,
-        } => sweep_command(&sweep, &out, shard.as_deref(), lane_width, force),
-        Command::Model { preset } => stdout(&model_listing(preset.as_deref())?),
-        Command::Draw {
-            genome,
-            out,
-            config,
-            weights_key,
-        } => {
-            let (file, ev) = open_for_evaluation(&genome, config.as_deref(), weights_key)?;
-            let stem =
-                out.unwrap_or_else(|| PathBuf::from(format!("{}-network", file.output_stem())));
-            if stem.is_dir() {
-                return Err(Error::Input(format!(
-                    "--out {}: is a folder; give a file path without extension",
-                    stem.display()
-                )));
-            }
-            for ext in ["png", "svg"] {
-                let mut name = stem.as_os_str().to_owned();
-                name.push(format!(".{ext}"));
-                let mut inputs = vec![genome.as_path()];
-                inputs.extend(config.as_deref());
-                files::refuse_overwriting_input(Path::new(&name), &inputs)?;
-            }
-            let p = decode(&ev.genome, &ev.eval.readings, ev.key);
-            let title = format!(
-                "{} ({}), {}",
-                ev.genome.net.id,
-                ev.genome.net.name,
-                genome.display()
-            );
-            crate::report::plots::network_diagram(
-                &stem,
-                &crate::report::plots::NetDiagram { title, p: &p },
-            )?;
-            crate::say!("wrote {}.png and .svg", stem.display());
-            Ok(())
-        }
+    Ok(Some(cli))
+}
+
+fn simulate_command(scenario: &Path, out: Option<PathBuf>, every_substep: bool) -> Result<()> {
+    if let Some(p) = &out {
+        files::refuse_overwriting_input(p, &[scenario])?;
     }
+    let text = files::read_to_string(scenario)?;
+    let sc = simulate::Scenario::parse(&text, &scenario.display().to_string())?;
+    sc.check_size(every_substep, &scenario.display().to_string())?;
+    let traj = simulate::run::<Widest>(&sc, &simulate::initial_states(&sc), every_substep);
+    let csv = simulate::to_csv(&traj);
+    match out {
+        Some(p) => files::write_atomic(&p, csv.as_bytes()),
+        None => stdout(&csv),
+    }
+}
+
+fn random_genome_command(id: &str, seed: u64) -> Result<()> {
+    let net = net_type(id)?;
+    let mut rng = Stream::new(net.id, seed, Purpose::InitialPopulation, 0);
+    let g = Genome::random(net, &Readings::default(), &mut rng);
+    stdout(&crate::run::pretty(&g.to_json()))
+}
+
+fn inspect_command(
+    genome: &Path,
+    config: Option<&Path>,
+    weights_key: Option<String>,
+) -> Result<()> {
+    let (file, ev) = open_for_evaluation(genome, config, weights_key)?;
+    let head = format!(
+        "{}: decoded under {}\n",
+        file.source,
+        ev.settings_from.describe()
+    );
+    let p = decode(&ev.genome, &ev.eval.readings, ev.key);
+    stdout(&(head + &p.describe(&ev.eval.readings, ev.key)))
+}
+
+fn evolve_command(id: &str, seed: u64, common: &CommonArgs, out: Option<PathBuf>) -> Result<()> {
+    let net = net_type(id)?;
+    let s = common.settings()?;
+    let dir = out.unwrap_or_else(|| {
+        PathBuf::from("runs")
+            .join(net.id)
+            .join(format!("seed{seed}"))
+    });
+    let plan = RunPlan {
+        spec: study::run_spec(net, seed, &s),
+        dir: dir.clone(),
+    };
+    let summary = study::run_all(&[plan], common.force, Verbosity::EveryGeneration)?;
+    crate::say!("{}", summary.closing_line());
+    crate::say!("results in {}", dir.display());
+    Ok(())
+}
+
+fn report_command(
+    results: &Path,
+    out: Option<PathBuf>,
+    figures: bool,
+    compare: Option<&Path>,
+    allow_mixed: bool,
+) -> Result<()> {
+    if !results.is_dir() {
+        return Err(Error::Input(format!(
+            "{}: no such results folder (run `gaswalk study` or `gaswalk sweep` first)",
+            results.display()
+        )));
+    }
+    // a report reads a consistent folder: no study or sweep may be writing it
+    let lock_was_there = results.join(".lock").exists();
+    let _hold = files::FolderLock::take_for_reading(results, "a report")?;
+    let written = (|| {
+        if results.join(crate::sweep::SWEEP_FILE).is_file() {
+            // a sweep folder: every variant's report and the sweep's tables
+            if compare.is_some() {
+                return Err(Error::Input(
+                    "--compare is for a study folder; a sweep report compares its variants itself"
+                        .into(),
+                ));
+            }
+            let out = out.clone().unwrap_or_else(|| results.to_path_buf());
+            crate::report::sweep::write_sweep_report(results, &out, figures)
+        } else {
+            let out = out.clone().unwrap_or_else(|| results.join("report"));
+            crate::report::write_report(results, &out, figures, compare, allow_mixed)
+        }
+    })();
+    let path = match written {
+        Ok(p) => p,
+        Err(e) => {
+            // a refused report leaves the folder as it found it: the lock file it
+            // made goes again, while it is still held
+            if !lock_was_there {
+                let _ = std::fs::remove_file(results.join(".lock"));
+            }
+            return Err(e);
+        }
+    };
+    crate::say!("report written to {}", path.display());
+    Ok(())
+}
+
+fn reproduce_command(args: &StudyArgs) -> Result<()> {
+    args.run()?;
+    let path = crate::report::write_report(&args.out, &args.out.join("report"), true, None, false)?;
+    crate::say!("report: {}", path.display());
+    Ok(())
+}
+
+fn draw_command(
+    genome: &Path,
+    out: Option<PathBuf>,
+    config: Option<&Path>,
+    weights_key: Option<String>,
+) -> Result<()> {
+    let (file, ev) = open_for_evaluation(genome, config, weights_key)?;
+    let stem = out.unwrap_or_else(|| PathBuf::from(format!("{}-network", file.output_stem())));
+    if stem.is_dir() {
+        return Err(Error::Input(format!(
+            "--out {}: is a folder; give a file path without extension",
+            stem.display()
+        )));
+    }
+    for ext in ["png", "svg"] {
+        let mut name = stem.as_os_str().to_owned();
+        name.push(format!(".{ext}"));
+        let mut inputs = vec![genome];
+        inputs.extend(config);
+        files::refuse_overwriting_input(Path::new(&name), &inputs)?;
+    }
+    let p = decode(&ev.genome, &ev.eval.readings, ev.key);
+    let title = format!(
+        "{} ({}), {}",
+        ev.genome.net.id,
+        ev.genome.net.name,
+        genome.display()
+    );
+    crate::report::network::network_diagram(
+        &stem,
+        &crate::report::network::NetDiagram {
+            title,
+            p: &p,
+            readings: &ev.eval.readings,
+        },
+    )?;
+    crate::say!("wrote {}.png and .svg", stem.display());
+    Ok(())
 }

@@ -14,11 +14,7 @@ pub fn rename(from: &Path, to: &Path) -> std::io::Result<()> {
     use std::sync::OnceLock;
     static ABORT_AT: OnceLock<Option<u64>> = OnceLock::new();
     static RENAMES: AtomicU64 = AtomicU64::new(0);
-    let at = ABORT_AT.get_or_init(|| {
-        std::env::var("GASWALK_ABORT_AT_RENAME")
-            .ok()
-            .and_then(|v| v.parse().ok())
-    });
+    let at = ABORT_AT.get_or_init(crate::environment::abort_at_rename);
     if let Some(n) = at {
         if RENAMES.fetch_add(1, Ordering::SeqCst) + 1 == *n {
             std::process::abort();

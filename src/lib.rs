@@ -14,9 +14,11 @@
 // Index loops are kept where they read like the equations' sums over i and j.
 #![allow(clippy::needless_range_loop)]
 
+pub mod archive;
 pub mod cli;
 pub mod config;
 pub mod encoding;
+pub mod environment;
 pub mod error;
 pub mod evolution;
 pub mod files;

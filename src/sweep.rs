@@ -182,7 +182,7 @@ impl Sweep {
             all.extend(crate::study::plans(
                 &self.types,
                 &self.seeds,
-                Some("1/1"),
+                None,
                 &v.settings,
                 &out.join(&v.name),
             )?);

@@ -1,5 +1,7 @@
 //! The committed calibration sweep (docs/calibration/sweep.toml, docs/model.md section 11):
 //! version 3's grid, its bodies within the damping bound, and version 2's body among them.
+
+mod common;
 use gaswalk::kernels::biped::inertia::inertia_bound;
 use gaswalk::kernels::biped::BipedModel;
 use gaswalk::sweep::{Choice, Sweep};
@@ -66,7 +68,7 @@ fn the_version_2_preset_is_the_committed_version_2_body() {
     )
     .unwrap();
     let out = tmp.path().join("r");
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+    let o = common::command()
         .args([
             "evolve",
             "--type",
@@ -91,7 +93,7 @@ fn the_version_2_preset_is_the_committed_version_2_body() {
     let ours = read(&out.join("run.json"));
     let committed = read(
         &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("docs/calibration/runs/t80-c20/1R/seed0/run.json"),
+            .join("tests/data/runs/calibration/t80-c20/1R/seed0/run.json"),
     );
     assert_eq!(ours["model"], committed["model"]);
 }
@@ -120,7 +122,7 @@ fn the_ablation_sweeps_pin_their_bodies() {
     let committed_run: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(
             std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("docs/ablation/runs/fall-hip/1R/seed0/run.json"),
+                .join("tests/data/runs/ablation/fall-hip/1R/seed0/run.json"),
         )
         .unwrap(),
     )

@@ -1,6 +1,7 @@
 //! The gait census (docs/model.md section 6, gait census) on hand-labelled trajectories: synthetic
 //! ones built sample by sample, and peak genomes of version 2's committed runs (its default
-//! study, docs/calibration/runs/t80-c20, and docs/ablation), each labelled by eye from the gait diagram in
+//! study, docs/calibration/runs/t80-c20, and docs/ablation; copies of their run.json and
+//! peak.json under tests/data/runs), each labelled by eye from the gait diagram in
 //! tests/data/census_cases.md (contacts per 25 ms sample, the feet's x every 0.2 s) and its
 //! Figure 2 (`gaswalk replay <run>/peak.json`).
 
@@ -188,18 +189,18 @@ fn committed(dir: &str) -> Census {
 
 /// (run folder, the class judged by eye, what the diagram shows)
 const LABELLED: [(&str, &str, &str); 12] = [
-    ("docs/calibration/runs/t80-c20/2R/seed9", "no step", "the left leg swings forward and never lands; falls at 0.68 s"),
-    ("docs/calibration/runs/t80-c20/6R/seed3", "steps", "one long step of the right foot (1.1 m split), a short second one, the left never lands"),
-    ("docs/calibration/runs/t80-c20/1R/seed0", "steps", "left, right, left: three lunging steps, then the fall"),
-    ("docs/calibration/runs/t80-c20/2R/seed7", "steps", "one long left step, then the right foot taps in place (touchdowns under 0.1 m) for 3 s"),
-    ("docs/calibration/runs/t80-c20/2R/seed8", "shuffle", "a long right step, then the left foot drags up in several short touchdowns"),
-    ("docs/calibration/runs/t80-c20/7R/seed7", "hop/run", "a long left step, then the right foot hops forward with both feet off between its landings"),
-    ("docs/ablation/runs/pnn_signs-outgoing/4R/seed0", "hop/run", "crouched bounding: both feet off between landings, the right foot always ahead"),
-    ("docs/ablation/runs/pnn_signs-outgoing/4R/seed1", "hop/run", "two-footed hops: both feet leave and land together, flights of 0.3 s"),
-    ("docs/ablation/runs/fall-hip/7R/seed8", "walk", "right, left, right, left: four alternating steps, the feet passing, then a collapse into a crouch (trunk tipped back)"),
-    ("docs/ablation/runs/fall-hip/1R/seed6", "slide/skip", "one right step, then the body slides forward on both feet (the left slides 1 m)"),
-    ("docs/ablation/runs/fall-hip/5R/seed9", "slide/skip", "one right step, then the left foot slides up 1 m without lifting"),
-    ("docs/ablation/runs/fall-hip/5R/seed8", "shuffle", "a long right step, then the left foot comes up in small touchdowns, never passing"),
+    ("tests/data/runs/calibration/t80-c20/2R/seed9", "no step", "the left leg swings forward and never lands; falls at 0.68 s"),
+    ("tests/data/runs/calibration/t80-c20/6R/seed3", "steps", "one long step of the right foot (1.1 m split), a short second one, the left never lands"),
+    ("tests/data/runs/calibration/t80-c20/1R/seed0", "steps", "left, right, left: three lunging steps, then the fall"),
+    ("tests/data/runs/calibration/t80-c20/2R/seed7", "steps", "one long left step, then the right foot taps in place (touchdowns under 0.1 m) for 3 s"),
+    ("tests/data/runs/calibration/t80-c20/2R/seed8", "shuffle", "a long right step, then the left foot drags up in several short touchdowns"),
+    ("tests/data/runs/calibration/t80-c20/7R/seed7", "hop/run", "a long left step, then the right foot hops forward with both feet off between its landings"),
+    ("tests/data/runs/ablation/pnn_signs-outgoing/4R/seed0", "hop/run", "crouched bounding: both feet off between landings, the right foot always ahead"),
+    ("tests/data/runs/ablation/pnn_signs-outgoing/4R/seed1", "hop/run", "two-footed hops: both feet leave and land together, flights of 0.3 s"),
+    ("tests/data/runs/ablation/fall-hip/7R/seed8", "walk", "right, left, right, left: four alternating steps, the feet passing, then a collapse into a crouch (trunk tipped back)"),
+    ("tests/data/runs/ablation/fall-hip/1R/seed6", "slide/skip", "one right step, then the body slides forward on both feet (the left slides 1 m)"),
+    ("tests/data/runs/ablation/fall-hip/5R/seed9", "slide/skip", "one right step, then the left foot slides up 1 m without lifting"),
+    ("tests/data/runs/ablation/fall-hip/5R/seed8", "shuffle", "a long right step, then the left foot comes up in small touchdowns, never passing"),
 ];
 
 #[test]

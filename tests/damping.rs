@@ -1,7 +1,10 @@
 //! The damping bound of the explicit step (docs/model.md section 1, the damping bound): the smallest effective
 //! joint inertia I_min, c_max = I_min / dt, and what a damping at and beyond it does.
+
 // Index loops read like the matrix sums they check.
 #![allow(clippy::needless_range_loop)]
+
+mod common;
 use gaswalk::kernels::biped::inertia::{inertia_bound, inertia_bound_on, inverse, mass_matrix};
 use gaswalk::kernels::biped::{BipedModel, KNEE_R};
 use gaswalk::simulate::{run, Scenario};
@@ -146,10 +149,7 @@ fn a_damping_above_the_bound_is_refused_naming_key_and_bound() {
 }
 
 fn gaswalk(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_gaswalk"))
-        .args(args)
-        .output()
-        .expect("gaswalk runs")
+    common::command().args(args).output().expect("gaswalk runs")
 }
 
 /// In a config and in a sweep file alike: exit 2, the key and the bound named, nothing run.

@@ -1,4 +1,6 @@
 //! docs/model.md stays true to the code where the code can say it: the gene table.
+
+mod common;
 #[test]
 fn the_gene_table_of_the_docs_is_the_codes() {
     let doc =
@@ -18,10 +20,7 @@ fn the_gene_table_of_the_docs_is_the_codes() {
 #[test]
 fn the_help_leads_with_the_main_job() {
     let run = |args: &[&str]| {
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_gaswalk"))
-            .args(args)
-            .output()
-            .unwrap();
+        let o = common::command().args(args).output().unwrap();
         assert!(
             o.status.success(),
             "{args:?}: {}",

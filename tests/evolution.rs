@@ -1,6 +1,8 @@
 //! The GA of docs/model.md section 5 and the run files of `gaswalk evolve`: operators, the sequential
 //! algorithm under exact batching, determinism across threads and lane widths, resume.
 
+mod common;
+
 use gaswalk::evaluate::{evaluate_genomes, Ending, EvalSettings};
 use gaswalk::ga::{self, Batching, POPULATION};
 use gaswalk::genome::{types, Genome};
@@ -8,7 +10,6 @@ use gaswalk::readings::Readings;
 use gaswalk::rng::{Purpose, Stream};
 use gaswalk::run::{RunSpec, RunState};
 use std::path::Path;
-use std::process::Command;
 
 fn short_eval(width: usize) -> EvalSettings {
     EvalSettings {
@@ -371,7 +372,7 @@ const RESULT_FILES: [&str; 4] = [
 ];
 
 fn gaswalk(args: &[&str], threads: usize) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+    common::command()
         .args(args)
         .env("RAYON_NUM_THREADS", threads.to_string())
         .output()
@@ -467,7 +468,7 @@ fn a_killed_run_resumes_to_identical_files() {
     );
     assert!(out.status.success());
     // Start the same run, kill it once a few generations are checkpointed, then resume.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+    let mut child = common::command()
         .args(args(&cut))
         .stderr(std::process::Stdio::null())
         .spawn()

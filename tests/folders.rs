@@ -16,7 +16,7 @@ const RESULTS: [&str; 4] = [
 ];
 
 fn gaswalk(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+    common::command()
         .args(args)
         .env("RAYON_NUM_THREADS", "2")
         .output()
@@ -97,7 +97,7 @@ fn a_second_run_on_a_folder_in_use_is_refused_and_the_first_is_undisturbed() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = fast_config(tmp.path());
     let (busy, alone) = (tmp.path().join("busy"), tmp.path().join("alone"));
-    let mut first = Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+    let mut first = common::command()
         .args(evolve_args(&busy, &cfg, 60))
         .stderr(Stdio::null())
         .spawn()
@@ -147,7 +147,7 @@ fn concurrent_study_shards_into_one_folder_equal_one_study() {
             a.push("--shard".into());
             a.push(s.into());
         }
-        Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        common::command()
             .args(a)
             .stderr(Stdio::piped())
             .spawn()
@@ -177,7 +177,7 @@ fn concurrent_study_shards_into_one_folder_equal_one_study() {
     // a report refuses a folder a study is writing; afterwards it works
     let cfg_long = tmp.path().join("long.toml");
     std::fs::write(&cfg_long, "trial_steps = 400\n").unwrap();
-    let mut busy = Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+    let mut busy = common::command()
         .args([
             "study",
             "--types",
@@ -315,7 +315,7 @@ fn extending_a_finished_run_equals_a_fresh_longer_run() {
     // and an extension killed midway is not finished; the next command completes it
     let twice = tmp.path().join("twice");
     assert!(run(&evolve_args(&twice, &cfg, 6)).status.success());
-    let mut child = Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+    let mut child = common::command()
         .args(evolve_args(&twice, &cfg, 30))
         .stderr(Stdio::null())
         .spawn()
@@ -369,7 +369,7 @@ fn a_forced_run_killed_midway_is_never_taken_for_a_finished_one() {
     for delay_ms in [30u64, 150, 400] {
         let mut args = evolve_args(&dir, &cfg, 8);
         args.push("--force".into());
-        let mut child = Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        let mut child = common::command()
             .args(&args)
             .stderr(Stdio::null())
             .spawn()
@@ -801,7 +801,7 @@ fn a_pnn_record_without_its_weights_key_is_refused() {
     let tmp = tempfile::tempdir().unwrap();
     let peak = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/docs/calibration/runs/t80-c20/3R/seed0/peak.json"
+        "/tests/data/runs/calibration/t80-c20/3R/seed0/peak.json"
     );
     let mut j: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(peak).unwrap()).unwrap();
@@ -1126,7 +1126,7 @@ fn an_interrupted_force_leaves_the_old_run_restorable() {
     forced.push("--force".into());
     // a force killed once it has set the old run aside and started its own
     let kill_started = |args: &[String]| {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        let mut child = common::command()
             .args(args)
             .stderr(Stdio::null())
             .spawn()
@@ -1241,7 +1241,7 @@ fn two_sweeps_racing_on_one_folder_leave_it_to_the_winner() {
     for race in 0..6 {
         let out = dir.path().join(format!("race{race}"));
         let spawn = |file: &Path, shard: &str| {
-            Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+            common::command()
                 .args([
                     "sweep",
                     file.to_str().unwrap(),
@@ -1316,12 +1316,11 @@ fn a_figure_that_hits_a_file_size_limit_leaves_nothing_and_says_so_in_one_line()
     std::fs::write(&stale, "partial").unwrap();
     // 20 kB for any file; SIGXFSZ ignored, so the write fails with EFBIG instead
     let script = format!(
-        "trap '' XFSZ; ulimit -f 20; exec {} draw {} --out {}",
-        env!("CARGO_BIN_EXE_gaswalk"),
+        "trap '' XFSZ; ulimit -f 20; exec \"$GASWALK\" draw {} --out {}",
         g.display(),
         out.join("net").display()
     );
-    let o = Command::new("bash").args(["-c", &script]).output().unwrap();
+    let o = common::shell(&script).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(

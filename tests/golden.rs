@@ -7,9 +7,10 @@
 //! is intended, bump `records::MODEL_VERSION`, say so in CHANGELOG.md and replace the table
 //! with the one this test prints.
 
+mod common;
+
 use sha2::{Digest, Sha256};
 use std::path::Path;
-use std::process::Command;
 
 /// Pinned 2026-12-18 (AMD EPYC, AVX2, 8 lanes; the default study of that build was
 /// cmp-identical to the one of the build before the libm switch).
@@ -482,7 +483,7 @@ fn the_golden_studys_result_files_are_pinned_bit_for_bit() {
     for width in ["8", "1", "16"] {
         let tmp = tempfile::tempdir().unwrap();
         let out = tmp.path().join("golden");
-        let o = Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+        let o = common::command()
             .env_remove("SLURM_ARRAY_TASK_ID")
             .env_remove("SLURM_ARRAY_TASK_COUNT")
             .args([

@@ -17,7 +17,7 @@ const RESULTS: [&str; 4] = [
 ];
 
 fn gaswalk(args: &[String], abort_at: Option<u64>) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_gaswalk"));
+    let mut c = common::command();
     c.args(args).env("RAYON_NUM_THREADS", "2");
     if let Some(n) = abort_at {
         c.env("GASWALK_ABORT_AT_RENAME", n.to_string());

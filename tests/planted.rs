@@ -368,7 +368,7 @@ fn a_refusal_after_an_interrupted_force_names_every_difference() {
     // first checkpoint (rename 1: the intent; 2-7: the six files; 8: the mark)
     let mut args = evolve("4");
     args.push("--force");
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+    let o = common::command()
         .current_dir(t)
         .env("GASWALK_ABORT_AT_RENAME", "9")
         .args(&args)

@@ -2,13 +2,14 @@
 //! its place in run.json, and the refusal of an unknown value. (The fall reading is tested
 //! in tests/trials.rs.)
 
+mod common;
+
 use gaswalk::ga;
 use gaswalk::genome::{types, Genome, Kind, Value};
 use gaswalk::kernels::nets::{self, Family, GasNetInput, Layout};
 use gaswalk::phenotype::{decode, WeightsKey};
 use gaswalk::readings::*;
 use gaswalk::rng::{Purpose, Stream};
-use std::process::Command;
 
 const KEY: WeightsKey = WeightsKey {
     seed: 0,
@@ -438,8 +439,7 @@ fn readings_are_recorded_and_unknown_values_refused() {
     )
     .unwrap();
     let out = dir.path().join("r");
-    let bin = env!("CARGO_BIN_EXE_gaswalk");
-    let o = Command::new(bin)
+    let o = common::command()
         .args([
             "evolve",
             "--type",
@@ -468,7 +468,7 @@ fn readings_are_recorded_and_unknown_values_refused() {
         ("hybrid_genes", "5"),
     ] {
         std::fs::write(&cfg, format!("{key} = \"{bad}\"\n")).unwrap();
-        let o = Command::new(bin)
+        let o = common::command()
             .args([
                 "study",
                 "--config",

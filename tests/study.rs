@@ -1,6 +1,8 @@
 //! The study and its report: shards, batched runs equal runs alone, the report's tables on a
 //! real small study checked against numbers recomputed from its folders, statistics and the cyclic-gait detector.
 
+mod common;
+
 use gaswalk::genome::types;
 use gaswalk::report::cyclic::analyse;
 use gaswalk::report::stats::{mann_whitney, ranks, spearman};
@@ -10,10 +12,7 @@ use std::path::Path;
 use std::process::Command;
 
 fn gaswalk(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gaswalk"))
-        .args(args)
-        .output()
-        .expect("gaswalk runs")
+    common::command().args(args).output().expect("gaswalk runs")
 }
 
 #[test]
@@ -24,9 +23,7 @@ fn shards_partition_the_runs_exactly_once() {
     for n in [1, 2, 3, 7, 140, 200] {
         let mut seen = std::collections::HashMap::new();
         for k in 1..=n {
-            for p in
-                gaswalk::study::plans("all", "0-9", Some(&format!("{k}/{n}")), &s, Path::new("r"))
-                    .unwrap()
+            for p in gaswalk::study::plans("all", "0-9", Some((k, n)), &s, Path::new("r")).unwrap()
             {
                 *seen.entry(p.dir.clone()).or_insert(0) += 1;
             }

@@ -2,6 +2,8 @@
 //! evaluation, streams are keyed by type, a knee or the hip on the ground is a fall, torque
 //! limits hold, every saved peak replays to its fitness, a sweep's variant is its study.
 
+mod common;
+
 use gaswalk::evaluate::{evaluate, EvalSettings};
 use gaswalk::ga;
 use gaswalk::genome::{types, Genome, Kind, Value};
@@ -10,13 +12,9 @@ use gaswalk::phenotype::{decode, WeightsKey};
 use gaswalk::readings::Readings;
 use gaswalk::rng::{Purpose, Stream};
 use std::path::Path;
-use std::process::Command;
 
 fn gaswalk(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_gaswalk"))
-        .args(args)
-        .output()
-        .expect("gaswalk runs")
+    common::command().args(args).output().expect("gaswalk runs")
 }
 
 fn short(width: usize) -> EvalSettings {
@@ -427,15 +425,12 @@ fn replay_ends_where_the_trial_ends() {
     let tmp = tempfile::tempdir().unwrap();
     let genome = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/docs/calibration/runs/t80-c20/6R/seed3/peak.json"
+        "/tests/data/runs/calibration/t80-c20/6R/seed3/peak.json"
     );
     let run = |out: &std::path::Path, extra: &[&str]| {
         let mut args = vec!["replay", genome, "--out", out.to_str().unwrap()];
         args.extend_from_slice(extra);
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_gaswalk"))
-            .args(&args)
-            .output()
-            .unwrap();
+        let o = common::command().args(&args).output().unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let csv = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
         let status: Vec<String> = csv

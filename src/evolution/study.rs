@@ -560,19 +560,16 @@ pub fn run_spec(
 }
 
 /// The validated plan of a study: every run and its folder.
+/// `shard`: (k, n), run i going to shard k when i mod n = k - 1; None: every run.
 pub fn plans(
     types_arg: &str,
     seeds_arg: &str,
-    shard_arg: Option<&str>,
+    shard: Option<(usize, usize)>,
     s: &crate::settings::Settings,
     out: &std::path::Path,
 ) -> Result<Vec<RunPlan>> {
     let nets = crate::settings::parse_types(types_arg)?;
     let seeds = crate::settings::parse_seeds(seeds_arg)?;
-    let shard = match shard_arg {
-        Some(x) => Some(crate::settings::parse_shard(x)?),
-        None => crate::settings::shard_from_slurm(|k| std::env::var(k).ok())?,
-    };
     let all: Vec<RunPlan> = nets
         .iter()
         .flat_map(|net| seeds.iter().map(move |&seed| (*net, seed)))

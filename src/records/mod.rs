@@ -13,6 +13,7 @@ pub mod champion;
 pub mod checkpoint;
 pub mod generations;
 pub mod genome_file;
+pub mod manifest;
 pub mod run_record;
 pub mod summary;
 

@@ -7,6 +7,7 @@ pub mod calibration;
 pub mod ceiling;
 pub mod census;
 pub mod cyclic;
+pub mod network;
 pub mod plots;
 pub mod principal;
 pub mod robustness;
@@ -97,6 +98,19 @@ pub struct PaperRow {
     pub sd: f64,
     pub mean: f64,
     pub median: f64,
+}
+
+impl PaperRow {
+    /// The row of a type the paper does not have: every value NaN.
+    pub fn absent() -> PaperRow {
+        PaperRow {
+            genes: 0,
+            peak: f64::NAN,
+            sd: f64::NAN,
+            mean: f64::NAN,
+            median: f64::NAN,
+        }
+    }
 }
 
 pub fn paper_rows() -> std::collections::HashMap<String, PaperRow> {
@@ -283,12 +297,23 @@ fn drop_unreproduced(types_res: &mut Vec<TypeResult>, complaints: &mut Vec<Strin
 
 /// Ranks, 1 = highest, ties sharing their average (fractional) rank.
 fn rank_desc(values: &[f64]) -> Vec<f64> {
-    stats::ranks(&values.iter().map(|v| -v).collect::<Vec<_>>())
+    // ranks among the finite values only (a type not in the paper has none): NaN for the rest
+    let finite: Vec<usize> = (0..values.len())
+        .filter(|&k| values[k].is_finite())
+        .collect();
+    let ranks = stats::ranks(&finite.iter().map(|&k| -values[k]).collect::<Vec<_>>());
+    let mut out = vec![f64::NAN; values.len()];
+    for (&k, r) in finite.iter().zip(ranks) {
+        out[k] = r;
+    }
+    out
 }
 
-/// A rank as a table shows it: "3", or "6.5" for a tie.
+/// A rank as a table shows it: "3", or "6.5" for a tie; "not in the paper" for none.
 fn rank_text(r: f64) -> String {
-    if r.fract() == 0.0 {
+    if !r.is_finite() {
+        "not in the paper".into()
+    } else if r.fract() == 0.0 {
         format!("{r:.0}")
     } else {
         format!("{r:.1}")
@@ -554,7 +579,13 @@ pub fn write_report_summary(
     let sds: Vec<f64> = types_res.iter().map(|t| t.sd()).collect();
     let means: Vec<f64> = types_res.iter().map(|t| t.mean()).collect();
     let medians: Vec<f64> = types_res.iter().map(|t| t.median()).collect();
-    let p = |t: &TypeResult| paper.get(t.net.id).cloned().unwrap_or_default();
+    // a type the paper does not have (a new one) has no paper values: NaN, shown as "-"
+    let p = |t: &TypeResult| {
+        paper
+            .get(t.net.id)
+            .cloned()
+            .unwrap_or_else(PaperRow::absent)
+    };
     let paper_peaks: Vec<f64> = types_res.iter().map(|t| p(t).peak).collect();
     let paper_means: Vec<f64> = types_res.iter().map(|t| p(t).mean).collect();
     let paper_sds: Vec<f64> = types_res.iter().map(|t| p(t).sd).collect();
@@ -577,37 +608,57 @@ pub fn write_report_summary(
         [&means, &medians],
         [&paper_means, &paper_medians],
     )?;
-    let ids: Vec<&str> = types_res.iter().map(|t| t.net.id).collect();
+    // the comparisons with the paper's ranks take only the types the paper has
+    let compared: Vec<usize> = (0..types_res.len())
+        .filter(|&k| paper.contains_key(types_res[k].net.id))
+        .collect();
+    let not_in_paper: Vec<&str> = (0..types_res.len())
+        .filter(|k| !compared.contains(k))
+        .map(|k| types_res[k].net.id)
+        .collect();
+    if !not_in_paper.is_empty() {
+        let _ = writeln!(
+            md,
+            "
+Not in the paper: {} (no paper values; left out of the paper ranks, the Spearman correlations, the replication ceiling and our sampling range below).",
+            not_in_paper.join(", ")
+        );
+    }
+    let pick = |v: &[f64]| compared.iter().map(|&k| v[k]).collect::<Vec<f64>>();
+    let (peaks_c, means_c) = (pick(&peaks), pick(&means));
+    let (paper_peaks_c, paper_means_c) = (pick(&paper_peaks), pick(&paper_means));
+    let ids: Vec<&str> = compared.iter().map(|&k| types_res[k].net.id).collect();
     let ceiling = ceiling::replication_ceiling(&paper_triples(&ids));
     let own_range = ceiling::own_range(
-        &types_res
+        &compared
             .iter()
-            .map(|t| {
-                t.runs
+            .map(|&k| {
+                types_res[k]
+                    .runs
                     .iter()
                     .map(|r| (r.peak.fitness, r.final_best.fitness))
                     .collect()
             })
             .collect::<Vec<_>>(),
-        &paper_peaks
+        &paper_peaks_c
             .iter()
-            .zip(&paper_means)
+            .zip(&paper_means_c)
             .map(|(p, m)| (*p, *m))
             .collect::<Vec<_>>(),
     );
-    let enough_types = types_res.len() >= 5;
+    let enough_types = compared.len() >= 5;
     let rho_words = (
         ceiling::in_words("Table 2 peaks", &own_range.0, &ceiling.0),
         ceiling::in_words("Table 3 means", &own_range.1, &ceiling.1),
     );
-    let rho_peak = enough_types.then(|| stats::spearman(&peaks, &paper_peaks));
-    let rho_mean = enough_types.then(|| stats::spearman(&means, &paper_means));
+    let rho_peak = enough_types.then(|| stats::spearman(&peaks_c, &paper_peaks_c));
+    let rho_mean = enough_types.then(|| stats::spearman(&means_c, &paper_means_c));
     match (rho_peak, rho_mean) {
         (Some(rp), Some(rm)) => {
             let _ = writeln!(
                 md,
                 "\nSpearman rank correlation with the paper over these {} types: Table 2 peaks rho = {:.3}; Table 3 means rho = {:.3}.\n\nReplication ceiling (what an exact replication of the paper would be expected to give; a parametric bootstrap of the paper's own tables, {} replicates: per type, 10 final bests drawn from Normal(Table 3 mean, Table 2 SD) and 10 peaks from Normal(Table 2 peak - 1.539 SD, Table 2 SD), the replicate's Table 2 peak being their maximum and its Table 3 mean their mean): Table 2 peaks rho = {}; Table 3 means rho = {}.\n\nOur own sampling range (how much our rho could move with other draws of our runs; a bootstrap of this study, {} replicates: each type's runs resampled with replacement, its peak and mean recomputed): Table 2 peaks rho = {}; Table 3 means rho = {}. Where our range and the ceiling do not overlap, our study and an exact replication are unlikely to be the same experiment.\n\nIn words: {}. {}.\n",
-                types_res.len(),
+                compared.len(),
                 rp,
                 rm,
                 ceiling::REPLICATES,
@@ -624,7 +675,7 @@ pub fn write_report_summary(
             let _ = writeln!(
                 md,
                 "\nSpearman rank correlation with the paper: not reported for {} type(s) (at least 5 are needed).\n",
-                types_res.len()
+                compared.len()
             );
         }
     }
@@ -768,7 +819,7 @@ pub fn write_report_summary(
             .collect::<Result<Vec<()>>>()?;
         let gallery_md = gallery(out, &types_res)?;
         if figure_runs.first().is_some_and(|f| f.0 == "best_gasnet") {
-            let _ = writeln!(md, "Figure 1 (joint angles) and Figure 2 (stick figures) of the best conventional GasNet:\n\n![Figure 1](figures/best_gasnet_figure1.png)\n\n![Figure 2](figures/best_gasnet_figure2.png)\n\nThe same for the best run of every type: `figures/<type>_figure1.png`, `figures/<type>_figure2.png` (and SVG).\n");
+            let _ = writeln!(md, "Figure 1 (joint angles) and Figure 2 (stick figures) of the best conventional GasNet:\n\n![Figure 1](figures/best_gasnet_figure1.png)\n\n![Figure 2](figures/best_gasnet_figure2.png)\n\nIts network, with every gene that evolved (the plane and its connections; each node's bias, gain, self-connection and emission in the table):\n\n![network](figures/best_gasnet_network.png)\n\nThe same for the best run of every type: `figures/<type>_figure1.png`, `figures/<type>_figure2.png`, `figures/<type>_network.png` (and SVG).\n");
         }
         md.push_str(&gallery_md);
     }
@@ -1321,11 +1372,12 @@ fn figures_for(out: &Path, name: &str, t: &TypeResult) -> Result<()> {
     let samples = &rep.samples[..=rep.end()];
     let frames = frame_indices(samples.len(), 8);
     let p = crate::phenotype::decode(&r.peak.genome, &r.eval.readings, r.peak.weights_key());
-    plots::network_diagram(
+    network::network_diagram(
         &out.join("figures").join(format!("{name}_network")),
-        &plots::NetDiagram {
+        &network::NetDiagram {
             title: format!("Network of {title}"),
             p: &p,
+            readings: &r.eval.readings,
         },
     )?;
     plots::joint_angles(
@@ -1352,7 +1404,7 @@ fn replay_titled(t: &TypeResult, r: &RunResult) -> (crate::replay::Replay, Strin
     (rep, title)
 }
 
-/// Figure 2 (stick frames over the first 4 s, or until the trial ended) of a replayed trial.
+/// Figure 2 of a replayed trial: 8 stick frames spread over the trial to its end or fall.
 fn stick_figure(
     out: &Path,
     file: &str,
@@ -1392,9 +1444,16 @@ fn gallery(out: &Path, types_res: &[TypeResult]) -> Result<String> {
             let file = format!("gallery_{}_figure2", class.replace([' ', '/'], "_"));
             let (rep, title) = replay_titled(t, r);
             stick_figure(out, &file, &rep, r, &format!("{class}: {title}"))?;
+            // the whole trial as an animated SVG (every 4th network step: 10 frames per s)
+            let animation = format!("{}_animation.svg", file.trim_end_matches("_figure2"));
+            let samples = &rep.samples[..=rep.end()];
+            write_atomic(
+                &out.join("figures").join(&animation),
+                plots::animation_svg(samples, &r.eval.model, 4, &format!("{class}: {title}")).as_bytes(),
+            )?;
             let c = r.census.as_ref().expect("classified");
             Ok(format!(
-                "### `{class}`: {} seed {}, {:.2} m, {} steps, {}\n\n![{class}](figures/{file}.png)\n",
+                "### `{class}`: {} seed {}, {:.2} m, {} steps, {}\n\n![{class}](figures/{file}.png)\n\n![{class}, animated](figures/{animation})\n",
                 t.net.id,
                 r.seed,
                 r.peak.fitness,
@@ -1404,7 +1463,7 @@ fn gallery(out: &Path, types_res: &[TypeResult]) -> Result<String> {
         })
         .collect::<Result<Vec<String>>>()?;
     Ok(format!(
-        "## Gallery of the census classes\n\nFigure 2 of the best run (highest peak) of each class that occurs among the runs' peak genomes.\n\n{}",
+        "## Gallery of the census classes\n\nFigure 2 of the best run (highest peak) of each class that occurs among the runs' peak genomes, and its whole trial animated.\n\n{}",
         rows.join("\n")
     ))
 }

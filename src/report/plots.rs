@@ -11,7 +11,7 @@ use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
 
-const FONT: &str = "sans-serif";
+pub(super) const FONT: &str = "sans-serif";
 
 /// Register the bundled DejaVu Sans with plotters (its `ab_glyph` text needs registered fonts),
 /// under the three generic families, so that every figure drawn in this process has text:
@@ -47,7 +47,7 @@ fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> Error + '_ {
 }
 
 /// A figure that can be drawn on any plotters backend.
-trait Figure {
+pub(super) trait Figure {
     fn draw<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
@@ -55,7 +55,7 @@ trait Figure {
 }
 
 /// Draw the same figure as `<stem>.png` and `<stem>.svg`.
-fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<()> {
+pub(super) fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<()> {
     register_font();
     if let Some(d) = stem.parent() {
         crate::files::create_dir(d)?;
@@ -492,23 +492,43 @@ pub fn animation_svg(samples: &[Sample], m: &BipedModel, every: usize, title: &s
 }
 
 /// The bars, the loss's caption, and where to draw a reference line (version 2's 0.5).
-struct SweepBars<'a>(&'a [(String, f64, usize)], &'a str, Option<f64>);
+/// The sweep plot's loss panel: which loss, and the calibration's choice when it makes one.
+pub struct SweepLoss<'a> {
+    /// "L3" or "L" (version 2).
+    pub name: &'a str,
+    /// Whether the sweep chooses a body by this loss (else the loss is shown as a figure of
+    /// closeness only).
+    pub chooses: bool,
+    /// The chosen variant and the tie band [lowest, lowest + tie] it was chosen in.
+    pub chosen: Option<(&'a str, f64, f64)>,
+}
 
-/// The sweep at a glance: the calibration loss per variant (top) and how many principal results
-/// hold (bottom), one bar per variant in sweep order.
-/// Per variant: (name, loss, results holding); `loss` names the loss in the caption (None:
-/// the sweep chooses nothing, so the panel shows version 2's scale loss as a scale figure).
-pub fn sweep_bars(stem: &Path, bars: &[(String, f64, usize)], loss: Option<&str>) -> Result<()> {
+struct SweepBars<'a>(
+    &'a [(String, f64, usize)],
+    String,
+    Option<(&'a str, f64, f64)>,
+);
+
+/// The sweep at a glance: the calibration loss per variant (top; the chosen variant in orange
+/// and the tie band it was chosen in shaded) and how many principal results hold (bottom),
+/// one bar per variant in sweep order. Per variant: (name, loss, results holding).
+pub fn sweep_bars(stem: &Path, bars: &[(String, f64, usize)], loss: &SweepLoss) -> Result<()> {
     // each bar's slot wide enough for its label (about 7 px per character at size 12)
     let longest = bars.iter().map(|b| b.0.chars().count()).max().unwrap_or(0) as u32;
     let slot = (7 * longest + 16).max(70);
     let width = (160 + slot * bars.len() as u32).max(700);
-    let (caption, line) = match loss {
-        Some("L3") => ("calibration loss L3 per variant (lower: closer to the paper's walkers)", None),
-        Some(_) => ("calibration loss L per variant (lower: closer to the paper's scale; red line: 0.5)", Some(0.5)),
-        None => ("scale loss L of each variant's study (version 2's calibration loss; lower: closer to the paper's scale)", None),
+    let caption = match (loss.chooses, loss.chosen) {
+        (true, Some((name, ..))) => format!(
+            "calibration loss {} per variant (lower: closer to the paper); chosen: {name} (orange), in the shaded tie band",
+            loss.name
+        ),
+        (true, None) => format!("calibration loss {} per variant (lower: closer to the paper)", loss.name),
+        (false, _) => format!(
+            "calibration loss {} of each variant's study (lower: closer to the paper; this sweep chooses nothing)",
+            loss.name
+        ),
     };
-    both(stem, (width, 760), &SweepBars(bars, caption, line))
+    both(stem, (width, 760), &SweepBars(bars, caption, loss.chosen))
 }
 
 impl Figure for SweepBars<'_> {
@@ -530,7 +550,7 @@ impl Figure for SweepBars<'_> {
         };
         for (p, panel) in panels.iter().enumerate() {
             let (title, ymax, ydesc) = if p == 0 {
-                (self.1, lmax, "loss")
+                (self.1.as_str(), lmax, "loss")
             } else {
                 (
                     "principal results that hold (of 11)",
@@ -559,266 +579,30 @@ impl Figure for SweepBars<'_> {
                 .y_desc(ydesc)
                 .label_style((FONT, 12))
                 .draw()?;
+            if let (0, Some((_, low, high))) = (p, self.2) {
+                let orange = RGBColor(235, 130, 0);
+                chart.draw_series(std::iter::once(Rectangle::new(
+                    [(-0.6, low), (n as f64 - 0.4, high)],
+                    orange.mix(0.3).filled(),
+                )))?;
+                for y in [low, high] {
+                    chart.draw_series(std::iter::once(PathElement::new(
+                        vec![(-0.6, y), (n as f64 - 0.4, y)],
+                        orange.stroke_width(1),
+                    )))?;
+                }
+            }
+            let chosen = self.2.map(|c| c.0);
             chart.draw_series(bars.iter().enumerate().map(|(k, b)| {
                 let v = if p == 0 { b.1 } else { b.2 as f64 };
-                let c = if p == 0 {
-                    BLUE.mix(0.6)
-                } else {
-                    GREEN.mix(0.6)
+                let c = match p {
+                    0 if chosen == Some(b.0.as_str()) => RGBColor(235, 130, 0).mix(0.85),
+                    0 => BLUE.mix(0.6),
+                    _ => GREEN.mix(0.6),
                 };
                 Rectangle::new([(k as f64 - 0.35, 0.0), (k as f64 + 0.35, v)], c.filled())
             }))?;
-            if let (0, Some(y)) = (p, self.2) {
-                chart.draw_series(std::iter::once(PathElement::new(
-                    vec![(-0.6, y), (n as f64 - 0.4, y)],
-                    RED.mix(0.5).stroke_width(1),
-                )))?;
-            }
         }
-        Ok(())
-    }
-}
-
-/// What a network diagram shows (from a decoded genome).
-pub struct NetDiagram<'a> {
-    pub title: String,
-    pub p: &'a crate::phenotype::Phenotype,
-}
-
-const GAS_COLORS: [RGBColor; 2] = [RGBColor(150, 60, 190), RGBColor(0, 150, 150)];
-const LEFT_FOOT: RGBColor = RGBColor(255, 200, 120);
-const RIGHT_FOOT: RGBColor = RGBColor(150, 210, 255);
-
-/// A network diagram: GasNets drawn on their plane (positions, connections by sign,
-/// emission radii by gas), the fully connected types as a weight matrix.
-pub fn network_diagram(stem: &Path, d: &NetDiagram) -> Result<()> {
-    let spatial = matches!(d.p.net.family, crate::kernels::nets::Family::GasNet { .. });
-    if spatial && !d.p.net.fully_recurrent {
-        both(stem, (900, 960), &Plane(d))
-    } else {
-        both(stem, (900, 960), &Matrix(d))
-    }
-}
-
-struct Plane<'a>(&'a NetDiagram<'a>);
-struct Matrix<'a>(&'a NetDiagram<'a>);
-
-/// Role marks of node i (0-based): motor name, and sensor foot.
-fn roles(
-    p: &crate::phenotype::Phenotype,
-    i: usize,
-) -> (Option<&'static str>, gaswalk_kernels::nets::Sensor) {
-    let motor = match i {
-        0 => Some("LH"),
-        4 => Some("RH"),
-        8 => Some("LK"),
-        12 => Some("RK"),
-        _ => None,
-    };
-    (motor, p.net.layout.sensors()[i])
-}
-
-fn legend_text() -> &'static str {
-    "node fill: orange = left-foot sensor, light blue = right-foot sensor; thick ring + LH/RH/LK/RK = motor (left/right hip/knee)"
-}
-
-impl Figure for Plane<'_> {
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-    ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-        use gaswalk_kernels::nets::Sensor;
-        let d = self.0;
-        let p = d.p;
-        let n = p.n;
-        let root = root.titled(&d.title, (FONT, 18))?;
-        let (area, legend) = root.split_vertically(root.dim_in_pixel().1 - 60);
-        legend.draw(&Text::new(legend_text(), (10, 6), (FONT, 13)))?;
-        legend.draw(&Text::new(
-            "lines: connection j -> i (red excitatory, blue inhibitory; the dot marks the receiving end); circles: emission radius (purple gas 1, teal gas 2)",
-            (10, 30),
-            (FONT, 13),
-        ))?;
-        let mut chart = ChartBuilder::on(&area)
-            .margin(16)
-            .x_label_area_size(36)
-            .y_label_area_size(44)
-            .build_cartesian_2d(-0.05..1.05, -0.05..1.05)?;
-        chart
-            .configure_mesh()
-            .x_desc("x (plane units)")
-            .y_desc("y")
-            .light_line_style(WHITE)
-            .label_style((FONT, 12))
-            .draw()?;
-        let pos = |i: usize| (p.positions[i].x, p.positions[i].y);
-        for (j, e) in p.emitters.iter().enumerate() {
-            if e.trigger == 0 {
-                continue;
-            }
-            let c = GAS_COLORS[e.gas.min(1)];
-            let ring: Vec<(f64, f64)> = (0..=72)
-                .map(|k| {
-                    let a = k as f64 / 72.0 * std::f64::consts::TAU;
-                    (pos(j).0 + e.radius * a.cos(), pos(j).1 + e.radius * a.sin())
-                })
-                .collect();
-            chart.draw_series(std::iter::once(Polygon::new(ring.clone(), c.mix(0.06))))?;
-            chart.draw_series(std::iter::once(PathElement::new(
-                ring,
-                c.mix(0.6).stroke_width(1),
-            )))?;
-        }
-        for j in 0..n {
-            for i in 0..n {
-                let w = p.weights[j * n + i];
-                if w == 0.0 || i == j {
-                    continue;
-                }
-                let c = if w > 0.0 {
-                    RED.mix(0.45)
-                } else {
-                    BLUE.mix(0.45)
-                };
-                let (a, b) = (pos(j), pos(i));
-                chart.draw_series(std::iter::once(PathElement::new(
-                    vec![a, b],
-                    c.stroke_width(1),
-                )))?;
-                // a dot 85 % of the way: the receiving end
-                let at = (a.0 + 0.85 * (b.0 - a.0), a.1 + 0.85 * (b.1 - a.1));
-                chart.draw_series(std::iter::once(Circle::new(at, 2, c.filled())))?;
-            }
-        }
-        for i in 0..n {
-            let (motor, sensor) = roles(p, i);
-            let fill = match sensor {
-                Sensor::Left => LEFT_FOOT,
-                Sensor::Right => RIGHT_FOOT,
-                Sensor::None => WHITE,
-            };
-            chart.draw_series(std::iter::once(Circle::new(pos(i), 11, fill.filled())))?;
-            let ring = if motor.is_some() {
-                BLACK.stroke_width(3)
-            } else {
-                BLACK.stroke_width(1)
-            };
-            chart.draw_series(std::iter::once(Circle::new(pos(i), 11, ring)))?;
-            let self_w = p.weights[i * n + i];
-            let label = format!(
-                "{}{}{}",
-                i + 1,
-                motor.map_or(String::new(), |m| format!(" {m}")),
-                if self_w > 0.0 {
-                    " (+self)"
-                } else if self_w < 0.0 {
-                    " (-self)"
-                } else {
-                    ""
-                }
-            );
-            chart.draw_series(std::iter::once(Text::new(
-                label,
-                (pos(i).0 + 0.018, pos(i).1 + 0.018),
-                (FONT, 13),
-            )))?;
-        }
-        Ok(())
-    }
-}
-
-impl Figure for Matrix<'_> {
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-    ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-        use crate::kernels::nets::Family;
-        let d = self.0;
-        let p = d.p;
-        let n = p.n;
-        // the matrix shown: evolved weights; for the plastic nets their values at the start
-        // of this evaluation
-        let (values, what): (Vec<f64>, &str) = match p.net.family {
-            Family::Pnn { .. } => (
-                (0..n * n).map(|k| p.sign[k / n] * p.plastic0[k]).collect(),
-                "initial plastic weights of this evaluation (they adapt during the trial)",
-            ),
-            Family::CtrnnPnn => (
-                (0..n * n).map(|k| p.weights[k] * p.plastic0[k]).collect(),
-                "initial weights sign(w0) 4 m0 (their magnitudes adapt during the trial)",
-            ),
-            _ => (p.weights.clone(), "weights"),
-        };
-        let vmax = values.iter().fold(1e-9f64, |m, v| m.max(v.abs()));
-        let root = root.titled(&d.title, (FONT, 18))?;
-        let (area, legend) = root.split_vertically(root.dim_in_pixel().1 - 60);
-        legend.draw(&Text::new(
-            format!(
-                "cell (j, i): {what}, j -> i; red positive, blue negative, full colour = {vmax:.3}"
-            ),
-            (10, 6),
-            (FONT, 13),
-        ))?;
-        legend.draw(&Text::new(
-            "tick labels: node numbers; L = left-foot sensor, R = right-foot sensor, LH/RH/LK/RK = motors",
-            (10, 30),
-            (FONT, 13),
-        ))?;
-        let label = |i: usize| -> String {
-            use gaswalk_kernels::nets::Sensor;
-            let (motor, sensor) = roles(p, i);
-            let s = match sensor {
-                Sensor::Left => " L",
-                Sensor::Right => " R",
-                Sensor::None => "",
-            };
-            format!(
-                "{}{}{}",
-                i + 1,
-                s,
-                motor.map_or(String::new(), |m| format!(" {m}"))
-            )
-        };
-        let mut chart = ChartBuilder::on(&area)
-            .margin(16)
-            .x_label_area_size(60)
-            .y_label_area_size(80)
-            .build_cartesian_2d((0..n).into_segmented(), (0..n).into_segmented())?;
-        // labels at the centres of the cells
-        let centre = |v: &SegmentValue<usize>| match v {
-            SegmentValue::CenterOf(k) if *k < n => label(*k),
-            _ => String::new(),
-        };
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("to node i")
-            .y_desc("from node j")
-            .x_labels(n)
-            .y_labels(n)
-            .x_label_formatter(&centre)
-            .y_label_formatter(&centre)
-            .label_style((FONT, 10))
-            .draw()?;
-        chart.draw_series(
-            (0..n)
-                .flat_map(|j| (0..n).map(move |i| (j, i)))
-                .map(|(j, i)| {
-                    let v = values[j * n + i] / vmax;
-                    let c = if v >= 0.0 {
-                        RED.mix(v.min(1.0))
-                    } else {
-                        BLUE.mix((-v).min(1.0))
-                    };
-                    Rectangle::new(
-                        [
-                            (SegmentValue::Exact(i), SegmentValue::Exact(j)),
-                            (SegmentValue::Exact(i + 1), SegmentValue::Exact(j + 1)),
-                        ],
-                        c.filled(),
-                    )
-                }),
-        )?;
         Ok(())
     }
 }

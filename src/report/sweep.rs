@@ -417,17 +417,18 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
         }
     }
     if figures {
-        let v3 = sweep.choose == Some(Choice::V3);
+        // version 3's loss unless the sweep chooses by version 2's
+        let v2 = sweep.choose == Some(Choice::V2);
         let bars: Vec<(String, f64, usize)> = rows
             .iter()
             .filter_map(|(v, s)| {
                 let s = s.as_ref()?;
                 let peaks: Vec<f64> = s.per_type.iter().map(|t| t.1).collect();
                 let means: Vec<f64> = s.per_type.iter().map(|t| t.2).collect();
-                let l = if v3 {
-                    calibration::l3(&peaks, &means, &s.peak_runs).map_or(f64::NAN, |x| x.total())
-                } else {
+                let l = if v2 {
                     loss(s)
+                } else {
+                    calibration::l3(&peaks, &means, &s.peak_runs).map_or(f64::NAN, |x| x.total())
                 };
                 Some((
                     v.name.clone(),
@@ -436,13 +437,27 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
                 ))
             })
             .collect();
-        let name = match sweep.choose {
-            Some(Choice::V3) => Some("L3"),
-            Some(Choice::V2) => Some("L"),
-            None => None,
+        // the choice as the section above makes it: among the complete candidates
+        let totals: Vec<(&Variant, f64)> = losses_v3.iter().map(|(v, x)| (*v, x.total())).collect();
+        let (pool, chosen) = match sweep.choose {
+            _ if !incomplete.is_empty() => (&totals[..0], None),
+            Some(Choice::V2) => (&losses[..], choose(&losses)),
+            Some(Choice::V3) => (&totals[..], choose_v3(&totals)),
+            None => (&totals[..0], None),
         };
-        super::plots::sweep_bars(&out.join("sweep"), &bars, name)?;
-        let _ = writeln!(md, "\n![loss and principal results per variant](sweep.png)\n\nTop: {} per variant (docs/model.md section 11; lower = closer to the paper). Bottom: how many of the paper's eleven principal results hold.", if v3 { "the calibration loss L3" } else if name.is_some() { "the calibration loss L" } else { "version 2's scale loss L (a scale figure; this sweep chooses nothing)" });
+        let best = pool.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
+        let plot = super::plots::SweepLoss {
+            name: if v2 { "L" } else { "L3" },
+            chooses: sweep.choose.is_some(),
+            chosen: chosen.map(|c| (c.name.as_str(), best, best + LOSS_TIE)),
+        };
+        super::plots::sweep_bars(&out.join("sweep"), &bars, &plot)?;
+        let top = match (sweep.choose, chosen) {
+            (Some(_), Some(c)) => format!("the calibration loss {} per variant, the chosen body ({}) in orange and the band within {LOSS_TIE} of the lowest loss shaded", plot.name, c.name),
+            (Some(_), None) => format!("the calibration loss {} per variant", plot.name),
+            (None, _) => "the calibration loss L3 of each variant's study (a figure of closeness; this sweep chooses nothing)".to_string(),
+        };
+        let _ = writeln!(md, "\n![loss and principal results per variant](sweep.png)\n\nTop: {top} (docs/model.md section 11; lower = closer to the paper). Bottom: how many of the paper's eleven principal results hold.");
     }
     csv.write(&out.join("sweep.csv"))?;
     let path = out.join("sweep.md");

@@ -1,6 +1,5 @@
-//! Helpers shared by the command tests (tests/folders.rs, misuse.rs, records.rs, planted.rs):
-//! one way to run the binary (Slurm variables cleared, two threads) and to hold it to its
-//! exit code.
+//! Helpers shared by the tests that run the binary: one way to run it ([`command`]: Slurm
+//! variables cleared, two threads) and to hold it to its exit code.
 
 // each test binary uses its own subset
 #![allow(dead_code)]
@@ -8,14 +7,42 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// `gaswalk ARGS` run in `dir`, with the Slurm array variables cleared (a test inside a
-/// Slurm job must not be sharded) and two worker threads.
+/// The Slurm array variables gaswalk reads (src/environment.rs): cleared for every command
+/// a test runs, so that `cargo test` inside a Slurm array job is not silently sharded.
+pub const SLURM_VARIABLES: [&str; 3] = [
+    "SLURM_ARRAY_TASK_ID",
+    "SLURM_ARRAY_TASK_COUNT",
+    "SLURM_ARRAY_TASK_MIN",
+];
+
+/// The one way the tests run the binary: `gaswalk`, with the Slurm array variables cleared
+/// and two worker threads (the machine's cores; results never depend on it).
+pub fn command() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_gaswalk"));
+    for v in SLURM_VARIABLES {
+        c.env_remove(v);
+    }
+    c.env("RAYON_NUM_THREADS", "2");
+    c
+}
+
+/// A shell to run the binary in (for `ulimit` and signals), with the same environment as
+/// [`command`]; the script names the binary as `"$GASWALK"`.
+pub fn shell(script: &str) -> Command {
+    let mut c = Command::new("bash");
+    for v in SLURM_VARIABLES {
+        c.env_remove(v);
+    }
+    c.env("RAYON_NUM_THREADS", "2")
+        .env("GASWALK", env!("CARGO_BIN_EXE_gaswalk"))
+        .args(["-c", script]);
+    c
+}
+
+/// `gaswalk ARGS` run in `dir` ([`command`]).
 pub fn gaswalk_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gaswalk"))
+    command()
         .current_dir(dir)
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .env_remove("SLURM_ARRAY_TASK_COUNT")
-        .env("RAYON_NUM_THREADS", "2")
         .args(args)
         .output()
         .expect("gaswalk runs")

@@ -1,0 +1,336 @@
+//! Run archives (docs/model.md section 12, "Run archives"): a folder of runs kept as one
+//! xz-compressed tarball and a manifest of hashes ([`crate::records::manifest`]), the way result
+//! sets are published beside code. `pack` writes both; `unpack` gives the files back and checks
+//! every one against the manifest; `verify` checks a folder (an extracted archive, or a rerun
+//! made with any later build) against the manifest without the archive.
+//!
+//! The tarball is reproducible (entries sorted by path, no times, owners or modes of the
+//! machine) and holds each distinct file once: a file whose bytes equal an earlier file's is
+//! a tar hard link to it, which `unpack` turns into a copy.
+
+use crate::error::{io_err, Error, Result};
+use crate::records::manifest::{is_run_file, results_digest, sha256_hex, Entry, Manifest};
+use std::collections::HashMap;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+/// The run files under `folder`, as sorted `/`-separated relative paths. A symlink or
+/// anything but a file or a folder on the way is refused: an archive holds what is there.
+pub fn run_files(folder: &Path) -> Result<Vec<String>> {
+    fn walk(dir: &Path, rel: &str, out: &mut Vec<String>) -> Result<()> {
+        let mut names: Vec<_> = std::fs::read_dir(dir)
+            .map_err(|e| io_err(dir, e))?
+            .collect::<std::io::Result<Vec<_>>>()
+            .map_err(|e| io_err(dir, e))?;
+        names.sort_by_key(|e| e.file_name());
+        for e in names {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let path = if rel.is_empty() {
+                name.clone()
+            } else {
+                format!("{rel}/{name}")
+            };
+            let kind = e.file_type().map_err(|err| io_err(&e.path(), err))?;
+            if kind.is_dir() {
+                walk(&e.path(), &path, out)?;
+            } else if is_run_file(&path) {
+                if !kind.is_file() {
+                    return Err(Error::Input(format!(
+                        "{}: a run file that is not a regular file (a symlink?); archive the file itself",
+                        e.path().display()
+                    )));
+                }
+                out.push(path);
+            }
+        }
+        Ok(())
+    }
+    if !folder.is_dir() {
+        return Err(Error::Input(format!(
+            "{}: no such folder of runs",
+            folder.display()
+        )));
+    }
+    let mut out = Vec::new();
+    walk(folder, "", &mut out)?;
+    out.sort();
+    Ok(out)
+}
+
+/// Where `name` (a manifest's `folder` or `archive`) lies: relative to the manifest's folder.
+fn beside(manifest: &Path, name: &str) -> PathBuf {
+    manifest.parent().unwrap_or(Path::new(".")).join(name)
+}
+
+/// What `pack` did.
+pub struct Packed {
+    pub files: usize,
+    pub distinct: usize,
+    pub archive_bytes: u64,
+}
+
+/// Archive the run files of `folder` into `archive` and list them in `manifest`. Both are
+/// written atomically; the folder is only read.
+pub fn pack(folder: &Path, archive: &Path, manifest: &Path) -> Result<Packed> {
+    let files = run_files(folder)?;
+    if files.is_empty() {
+        return Err(Error::Input(format!(
+            "{}: no run files (run.json, peak.json, final_best.json, generations.csv in seed<k> folders)",
+            folder.display()
+        )));
+    }
+    let mut tar = tar::Builder::new(Vec::new());
+    let mut first_of: HashMap<String, String> = HashMap::new();
+    let mut entries = Vec::with_capacity(files.len());
+    for path in &files {
+        let full = folder.join(path);
+        let bytes = std::fs::read(&full).map_err(|e| io_err(&full, e))?;
+        let digest = sha256_hex(&bytes);
+        let results = results_digest(path, &bytes)
+            .map_err(|e| Error::Input(format!("{}: {e}", folder.display())))?;
+        let mut h = tar::Header::new_gnu();
+        h.set_mode(0o644);
+        h.set_mtime(0);
+        h.set_uid(0);
+        h.set_gid(0);
+        match first_of.get(&digest) {
+            Some(first) => {
+                h.set_entry_type(tar::EntryType::Link);
+                h.set_size(0);
+                tar.append_link(&mut h, path, first)
+            }
+            None => {
+                h.set_entry_type(tar::EntryType::Regular);
+                h.set_size(bytes.len() as u64);
+                first_of.insert(digest.clone(), path.clone());
+                tar.append_data(&mut h, path, bytes.as_slice())
+            }
+        }
+        .map_err(|e| io_err(archive, e))?;
+        entries.push(Entry {
+            bytes: digest,
+            results,
+            path: path.clone(),
+        });
+    }
+    let data = tar
+        .into_inner()
+        .and_then(|t| {
+            // xz at its strongest preset (64 MiB dictionary): the runs of a sweep repeat
+            // each other's genes far apart, which gzip's 32 KiB window cannot see
+            use std::io::Write;
+            let mut xz =
+                lzma_rust2::XzWriter::new(Vec::new(), lzma_rust2::XzOptions::with_preset(9))?;
+            xz.write_all(&t)?;
+            xz.finish()
+        })
+        .map_err(|e| io_err(archive, e))?;
+    let rel = |p: &Path, what: &str| -> Result<String> {
+        let dir = manifest
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let (dir, p) = (std::path::absolute(dir), std::path::absolute(p));
+        let (Ok(dir), Ok(p)) = (dir, p) else {
+            return Err(Error::Input(format!("{what}: cannot resolve its path")));
+        };
+        p.strip_prefix(&dir)
+            .map(|r| r.to_string_lossy().replace('\\', "/"))
+            .map_err(|_| {
+                Error::Input(format!(
+                    "{}: the {what} must lie in the manifest's folder or below it ({})",
+                    p.display(),
+                    dir.display()
+                ))
+            })
+    };
+    let m = Manifest {
+        folder: rel(folder, "folder of runs")?,
+        archive: rel(archive, "archive")?,
+        archive_sha256: sha256_hex(&data),
+        entries,
+    };
+    crate::files::write_atomic(archive, &data)?;
+    crate::files::write_atomic(manifest, m.to_text().as_bytes())?;
+    Ok(Packed {
+        files: files.len(),
+        distinct: first_of.len(),
+        archive_bytes: data.len() as u64,
+    })
+}
+
+/// What `unpack` did.
+pub struct Unpacked {
+    pub folder: PathBuf,
+    pub written: usize,
+    pub already: usize,
+}
+
+/// Extract the archive a manifest names into `to` (default: the manifest's folder of runs),
+/// checking the archive's hash and every file's against the manifest. A file already there
+/// with the manifest's bytes is kept; one with other bytes is refused, never overwritten.
+pub fn unpack(manifest_path: &Path, to: Option<&Path>) -> Result<Unpacked> {
+    let m = Manifest::read(manifest_path)?;
+    let folder = to.map_or_else(|| beside(manifest_path, &m.folder), Path::to_path_buf);
+    let archive = beside(manifest_path, &m.archive);
+    let data = std::fs::read(&archive).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => Error::Input(format!(
+            "{}: the archive {} names is not there",
+            archive.display(),
+            manifest_path.display()
+        )),
+        _ => io_err(&archive, e),
+    })?;
+    if sha256_hex(&data) != m.archive_sha256 {
+        return Err(Error::Input(format!(
+            "{}: its SHA-256 is not the one {} records; the archive is damaged or another one",
+            archive.display(),
+            manifest_path.display()
+        )));
+    }
+    let want: HashMap<&str, &Entry> = m.entries.iter().map(|e| (e.path.as_str(), e)).collect();
+    // refuse a folder that holds other bytes under a manifest path before writing anything
+    let mut present = 0;
+    for e in &m.entries {
+        let p = folder.join(&e.path);
+        match std::fs::symlink_metadata(&p) {
+            Err(_) => {}
+            Ok(md) if md.file_type().is_file() => {
+                let bytes = std::fs::read(&p).map_err(|err| io_err(&p, err))?;
+                if sha256_hex(&bytes) != e.bytes {
+                    return Err(Error::Input(format!(
+                        "{}: already there with other bytes than the manifest's; nothing was written (move it away to unpack here)",
+                        p.display()
+                    )));
+                }
+                present += 1;
+            }
+            Ok(_) => {
+                return Err(Error::Input(format!(
+                    "{}: there already as something other than a file; nothing was written",
+                    p.display()
+                )))
+            }
+        }
+    }
+    let mut tar = tar::Archive::new(lzma_rust2::XzReader::new(data.as_slice(), false));
+    let mut done: HashMap<String, ()> = HashMap::new();
+    let mut written = 0;
+    for entry in tar.entries().map_err(|e| io_err(&archive, e))? {
+        let mut entry = entry.map_err(|e| io_err(&archive, e))?;
+        let path = entry
+            .path()
+            .map_err(|e| io_err(&archive, e))?
+            .to_string_lossy()
+            .into_owned();
+        let Some(e) = want.get(path.as_str()) else {
+            return Err(Error::Input(format!(
+                "{}: holds {path}, which {} does not list",
+                archive.display(),
+                manifest_path.display()
+            )));
+        };
+        let bytes = match entry.header().entry_type() {
+            tar::EntryType::Regular => {
+                let mut b = Vec::new();
+                entry
+                    .read_to_end(&mut b)
+                    .map_err(|err| io_err(&archive, err))?;
+                b
+            }
+            tar::EntryType::Link => {
+                let target = entry
+                    .link_name()
+                    .map_err(|err| io_err(&archive, err))?
+                    .map(|t| t.to_string_lossy().into_owned())
+                    .filter(|t| done.contains_key(t))
+                    .ok_or_else(|| {
+                        Error::Input(format!(
+                            "{}: {path} links to no earlier file",
+                            archive.display()
+                        ))
+                    })?;
+                let from = folder.join(&target);
+                std::fs::read(&from).map_err(|err| io_err(&from, err))?
+            }
+            other => {
+                return Err(Error::Input(format!(
+                    "{}: {path} is a {other:?} entry",
+                    archive.display()
+                )))
+            }
+        };
+        if sha256_hex(&bytes) != e.bytes {
+            return Err(Error::Input(format!(
+                "{}: {path} does not have the bytes {} records",
+                archive.display(),
+                manifest_path.display()
+            )));
+        }
+        let out = folder.join(&path);
+        if !out.is_file() {
+            crate::files::write_atomic(&out, &bytes)?;
+            written += 1;
+        }
+        done.insert(path, ());
+    }
+    if let Some(missing) = m.entries.iter().find(|e| !done.contains_key(&e.path)) {
+        return Err(Error::Input(format!(
+            "{}: lacks {}, which {} lists",
+            archive.display(),
+            missing.path,
+            manifest_path.display()
+        )));
+    }
+    Ok(Unpacked {
+        folder,
+        written,
+        already: present,
+    })
+}
+
+/// How the files of a folder compare with a manifest.
+#[derive(Default, Debug)]
+pub struct Verified {
+    /// The manifest's bytes.
+    pub identical: usize,
+    /// Other bytes, the same results (a rerun by another build or record format).
+    pub same_results: usize,
+    /// Other results: the paths.
+    pub differ: Vec<String>,
+    /// Listed in the manifest, not in the folder.
+    pub missing: Vec<String>,
+    /// Run files in the folder that the manifest does not list.
+    pub extra: Vec<String>,
+}
+
+/// Compare the run files under `folder` with the manifest, file by file.
+pub fn verify(manifest_path: &Path, folder: &Path) -> Result<Verified> {
+    let m = Manifest::read(manifest_path)?;
+    let files = run_files(folder)?;
+    let listed: HashMap<&str, &Entry> = m.entries.iter().map(|e| (e.path.as_str(), e)).collect();
+    let mut v = Verified::default();
+    for path in &files {
+        let Some(e) = listed.get(path.as_str()) else {
+            v.extra.push(path.clone());
+            continue;
+        };
+        let full = folder.join(path);
+        let bytes = std::fs::read(&full).map_err(|err| io_err(&full, err))?;
+        if sha256_hex(&bytes) == e.bytes {
+            v.identical += 1;
+        } else if results_digest(path, &bytes).is_ok_and(|r| r == e.results) {
+            v.same_results += 1;
+        } else {
+            v.differ.push(path.clone());
+        }
+    }
+    let here: std::collections::HashSet<&str> = files.iter().map(String::as_str).collect();
+    v.missing = m
+        .entries
+        .iter()
+        .filter(|e| !here.contains(e.path.as_str()))
+        .map(|e| e.path.clone())
+        .collect();
+    Ok(v)
+}

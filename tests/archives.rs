@@ -1,0 +1,244 @@
+//! Run archives (docs/model.md section 12, "Run archives"): the committed archives give back
+//! the files their manifests list, byte for byte; a rerun by a later build checks against a
+//! manifest by its results; pack, unpack and verify refuse what they must.
+
+mod common;
+use common::{gaswalk_in, ok, refused};
+use std::path::{Path, PathBuf};
+
+fn repo(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+/// The manifest's entries: path -> (bytes sha256, results sha256).
+fn entries(manifest: &Path) -> std::collections::BTreeMap<String, (String, String)> {
+    std::fs::read_to_string(manifest)
+        .unwrap()
+        .lines()
+        .filter_map(|l| {
+            let w: Vec<&str> = l.splitn(3, ' ').collect();
+            (w.len() == 3 && w[0].len() == 64 && w[1].len() == 64)
+                .then(|| (w[2].to_string(), (w[0].to_string(), w[1].to_string())))
+        })
+        .collect()
+}
+
+fn sha256(path: &Path) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(std::fs::read(path).unwrap())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+fn copy_tree(from: &Path, to: &Path) {
+    for f in common::files_under(from) {
+        let rel = f.strip_prefix(from).unwrap();
+        std::fs::create_dir_all(to.join(rel).parent().unwrap()).unwrap();
+        std::fs::copy(&f, to.join(rel)).unwrap();
+    }
+}
+
+#[test]
+fn the_calibration_archive_gives_back_every_file_of_its_manifest() {
+    let tmp = tempfile::tempdir().unwrap();
+    let to = tmp.path().join("cal");
+    let manifest = repo("docs/calibration/runs.manifest");
+    ok(&gaswalk_in(
+        tmp.path(),
+        &[
+            "archive",
+            "unpack",
+            manifest.to_str().unwrap(),
+            "--to",
+            "cal",
+        ],
+    ));
+    let listed = entries(&manifest);
+    let files = common::files_under(&to);
+    assert_eq!(files.len(), listed.len(), "one file per manifest line");
+    assert_eq!(
+        listed.len(),
+        20 * 14 * 10 * 4,
+        "20 variants x 14 types x 10 seeds x 4 files"
+    );
+    for f in &files {
+        let rel = f.strip_prefix(&to).unwrap().to_string_lossy().into_owned();
+        assert_eq!(sha256(f), listed[&rel].0, "{rel}");
+    }
+    // verify agrees, and a second unpack keeps every file
+    let said = ok(&gaswalk_in(
+        tmp.path(),
+        &["archive", "verify", manifest.to_str().unwrap(), "cal"],
+    ));
+    assert!(
+        said.contains("11200 identical, 0 with the same results"),
+        "{said}"
+    );
+    let again = ok(&gaswalk_in(
+        tmp.path(),
+        &[
+            "archive",
+            "unpack",
+            manifest.to_str().unwrap(),
+            "--to",
+            "cal",
+        ],
+    ));
+    assert!(
+        again.contains("0 run files written, 11200 already there"),
+        "{again}"
+    );
+}
+
+/// The test fixtures are the archived files: each one's bytes are its manifest line's.
+#[test]
+fn the_fixtures_are_copies_of_archived_runs() {
+    let listed = entries(&repo("docs/calibration/runs.manifest"));
+    let root = repo("tests/data/runs/calibration");
+    let fixtures = common::files_under(&root);
+    assert!(fixtures.len() >= 14);
+    for f in fixtures {
+        let rel = f
+            .strip_prefix(&root)
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        assert_eq!(Some(&sha256(&f)), listed.get(&rel).map(|e| &e.0), "{rel}");
+    }
+}
+
+/// docs/results/runs is the default study made again by 0.3.0 (record format 2, made_by):
+/// other bytes than the calibration's t120-c45 of 0.1.0, the same results, so it verifies.
+#[test]
+fn a_rerun_by_a_later_build_verifies_by_its_results() {
+    let tmp = tempfile::tempdir().unwrap();
+    copy_tree(
+        &repo("docs/results/runs"),
+        &tmp.path().join("rerun/t120-c45"),
+    );
+    let manifest = repo("docs/calibration/runs.manifest");
+    let m = manifest.to_str().unwrap();
+    let said = ok(&gaswalk_in(
+        tmp.path(),
+        &["archive", "verify", m, "rerun", "--partial"],
+    ));
+    // generations.csv is byte-identical; the three JSON records are format 2
+    assert!(
+        said.contains(
+            "140 identical, 420 with the same results in other bytes, 0 differ, 10640 missing"
+        ),
+        "{said}"
+    );
+    // without --partial the missing variants fail the check (exit 1)
+    let o = gaswalk_in(tmp.path(), &["archive", "verify", m, "rerun"]);
+    assert_eq!(o.status.code(), Some(1));
+    // one changed fitness is a difference, named
+    let peak = tmp.path().join("rerun/t120-c45/6R/seed0/peak.json");
+    let text = std::fs::read_to_string(&peak).unwrap();
+    let mut j: serde_json::Value = serde_json::from_str(&text).unwrap();
+    j["fitness"] = serde_json::json!(j["fitness"].as_f64().unwrap() + 1e-9);
+    std::fs::write(&peak, serde_json::to_string_pretty(&j).unwrap()).unwrap();
+    let o = gaswalk_in(tmp.path(), &["archive", "verify", m, "rerun", "--partial"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("differs: t120-c45/6R/seed0/peak.json"),
+        "{err}"
+    );
+}
+
+/// A small study packed, unpacked and checked: duplicate files stored once, a damaged
+/// archive and a folder holding other bytes refused with nothing written.
+#[test]
+fn pack_and_unpack_a_study_and_refuse_what_they_must() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::write(t.join("short.toml"), "trial_steps = 40\n").unwrap();
+    ok(&gaswalk_in(
+        t,
+        &[
+            "study",
+            "--types",
+            "1R,6R",
+            "--seeds",
+            "0-1",
+            "--generations",
+            "2",
+            "--config",
+            "short.toml",
+            "--out",
+            "S/runs",
+        ],
+    ));
+    // a copy of a run under a second name: the archive holds its files once
+    copy_tree(&t.join("S/runs/1R"), &t.join("S/runs/copy/1R"));
+    let said = ok(&gaswalk_in(t, &["archive", "pack", "S/runs"]));
+    assert!(said.contains("packed 24 run files (16 distinct)"), "{said}");
+    let archive = std::fs::read(t.join("S/runs.tar.xz")).unwrap();
+    // reproducible: the same folder packs to the same bytes
+    ok(&gaswalk_in(
+        t,
+        &[
+            "archive",
+            "pack",
+            "S/runs",
+            "--archive",
+            "S/again.tar.xz",
+            "--manifest",
+            "S/again.manifest",
+        ],
+    ));
+    assert_eq!(archive, std::fs::read(t.join("S/again.tar.xz")).unwrap());
+    ok(&gaswalk_in(
+        t,
+        &["archive", "unpack", "S/runs.manifest", "--to", "back"],
+    ));
+    for f in common::files_under(&t.join("back")) {
+        let rel = f.strip_prefix(t.join("back")).unwrap();
+        assert_eq!(
+            std::fs::read(&f).unwrap(),
+            std::fs::read(t.join("S/runs").join(rel)).unwrap()
+        );
+    }
+    ok(&gaswalk_in(
+        t,
+        &["archive", "verify", "S/runs.manifest", "back"],
+    ));
+    // a folder holding other bytes under a listed path: refused, nothing written
+    let other = t.join("other");
+    std::fs::create_dir_all(other.join("1R/seed0")).unwrap();
+    std::fs::write(other.join("1R/seed0/peak.json"), "{}").unwrap();
+    let e = refused(&gaswalk_in(
+        t,
+        &["archive", "unpack", "S/runs.manifest", "--to", "other"],
+    ));
+    assert!(
+        e.contains("other bytes") && e.contains("nothing was written"),
+        "{e}"
+    );
+    assert_eq!(common::files_under(&other).len(), 1);
+    assert_eq!(
+        std::fs::read_to_string(other.join("1R/seed0/peak.json")).unwrap(),
+        "{}"
+    );
+    // a damaged archive: refused before anything is extracted
+    let mut bad = archive.clone();
+    let mid = bad.len() / 2;
+    bad[mid] ^= 1;
+    std::fs::write(t.join("S/runs.tar.xz"), &bad).unwrap();
+    let e = refused(&gaswalk_in(
+        t,
+        &["archive", "unpack", "S/runs.manifest", "--to", "fresh"],
+    ));
+    assert!(e.contains("SHA-256"), "{e}");
+    assert!(!t.join("fresh").exists());
+    // a malformed manifest names its line
+    std::fs::write(
+        t.join("bad.manifest"),
+        "# gaswalk run manifest, format 1\nfolder runs\nnonsense\n",
+    )
+    .unwrap();
+    let e = refused(&gaswalk_in(t, &["archive", "unpack", "bad.manifest"]));
+    assert!(e.contains("bad.manifest:3"), "{e}");
+}
