@@ -465,7 +465,7 @@ pub fn print_types() -> String {
             format!("{:?}", t.layout),
             t.cells,
             ours,
-            t.paper_genes,
+            t.paper_genes.map_or("-".into(), |g| g.to_string()),
             t.note
         ));
     }

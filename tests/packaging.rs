@@ -125,3 +125,26 @@ fn the_slurm_example_gives_each_task_its_cpus() {
         "distributed.md's snippet sets RAYON_NUM_THREADS"
     );
 }
+
+/// A package of the crate carries code, docs and reports, no result data: no run file, no
+/// run archive or manifest (Cargo.toml's `exclude`).
+#[test]
+fn a_package_lists_no_result_data() {
+    let o = std::process::Command::new(env!("CARGO"))
+        .args(["package", "--list", "--allow-dirty", "--offline"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let list = String::from_utf8_lossy(&o.stdout);
+    assert!(list.lines().any(|l| l == "src/archive.rs"), "{list}");
+    let data: Vec<&str> = list
+        .lines()
+        .filter(|l| {
+            gaswalk::records::manifest::is_run_file(l)
+                || l.ends_with(".tar.xz")
+                || l.ends_with(".manifest")
+        })
+        .collect();
+    assert!(data.is_empty(), "result data in the package: {data:?}");
+}

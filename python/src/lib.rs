@@ -724,7 +724,7 @@ fn types_<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         d.set_item("layout", format!("{:?}", t.layout))?;
         d.set_item("cells", t.cells)?;
         d.set_item("genes_per_node", t.genes_per_node())?;
-        d.set_item("paper_genes_per_node", t.paper_genes)?;
+        d.set_item("paper_genes_per_node", t.paper_genes)?; // None: not in the paper
         d.set_item("dim", Encoding::new(t).dim())?;
         d.set_item("note", t.note)?;
         let genes = PyList::empty(py);

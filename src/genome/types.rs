@@ -46,8 +46,9 @@ pub struct NetType {
     /// Center-crossing initialisation of the biases (eq. 4), 2R.
     pub center_crossing: bool,
     pub genes: Vec<GeneSpec>,
-    /// Genes per node in the paper's Table 1.
-    pub paper_genes: usize,
+    /// Genes per node in the paper's Table 1; None for a type the paper does not have (the
+    /// report leaves it out of every comparison with the paper).
+    pub paper_genes: Option<usize>,
     /// Where and why our count differs from the paper's (empty when it does not).
     pub note: &'static str,
     /// The flat genome's layout, worked out on first use from `genes` (which are fixed
@@ -360,7 +361,7 @@ fn build() -> Vec<NetType> {
         fully_recurrent,
         center_crossing: id == "2R",
         genes,
-        paper_genes,
+        paper_genes: Some(paper_genes),
         note,
         flat: OnceLock::new(),
     };
@@ -391,7 +392,8 @@ fn build() -> Vec<NetType> {
         ETAS,
         "learning rate of the node's incoming synapses",
     ));
-    vec![
+    #[allow(unused_mut)]
+    let mut v = vec![
         t("1R", "Conventional CTRNN", R, 16, Family::Ctrnn, false, ctrnn_genes(-2.0, 2.0, 4.0), 18, ""),
         t("2R", "Center-Crossing CTRNN", R, 16, Family::Ctrnn, false, ctrnn_genes(-32.0, 32.0, 4.0), 18,
             "bias range widened to [-32, 32] so eq. 4's values fit; mutation steps keep 1R's width"),
@@ -416,7 +418,25 @@ fn build() -> Vec<NetType> {
             "12 genes, as 8R (the paper's text says based on 9R; its name says no gas)"),
         t("14I", "CTRNN/GasNet Hybrid with Gas", I, 16, gas_leaky, false, gasnet_genes(4.0, false, true, true), 18,
             "16 genes, as 9R"),
-    ]
+    ];
+    // README "Adding a network type", followed by tests/extension.rs: one entry, built with
+    // `--features example-type`
+    #[cfg(feature = "example-type")]
+    v.push(NetType {
+        paper_genes: None,
+        ..t(
+            "15I",
+            "Conventional CTRNN, I layout (example)",
+            I,
+            16,
+            Family::Ctrnn,
+            false,
+            ctrnn_genes(-2.0, 2.0, 4.0),
+            0,
+            "the extension guide's example type; not in the paper",
+        )
+    });
+    v
 }
 
 impl PartialEq for NetType {

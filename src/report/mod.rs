@@ -560,7 +560,14 @@ pub fn write_report_summary(
         let _ = writeln!(
             md,
             "| {} | {} | {:?} | {} | {} | {} | {} |",
-            net.id, net.name, net.layout, net.cells, ours, net.paper_genes, net.note
+            net.id,
+            net.name,
+            net.layout,
+            net.cells,
+            ours,
+            net.paper_genes
+                .map_or("not in the paper".into(), |g| g.to_string()),
+            net.note
         );
         t1.row([
             net.id.to_string(),
@@ -568,7 +575,7 @@ pub fn write_report_summary(
             format!("{:?}", net.layout),
             net.cells.to_string(),
             ours.to_string(),
-            net.paper_genes.to_string(),
+            net.paper_genes.map_or(String::new(), |g| g.to_string()),
             net.note.to_string(),
         ]);
     }
@@ -610,7 +617,7 @@ pub fn write_report_summary(
     )?;
     // the comparisons with the paper's ranks take only the types the paper has
     let compared: Vec<usize> = (0..types_res.len())
-        .filter(|&k| paper.contains_key(types_res[k].net.id))
+        .filter(|&k| types_res[k].net.paper_genes.is_some())
         .collect();
     let not_in_paper: Vec<&str> = (0..types_res.len())
         .filter(|k| !compared.contains(k))

@@ -98,8 +98,13 @@ impl Support {
 /// The support of every result (docs/model.md section 10): each type's runs resampled with
 /// replacement ([`SUPPORT_REPLICATES`] replicates, fixed streams), and every run left out
 /// once.
+/// The paper's results are about its 14 types: a type it does not have takes no part.
+fn paper_types(types: &[TypeResult]) -> impl Iterator<Item = &TypeResult> {
+    types.iter().filter(|t| t.net.paper_genes.is_some())
+}
+
 pub fn support(types: &[TypeResult]) -> Vec<Support> {
-    support_of(types.iter().map(TypeOutcomes::of).collect())
+    support_of(paper_types(types).map(TypeOutcomes::of).collect())
 }
 
 /// [`support`] of runs given as outcomes.
@@ -210,7 +215,7 @@ fn verdict(ok: bool) -> Verdict {
 
 /// Judge the eleven results on a study's runs.
 pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
-    let outcomes: Vec<TypeOutcomes> = types.iter().map(TypeOutcomes::of).collect();
+    let outcomes: Vec<TypeOutcomes> = paper_types(types).map(TypeOutcomes::of).collect();
     judge_outcomes(&outcomes)
 }
 
