@@ -1,7 +1,6 @@
 //! Study settings from a TOML config file (every key optional) and the command line; the
 //! command line wins. See README.md "Configuration" for a commented example.
 
-use crate::config::apply_model_table;
 use crate::error::{input, Error, Result};
 use crate::genome::NetType;
 use crate::readings::{self, Readings};
@@ -213,49 +212,85 @@ pub fn check_generations(g: u64) -> Result<u64> {
     }
 }
 
-impl Settings {
-    pub fn from_toml(text: &str, ctx: &str) -> Result<Settings> {
-        let f: StudyFile = from_toml_text(text, ctx)?;
+/// What a surface asks for, before any check, every key optional: a config file's keys
+/// ([`Settings::from_toml`]) or the Python module's arguments build one, and
+/// [`SettingsInput::build`] checks it, so both surfaces share every check and every message.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SettingsInput {
+    pub generations: Option<u64>,
+    pub batching: Option<String>,
+    pub gasnet_input: Option<String>,
+    pub fall: Option<String>,
+    pub trial_steps: Option<u64>,
+    pub lane_width: Option<u64>,
+    pub model: Option<crate::config::ModelInput>,
+    /// The readings of docs/model.md section 8 (not gasnet_input or fall), by key.
+    pub readings: Vec<(String, String)>,
+}
+
+impl SettingsInput {
+    /// The checked settings; errors name the key and are prefixed `ctx`.
+    pub fn build(&self, ctx: &str) -> Result<Settings> {
         let mut s = Settings::default();
-        if let Some(g) = f.generations {
+        if let Some(g) = self.generations {
             s.generations =
                 check_generations(g).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
         }
-        if let Some(b) = &f.batching {
+        if let Some(b) = &self.batching {
             s.batching = Batching::parse(b).ok_or_else(|| {
                 Error::Input(format!(
                     "{ctx}: batching must be \"exact\" or \"generation\", got \"{b}\""
                 ))
             })?;
         }
-        if let Some(g) = &f.gasnet_input {
+        if let Some(g) = &self.gasnet_input {
             s.eval.gasnet_input =
                 readings::parse_value(ctx, "gasnet_input", g, &GASNET_INPUTS, parse_gasnet_input)?;
         }
-        for (key, value) in f.readings() {
-            if let Some(v) = value {
-                s.eval.readings.set(key, v, ctx)?;
-            }
+        for (key, value) in &self.readings {
+            s.eval.readings.set(key, value, ctx)?;
         }
-        if let Some(n) = f.trial_steps {
+        if let Some(n) = self.trial_steps {
             if !(1..=100_000).contains(&n) {
                 return input(format!("{ctx}: trial_steps must be in 1..=100000, got {n}"));
             }
             s.eval.steps = n as usize;
         }
-        if let Some(w) = f.lane_width {
+        if let Some(w) = self.lane_width {
             s.eval.lane_width =
                 check_lane_width(w as usize).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
         }
-        if let Some(m) = &f.model {
-            apply_model_table(&mut s.eval.model, m, ctx)?;
+        if let Some(m) = &self.model {
+            crate::config::apply_model(&mut s.eval.model, m, ctx)?;
         }
         // after [model], which may replace the whole model with a preset
-        if let Some(fall) = &f.fall {
+        if let Some(fall) = &self.fall {
             s.eval.model.fall_height =
                 readings::parse_value(ctx, "fall", fall, &FALLS, parse_fall)?;
         }
         Ok(s)
+    }
+}
+
+impl Settings {
+    /// The settings of a config file's text (every key optional).
+    pub fn from_toml(text: &str, ctx: &str) -> Result<Settings> {
+        let f: StudyFile = from_toml_text(text, ctx)?;
+        SettingsInput {
+            generations: f.generations,
+            batching: f.batching.clone(),
+            gasnet_input: f.gasnet_input.clone(),
+            fall: f.fall.clone(),
+            trial_steps: f.trial_steps,
+            lane_width: f.lane_width,
+            model: f.model.as_ref().map(crate::config::ModelInput::of_table),
+            readings: f
+                .readings()
+                .into_iter()
+                .filter_map(|(k, v)| v.clone().map(|v| (k.to_string(), v)))
+                .collect(),
+        }
+        .build(ctx)
     }
 }
 
@@ -365,5 +400,62 @@ pub fn shard_select<T: Clone>(items: &[T], shard: Option<(usize, usize)>) -> Vec
             .filter(|(i, _)| i % n == k - 1)
             .map(|(_, x)| x.clone())
             .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{ModelInput, SettingValue};
+
+    /// The config file and the Python module build settings through the same builder: the
+    /// same inputs give the same settings, and the same refusal in the same words.
+    #[test]
+    fn a_config_file_and_the_builder_agree_value_for_value_and_word_for_word() {
+        let toml = "trial_steps = 40\narc_direction = \"outputs\"\nfall = \"hip\"\n[model]\npreset = \"calibrated-v2\"\nfriction_mu = 0.7\n";
+        let built = SettingsInput {
+            trial_steps: Some(40),
+            fall: Some("hip".into()),
+            readings: vec![("arc_direction".into(), "outputs".into())],
+            model: Some(ModelInput {
+                preset: Some(SettingValue::Text("calibrated-v2".into())),
+                constants: vec![("friction_mu".into(), SettingValue::Float(0.7))],
+            }),
+            ..SettingsInput::default()
+        }
+        .build("x")
+        .unwrap();
+        let parsed = Settings::from_toml(toml, "x").unwrap();
+        assert_eq!(built, parsed);
+        assert_ne!(parsed, Settings::default());
+        assert_eq!(parsed.eval.model.friction_mu, 0.7);
+        assert_eq!(parsed.eval.model.hip_torque_limit, 80.0, "the preset's");
+        let refused = |input: SettingsInput, toml: &str| {
+            let a = input.build("x").unwrap_err().to_string();
+            assert_eq!(a, Settings::from_toml(toml, "x").unwrap_err().to_string());
+            a
+        };
+        let m = refused(
+            SettingsInput {
+                readings: vec![("pnn_signs".into(), "maybe".into())],
+                ..SettingsInput::default()
+            },
+            "pnn_signs = \"maybe\"\n",
+        );
+        assert!(m.contains("pnn_signs"), "{m}");
+        let m = refused(
+            SettingsInput {
+                model: Some(ModelInput {
+                    preset: None,
+                    constants: vec![("gravity".into(), SettingValue::Text("x".into()))],
+                }),
+                ..SettingsInput::default()
+            },
+            "[model]\ngravity = \"x\"\n",
+        );
+        assert!(
+            m.contains("[model].gravity must be a number, got \"x\""),
+            "{m}"
+        );
     }
 }

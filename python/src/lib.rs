@@ -6,6 +6,7 @@
 //! of the same genome and PNN weights key. Every error is a Python exception; the work runs
 //! with the GIL released.
 
+use gaswalk::config::{ModelInput, SettingValue};
 use gaswalk::encoding::Encoding;
 use gaswalk::evaluate::{evaluate, Ending, EvalSettings};
 use gaswalk::genome::{types, Genome, Kind, NetType};
@@ -14,7 +15,7 @@ use gaswalk::phenotype::{decode, Phenotype};
 use gaswalk::readings::{Readings, KEYS as READING_KEYS};
 use gaswalk::records::genome_file::{open_genome, parse_genome_file, GenomeFile, Given};
 use gaswalk::rng::{Purpose, Stream, WeightsKey};
-use gaswalk::settings::Settings;
+use gaswalk::settings::SettingsInput;
 use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyRuntimeWarning, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -45,51 +46,53 @@ fn net_type(id: &str) -> PyResult<&'static NetType> {
     })
 }
 
-/// A Python value as a TOML value (for the CLI's config parser).
-fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<toml::Value> {
+/// A Python scalar as a setting's value (the library checks it as it checks a config's).
+fn setting_value(v: &Bound<'_, PyAny>, key: &str) -> PyResult<SettingValue> {
     if v.is_instance_of::<pyo3::types::PyBool>() {
-        return Ok(toml::Value::Boolean(v.extract()?));
+        return Ok(SettingValue::Bool(v.extract()?));
     }
     if let Ok(i) = v.extract::<i64>() {
-        return Ok(toml::Value::Integer(i));
+        return Ok(SettingValue::Int(i));
     }
     if let Ok(f) = v.extract::<f64>() {
-        return Ok(toml::Value::Float(f));
+        return Ok(SettingValue::Float(f));
     }
     if let Ok(s) = v.cast::<PyString>() {
-        return Ok(toml::Value::String(s.extract::<String>()?));
-    }
-    if let Ok(d) = v.cast::<PyDict>() {
-        let mut t = toml::Table::new();
-        for (k, x) in d.iter() {
-            let k: String = k
-                .extract()
-                .map_err(|_| PyTypeError::new_err(format!("{key}: keys must be strings")))?;
-            let x = to_toml(&x, &k)?;
-            t.insert(k, x);
-        }
-        return Ok(toml::Value::Table(t));
+        return Ok(SettingValue::Text(s.extract::<String>()?));
     }
     Err(PyTypeError::new_err(format!(
-        "{key}: expected a number, a string or a dict, got {}",
+        "{key}: expected a number or a string, got {}",
         v.get_type().name()?
     )))
 }
 
 /// The `model` argument: None (the default body), a preset's name, or a dict of constants
 /// (with an optional "preset" key), as the `[model]` table of a config file.
-fn model_table(model: Option<&Bound<'_, PyAny>>) -> PyResult<Option<toml::Value>> {
+fn model_input(model: Option<&Bound<'_, PyAny>>) -> PyResult<Option<ModelInput>> {
     let Some(m) = model else { return Ok(None) };
     if m.is_none() {
         return Ok(None);
     }
     if let Ok(s) = m.cast::<PyString>() {
-        let mut t = toml::Table::new();
-        t.insert("preset".into(), toml::Value::String(s.extract::<String>()?));
-        return Ok(Some(toml::Value::Table(t)));
+        return Ok(Some(ModelInput {
+            preset: Some(SettingValue::Text(s.extract::<String>()?)),
+            constants: Vec::new(),
+        }));
     }
-    if m.is_instance_of::<PyDict>() {
-        return Ok(Some(to_toml(m, "model")?));
+    if let Ok(d) = m.cast::<PyDict>() {
+        let mut input = ModelInput::default();
+        for (k, x) in d.iter() {
+            let k: String = k
+                .extract()
+                .map_err(|_| PyTypeError::new_err("model: keys must be strings"))?;
+            let x = setting_value(&x, &k)?;
+            if k == "preset" {
+                input.preset = Some(x);
+            } else {
+                input.constants.push((k, x));
+            }
+        }
+        return Ok(Some(input));
     }
     Err(PyTypeError::new_err(format!(
         "model: expected None, a preset name or a dict of constants, got {}",
@@ -97,8 +100,8 @@ fn model_table(model: Option<&Bound<'_, PyAny>>) -> PyResult<Option<toml::Value>
     )))
 }
 
-/// Evaluation settings from the Python arguments, through the CLI's config parser: the
-/// same checks, the same messages (prefixed `ctx`).
+/// Evaluation settings from the Python arguments, through the library's settings builder
+/// (`gaswalk::settings::SettingsInput`): the CLI's checks and messages (prefixed `ctx`).
 fn eval_settings(
     ctx: &str,
     model: Option<&Bound<'_, PyAny>>,
@@ -106,16 +109,12 @@ fn eval_settings(
     lane_width: Option<u64>,
     readings: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<EvalSettings> {
-    let mut doc = toml::Table::new();
-    if let Some(t) = model_table(model)? {
-        doc.insert("model".into(), t);
-    }
-    if let Some(n) = trial_steps {
-        doc.insert("trial_steps".into(), toml::Value::Integer(n as i64));
-    }
-    if let Some(w) = lane_width {
-        doc.insert("lane_width".into(), toml::Value::Integer(w as i64));
-    }
+    let mut input = SettingsInput {
+        model: model_input(model)?,
+        trial_steps,
+        lane_width,
+        ..SettingsInput::default()
+    };
     if let Some(kw) = readings {
         for (k, v) in kw.iter() {
             let k: String = k.extract()?;
@@ -125,12 +124,22 @@ fn eval_settings(
                     READING_KEYS.join(", ")
                 )));
             }
-            let v = to_toml(&v, &k)?;
-            doc.insert(k, v);
+            let text = match setting_value(&v, &k)? {
+                SettingValue::Text(t) => t,
+                other => {
+                    return Err(value_error(format!(
+                        "{ctx}: {k} must be a string, got {other}"
+                    )))
+                }
+            };
+            match k.as_str() {
+                "gasnet_input" => input.gasnet_input = Some(text),
+                "fall" => input.fall = Some(text),
+                _ => input.readings.push((k, text)),
+            }
         }
     }
-    let text = toml::to_string(&doc).map_err(value_error)?;
-    Ok(Settings::from_toml(&text, ctx).map_err(value_error)?.eval)
+    Ok(input.build(ctx).map_err(value_error)?.eval)
 }
 
 /// A weights key from "SEED:EVALUATION" or a (seed, evaluation) pair.

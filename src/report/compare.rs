@@ -1,0 +1,72 @@
+//! The report's comparison with another results folder (`--compare`).
+
+use super::*;
+
+/// Per type, peak and mean of two results folders side by side (typically the `exact` and
+/// `generation` batching modes), with a Mann-Whitney U test between their final bests.
+pub(super) fn compare_section(
+    md: &mut String,
+    path: &Path,
+    a_dir: &Path,
+    a: &[TypeResult],
+    b_dir: &Path,
+    b: &[TypeResult],
+) -> Result<()> {
+    let (ma, mb) = (batching_of(a), batching_of(b));
+    // columns named after the folders (their last component, or the whole path where those
+    // are the same), so that two folders of one batching mode stay apart
+    let label = |d: &Path| {
+        d.file_name().map_or(d.display().to_string(), |n| {
+            n.to_string_lossy().into_owned()
+        })
+    };
+    let (la, lb) = if label(a_dir) == label(b_dir) {
+        (a_dir.display().to_string(), b_dir.display().to_string())
+    } else {
+        (label(a_dir), label(b_dir))
+    };
+    let _ = writeln!(
+        md,
+        "\n## Comparison with `{}` (batching `{mb}`)\n\nOurs (`{}`, batching `{ma}`) beside the other folder's; p: two-sided Mann-Whitney U between the two sets of final bests.\n\n| type | peak ({la}) | peak ({lb}) | mean ({la}) | mean ({lb}) | p |\n|---|---|---|---|---|---|",
+        b_dir.display(),
+        a_dir.display()
+    );
+    let mut csv = CsvFile::new(&["type", "peak_a", "peak_b", "mean_a", "mean_b", "p"]);
+    for t in a {
+        let Some(u) = b.iter().find(|u| u.net == t.net) else {
+            continue;
+        };
+        let p = stats::mann_whitney(&t.finals(), &u.finals()).p;
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} |",
+            t.net.id,
+            f2(t.peak()),
+            f2(u.peak()),
+            f2(t.mean()),
+            f2(u.mean()),
+            stats::p_text(p)
+        );
+        csv.row([
+            t.net.id.to_string(),
+            t.peak().to_string(),
+            u.peak().to_string(),
+            t.mean().to_string(),
+            u.mean().to_string(),
+            p.to_string(),
+        ]);
+    }
+    csv.write(path)
+}
+
+pub(super) fn batching_of(t: &[TypeResult]) -> String {
+    let modes: std::collections::BTreeSet<&str> = t
+        .iter()
+        .flat_map(|t| {
+            t.runs
+                .iter()
+                .map(|r| r.settings["batching"].as_str().unwrap_or("?"))
+        })
+        .collect();
+    modes.into_iter().collect::<Vec<_>>().join("+")
+}

@@ -1,0 +1,218 @@
+//! The report's gait sections: the census of the runs' peak genomes and their robustness
+//! (docs/model.md section 10).
+
+use super::*;
+
+/// The gait census per type (classes, median steps, median time up) and `gaits.csv`: every
+/// run's peak genome and final best, with the cyclic detector's figures of the peak.
+pub(super) fn census_section(md: &mut String, path: &Path, types_res: &[TypeResult]) -> Result<()> {
+    let mut header: Vec<String> = ["type", "seed", "peak_m", "final_best_m"]
+        .map(String::from)
+        .to_vec();
+    for who in ["peak", "final"] {
+        for col in [
+            "class",
+            "steps",
+            "passes",
+            "travel_m",
+            "step_travel_m",
+            "slide_travel_m",
+            "ended",
+            "duration_s",
+            "speed_m_s",
+            "mean_step_m",
+            "duty_factor",
+        ] {
+            header.push(format!("{who}_{col}"));
+        }
+    }
+    for col in [
+        "cyclic",
+        "touchdowns",
+        "alternation",
+        "forward_strides",
+        "mean_stride_m",
+        "stride_cv",
+        "hip_autocorrelation",
+        "verdict",
+        "peak_foot_moves",
+        "final_foot_moves",
+    ] {
+        header.push(col.to_string());
+    }
+    let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
+    let _ = writeln!(md, "## Gait census of the runs' peak genomes\n\nEach run's peak genome replayed and its trial classified (docs/model.md section 6, gait census: `no step`, `steps` = 1-3 steps, `walk`, `step-to`, `shuffle`, `hop/run`, `slide/skip` = travel mostly without steps (sliding feet, hops shorter than a step), `other` = the physics blew up). Time up: until the fall (20 s when upright at the end). Cyclic: the detector of the paper's result 1 (docs/model.md section 6). Foot movements: each foot's forward movements of at least 0.1 m from a liftoff, counted at the next touchdown or, still in the air, at the trial's end (steps count touchdowns only). Per run, peak and final best: `gaits.csv`.\n\n| type | runs | classes | median steps | median foot movements | median time up (s) | upright at the end | cyclic runs |\n|---|---|---|---|---|---|---|---|");
+    for t in types_res {
+        let cs: Vec<&Census> = t.runs.iter().filter_map(|r| r.census.as_ref()).collect();
+        let classes = census::class_counts(cs.iter().map(|c| c.class))
+            .iter()
+            .map(|(c, n)| format!("{c} {n}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let steps: Vec<f64> = cs.iter().map(|c| c.steps as f64).collect();
+        let moves: Vec<f64> = cs.iter().map(|c| c.foot_moves as f64).collect();
+        let up: Vec<f64> = cs.iter().map(|c| c.duration).collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            t.net.id,
+            t.runs.len(),
+            classes,
+            plain_number(stats::median(&steps)),
+            plain_number(stats::median(&moves)),
+            f2(stats::median(&up)),
+            cs.iter().filter(|c| c.upright).count(),
+            t.cyclic_runs()
+        );
+        for r in &t.runs {
+            let g = r.gait.as_ref().expect("analysed");
+            let mut row = vec![
+                t.net.id.to_string(),
+                r.seed.to_string(),
+                r.peak.fitness.to_string(),
+                r.final_best.fitness.to_string(),
+            ];
+            for c in [&r.census, &r.final_census] {
+                let c = c.as_ref().expect("analysed");
+                let class = if c.reason.is_empty() {
+                    c.class.to_string()
+                } else {
+                    format!("{} ({})", c.class, c.reason)
+                };
+                row.extend([
+                    class,
+                    c.steps.to_string(),
+                    c.passes.to_string(),
+                    format!("{:.3}", c.travel),
+                    format!("{:.3}", c.step_travel),
+                    format!("{:.3}", c.slide_travel),
+                    if c.upright {
+                        "upright".into()
+                    } else {
+                        "fell".into()
+                    },
+                    format!("{:.3}", c.duration),
+                    format!("{:.3}", c.speed),
+                    format!("{:.3}", c.mean_step),
+                    format!("{:.3}", c.duty_factor),
+                ]);
+            }
+            row.extend([
+                g.cyclic.to_string(),
+                g.touchdowns.to_string(),
+                format!("{:.3}", g.alternation),
+                format!("{:.3}", g.forward_strides),
+                format!("{:.3}", g.mean_stride_m),
+                format!("{:.3}", g.stride_cv),
+                format!("{:.3}", g.hip_autocorrelation),
+                g.verdict.clone(),
+                r.census.as_ref().map_or(0, |c| c.foot_moves).to_string(),
+                r.final_census
+                    .as_ref()
+                    .map_or(0, |c| c.foot_moves)
+                    .to_string(),
+            ]);
+            csv.row(row);
+        }
+    }
+    let all: Vec<&str> = types_res
+        .iter()
+        .flat_map(|t| {
+            t.runs
+                .iter()
+                .filter_map(|r| r.census.as_ref().map(|c| c.class))
+        })
+        .collect();
+    let totals = census::class_counts(all.iter().copied())
+        .iter()
+        .map(|(c, n)| format!("{c} {n}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let _ = writeln!(md, "\nAll {} runs: {totals}.\n", all.len());
+    // the paper's "bipeds that have traveled around 1 meter have typically taken around two
+    // steps", under both counts (S of the calibration's L3, docs/model.md section 11)
+    let runs = peak_runs(types_res);
+    let (s, n) = calibration::steps_near_1m(&runs);
+    let (sm, nm) = calibration::counted_near_1m(&runs, |c| c.foot_moves);
+    let _ = writeln!(
+        md,
+        "Near 1 m (the runs whose peak lies in [0.75, 1.25] m, or [0.5, 1.5] m if fewer than 10 do): median steps {} over {n} runs counted by touchdowns, {} over {nm} runs counted by foot movements (the paper: \"bipeds that have traveled around 1 meter have typically taken around two steps\").\n",
+        plain_number(s),
+        plain_number(sm)
+    );
+    csv.write(path)
+}
+
+/// The robustness census: robustness.csv (every run's peak genome under each change) and a
+/// section of report.md (per type the median fraction kept; the extended-trial statement).
+pub(super) fn robustness_section(
+    md: &mut String,
+    path: &Path,
+    types_res: &[TypeResult],
+) -> Result<()> {
+    use robustness::{COLUMNS, ROBUST};
+    let mut header = vec!["type", "seed", "peak_m"];
+    header.extend(COLUMNS);
+    header.extend(["kept", "robust", "upright_20s", "upright_40s"]);
+    let mut csv = CsvFile::new(&header);
+    let _ = writeln!(
+        md,
+        "## Robustness census\n\nEvery run's peak genome replayed under small changes of the simulation, one at a time (docs/model.md section 10): the physics step halved (dt 0.5 ms), the friction coefficient 0.7 and 0.9 (0.8 in the run), the ground twice and half as stiff. Kept: the worst of the five ratios changed fitness / fitness, floored at 0; robust: kept >= {ROBUST}. The trial extended to 40 s is reported apart (`robustness.csv` has every number).\n\n| type | runs | median kept | robust | upright at 20 s | of those, at 40 s |\n|---|---|---|---|---|---|"
+    );
+    let mut all = Vec::new();
+    for t in types_res {
+        let rs: Vec<&robustness::Robustness> = t
+            .runs
+            .iter()
+            .filter_map(|r| r.robustness.as_ref())
+            .collect();
+        for (r, rb) in t.runs.iter().zip(&rs) {
+            let mut row = vec![
+                t.net.id.to_string(),
+                r.seed.to_string(),
+                rb.fitness.to_string(),
+            ];
+            row.extend(rb.changed.iter().map(|f| f.to_string()));
+            row.push(rb.kept.map_or(String::new(), |k| format!("{k:.3}")));
+            row.push(rb.robust().to_string());
+            row.push(rb.upright.to_string());
+            row.push(rb.upright_extended.to_string());
+            csv.row(row);
+            all.push((t.net.id, *rb));
+        }
+        let kept = robustness::median(rs.iter().filter_map(|r| r.kept).collect());
+        let up: Vec<&&robustness::Robustness> = rs.iter().filter(|r| r.upright).collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} |",
+            t.net.id,
+            rs.len(),
+            if kept.is_finite() {
+                format!("{kept:.2}")
+            } else {
+                "-".into()
+            },
+            rs.iter().filter(|r| r.robust()).count(),
+            up.len(),
+            up.iter().filter(|r| r.upright_extended).count()
+        );
+    }
+    let robust = all.iter().filter(|(_, r)| r.robust()).count();
+    let kept_all = robustness::median(all.iter().filter_map(|(_, r)| r.kept).collect());
+    let _ = writeln!(
+        md,
+        "\nAll {} champions: median kept {kept_all:.2}; {robust} robust.\n",
+        all.len()
+    );
+    let (holds, evidence) = robustness::extended_statement(&all);
+    let _ = writeln!(
+        md,
+        "**An extra statement, not one of the eleven: \"GasNets' gaits continue when the trial is extended\"** (the paper's conclusion: \"the evolved GasNets discovered more stable gaits (that continued if the trial period was extended)\"). Criterion, written before it was computed (docs/model.md section 10): at least one champion of the GasNet types 6R, 7R, 10I, 11I, 12I is upright at the end of its 20 s trial; at least half of those are still upright at 40 s; and that fraction is at least the other types' (over their champions upright at 20 s, if any). **{}.** {evidence}.\n",
+        match holds {
+            Some(true) => "holds",
+            Some(false) => "does not hold",
+            None => "cannot be judged (no GasNet champion is upright at 20 s)",
+        }
+    );
+    csv.write(path)
+}

@@ -1,0 +1,176 @@
+//! "What evolved", the lead of report.md: what the runs' champions do, in words.
+
+use super::*;
+
+/// The report's first section: what evolved, in a few lines (the census classes, how many
+/// champions stand at the end, when the others fell, how robust they are, how firmly the
+/// verdicts hold, and our rho against the replication ceiling in words).
+pub(super) fn what_evolved(
+    types_res: &[TypeResult],
+    pr: &[principal::Judgement],
+    support: &[principal::Support],
+    rho_words: Option<&(String, String)>,
+) -> String {
+    let runs: Vec<&RunResult> = types_res.iter().flat_map(|t| &t.runs).collect();
+    let censuses: Vec<&Census> = runs.iter().filter_map(|r| r.census.as_ref()).collect();
+    let mut classes: Vec<(&str, usize)> = Vec::new();
+    for c in &censuses {
+        match classes.iter_mut().find(|(k, _)| *k == c.class) {
+            Some((_, n)) => *n += 1,
+            None => classes.push((c.class, 1)),
+        }
+    }
+    classes.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
+    let upright = censuses.iter().filter(|c| c.upright).count();
+    let falls: Vec<f64> = censuses
+        .iter()
+        .filter(|c| !c.upright)
+        .map(|c| c.duration)
+        .collect();
+    let robust = runs
+        .iter()
+        .filter(|r| r.robustness.as_ref().is_some_and(|x| x.robust()))
+        .count();
+    let held = pr
+        .iter()
+        .filter(|j| j.verdict == principal::Verdict::Holds)
+        .count();
+    let firm = pr
+        .iter()
+        .zip(support)
+        .filter(|(j, s)| j.verdict == principal::Verdict::Holds && s.holds >= principal::FIRM)
+        .count();
+    let mut s = String::from("## What evolved\n\n");
+    let walk = classes
+        .iter()
+        .find(|(k, _)| *k == "walk")
+        .map_or(0, |c| c.1);
+    let _ = writeln!(
+        s,
+        "- {}",
+        if walk == 0 {
+            "**No evolved biped walks**: no champion's gait is classed `walk` (a sustained alternating gait)."
+                .to_string()
+        } else {
+            format!(
+                "{walk} of {} champions walk (class `walk`: a sustained alternating gait).",
+                censuses.len()
+            )
+        }
+    );
+    let _ = writeln!(
+        s,
+        "- Gaits of the {} champions (each run's peak genome; docs/model.md section 10): {}.",
+        censuses.len(),
+        classes
+            .iter()
+            .map(|(k, n)| format!("{n} {k}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "- {upright} of {} stand at the end of the trial; the others fell after a median {:.2} s.",
+        censuses.len(),
+        stats::median(&falls)
+    );
+    let _ = writeln!(
+        s,
+        "- {robust} of {} keep at least {:.0} % of their fitness under every small change of the simulation (robustness census below).",
+        runs.len(),
+        100.0 * robustness::ROBUST
+    );
+    let _ = writeln!(
+        s,
+        "- {held} of the paper's {} principal results hold on our data, {firm} of them with bootstrap support >= {}.",
+        pr.len(),
+        principal::FIRM
+    );
+    if let Some((p, m)) = rho_words {
+        let _ = writeln!(s, "- Rank correlation with the paper: {p}; {m}.");
+    }
+    s.push('\n');
+    s
+}
+
+/// report.md's opening: the folder, its settings, the settings per type when pooled and the
+/// runs not included; returns where "What evolved" goes.
+pub(super) fn header(
+    md: &mut String,
+    results_dir: &Path,
+    types_res: &[TypeResult],
+    complaints: &[String],
+    allow_mixed: bool,
+) -> usize {
+    let settings = &types_res[0].runs[0].settings;
+    let modes: std::collections::BTreeSet<String> = types_res
+        .iter()
+        .flat_map(|t| {
+            t.runs
+                .iter()
+                .map(|r| r.settings["batching"].as_str().unwrap_or("?").to_string())
+        })
+        .collect();
+    let total_runs: usize = types_res.iter().map(|t| t.runs.len()).sum();
+    let _ = writeln!(md, "# gaswalk report\n");
+    let _ = writeln!(
+        md,
+        "Results folder `{}`: {} finished runs of {} types, {}: {} generations, batching `{}`, GasNet input `{}`, {} network steps per trial, {}. Batching mode(s) present: {}.\n",
+        results_dir.display(),
+        total_runs,
+        types_res.len(),
+        if allow_mixed {
+            "pooled with --allow-mixed (the settings of each type are listed below); the first run's settings"
+        } else {
+            "all with the same settings"
+        },
+        settings["generations"],
+        settings["batching"].as_str().unwrap_or("?"),
+        settings["gasnet_input"].as_str().unwrap_or("?"),
+        settings["trial_steps"],
+        crate::records::made_by_text(settings),
+        modes.into_iter().collect::<Vec<_>>().join(", ")
+    );
+    // "What evolved" goes here once everything it sums up is computed
+    let lead_at = md.len();
+    if allow_mixed {
+        let base = experiment_of(settings);
+        let _ = writeln!(
+            md,
+            "**Settings per type** (where they differ from the first run's):\n"
+        );
+        for t in types_res {
+            // every distinct difference among the type's runs (one type may mix as well)
+            let mut diff: Vec<String> = Vec::new();
+            for r in &t.runs {
+                for d in differing_settings(
+                    &base,
+                    &experiment_of(&r.settings),
+                    ("first run", "this run"),
+                ) {
+                    let d = format!("{d} in seed {}", r.seed);
+                    diff.push(d);
+                }
+            }
+            let _ = writeln!(
+                md,
+                "- {}: {}",
+                t.net.id,
+                if diff.is_empty() {
+                    "the same".to_string()
+                } else {
+                    diff.join("; ")
+                }
+            );
+        }
+        let _ = writeln!(md);
+    }
+    if !complaints.is_empty() {
+        let _ = writeln!(md, "**Not included** ({}):\n", complaints.len());
+        for c in complaints {
+            let _ = writeln!(md, "- {c}");
+        }
+        let _ = writeln!(md);
+    }
+    lead_at
+}

@@ -1,0 +1,292 @@
+//! A results folder read for the report: every run's records, checked (docs/model.md
+//! section 12, what the report checks), grouped by type, and each champion's trial analysed.
+
+use super::*;
+
+/// One finished run, as read from its folder.
+pub struct RunResult {
+    pub seed: u64,
+    pub dir: PathBuf,
+    /// Per generation: (generation, peak so far).
+    pub curve: Vec<(f64, f64)>,
+    pub peak: Champion,
+    pub final_best: Champion,
+    pub settings: Json,
+    pub eval: EvalSettings,
+    /// The cyclic detector and the gait census of the peak genome's trial.
+    pub gait: Option<Gait>,
+    pub census: Option<Census>,
+    /// The gait census of the final best's trial.
+    pub final_census: Option<Census>,
+    /// The peak genome under small changes of the simulation (docs/model.md section 10).
+    pub robustness: Option<robustness::Robustness>,
+}
+
+/// The runs of one type and what the tables need.
+pub struct TypeResult {
+    pub net: &'static NetType,
+    pub runs: Vec<RunResult>,
+}
+
+impl TypeResult {
+    pub fn peaks(&self) -> Vec<f64> {
+        self.runs.iter().map(|r| r.peak.fitness).collect()
+    }
+    pub fn finals(&self) -> Vec<f64> {
+        self.runs.iter().map(|r| r.final_best.fitness).collect()
+    }
+    /// Table 2: the maximum over runs of the run's peak.
+    pub fn peak(&self) -> f64 {
+        self.peaks().into_iter().fold(f64::NEG_INFINITY, f64::max)
+    }
+    /// Table 2: SD over runs of each run's fittest individual (docs/model.md section 6: its peak individual).
+    pub fn sd(&self) -> f64 {
+        stats::sd(&self.peaks())
+    }
+    /// Table 3: mean and median of the final bests.
+    pub fn mean(&self) -> f64 {
+        stats::mean(&self.finals())
+    }
+    pub fn median(&self) -> f64 {
+        stats::median(&self.finals())
+    }
+    pub fn cyclic_runs(&self) -> usize {
+        self.runs
+            .iter()
+            .filter(|r| r.gait.as_ref().is_some_and(|g| g.cyclic))
+            .count()
+    }
+    pub fn best_run(&self) -> &RunResult {
+        self.runs
+            .iter()
+            .max_by(|a, b| a.peak.fitness.total_cmp(&b.peak.fitness))
+            .expect("a type with runs")
+    }
+}
+
+/// A finished run folder read and checked against itself: its run.json names the type and
+/// seed of the folder it is in, and its generations.csv is its complete history ending at
+/// the recorded peak. (That the recorded fitnesses are what the genomes give is checked when
+/// the census replays them: [`drop_unreproduced`].)
+pub(super) fn read_run(dir: &Path) -> Result<RunResult> {
+    let ctx = dir.display().to_string();
+    let rec = read_run_record(&dir.join("run.json"))?;
+    let folder = dir.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    let type_folder = dir
+        .parent()
+        .and_then(|p| p.file_name())
+        .and_then(|n| n.to_str())
+        .unwrap_or("");
+    let own = format!("seed{}", rec.seed);
+    if folder != own || type_folder != rec.net.id {
+        return Err(Error::Input(format!(
+            "{ctx}: its run.json is type {} seed {}, which belongs in {}/{own}; a run is tabulated only from its own folder",
+            rec.net.id, rec.seed, rec.net.id
+        )));
+    }
+    let history = parse_csv(
+        &read_to_string(&dir.join("generations.csv"))?,
+        &format!("{ctx}/generations.csv"),
+    )?;
+    let peak = read_champion(&dir.join("peak.json"))?;
+    let final_best = read_champion(&dir.join("final_best.json"))?;
+    check_complete(&history, rec.generations, peak.fitness)
+        .map_err(|why| Error::Input(format!("{ctx}: {why}")))?;
+    for (c, name) in [(&peak, "peak.json"), (&final_best, "final_best.json")] {
+        if c.genome.net.id != rec.net.id || c.seed != rec.seed {
+            return Err(Error::Input(format!(
+                "{ctx}/{name}: a genome of type {} seed {}, not of this run (type {} seed {})",
+                c.genome.net.id, c.seed, rec.net.id, rec.seed
+            )));
+        }
+    }
+    if final_best.fitness > peak.fitness {
+        return Err(Error::Input(format!(
+            "{ctx}: final_best.json records {} m, above the run's peak {} m",
+            final_best.fitness, peak.fitness
+        )));
+    }
+    Ok(RunResult {
+        seed: rec.seed,
+        dir: dir.to_path_buf(),
+        curve: history
+            .iter()
+            .map(|h| (h.generation as f64, h.peak))
+            .collect(),
+        peak,
+        final_best,
+        settings: rec.json,
+        eval: rec.eval,
+        gait: None,
+        census: None,
+        final_census: None,
+        robustness: None,
+    })
+}
+
+/// Every finished run under `root` (`<root>/<type>/seed<k>`), and complaints about the rest:
+/// a partial run, a run that fails a check of [`read_run`], or a second copy of a (type,
+/// seed) is listed under "Not included" with the reason, never tabulated.
+pub fn load(root: &Path) -> Result<(Vec<TypeResult>, Vec<String>)> {
+    if !root.is_dir() {
+        return Err(Error::Input(format!(
+            "{}: no such results folder (run `gaswalk study` first)",
+            root.display()
+        )));
+    }
+    let mut out = Vec::new();
+    let mut complaints = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    for net in types::all() {
+        let tdir = root.join(net.id);
+        let Ok(entries) = std::fs::read_dir(&tdir) else {
+            continue;
+        };
+        let mut dirs: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok())
+            .map(|e| e.path())
+            .filter(|p| p.is_dir())
+            .collect();
+        dirs.sort_by_key(|p| {
+            let name = p
+                .file_name()
+                .and_then(|n| n.to_str())
+                .unwrap_or("")
+                .to_string();
+            let seed = name
+                .strip_prefix("seed")
+                .and_then(|n| n.parse::<u64>().ok());
+            (seed.unwrap_or(u64::MAX), name)
+        });
+        let mut runs = Vec::new();
+        for d in dirs {
+            if !d.join("final_best.json").exists() {
+                let done = std::fs::read_to_string(d.join("generations.csv"))
+                    .map(|s| s.lines().count().saturating_sub(1))
+                    .unwrap_or(0);
+                complaints.push(format!("{}: partial run ({done} generations done); run `gaswalk study` again to finish it", d.display()));
+                continue;
+            }
+            match read_run(&d) {
+                Ok(r) if !seen.insert((net.id, r.seed)) => complaints.push(format!(
+                    "{}: a second run of type {} seed {}",
+                    d.display(),
+                    net.id,
+                    r.seed
+                )),
+                Ok(r) => runs.push(r),
+                Err(e) => complaints.push(format!("{e}")),
+            }
+        }
+        if !runs.is_empty() {
+            out.push(TypeResult { net, runs });
+        }
+    }
+    if out.is_empty() {
+        return Err(Error::Input(format!(
+            "{}: no finished runs found{}",
+            root.display(),
+            if complaints.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", complaints.join("; "))
+            }
+        )));
+    }
+    Ok((out, complaints))
+}
+
+/// Runs whose recorded peak or final best is not what its genome gives when replayed under
+/// the run's settings (an edited or damaged record): moved out of the tables, each with the
+/// two numbers, into `complaints`.
+pub(super) fn drop_unreproduced(types_res: &mut Vec<TypeResult>, complaints: &mut Vec<String>) {
+    for t in types_res.iter_mut() {
+        t.runs.retain(|r| {
+            let checks = [
+                ("peak.json", r.peak.fitness, r.census.as_ref()),
+                ("final_best.json", r.final_best.fitness, r.final_census.as_ref()),
+            ];
+            for (name, recorded, census) in checks {
+                let replayed = census.map_or(f64::NAN, |c| c.fitness);
+                if replayed.to_bits() != recorded.to_bits() {
+                    complaints.push(format!(
+                        "{}/{name}: records fitness {recorded} m, but its genome replays to {replayed} m under the run's settings (an edited or damaged record, or a build whose results differ)",
+                        r.dir.display()
+                    ));
+                    return false;
+                }
+            }
+            true
+        });
+    }
+    types_res.retain(|t| !t.runs.is_empty());
+}
+
+/// Settings other than type and seed, as a run.json holds them.
+pub(super) fn experiment_of(j: &Json) -> Json {
+    let mut j = j.clone();
+    if let Some(o) = j.as_object_mut() {
+        o.remove("seed");
+        o.remove("type");
+    }
+    j
+}
+
+/// One report is one experiment: every run made with the settings of the first, the type
+/// and the seed aside. Otherwise the differing settings and the two runs are named.
+pub(super) fn check_one_experiment(types_res: &[TypeResult]) -> Result<()> {
+    let first = &types_res[0].runs[0];
+    let base = experiment_of(&first.settings);
+    for r in types_res.iter().flat_map(|t| &t.runs) {
+        let diff = differing_settings(&base, &experiment_of(&r.settings), ("first", "this"));
+        if !diff.is_empty() {
+            return Err(Error::Input(format!(
+                "{} and {}: runs made with different settings ({}); one report is one experiment. Report them from separate folders, or pass --allow-mixed to pool them (each type's settings are then listed)",
+                first.dir.display(),
+                r.dir.display(),
+                diff.join("; ")
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The cyclic verdict and the gait census of a champion's trial (docs/model.md section 10).
+pub fn analyse_trial(c: &Champion, eval: &EvalSettings) -> (Gait, Census) {
+    let rep = replay(&c.genome, c.weights_key(), eval, eval.steps);
+    let end = rep.end();
+    let gait = cyclic::analyse(&rep.samples, end);
+    let census = census::classify(
+        &rep.samples,
+        end,
+        rep.exploded,
+        rep.fitness,
+        rep.duration(eval),
+        rep.ended_at.is_none(),
+    );
+    (gait, census)
+}
+
+/// The gait analysis of every run's peak genome and final best (the replay is the
+/// evaluator's trial, scalar), and the peak's robustness census.
+pub(super) fn analyse_runs(types_res: &mut [TypeResult]) {
+    types_res.par_iter_mut().for_each(|t| {
+        t.runs.par_iter_mut().for_each(|r| {
+            let (gait, census) = analyse_trial(&r.peak, &r.eval);
+            // the final best is often the peak's own evaluation: its trial is the same
+            r.final_census = Some(if r.final_best.evaluation == r.peak.evaluation {
+                census.clone()
+            } else {
+                analyse_trial(&r.final_best, &r.eval).1
+            });
+            r.robustness = Some(robustness::census(
+                &r.peak,
+                &r.eval,
+                census.fitness,
+                census.upright,
+            ));
+            r.gait = Some(gait);
+            r.census = Some(census);
+        })
+    });
+}

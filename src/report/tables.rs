@@ -1,0 +1,273 @@
+//! Tables 1-3 of the report beside the paper's, and the rank correlations with it.
+
+use super::*;
+
+/// Ranks, 1 = highest, ties sharing their average (fractional) rank.
+pub(super) fn rank_desc(values: &[f64]) -> Vec<f64> {
+    // ranks among the finite values only (a type not in the paper has none): NaN for the rest
+    let finite: Vec<usize> = (0..values.len())
+        .filter(|&k| values[k].is_finite())
+        .collect();
+    let ranks = stats::ranks(&finite.iter().map(|&k| -values[k]).collect::<Vec<_>>());
+    let mut out = vec![f64::NAN; values.len()];
+    for (&k, r) in finite.iter().zip(ranks) {
+        out[k] = r;
+    }
+    out
+}
+
+/// A rank as a table shows it: "3", or "6.5" for a tie; "not in the paper" for none.
+pub(super) fn rank_text(r: f64) -> String {
+    if !r.is_finite() {
+        "not in the paper".into()
+    } else if r.fract() == 0.0 {
+        format!("{r:.0}")
+    } else {
+        format!("{r:.1}")
+    }
+}
+
+pub(super) fn f2(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.2}")
+    } else {
+        "-".into()
+    }
+}
+
+/// A table of two columns per type, ours beside the paper's, sorted by our first column
+/// (rank 1 = highest), as Markdown into `md` and as CSV into `path`.
+pub(super) fn ranked_table(
+    md: &mut String,
+    path: &Path,
+    heading: &str,
+    cols: [&str; 2],
+    types_res: &[TypeResult],
+    ours: [&[f64]; 2],
+    paper: [&[f64]; 2],
+) -> Result<()> {
+    let (rank, paper_rank) = (rank_desc(ours[0]), rank_desc(paper[0]));
+    let mut order: Vec<usize> = (0..types_res.len()).collect();
+    order.sort_by(|&a, &b| ours[0][b].total_cmp(&ours[0][a]));
+    let [c0, c1] = cols;
+    let _ = writeln!(
+        md,
+        "\n## {heading}\n\nOurs sorted by {c0}; rank 1 = highest.\n\n| type | name | runs | {c0} | rank | paper {c0} | paper rank | {c1} | paper {c1} |\n|---|---|---|---|---|---|---|---|---|"
+    );
+    let header: Vec<String> = [
+        "type".to_string(),
+        "name".into(),
+        "runs".into(),
+        format!("{c0}_m"),
+        "rank".into(),
+        format!("paper_{c0}_m"),
+        "paper_rank".into(),
+        format!("{c1}_m"),
+        format!("paper_{c1}_m"),
+    ]
+    .iter()
+    .map(|h| h.to_lowercase())
+    .collect();
+    let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
+    for &k in &order {
+        let t = &types_res[k];
+        let (id, name, runs) = (t.net.id, t.net.name, t.runs.len());
+        let _ = writeln!(
+            md,
+            "| {id} | {name} | {runs} | {} | {} | {} | {} | {} | {} |",
+            f2(ours[0][k]),
+            rank_text(rank[k]),
+            f2(paper[0][k]),
+            rank_text(paper_rank[k]),
+            f2(ours[1][k]),
+            f2(paper[1][k])
+        );
+        csv.row([
+            id.to_string(),
+            name.to_string(),
+            runs.to_string(),
+            ours[0][k].to_string(),
+            rank[k].to_string(),
+            paper[0][k].to_string(),
+            paper_rank[k].to_string(),
+            ours[1][k].to_string(),
+            paper[1][k].to_string(),
+        ]);
+    }
+    csv.write(path)
+}
+
+/// What Tables 2-3 found, for the lead and the sweep table.
+pub(super) struct Comparison {
+    pub peaks: Vec<f64>,
+    pub means: Vec<f64>,
+    pub rho_peak: Option<f64>,
+    pub rho_mean: Option<f64>,
+    pub ceiling: (ceiling::Ceiling, ceiling::Ceiling),
+    pub own_range: (ceiling::Ceiling, ceiling::Ceiling),
+    pub rho_words: (String, String),
+    pub enough_types: bool,
+}
+
+/// Table 1 (the types), Tables 2 and 3 beside the paper's, and the Spearman correlations
+/// with the replication ceiling and our own range, into `md` and the tables' CSV files.
+pub(super) fn tables_1_to_3(
+    md: &mut String,
+    out: &Path,
+    types_res: &[TypeResult],
+) -> Result<Comparison> {
+    let paper = paper_rows();
+
+    // ---- Table 1 ----
+    let mut t1 = CsvFile::new(&[
+        "type",
+        "name",
+        "sensor_layout",
+        "cells",
+        "genes_per_node_ours",
+        "genes_per_node_paper",
+        "note",
+    ]);
+    let _ = writeln!(md, "## Table 1: network types\n\n| type | name | layout | cells | genes/node (ours) | genes/node (paper) | note |\n|---|---|---|---|---|---|---|");
+    for net in types::all() {
+        let ours = net.genes_per_node();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {:?} | {} | {} | {} | {} |",
+            net.id,
+            net.name,
+            net.layout,
+            net.cells,
+            ours,
+            net.paper_genes
+                .map_or("not in the paper".into(), |g| g.to_string()),
+            net.note
+        );
+        t1.row([
+            net.id.to_string(),
+            net.name.to_string(),
+            format!("{:?}", net.layout),
+            net.cells.to_string(),
+            ours.to_string(),
+            net.paper_genes.map_or(String::new(), |g| g.to_string()),
+            net.note.to_string(),
+        ]);
+    }
+    t1.write(&out.join("table1.csv"))?;
+
+    // ---- Tables 2 and 3 ----
+    let peaks: Vec<f64> = types_res.iter().map(|t| t.peak()).collect();
+    let sds: Vec<f64> = types_res.iter().map(|t| t.sd()).collect();
+    let means: Vec<f64> = types_res.iter().map(|t| t.mean()).collect();
+    let medians: Vec<f64> = types_res.iter().map(|t| t.median()).collect();
+    // a type the paper does not have (a new one) has no paper values: NaN, shown as "-"
+    let p = |t: &TypeResult| {
+        paper
+            .get(t.net.id)
+            .cloned()
+            .unwrap_or_else(PaperRow::absent)
+    };
+    let paper_peaks: Vec<f64> = types_res.iter().map(|t| p(t).peak).collect();
+    let paper_means: Vec<f64> = types_res.iter().map(|t| p(t).mean).collect();
+    let paper_sds: Vec<f64> = types_res.iter().map(|t| p(t).sd).collect();
+    let paper_medians: Vec<f64> = types_res.iter().map(|t| p(t).median).collect();
+    ranked_table(
+        md,
+        &out.join("table2.csv"),
+        "Table 2: peak fitness (m) and SD of the runs' peak individuals",
+        ["peak", "SD"],
+        types_res,
+        [&peaks, &sds],
+        [&paper_peaks, &paper_sds],
+    )?;
+    ranked_table(
+        md,
+        &out.join("table3.csv"),
+        "Table 3: mean and median over runs of the final best (m)",
+        ["mean", "median"],
+        types_res,
+        [&means, &medians],
+        [&paper_means, &paper_medians],
+    )?;
+    // the comparisons with the paper's ranks take only the types the paper has
+    let compared: Vec<usize> = (0..types_res.len())
+        .filter(|&k| types_res[k].net.paper_genes.is_some())
+        .collect();
+    let not_in_paper: Vec<&str> = (0..types_res.len())
+        .filter(|k| !compared.contains(k))
+        .map(|k| types_res[k].net.id)
+        .collect();
+    if !not_in_paper.is_empty() {
+        let _ = writeln!(
+            md,
+            "
+Not in the paper: {} (no paper values; left out of the paper ranks, the Spearman correlations, the replication ceiling and our sampling range below).",
+            not_in_paper.join(", ")
+        );
+    }
+    let pick = |v: &[f64]| compared.iter().map(|&k| v[k]).collect::<Vec<f64>>();
+    let (peaks_c, means_c) = (pick(&peaks), pick(&means));
+    let (paper_peaks_c, paper_means_c) = (pick(&paper_peaks), pick(&paper_means));
+    let ids: Vec<&str> = compared.iter().map(|&k| types_res[k].net.id).collect();
+    let ceiling = ceiling::replication_ceiling(&paper_triples(&ids));
+    let own_range = ceiling::own_range(
+        &compared
+            .iter()
+            .map(|&k| {
+                types_res[k]
+                    .runs
+                    .iter()
+                    .map(|r| (r.peak.fitness, r.final_best.fitness))
+                    .collect()
+            })
+            .collect::<Vec<_>>(),
+        &paper_peaks_c
+            .iter()
+            .zip(&paper_means_c)
+            .map(|(p, m)| (*p, *m))
+            .collect::<Vec<_>>(),
+    );
+    let enough_types = compared.len() >= 5;
+    let rho_words = (
+        ceiling::in_words("Table 2 peaks", &own_range.0, &ceiling.0),
+        ceiling::in_words("Table 3 means", &own_range.1, &ceiling.1),
+    );
+    let rho_peak = enough_types.then(|| stats::spearman(&peaks_c, &paper_peaks_c));
+    let rho_mean = enough_types.then(|| stats::spearman(&means_c, &paper_means_c));
+    match (rho_peak, rho_mean) {
+        (Some(rp), Some(rm)) => {
+            let _ = writeln!(
+                md,
+                "\nSpearman rank correlation with the paper over these {} types: Table 2 peaks rho = {:.3}; Table 3 means rho = {:.3}.\n\nReplication ceiling (what an exact replication of the paper would be expected to give; a parametric bootstrap of the paper's own tables, {} replicates: per type, 10 final bests drawn from Normal(Table 3 mean, Table 2 SD) and 10 peaks from Normal(Table 2 peak - 1.539 SD, Table 2 SD), the replicate's Table 2 peak being their maximum and its Table 3 mean their mean): Table 2 peaks rho = {}; Table 3 means rho = {}.\n\nOur own sampling range (how much our rho could move with other draws of our runs; a bootstrap of this study, {} replicates: each type's runs resampled with replacement, its peak and mean recomputed): Table 2 peaks rho = {}; Table 3 means rho = {}. Where our range and the ceiling do not overlap, our study and an exact replication are unlikely to be the same experiment.\n\nIn words: {}. {}.\n",
+                compared.len(),
+                rp,
+                rm,
+                ceiling::REPLICATES,
+                ceiling.0.text(),
+                ceiling.1.text(),
+                ceiling::OWN_REPLICATES,
+                own_range.0.text(),
+                own_range.1.text(),
+                ceiling::in_words("Table 2 peaks", &own_range.0, &ceiling.0),
+                ceiling::in_words("Table 3 means", &own_range.1, &ceiling.1)
+            );
+        }
+        _ => {
+            let _ = writeln!(
+                md,
+                "\nSpearman rank correlation with the paper: not reported for {} type(s) (at least 5 are needed).\n",
+                compared.len()
+            );
+        }
+    }
+    Ok(Comparison {
+        peaks,
+        means,
+        rho_peak,
+        rho_mean,
+        ceiling,
+        own_range,
+        rho_words,
+        enough_types,
+    })
+}
