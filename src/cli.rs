@@ -9,7 +9,7 @@ use crate::phenotype::{decode, WeightsKey};
 use crate::readings::Readings;
 use crate::records::genome_file::{open_genome, Evaluation, GenomeFile, Given};
 use crate::records::summary::ReplaySummary;
-use crate::rng::{Purpose, Stream};
+
 use crate::settings::{self, Settings};
 use crate::simulate;
 use crate::study::{self, RunPlan, Verbosity};
@@ -444,11 +444,7 @@ impl CommonArgs {
 }
 
 fn net_type(id: &str) -> Result<&'static NetType> {
-    types::by_id(id).ok_or_else(|| {
-        Error::Input(format!(
-            "unknown network type `{id}` (run `gaswalk types` for the list)"
-        ))
-    })
+    types::find(id)
 }
 
 pub fn print_types() -> String {
@@ -909,8 +905,7 @@ fn simulate_command(scenario: &Path, out: Option<PathBuf>, every_substep: bool) 
 
 fn random_genome_command(id: &str, seed: u64) -> Result<()> {
     let net = net_type(id)?;
-    let mut rng = Stream::new(net.id, seed, Purpose::InitialPopulation, 0);
-    let g = Genome::random(net, &Readings::default(), &mut rng);
+    let g = Genome::initial(net, seed, 0, &Readings::default());
     stdout(&crate::run::pretty(&g.to_json()))
 }
 

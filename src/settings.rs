@@ -196,8 +196,11 @@ pub fn parse_fall(s: &str) -> Option<FallHeight> {
     }
 }
 
+/// The SIMD lane widths a study can run at (`evolution::engine::at_lane_width`).
+pub const LANE_WIDTHS: [usize; 3] = [1, 8, 16];
+
 pub fn check_lane_width(w: usize) -> Result<usize> {
-    if [1, 8, 16].contains(&w) {
+    if LANE_WIDTHS.contains(&w) {
         Ok(w)
     } else {
         input(format!("lane width must be 1, 8 or 16, got {w}"))
@@ -332,11 +335,7 @@ pub fn parse_types(s: &str) -> Result<Vec<&'static crate::genome::NetType>> {
     }
     let mut out = Vec::new();
     for id in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-        let t = crate::genome::types::by_id(id).ok_or_else(|| {
-            Error::Input(format!(
-                "unknown network type `{id}` (run `gaswalk types` for the list)"
-            ))
-        })?;
+        let t = crate::genome::types::find(id)?;
         if !out.contains(&t) {
             out.push(t);
         }

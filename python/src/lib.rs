@@ -14,7 +14,7 @@ use gaswalk::kernels::biped::model::{PARAMS, PRESETS};
 use gaswalk::phenotype::{decode, Phenotype};
 use gaswalk::readings::{Readings, KEYS as READING_KEYS};
 use gaswalk::records::genome_file::{open_genome, parse_genome_file, GenomeFile, Given};
-use gaswalk::rng::{Purpose, Stream, WeightsKey};
+use gaswalk::rng::WeightsKey;
 use gaswalk::settings::SettingsInput;
 use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyRuntimeWarning, PyTypeError, PyValueError};
@@ -34,16 +34,7 @@ fn value_error(e: impl std::fmt::Display) -> PyErr {
 }
 
 fn net_type(id: &str) -> PyResult<&'static NetType> {
-    types::by_id(id).ok_or_else(|| {
-        value_error(format!(
-            "unknown network type `{id}` (gaswalk.types() lists them: {})",
-            types::all()
-                .iter()
-                .map(|t| t.id)
-                .collect::<Vec<_>>()
-                .join(", ")
-        ))
-    })
+    types::find(id).map_err(value_error)
 }
 
 /// A Python scalar as a setting's value (the library checks it as it checks a config's).
@@ -277,10 +268,7 @@ fn random_genomes(
     let eval = eval_settings("gaswalk.random_genomes", None, None, None, readings)?;
     let net = types::under(net_type(r#type)?, &eval.readings);
     Ok((first..first + n as u64)
-        .map(|i| {
-            let mut rng = Stream::new(net.id, seed, Purpose::InitialPopulation, i);
-            PyGenome::bare(Genome::random(net, &eval.readings, &mut rng))
-        })
+        .map(|i| PyGenome::bare(Genome::initial(net, seed, i, &eval.readings)))
         .collect())
 }
 

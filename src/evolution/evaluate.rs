@@ -7,7 +7,6 @@ use crate::genome::{Genome, NetType};
 use crate::phenotype::{decode, Phenotype, WeightsKey};
 use gaswalk_kernels::SinCos;
 use rayon::prelude::*;
-use wide::{f32x16, f32x8};
 
 /// Evaluate genomes of one type in one lane pool (both cores once it holds four chunks or
 /// more). Results in input order.
@@ -16,12 +15,14 @@ pub fn evaluate(
     phenotypes: &[Phenotype],
     s: &EvalSettings,
 ) -> (Vec<Outcome>, Usage) {
-    match s.lane_width {
-        1 => evaluate_with::<f32>(net, phenotypes, s),
-        8 => evaluate_with::<f32x8>(net, phenotypes, s),
-        16 => evaluate_with::<f32x16>(net, phenotypes, s),
-        w => panic!("lane width {w} is not one of 1, 8, 16 (validated at the command line)"),
+    struct Evaluate<'a>(&'static NetType, &'a [Phenotype], &'a EvalSettings);
+    impl super::engine::AtLaneWidth for Evaluate<'_> {
+        type Output = (Vec<Outcome>, Usage);
+        fn run<L: SinCos>(self) -> Self::Output {
+            evaluate_with::<L>(self.0, self.1, self.2)
+        }
     }
+    super::engine::at_lane_width(s.lane_width, Evaluate(net, phenotypes, s))
 }
 
 /// Decode and evaluate genomes of one type as evaluations `first_evaluation`, +1, ... of

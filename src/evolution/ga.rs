@@ -275,10 +275,7 @@ fn redraw_other(current: usize, count: usize, rng: &mut Stream) -> usize {
 /// The initial population: genome i from its own stream (type, seed, initial population, i).
 pub fn initial_population(net: &'static NetType, seed: u64, readings: &Readings) -> Vec<Genome> {
     (0..POPULATION as u64)
-        .map(|i| {
-            let mut rng = Stream::new(net.id, seed, Purpose::InitialPopulation, i);
-            Genome::random(net, readings, &mut rng)
-        })
+        .map(|i| Genome::initial(net, seed, i, readings))
         .collect()
 }
 

@@ -17,7 +17,6 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
-use wide::{f32x16, f32x8};
 
 /// One run to do: what and where.
 #[derive(Clone, Debug)]
@@ -475,11 +474,15 @@ fn longest_first(groups: &mut [Vec<Active>]) {
 }
 
 fn run_group(group: Vec<Active>, progress: &Progress, idle: &AtomicUsize) -> Result<GroupSummary> {
-    match group[0].plan.spec.eval.lane_width {
-        1 => run_group_with::<f32>(group, progress, idle),
-        8 => run_group_with::<f32x8>(group, progress, idle),
-        _ => run_group_with::<f32x16>(group, progress, idle),
+    struct RunGroup<'a>(Vec<Active>, &'a Progress, &'a AtomicUsize);
+    impl crate::engine::AtLaneWidth for RunGroup<'_> {
+        type Output = Result<GroupSummary>;
+        fn run<L: SinCos>(self) -> Self::Output {
+            run_group_with::<L>(self.0, self.1, self.2)
+        }
     }
+    let width = group[0].plan.spec.eval.lane_width;
+    crate::engine::at_lane_width(width, RunGroup(group, progress, idle))
 }
 
 fn run_group_with<L: SinCos>(

@@ -44,6 +44,13 @@ impl Genome {
     /// Every gene uniform in its range; for center-crossing types, biases by eq. 4 after the
     /// weights are drawn. `readings` decide the exponent set of eq. 1 and the clipping of
     /// eq. 4.
+    /// Genome `i` of the initial population of run `seed` (docs/model.md section 5): drawn
+    /// from its own stream (type, seed, initial population, i), the GA's and random-genome's.
+    pub fn initial(net: &'static NetType, seed: u64, i: u64, readings: &Readings) -> Genome {
+        let mut rng = Stream::new(net.id, seed, crate::rng::Purpose::InitialPopulation, i);
+        Genome::random(net, readings, &mut rng)
+    }
+
     pub fn random(net: &'static NetType, readings: &Readings, rng: &mut Stream) -> Genome {
         let n = net.cells;
         let exponents = readings.tau_exponent_set();
@@ -299,11 +306,7 @@ impl Genome {
             .get("type")
             .and_then(Json::as_str)
             .ok_or_else(|| bad("missing \"type\" (e.g. \"6R\")".into()))?;
-        let net = types::by_id(id).ok_or_else(|| {
-            bad(format!(
-                "unknown network type `{id}` (run `gaswalk types` for the list)"
-            ))
-        })?;
+        let net = types::find(id).map_err(|e| bad(e.to_string()))?;
         let nodes_j = j
             .get("nodes")
             .and_then(Json::as_array)

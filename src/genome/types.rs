@@ -280,6 +280,16 @@ pub fn by_id(id: &str) -> Option<&'static NetType> {
     all().iter().find(|t| t.id.eq_ignore_ascii_case(id))
 }
 
+/// [`by_id`], or the one message every surface gives for a type it does not know.
+pub fn find(id: &str) -> crate::error::Result<&'static NetType> {
+    by_id(id).ok_or_else(|| {
+        crate::error::Error::Input(format!(
+            "unknown network type `{id}` (the types: {}; `gaswalk types` describes them)",
+            all().iter().map(|t| t.id).collect::<Vec<_>>().join(", ")
+        ))
+    })
+}
+
 /// The types whose genes change under the reading `hybrid_genes = "gasnet_block"`: 8R and
 /// 13I carry the whole 15-gene GasNet block (its gas genes inert) plus tau, 16 genes.
 fn gasnet_block_hybrids() -> &'static [NetType] {

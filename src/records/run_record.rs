@@ -165,12 +165,7 @@ pub fn parse_run_record(json: Json, ctx: &str) -> Result<RunRecord> {
     let format = format_of(&json, ctx)?;
     let file: RunFile = serde_json::from_value(json.clone())
         .map_err(|e| Error::Input(format!("{ctx}: not a run.json record: {e}")))?;
-    let net = types::by_id(&file.net_type).ok_or_else(|| {
-        Error::Input(format!(
-            "{ctx}: unknown network type `{}` (run `gaswalk types` for the list)",
-            file.net_type
-        ))
-    })?;
+    let net = types::find(&file.net_type).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
     let batching = Batching::parse(&file.batching)
         .ok_or_else(|| Error::Input(format!("{ctx}: run.json has no valid `batching`")))?;
     let eval = eval_of(&file, ctx)?;
