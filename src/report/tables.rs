@@ -118,42 +118,7 @@ pub(super) fn tables_1_to_3(
 ) -> Result<Comparison> {
     let paper = paper_rows();
 
-    // ---- Table 1 ----
-    let mut t1 = CsvFile::new(&[
-        "type",
-        "name",
-        "sensor_layout",
-        "cells",
-        "genes_per_node_ours",
-        "genes_per_node_paper",
-        "note",
-    ]);
-    let _ = writeln!(md, "## Table 1: network types\n\n| type | name | layout | cells | genes/node (ours) | genes/node (paper) | note |\n|---|---|---|---|---|---|---|");
-    for net in types::all() {
-        let ours = net.genes_per_node();
-        let _ = writeln!(
-            md,
-            "| {} | {} | {:?} | {} | {} | {} | {} |",
-            net.id,
-            net.name,
-            net.layout,
-            net.cells,
-            ours,
-            net.paper_genes
-                .map_or("not in the paper".into(), |g| g.to_string()),
-            net.note
-        );
-        t1.row([
-            net.id.to_string(),
-            net.name.to_string(),
-            format!("{:?}", net.layout),
-            net.cells.to_string(),
-            ours.to_string(),
-            net.paper_genes.map_or(String::new(), |g| g.to_string()),
-            net.note.to_string(),
-        ]);
-    }
-    t1.write(&out.join("table1.csv"))?;
+    table1(md, out)?;
 
     // ---- Tables 2 and 3 ----
     let peaks: Vec<f64> = types_res.iter().map(|t| t.peak()).collect();
@@ -189,6 +154,60 @@ pub(super) fn tables_1_to_3(
         [&means, &medians],
         [&paper_means, &paper_medians],
     )?;
+    let c = correlations(md, types_res, &peaks, &means, &paper_peaks, &paper_means);
+    Ok(Comparison { peaks, means, ..c })
+}
+
+/// Table 1: the network types as implemented, beside the paper's genes per node.
+fn table1(md: &mut String, out: &Path) -> Result<()> {
+    let mut t1 = CsvFile::new(&[
+        "type",
+        "name",
+        "sensor_layout",
+        "cells",
+        "genes_per_node_ours",
+        "genes_per_node_paper",
+        "note",
+    ]);
+    let _ = writeln!(md, "## Table 1: network types\n\n| type | name | layout | cells | genes/node (ours) | genes/node (paper) | note |\n|---|---|---|---|---|---|---|");
+    for net in types::all() {
+        let ours = net.genes_per_node();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {:?} | {} | {} | {} | {} |",
+            net.id,
+            net.name,
+            net.layout,
+            net.cells,
+            ours,
+            net.paper_genes
+                .map_or("not in the paper".into(), |g| g.to_string()),
+            net.note
+        );
+        t1.row([
+            net.id.to_string(),
+            net.name.to_string(),
+            format!("{:?}", net.layout),
+            net.cells.to_string(),
+            ours.to_string(),
+            net.paper_genes.map_or(String::new(), |g| g.to_string()),
+            net.note.to_string(),
+        ]);
+    }
+    t1.write(&out.join("table1.csv"))?;
+    Ok(())
+}
+
+/// The Spearman correlations with the paper over the types it has, the replication ceiling
+/// and our own sampling range, in numbers and in words.
+fn correlations(
+    md: &mut String,
+    types_res: &[TypeResult],
+    peaks: &[f64],
+    means: &[f64],
+    paper_peaks: &[f64],
+    paper_means: &[f64],
+) -> Comparison {
     // the comparisons with the paper's ranks take only the types the paper has
     let compared: Vec<usize> = (0..types_res.len())
         .filter(|&k| types_res[k].net.paper_genes.is_some())
@@ -206,8 +225,8 @@ Not in the paper: {} (no paper values; left out of the paper ranks, the Spearman
         );
     }
     let pick = |v: &[f64]| compared.iter().map(|&k| v[k]).collect::<Vec<f64>>();
-    let (peaks_c, means_c) = (pick(&peaks), pick(&means));
-    let (paper_peaks_c, paper_means_c) = (pick(&paper_peaks), pick(&paper_means));
+    let (peaks_c, means_c) = (pick(peaks), pick(means));
+    let (paper_peaks_c, paper_means_c) = (pick(paper_peaks), pick(paper_means));
     let ids: Vec<&str> = compared.iter().map(|&k| types_res[k].net.id).collect();
     let ceiling = ceiling::replication_ceiling(&paper_triples(&ids));
     let own_range = ceiling::own_range(
@@ -260,14 +279,14 @@ Not in the paper: {} (no paper values; left out of the paper ranks, the Spearman
             );
         }
     }
-    Ok(Comparison {
-        peaks,
-        means,
+    Comparison {
+        peaks: Vec::new(),
+        means: Vec::new(),
         rho_peak,
         rho_mean,
         ceiling,
         own_range,
         rho_words,
         enough_types,
-    })
+    }
 }
