@@ -9,7 +9,7 @@
 //! a tar hard link to it, which `unpack` turns into a copy.
 
 use crate::error::{io_err, Error, Result};
-use crate::records::manifest::{is_run_file, results_digest, sha256_hex, Entry, Manifest};
+use crate::records::manifest::{is_run_file, results_digest, sha256_hex, Entry, Equal, Manifest};
 use std::collections::HashMap;
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -71,8 +71,42 @@ pub struct Packed {
 
 /// Archive the run files of `folder` into `archive` and list them in `manifest`. Both are
 /// written atomically; the folder is only read.
-pub fn pack(folder: &Path, archive: &Path, manifest: &Path) -> Result<Packed> {
-    let files = run_files(folder)?;
+pub fn pack(folder: &Path, archive: &Path, manifest: &Path, equal: &[Equal]) -> Result<Packed> {
+    // a study recorded as equal to another manifest's is checked against it and not stored
+    let mut files = run_files(folder)?;
+    for e in equal {
+        let other = Manifest::read(&beside(manifest, &e.manifest))?;
+        let theirs: HashMap<String, &Entry> = selected(&other, Some(e))
+            .into_iter()
+            .map(|(x, p)| (p, x))
+            .collect();
+        if theirs.is_empty() {
+            return Err(Error::Input(format!(
+                "--equal {}: {} lists no files under {}/",
+                e.prefix, e.manifest, e.other_prefix
+            )));
+        }
+        for path in files
+            .iter()
+            .filter(|p| p.starts_with(&format!("{}/", e.prefix)))
+        {
+            let full = folder.join(path);
+            let bytes = std::fs::read(&full).map_err(|err| io_err(&full, err))?;
+            if theirs
+                .get(path)
+                .is_none_or(|x| x.bytes != sha256_hex(&bytes))
+            {
+                return Err(Error::Input(format!(
+                    "{}: not the file {} lists as {}/{}; the study is not equal",
+                    full.display(),
+                    e.manifest,
+                    e.other_prefix,
+                    &path[e.prefix.len() + 1..]
+                )));
+            }
+        }
+        files.retain(|p| !p.starts_with(&format!("{}/", e.prefix)));
+    }
     if files.is_empty() {
         return Err(Error::Input(format!(
             "{}: no run files (run.json, peak.json, final_best.json, generations.csv in seed<k> folders)",
@@ -149,6 +183,7 @@ pub fn pack(folder: &Path, archive: &Path, manifest: &Path) -> Result<Packed> {
         archive: rel(archive, "archive")?,
         archive_sha256: sha256_hex(&data),
         entries,
+        equal: equal.to_vec(),
     };
     crate::files::write_atomic(archive, &data)?;
     crate::files::write_atomic(manifest, m.to_text().as_bytes())?;
@@ -167,11 +202,86 @@ pub struct Unpacked {
 }
 
 /// Extract the archive a manifest names into `to` (default: the manifest's folder of runs),
-/// checking the archive's hash and every file's against the manifest. A file already there
-/// with the manifest's bytes is kept; one with other bytes is refused, never overwritten.
+/// checking the archive's hash and every file's against the manifest, then each study it
+/// records as equal to another manifest's from that manifest's archive. A file already
+/// there with the manifest's bytes is kept; one with other bytes is refused, never
+/// overwritten.
 pub fn unpack(manifest_path: &Path, to: Option<&Path>) -> Result<Unpacked> {
     let m = Manifest::read(manifest_path)?;
     let folder = to.map_or_else(|| beside(manifest_path, &m.folder), Path::to_path_buf);
+    // every study's files are checked against what is there before anything is written
+    let mut sources = vec![(manifest_path.to_path_buf(), m.clone(), None)];
+    for e in &m.equal {
+        let other_path = beside(manifest_path, &e.manifest);
+        let other = Manifest::read(&other_path)?;
+        sources.push((other_path, other, Some(e)));
+    }
+    let mut already = 0;
+    for (_, m, equal) in &sources {
+        for (entry, path) in selected(m, *equal) {
+            already += check_present(&folder.join(&path), &entry.bytes)? as usize;
+        }
+    }
+    let mut written = 0;
+    for (path, m, equal) in &sources {
+        written += extract(path, m, &folder, |p| mapped(p, *equal))?;
+    }
+    Ok(Unpacked {
+        folder,
+        written,
+        already,
+    })
+}
+
+/// The path under this folder of a path under the manifest's: the same, or for a study
+/// recorded as equal, its files under `other prefix/` moved to `prefix/` (the rest: None).
+fn mapped(path: &str, equal: Option<&Equal>) -> Option<String> {
+    match equal {
+        None => Some(path.to_string()),
+        Some(e) => path
+            .strip_prefix(&format!("{}/", e.other_prefix))
+            .map(|rest| format!("{}/{rest}", e.prefix)),
+    }
+}
+
+/// A manifest's entries that land in this folder, with the paths they land at.
+fn selected<'a>(m: &'a Manifest, equal: Option<&Equal>) -> Vec<(&'a Entry, String)> {
+    m.entries
+        .iter()
+        .filter_map(|e| mapped(&e.path, equal).map(|p| (e, p)))
+        .collect()
+}
+
+/// Is a file with these bytes already at `p` (true), or nothing (false)? Other bytes, or
+/// something that is not a file, refuse the unpack before it writes.
+fn check_present(p: &Path, bytes_sha256: &str) -> Result<bool> {
+    match std::fs::symlink_metadata(p) {
+        Err(_) => Ok(false),
+        Ok(md) if md.file_type().is_file() => {
+            let bytes = std::fs::read(p).map_err(|err| io_err(p, err))?;
+            if sha256_hex(&bytes) != bytes_sha256 {
+                return Err(Error::Input(format!(
+                    "{}: already there with other bytes than the manifest's; nothing was written (move it away to unpack here)",
+                    p.display()
+                )));
+            }
+            Ok(true)
+        }
+        Ok(_) => Err(Error::Input(format!(
+            "{}: there already as something other than a file; nothing was written",
+            p.display()
+        ))),
+    }
+}
+
+/// Extract the files of `m`'s archive that `map` places in `folder`, each checked against
+/// `m` as it is written; returns how many were written (the rest were there already).
+fn extract(
+    manifest_path: &Path,
+    m: &Manifest,
+    folder: &Path,
+    map: impl Fn(&str) -> Option<String>,
+) -> Result<usize> {
     let archive = beside(manifest_path, &m.archive);
     let data = std::fs::read(&archive).map_err(|e| match e.kind() {
         std::io::ErrorKind::NotFound => Error::Input(format!(
@@ -189,32 +299,10 @@ pub fn unpack(manifest_path: &Path, to: Option<&Path>) -> Result<Unpacked> {
         )));
     }
     let want: HashMap<&str, &Entry> = m.entries.iter().map(|e| (e.path.as_str(), e)).collect();
-    // refuse a folder that holds other bytes under a manifest path before writing anything
-    let mut present = 0;
-    for e in &m.entries {
-        let p = folder.join(&e.path);
-        match std::fs::symlink_metadata(&p) {
-            Err(_) => {}
-            Ok(md) if md.file_type().is_file() => {
-                let bytes = std::fs::read(&p).map_err(|err| io_err(&p, err))?;
-                if sha256_hex(&bytes) != e.bytes {
-                    return Err(Error::Input(format!(
-                        "{}: already there with other bytes than the manifest's; nothing was written (move it away to unpack here)",
-                        p.display()
-                    )));
-                }
-                present += 1;
-            }
-            Ok(_) => {
-                return Err(Error::Input(format!(
-                    "{}: there already as something other than a file; nothing was written",
-                    p.display()
-                )))
-            }
-        }
-    }
     let mut tar = tar::Archive::new(lzma_rust2::XzReader::new(data.as_slice(), false));
-    let mut done: HashMap<String, ()> = HashMap::new();
+    // archive path -> its bytes when this folder does not take it (a later link may need
+    // them), else None (read back from where it was written)
+    let mut done: HashMap<String, Option<Vec<u8>>> = HashMap::new();
     let mut written = 0;
     for entry in tar.entries().map_err(|e| io_err(&archive, e))? {
         let mut entry = entry.map_err(|e| io_err(&archive, e))?;
@@ -250,8 +338,14 @@ pub fn unpack(manifest_path: &Path, to: Option<&Path>) -> Result<Unpacked> {
                             archive.display()
                         ))
                     })?;
-                let from = folder.join(&target);
-                std::fs::read(&from).map_err(|err| io_err(&from, err))?
+                match (&done[&target], map(&target)) {
+                    (Some(b), _) => b.clone(),
+                    (None, Some(p)) => {
+                        let from = folder.join(p);
+                        std::fs::read(&from).map_err(|err| io_err(&from, err))?
+                    }
+                    (None, None) => unreachable!("a file not taken keeps its bytes"),
+                }
             }
             other => {
                 return Err(Error::Input(format!(
@@ -267,12 +361,20 @@ pub fn unpack(manifest_path: &Path, to: Option<&Path>) -> Result<Unpacked> {
                 manifest_path.display()
             )));
         }
-        let out = folder.join(&path);
-        if !out.is_file() {
-            crate::files::write_atomic(&out, &bytes)?;
-            written += 1;
+        match map(&path) {
+            Some(p) => {
+                let out = folder.join(p);
+                if !out.is_file() {
+                    crate::files::write_atomic(&out, &bytes)?;
+                    written += 1;
+                }
+                done.insert(path, None);
+            }
+            // a file this folder does not take is kept at hand, for the links to it
+            None => {
+                done.insert(path, Some(bytes));
+            }
         }
-        done.insert(path, ());
     }
     if let Some(missing) = m.entries.iter().find(|e| !done.contains_key(&e.path)) {
         return Err(Error::Input(format!(
@@ -282,11 +384,7 @@ pub fn unpack(manifest_path: &Path, to: Option<&Path>) -> Result<Unpacked> {
             manifest_path.display()
         )));
     }
-    Ok(Unpacked {
-        folder,
-        written,
-        already: present,
-    })
+    Ok(written)
 }
 
 /// How the files of a folder compare with a manifest.
@@ -304,11 +402,22 @@ pub struct Verified {
     pub extra: Vec<String>,
 }
 
-/// Compare the run files under `folder` with the manifest, file by file.
+/// Compare the run files under `folder` with the manifest, file by file (a study it records
+/// as equal to another manifest's, with that manifest's entries).
 pub fn verify(manifest_path: &Path, folder: &Path) -> Result<Verified> {
     let m = Manifest::read(manifest_path)?;
     let files = run_files(folder)?;
-    let listed: HashMap<&str, &Entry> = m.entries.iter().map(|e| (e.path.as_str(), e)).collect();
+    let mut listed: HashMap<String, Entry> = m
+        .entries
+        .iter()
+        .map(|e| (e.path.clone(), e.clone()))
+        .collect();
+    for e in &m.equal {
+        let other = Manifest::read(&beside(manifest_path, &e.manifest))?;
+        for (x, p) in selected(&other, Some(e)) {
+            listed.insert(p, x.clone());
+        }
+    }
     let mut v = Verified::default();
     for path in &files {
         let Some(e) = listed.get(path.as_str()) else {
@@ -326,11 +435,11 @@ pub fn verify(manifest_path: &Path, folder: &Path) -> Result<Verified> {
         }
     }
     let here: std::collections::HashSet<&str> = files.iter().map(String::as_str).collect();
-    v.missing = m
-        .entries
-        .iter()
-        .filter(|e| !here.contains(e.path.as_str()))
-        .map(|e| e.path.clone())
+    v.missing = listed
+        .keys()
+        .filter(|p| !here.contains(p.as_str()))
+        .cloned()
         .collect();
+    v.missing.sort();
     Ok(v)
 }

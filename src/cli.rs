@@ -222,6 +222,11 @@ enum ArchiveCommand {
         /// must lie in its folder or below.
         #[arg(long)]
         manifest: Option<PathBuf>,
+        /// PREFIX=MANIFEST:OTHER: the study PREFIX of the folder equals the study OTHER that
+        /// MANIFEST (relative to the manifest written) lists; it is checked, recorded as equal
+        /// and not stored again (e.g. default=../calibration/runs.manifest:t80-c20).
+        #[arg(long = "equal")]
+        equal: Vec<String>,
     },
     /// Extract the archive a manifest names, checking the archive and every file against the
     /// manifest; files already there with the right bytes are kept, others are refused.
@@ -260,6 +265,7 @@ impl ArchiveCommand {
                 folder,
                 archive: a,
                 manifest,
+                equal,
             } => {
                 let with = |ext: &str| {
                     let mut name = folder.as_os_str().to_owned();
@@ -268,7 +274,11 @@ impl ArchiveCommand {
                 };
                 let a = a.unwrap_or_else(|| with(".tar.xz"));
                 let m = manifest.unwrap_or_else(|| with(".manifest"));
-                let p = archive::pack(&folder, &a, &m)?;
+                let equal = equal
+                    .iter()
+                    .map(|x| parse_equal(x))
+                    .collect::<Result<Vec<_>>>()?;
+                let p = archive::pack(&folder, &a, &m, &equal)?;
                 crate::say!(
                     "packed {} run files ({} distinct) into {} ({:.1} MB); manifest {}",
                     p.files,
@@ -332,6 +342,26 @@ impl ArchiveCommand {
             }
         }
     }
+}
+
+/// `--equal PREFIX=MANIFEST:OTHER` of `archive pack`.
+fn parse_equal(x: &str) -> Result<crate::records::manifest::Equal> {
+    let bad = || {
+        Error::Input(format!(
+            "--equal {x}: use PREFIX=MANIFEST:OTHER, e.g. default=../calibration/runs.manifest:t80-c20"
+        ))
+    };
+    let (prefix, rest) = x.split_once('=').ok_or_else(bad)?;
+    let (manifest, other) = rest.rsplit_once(':').ok_or_else(bad)?;
+    let plain = |c: &str| !c.is_empty() && c != "." && c != ".." && !c.contains('/');
+    if !plain(prefix) || !plain(other) || manifest.is_empty() {
+        return Err(bad());
+    }
+    Ok(crate::records::manifest::Equal {
+        prefix: prefix.into(),
+        manifest: manifest.into(),
+        other_prefix: other.into(),
+    })
 }
 
 /// The shard `--shard K/N` asks for, else the one of a Slurm job array, else none: resolved

@@ -94,18 +94,56 @@ fn the_calibration_archive_gives_back_every_file_of_its_manifest() {
 /// The test fixtures are the archived files: each one's bytes are its manifest line's.
 #[test]
 fn the_fixtures_are_copies_of_archived_runs() {
-    let listed = entries(&repo("docs/calibration/runs.manifest"));
-    let root = repo("tests/data/runs/calibration");
-    let fixtures = common::files_under(&root);
-    assert!(fixtures.len() >= 14);
-    for f in fixtures {
-        let rel = f
-            .strip_prefix(&root)
-            .unwrap()
-            .to_string_lossy()
-            .into_owned();
-        assert_eq!(Some(&sha256(&f)), listed.get(&rel).map(|e| &e.0), "{rel}");
+    for (fixtures, manifest) in [
+        (
+            "tests/data/runs/calibration",
+            "docs/calibration/runs.manifest",
+        ),
+        ("tests/data/runs/ablation", "docs/ablation/runs.manifest"),
+    ] {
+        let listed = entries(&repo(manifest));
+        let root = repo(fixtures);
+        let files = common::files_under(&root);
+        assert!(files.len() >= 14);
+        for f in files {
+            let rel = f
+                .strip_prefix(&root)
+                .unwrap()
+                .to_string_lossy()
+                .into_owned();
+            assert_eq!(Some(&sha256(&f)), listed.get(&rel).map(|e| &e.0), "{rel}");
+        }
     }
+}
+
+/// Version 2's ablation: its 12 variants from its own archive, its `default` variant (the
+/// calibration's t80-c20, recorded as equal, stored once) from the calibration's.
+#[test]
+fn the_ablation_archive_gives_back_its_variants_and_its_default_from_the_calibration() {
+    let tmp = tempfile::tempdir().unwrap();
+    let manifest = repo("docs/ablation/runs.manifest");
+    let m = manifest.to_str().unwrap();
+    assert!(std::fs::read_to_string(&manifest)
+        .unwrap()
+        .contains("\nequal default ../calibration/runs.manifest t80-c20\n"));
+    let said = ok(&gaswalk_in(
+        tmp.path(),
+        &["archive", "unpack", m, "--to", "abl"],
+    ));
+    assert!(said.contains("7280 run files written"), "{said}");
+    let default = tmp.path().join("abl/default/1R/seed0/peak.json");
+    let calibration = entries(&repo("docs/calibration/runs.manifest"));
+    assert_eq!(
+        sha256(&default),
+        calibration["t80-c20/1R/seed0/peak.json"].0
+    );
+    let said = ok(&gaswalk_in(tmp.path(), &["archive", "verify", m, "abl"]));
+    assert!(
+        said.contains(
+            "7280 identical, 0 with the same results in other bytes, 0 differ, 0 missing"
+        ),
+        "{said}"
+    );
 }
 
 /// docs/results/runs is the default study made again by 0.3.0 (record format 2, made_by):
@@ -205,6 +243,51 @@ fn pack_and_unpack_a_study_and_refuse_what_they_must() {
         t,
         &["archive", "verify", "S/runs.manifest", "back"],
     ));
+    // a study equal to one another manifest lists: recorded as equal, stored there only
+    copy_tree(&t.join("S/runs/copy"), &t.join("T/runs/v"));
+    copy_tree(&t.join("S/runs/6R"), &t.join("T/runs/w/6R"));
+    let said = ok(&gaswalk_in(
+        t,
+        &[
+            "archive",
+            "pack",
+            "T/runs",
+            "--equal",
+            "v=../S/runs.manifest:copy",
+        ],
+    ));
+    assert!(
+        said.contains("packed 8 run files"),
+        "only w is stored: {said}"
+    );
+    ok(&gaswalk_in(
+        t,
+        &["archive", "unpack", "T/runs.manifest", "--to", "T2"],
+    ));
+    assert_eq!(
+        std::fs::read(t.join("T2/v/1R/seed1/peak.json")).unwrap(),
+        std::fs::read(t.join("S/runs/1R/seed1/peak.json")).unwrap()
+    );
+    ok(&gaswalk_in(
+        t,
+        &["archive", "verify", "T/runs.manifest", "T2"],
+    ));
+    // a study that is not equal is refused, naming the file
+    std::fs::write(t.join("T/runs/v/1R/seed0/generations.csv"), "edited").unwrap();
+    let e = refused(&gaswalk_in(
+        t,
+        &[
+            "archive",
+            "pack",
+            "T/runs",
+            "--equal",
+            "v=../S/runs.manifest:copy",
+        ],
+    ));
+    assert!(
+        e.contains("v/1R/seed0/generations.csv") && e.contains("not equal"),
+        "{e}"
+    );
     // a folder holding other bytes under a listed path: refused, nothing written
     let other = t.join("other");
     std::fs::create_dir_all(other.join("1R/seed0")).unwrap();

@@ -50,6 +50,19 @@ pub struct Manifest {
     pub archive_sha256: String,
     /// Sorted by path.
     pub entries: Vec<Entry>,
+    /// Studies of the folder that equal a study another manifest lists, file for file:
+    /// recorded here, stored once, in the other archive.
+    pub equal: Vec<Equal>,
+}
+
+/// `equal <prefix> <manifest> <other prefix>`: the files under `prefix/` of this folder are
+/// those under `other prefix/` of the other manifest's folder (its path relative to this
+/// manifest's folder).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Equal {
+    pub prefix: String,
+    pub manifest: String,
+    pub other_prefix: String,
 }
 
 /// Lowercase hex SHA-256 of `bytes`.
@@ -135,6 +148,12 @@ impl Manifest {
             "{HEADER}\n# columns: SHA-256 of the file's bytes, SHA-256 of its results (docs/model.md section 12), path under the folder\nfolder {}\narchive {} {}\n",
             self.folder, self.archive, self.archive_sha256
         );
+        for e in &self.equal {
+            s.push_str(&format!(
+                "equal {} {} {}\n",
+                e.prefix, e.manifest, e.other_prefix
+            ));
+        }
         for e in &self.entries {
             s.push_str(&format!("{} {} {}\n", e.bytes, e.results, e.path));
         }
@@ -157,6 +176,7 @@ impl Manifest {
         }
         let (mut folder, mut archive) = (None, None);
         let mut entries: Vec<Entry> = Vec::new();
+        let mut equal: Vec<Equal> = Vec::new();
         let hex =
             |s: &str| s.len() == 64 && s.bytes().all(|b| matches!(b, b'0'..=b'9' | b'a'..=b'f'));
         for (k, line) in lines {
@@ -167,6 +187,19 @@ impl Manifest {
             match words[..] {
                 ["folder", f] => folder = Some(f.to_string()),
                 ["archive", a, h] if hex(h) => archive = Some((a.to_string(), h.to_string())),
+                ["equal", rest, ..] => {
+                    let w: Vec<&str> = line.split(' ').collect();
+                    let plain =
+                        |c: &str| !c.is_empty() && c != "." && c != ".." && !c.contains('/');
+                    match w[..] {
+                        [_, prefix, m, other] if plain(prefix) && plain(other) => equal.push(Equal {
+                            prefix: prefix.into(),
+                            manifest: m.into(),
+                            other_prefix: other.into(),
+                        }),
+                        _ => return Err(bad(k, &format!("expected `equal <prefix> <manifest> <other prefix>`, got `{line}` ({rest}...)"))),
+                    }
+                }
                 [b, r, p] if hex(b) && hex(r) => {
                     if !is_run_file(p)
                         || p.split('/').any(|c| c.is_empty() || c == "." || c == "..")
@@ -192,6 +225,7 @@ impl Manifest {
             archive,
             archive_sha256,
             entries,
+            equal,
         })
     }
 
@@ -241,8 +275,16 @@ mod tests {
                     path: "a/6R/seed0/run.json".into(),
                 },
             ],
+            equal: vec![Equal {
+                prefix: "default".into(),
+                manifest: "../calibration/runs.manifest".into(),
+                other_prefix: "t80-c20".into(),
+            }],
         };
         let text = m.to_text();
+        assert!(text.contains("\nequal default ../calibration/runs.manifest t80-c20\n"));
+        let bad_equal = text.replace("equal default ", "equal ../x ");
+        assert!(Manifest::parse(&bad_equal, Path::new("m")).is_err());
         assert_eq!(Manifest::parse(&text, Path::new("m")).unwrap(), m);
         let swapped = text.replace("seed0/peak.json", "seed0/zz.json");
         assert!(Manifest::parse(&swapped, Path::new("m")).is_err());
