@@ -323,7 +323,44 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
         csv.row(row);
     }
     md.push_str(&census_md);
-    // ---- the matrix of verdicts ----
+    verdict_matrix(&mut md, &rows);
+    // ---- the calibration's choice ----
+    let incomplete: Vec<&str> = rows
+        .iter()
+        .filter(|(v, s)| v.candidate && s.as_ref().is_none_or(|s| s.runs != expected_runs))
+        .map(|(v, _)| v.name.as_str())
+        .collect();
+    match sweep.choose {
+        None => {}
+        Some(_) if !incomplete.is_empty() => {
+            let _ = writeln!(md, "\n## The choice (docs/model.md section 11)\n\nNot yet: candidate(s) {} have no complete study. The rule chooses only among all candidates complete.\n", incomplete.join(", "));
+        }
+        Some(Choice::V2) => choice_v2(&mut md, &losses),
+        Some(Choice::V3) => choice_v3(&mut md, &losses_v3, &sweep),
+    }
+    if let Some(reference) = &sweep.reference {
+        reference_moves(&mut md, reference, &rows);
+    }
+    if figures {
+        sweep_plot(
+            &mut md,
+            out,
+            &sweep,
+            &rows,
+            &losses,
+            &losses_v3,
+            &incomplete,
+        )?;
+    }
+    csv.write(&out.join("sweep.csv"))?;
+    let path = out.join("sweep.md");
+    write_atomic(&path, md.as_bytes())?;
+    Ok(path)
+}
+
+/// The matrix of verdicts: each principal result per variant with its support, and the
+/// robust champions per variant.
+fn verdict_matrix(md: &mut String, rows: &[(&Variant, Option<Summary>)]) {
     let judged: Vec<&(&Variant, Option<Summary>)> = rows.iter().filter(|r| r.1.is_some()).collect();
     let _ = write!(md, "\n## Principal results by variant\n\nH = holds, - = does not hold, ? = cannot be judged (the criteria of docs/model.md section 10; statements in any variant's `principal_results.md`), each with its bootstrap support (the fraction of 2,000 replicates of the variant's runs in which the result holds). The last two rows: the champions robust under every small change of the simulation, and their median fraction kept (each variant's robustness census).\n\n| result |");
     for (v, _) in &judged {
@@ -362,105 +399,101 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
         let _ = write!(md, " {} |", f(s.as_ref().expect("judged").median_kept, 2));
     }
     md.push('\n');
-    // ---- the calibration's choice ----
-    let incomplete: Vec<&str> = rows
+}
+
+/// Per variant, the types whose Table 2 peak and Table 3 mean move most against the
+/// reference variant's.
+fn reference_moves(md: &mut String, reference: &str, rows: &[(&Variant, Option<Summary>)]) {
+    let base = rows
         .iter()
-        .filter(|(v, s)| v.candidate && s.as_ref().is_none_or(|s| s.runs != expected_runs))
-        .map(|(v, _)| v.name.as_str())
+        .find(|r| r.0.name == reference)
+        .and_then(|r| r.1.as_ref());
+    if let Some(base) = base {
+        let _ = writeln!(md, "\n## What moves against the reference `{reference}`\n\nPer variant, the three types whose Table 2 peak and the three whose Table 3 mean move most (ratio to the reference's; Mann-Whitney p of the ten final bests against the reference's).\n\n| variant | Table 2 peak: largest moves | Table 3 mean: largest moves |\n|---|---|---|");
+        for (v, s) in rows.iter().filter(|r| r.0.name != reference) {
+            let Some(s) = s else { continue };
+            let moves = |which: usize| -> String {
+                let mut m: Vec<(f64, String)> = s
+                    .per_type
+                    .iter()
+                    .filter_map(|(id, peak, mean, finals)| {
+                        let b = base.per_type.iter().find(|b| b.0 == *id)?;
+                        let (ours, theirs) = if which == 2 {
+                            (*peak, b.1)
+                        } else {
+                            (*mean, b.2)
+                        };
+                        let ratio = ours.max(LOSS_FLOOR) / theirs.max(LOSS_FLOOR);
+                        let p = mann_whitney(finals, &b.3).p;
+                        Some((
+                            ratio.ln().abs(),
+                            format!("{id} x{ratio:.2} (p {})", super::stats::p_text(p)),
+                        ))
+                    })
+                    .collect();
+                m.sort_by(|a, b| b.0.total_cmp(&a.0));
+                m.into_iter()
+                    .take(3)
+                    .map(|x| x.1)
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            };
+            let _ = writeln!(md, "| {} | {} | {} |", v.name, moves(2), moves(3));
+        }
+    }
+}
+
+/// sweep.png: the loss per variant (the choice and its tie band marked when the sweep
+/// chooses) and the results that hold.
+fn sweep_plot(
+    md: &mut String,
+    out: &Path,
+    sweep: &Sweep,
+    rows: &[(&Variant, Option<Summary>)],
+    losses: &[(&Variant, f64)],
+    losses_v3: &[(&Variant, L3)],
+    incomplete: &[&str],
+) -> Result<()> {
+    // version 3's loss unless the sweep chooses by version 2's
+    let v2 = sweep.choose == Some(Choice::V2);
+    let bars: Vec<(String, f64, usize)> = rows
+        .iter()
+        .filter_map(|(v, s)| {
+            let s = s.as_ref()?;
+            let peaks: Vec<f64> = s.per_type.iter().map(|t| t.1).collect();
+            let means: Vec<f64> = s.per_type.iter().map(|t| t.2).collect();
+            let l = if v2 {
+                loss(s)
+            } else {
+                calibration::l3(&peaks, &means, &s.peak_runs).map_or(f64::NAN, |x| x.total())
+            };
+            Some((
+                v.name.clone(),
+                l,
+                s.verdicts.iter().filter(|x| **x == Verdict::Holds).count(),
+            ))
+        })
         .collect();
-    match sweep.choose {
-        None => {}
-        Some(_) if !incomplete.is_empty() => {
-            let _ = writeln!(md, "\n## The choice (docs/model.md section 11)\n\nNot yet: candidate(s) {} have no complete study. The rule chooses only among all candidates complete.\n", incomplete.join(", "));
-        }
-        Some(Choice::V2) => choice_v2(&mut md, &losses),
-        Some(Choice::V3) => choice_v3(&mut md, &losses_v3, &sweep),
-    }
-    // ---- comparisons with the reference ----
-    if let Some(reference) = &sweep.reference {
-        let base = rows
-            .iter()
-            .find(|r| &r.0.name == reference)
-            .and_then(|r| r.1.as_ref());
-        if let Some(base) = base {
-            let _ = writeln!(md, "\n## What moves against the reference `{reference}`\n\nPer variant, the three types whose Table 2 peak and the three whose Table 3 mean move most (ratio to the reference's; Mann-Whitney p of the ten final bests against the reference's).\n\n| variant | Table 2 peak: largest moves | Table 3 mean: largest moves |\n|---|---|---|");
-            for (v, s) in rows.iter().filter(|r| &r.0.name != reference) {
-                let Some(s) = s else { continue };
-                let moves = |which: usize| -> String {
-                    let mut m: Vec<(f64, String)> = s
-                        .per_type
-                        .iter()
-                        .filter_map(|(id, peak, mean, finals)| {
-                            let b = base.per_type.iter().find(|b| b.0 == *id)?;
-                            let (ours, theirs) = if which == 2 {
-                                (*peak, b.1)
-                            } else {
-                                (*mean, b.2)
-                            };
-                            let ratio = ours.max(LOSS_FLOOR) / theirs.max(LOSS_FLOOR);
-                            let p = mann_whitney(finals, &b.3).p;
-                            Some((
-                                ratio.ln().abs(),
-                                format!("{id} x{ratio:.2} (p {})", super::stats::p_text(p)),
-                            ))
-                        })
-                        .collect();
-                    m.sort_by(|a, b| b.0.total_cmp(&a.0));
-                    m.into_iter()
-                        .take(3)
-                        .map(|x| x.1)
-                        .collect::<Vec<_>>()
-                        .join("; ")
-                };
-                let _ = writeln!(md, "| {} | {} | {} |", v.name, moves(2), moves(3));
-            }
-        }
-    }
-    if figures {
-        // version 3's loss unless the sweep chooses by version 2's
-        let v2 = sweep.choose == Some(Choice::V2);
-        let bars: Vec<(String, f64, usize)> = rows
-            .iter()
-            .filter_map(|(v, s)| {
-                let s = s.as_ref()?;
-                let peaks: Vec<f64> = s.per_type.iter().map(|t| t.1).collect();
-                let means: Vec<f64> = s.per_type.iter().map(|t| t.2).collect();
-                let l = if v2 {
-                    loss(s)
-                } else {
-                    calibration::l3(&peaks, &means, &s.peak_runs).map_or(f64::NAN, |x| x.total())
-                };
-                Some((
-                    v.name.clone(),
-                    l,
-                    s.verdicts.iter().filter(|x| **x == Verdict::Holds).count(),
-                ))
-            })
-            .collect();
-        // the choice as the section above makes it: among the complete candidates
-        let totals: Vec<(&Variant, f64)> = losses_v3.iter().map(|(v, x)| (*v, x.total())).collect();
-        let (pool, chosen) = match sweep.choose {
-            _ if !incomplete.is_empty() => (&totals[..0], None),
-            Some(Choice::V2) => (&losses[..], choose(&losses)),
-            Some(Choice::V3) => (&totals[..], choose_v3(&totals)),
-            None => (&totals[..0], None),
-        };
-        let best = pool.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
-        let plot = super::plots::SweepLoss {
-            name: if v2 { "L" } else { "L3" },
-            chooses: sweep.choose.is_some(),
-            chosen: chosen.map(|c| (c.name.as_str(), best, best + LOSS_TIE)),
-        };
-        super::plots::sweep_bars(&out.join("sweep"), &bars, &plot)?;
-        let top = match (sweep.choose, chosen) {
-            (Some(_), Some(c)) => format!("the calibration loss {} per variant, the chosen body ({}) in orange and the band within {LOSS_TIE} of the lowest loss shaded", plot.name, c.name),
-            (Some(_), None) => format!("the calibration loss {} per variant", plot.name),
-            (None, _) => "the calibration loss L3 of each variant's study (a figure of closeness; this sweep chooses nothing)".to_string(),
-        };
-        let _ = writeln!(md, "\n![loss and principal results per variant](sweep.png)\n\nTop: {top} (docs/model.md section 11; lower = closer to the paper). Bottom: how many of the paper's eleven principal results hold.");
-    }
-    csv.write(&out.join("sweep.csv"))?;
-    let path = out.join("sweep.md");
-    write_atomic(&path, md.as_bytes())?;
-    Ok(path)
+    // the choice as the section above makes it: among the complete candidates
+    let totals: Vec<(&Variant, f64)> = losses_v3.iter().map(|(v, x)| (*v, x.total())).collect();
+    let (pool, chosen) = match sweep.choose {
+        _ if !incomplete.is_empty() => (&totals[..0], None),
+        Some(Choice::V2) => (losses, choose(losses)),
+        Some(Choice::V3) => (&totals[..], choose_v3(&totals)),
+        None => (&totals[..0], None),
+    };
+    let best = pool.iter().map(|r| r.1).fold(f64::INFINITY, f64::min);
+    let plot = super::plots::SweepLoss {
+        name: if v2 { "L" } else { "L3" },
+        chooses: sweep.choose.is_some(),
+        chosen: chosen.map(|c| (c.name.as_str(), best, best + LOSS_TIE)),
+    };
+    super::plots::sweep_bars(&out.join("sweep"), &bars, &plot)?;
+    let top = match (sweep.choose, chosen) {
+        (Some(_), Some(c)) => format!("the calibration loss {} per variant, the chosen body ({}) in orange and the band within {LOSS_TIE} of the lowest loss shaded", plot.name, c.name),
+        (Some(_), None) => format!("the calibration loss {} per variant", plot.name),
+        (None, _) => "the calibration loss L3 of each variant's study (a figure of closeness; this sweep chooses nothing)".to_string(),
+    };
+    let _ = writeln!(md, "\n![loss and principal results per variant](sweep.png)\n\nTop: {top} (docs/model.md section 11; lower = closer to the paper). Bottom: how many of the paper's eleven principal results hold.");
+    Ok(())
 }
