@@ -173,7 +173,10 @@ pub fn write_report_summary(
             &types_res,
             &pr,
             &support,
-            comparison.enough_types.then_some(&comparison.rho_words),
+            comparison
+                .correlation
+                .enough_types
+                .then_some(&comparison.correlation.rho_words),
         ),
     );
     let path = out.join("report.md");
@@ -207,10 +210,10 @@ impl Summary {
                 .iter()
                 .map(|t| (t.net.id, t.peak(), t.mean(), t.finals()))
                 .collect(),
-            rho_peak: c.rho_peak,
-            rho_mean: c.rho_mean,
-            ceiling: c.ceiling,
-            own_range: c.own_range,
+            rho_peak: c.correlation.rho_peak,
+            rho_mean: c.correlation.rho_mean,
+            ceiling: c.correlation.ceiling,
+            own_range: c.correlation.own_range,
             verdicts: pr.iter().map(|r| r.verdict).collect(),
             support: support.iter().map(|s| s.holds).collect(),
             robust: types_res

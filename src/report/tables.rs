@@ -99,8 +99,14 @@ pub(super) fn ranked_table(
 
 /// What Tables 2-3 found, for the lead and the sweep table.
 pub(super) struct Comparison {
+    /// Per type: the Table 2 peak and the Table 3 mean (m).
     pub peaks: Vec<f64>,
     pub means: Vec<f64>,
+    pub correlation: Correlation,
+}
+
+/// The rank correlations with the paper, over the types it has.
+pub(super) struct Correlation {
     pub rho_peak: Option<f64>,
     pub rho_mean: Option<f64>,
     pub ceiling: (ceiling::Ceiling, ceiling::Ceiling),
@@ -154,8 +160,12 @@ pub(super) fn tables_1_to_3(
         [&means, &medians],
         [&paper_means, &paper_medians],
     )?;
-    let c = correlations(md, types_res, &peaks, &means, &paper_peaks, &paper_means);
-    Ok(Comparison { peaks, means, ..c })
+    let correlation = correlations(md, types_res, &peaks, &means, &paper_peaks, &paper_means);
+    Ok(Comparison {
+        peaks,
+        means,
+        correlation,
+    })
 }
 
 /// Table 1: the network types as implemented, beside the paper's genes per node.
@@ -207,7 +217,7 @@ fn correlations(
     means: &[f64],
     paper_peaks: &[f64],
     paper_means: &[f64],
-) -> Comparison {
+) -> Correlation {
     // the comparisons with the paper's ranks take only the types the paper has
     let compared: Vec<usize> = (0..types_res.len())
         .filter(|&k| types_res[k].net.paper_genes.is_some())
@@ -279,9 +289,7 @@ Not in the paper: {} (no paper values; left out of the paper ranks, the Spearman
             );
         }
     }
-    Comparison {
-        peaks: Vec::new(),
-        means: Vec::new(),
+    Correlation {
         rho_peak,
         rho_mean,
         ceiling,
