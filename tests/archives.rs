@@ -116,27 +116,28 @@ fn the_fixtures_are_copies_of_archived_runs() {
     }
 }
 
-/// Version 2's ablation: its 12 variants from its own archive, its `default` variant (the
-/// calibration's t80-c20, recorded as equal, stored once) from the calibration's.
-#[test]
-fn the_ablation_archive_gives_back_its_variants_and_its_default_from_the_calibration() {
+/// An ablation archive gives back its 12 variants from itself and its `default` variant (a
+/// calibration body, recorded as equal, stored once) from the calibration's archive.
+fn check_ablation_archive(manifest: &str, calibration_body: &str) {
     let tmp = tempfile::tempdir().unwrap();
-    let manifest = repo("docs/ablation/runs.manifest");
+    let manifest = repo(manifest);
     let m = manifest.to_str().unwrap();
-    assert!(std::fs::read_to_string(&manifest)
-        .unwrap()
-        .contains("\nequal default ../calibration/runs.manifest t80-c20\n"));
+    let equal = format!("\nequal default ../calibration/runs.manifest {calibration_body}\n");
+    assert!(std::fs::read_to_string(&manifest).unwrap().contains(&equal));
     let said = ok(&gaswalk_in(
         tmp.path(),
         &["archive", "unpack", m, "--to", "abl"],
     ));
     assert!(said.contains("7280 run files written"), "{said}");
-    let default = tmp.path().join("abl/default/1R/seed0/peak.json");
     let calibration = entries(&repo("docs/calibration/runs.manifest"));
-    assert_eq!(
-        sha256(&default),
-        calibration["t80-c20/1R/seed0/peak.json"].0
-    );
+    for file in ["1R/seed0/peak.json", "14I/seed9/generations.csv"] {
+        let default = tmp.path().join("abl/default").join(file);
+        assert_eq!(
+            sha256(&default),
+            calibration[&format!("{calibration_body}/{file}")].0,
+            "{file}"
+        );
+    }
     let said = ok(&gaswalk_in(tmp.path(), &["archive", "verify", m, "abl"]));
     assert!(
         said.contains(
@@ -144,6 +145,18 @@ fn the_ablation_archive_gives_back_its_variants_and_its_default_from_the_calibra
         ),
         "{said}"
     );
+}
+
+/// Version 2's ablation: its default is the calibration's t80-c20.
+#[test]
+fn the_version_2_ablation_archive_gives_back_its_variants_and_its_default() {
+    check_ablation_archive("docs/ablation/runs.manifest", "t80-c20");
+}
+
+/// Version 3's ablation: its default is the calibration's t120-c45 (the default body).
+#[test]
+fn the_version_3_ablation_archive_gives_back_its_variants_and_its_default() {
+    check_ablation_archive("docs/ablation/runs-v3.manifest", "t120-c45");
 }
 
 /// docs/results/runs is the default study made again by 0.3.0 (record format 2, made_by):
