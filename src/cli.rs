@@ -540,6 +540,58 @@ fn parse_weights_key(k: &str) -> Result<WeightsKey> {
     })
 }
 
+/// `--out` of a replay: a folder (or nothing yet) that holds no other genome's replay (its
+/// figures would sit beside this one's trajectory).
+fn check_replay_folder(out: &Path, hash: &str) -> Result<()> {
+    if out.is_file() {
+        return Err(Error::Input(format!(
+            "--out {}: is a file; give a folder for the replay's files",
+            out.display()
+        )));
+    }
+    if let Some(other) = std::fs::read_to_string(out.join("summary.json"))
+        .ok()
+        .and_then(|t| crate::records::summary::genome_hash_of(&t))
+        .filter(|h| h != hash)
+    {
+        return Err(Error::Input(format!(
+            "--out {}: holds the replay of another genome (hash {other}); give another --out folder",
+            out.display()
+        )));
+    }
+    Ok(())
+}
+
+/// `--frames`: the network steps of the times asked for, each within what is drawn (the
+/// trial up to its end, or all that was simulated with --seconds past a fall).
+fn frame_steps(
+    times: &[f64],
+    played: &crate::replay::FileReplay,
+    eval: &crate::evaluate::EvalSettings,
+) -> Result<Vec<usize>> {
+    let (rep, past_end, samples) = (&played.replay, played.past_end, played.samples());
+    let last = samples.last().map_or(0.0, |s| s.t);
+    if let Some(t) = times.iter().find(|t| !(**t >= 0.0 && **t <= last + 1e-9)) {
+        let why = match rep.ended_at {
+            Some(_) if !past_end => format!(
+                "the trial fell at {:.2} s; pass --seconds to simulate on past the fall",
+                rep.duration(eval)
+            ),
+            _ => "the replay's length".into(),
+        };
+        return Err(Error::Input(format!(
+            "--frames: time {t} s is outside the replay (0 to {last:.3} s: {why})"
+        )));
+    }
+    if times.is_empty() || times.len() > 24 {
+        return Err(Error::Input("--frames: give 1 to 24 times".into()));
+    }
+    Ok(times
+        .iter()
+        .map(|t| (t / eval.model.network_dt).round() as usize)
+        .collect())
+}
+
 fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
     let ReplayOptions {
         seconds,
@@ -551,75 +603,17 @@ fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
     } = o;
     let (file, ev) = open_for_evaluation(genome, config.as_deref(), weights_key)?;
     let (g, key, eval) = (&ev.genome, ev.key, &ev.eval);
-    let seconds_given = seconds.is_some();
-    let seconds = seconds.unwrap_or(eval.steps as f64 * eval.model.network_dt);
-    if !(seconds > 0.0 && seconds <= 3600.0) {
-        return Err(Error::Input(format!(
-            "--seconds must be in (0, 3600], got {seconds}"
-        )));
-    }
-    let steps = (seconds / eval.model.network_dt).round() as usize;
     let out = out.unwrap_or_else(|| PathBuf::from(format!("replay-{}", file.output_stem())));
     // every argument checked before anything is written (the frames once the trial's end is known)
-    if out.is_file() {
-        return Err(Error::Input(format!(
-            "--out {}: is a file; give a folder for the replay's files",
-            out.display()
-        )));
-    }
-    // a folder holding another genome's replay is not written into (its figures would sit
-    // beside this one's trajectory)
     let hash = format!("{:016x}", g.hash());
-    if let Some(other) = std::fs::read_to_string(out.join("summary.json"))
-        .ok()
-        .and_then(|t| crate::records::summary::genome_hash_of(&t))
-        .filter(|h| *h != hash)
-    {
-        return Err(Error::Input(format!(
-            "--out {}: holds the replay of another genome (hash {other}); give another --out folder",
-            out.display()
-        )));
-    }
-    let rep = crate::replay::replay(g, key, eval, steps);
-    let compared = ev.check_fitness(&file.source, rep.fitness)?;
-    let end = rep.end();
-    // by default every output stops where the trial ended; with --seconds past a fall the
-    // biped is simulated on, and every output says where the trial ended
-    let past_end = seconds_given && rep.ended_at.is_some_and(|e| e + 1 < rep.samples.len());
-    let samples = if past_end {
-        &rep.samples[..]
-    } else {
-        &rep.samples[..=end.min(rep.samples.len() - 1)]
-    };
-    // --frames within what is drawn: the trial up to its end (a fall), or all that was
-    // simulated with --seconds past it
-    let frame_steps: Option<Vec<usize>> = match &frame_times {
-        Some(times) => {
-            let last = samples.last().map_or(0.0, |s| s.t);
-            if let Some(t) = times.iter().find(|t| !(**t >= 0.0 && **t <= last + 1e-9)) {
-                let why = match rep.ended_at {
-                    Some(_) if !past_end => format!(
-                        "the trial fell at {:.2} s; pass --seconds to simulate on past the fall",
-                        rep.duration(eval)
-                    ),
-                    _ => "the replay's length".into(),
-                };
-                return Err(Error::Input(format!(
-                    "--frames: time {t} s is outside the replay (0 to {last:.3} s: {why})"
-                )));
-            }
-            if times.is_empty() || times.len() > 24 {
-                return Err(Error::Input("--frames: give 1 to 24 times".into()));
-            }
-            Some(
-                times
-                    .iter()
-                    .map(|t| (t / eval.model.network_dt).round() as usize)
-                    .collect(),
-            )
-        }
-        None => None,
-    };
+    check_replay_folder(&out, &hash)?;
+    let played = crate::replay::FileReplay::run(&ev, &file.source, seconds, "--seconds")?;
+    let (rep, compared, past_end) = (&played.replay, &played.compared, played.past_end);
+    let samples = played.samples();
+    let frame_steps = frame_times
+        .as_deref()
+        .map(|times| frame_steps(times, &played, eval))
+        .transpose()?;
     files::write_atomic(
         &out.join("trajectory.csv"),
         simulate::to_csv(&[samples.to_vec()]).as_bytes(),
@@ -647,11 +641,7 @@ fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
         settings_from: ev.settings_from.describe(),
         fitness: rep.fitness,
         recorded_fitness: file.record.as_ref().map(|r| r.champion.fitness),
-        ending: match rep.ended_at {
-            None => "completed",
-            Some(_) if rep.exploded => "exploded",
-            Some(_) => "fell",
-        },
+        ending: rep.ending(),
         duration_s: rep.duration(eval),
         network_steps: rep.ended_at.unwrap_or(eval.steps),
         substeps: rep.substeps,

@@ -245,32 +245,39 @@ pub fn decode_into(g: &Genome, readings: &Readings, key: WeightsKey, p: &mut Phe
                 |i| index(i, rec_gene),
                 w,
             );
-            if readings.arc_direction == ArcDirection::Outputs {
-                // node j's arcs select its outputs: the connection i -> j of the input reading
-                for j in 0..n {
-                    for i in 0..j {
-                        w.swap(j * n + i, i * n + j);
-                    }
-                }
-            }
-            if net.fully_recurrent {
-                // eq. 20: every pair connected; the arcs give at most the sign
-                for j in 0..n {
-                    for i in 0..n {
-                        if i != j {
-                            w[j * n + i] = match readings.recurrent_weights {
-                                RecurrentWeights::PlusOne => 1.0,
-                                RecurrentWeights::ArcSign if w[j * n + i] < 0.0 => -1.0,
-                                RecurrentWeights::ArcSign => 1.0,
-                            };
-                        }
-                    }
-                }
-            }
+            gasnet_readings_into(w, n, net.fully_recurrent, readings);
         }
     }
     if !p.emitters.is_empty() {
         gas_falloff_into(&p.positions, &p.emitters, &mut p.falloff);
+    }
+}
+
+/// The GasNet readings applied to the arcs' connections `w` (n x n, w[j * n + i] = j -> i):
+/// `arc_direction` and, for the fully recurrent types, eq. 20's every pair connected with
+/// `recurrent_weights`' sign.
+fn gasnet_readings_into(w: &mut [f64], n: usize, fully_recurrent: bool, readings: &Readings) {
+    if readings.arc_direction == ArcDirection::Outputs {
+        // node j's arcs select its outputs: the connection i -> j of the input reading
+        for j in 0..n {
+            for i in 0..j {
+                w.swap(j * n + i, i * n + j);
+            }
+        }
+    }
+    if fully_recurrent {
+        // eq. 20: every pair connected; the arcs give at most the sign
+        for j in 0..n {
+            for i in 0..n {
+                if i != j {
+                    w[j * n + i] = match readings.recurrent_weights {
+                        RecurrentWeights::PlusOne => 1.0,
+                        RecurrentWeights::ArcSign if w[j * n + i] < 0.0 => -1.0,
+                        RecurrentWeights::ArcSign => 1.0,
+                    };
+                }
+            }
+        }
     }
 }
 

@@ -123,48 +123,78 @@ reading!(
     }
 );
 
-/// Every reading that is neither the GasNet input term nor the fall (see the module doc).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Readings {
-    pub pnn_signs: PnnSigns,
-    pub pnn_presynaptic: PnnPresynaptic,
-    pub recurrent_weights: RecurrentWeights,
-    pub arc_direction: ArcDirection,
-    pub center_crossing: CenterCrossing,
-    pub weight_mutation: WeightMutation,
-    pub real_mutation: RealMutation,
-    pub tau_exponents: TauExponents,
-    pub hybrid_genes: HybridGenes,
-}
-
-impl Default for Readings {
-    fn default() -> Self {
-        Readings {
-            pnn_signs: PnnSigns::None,
-            pnn_presynaptic: PnnPresynaptic::Clamped,
-            recurrent_weights: RecurrentWeights::PlusOne,
-            arc_direction: ArcDirection::Inputs,
-            center_crossing: CenterCrossing::Unclipped,
-            weight_mutation: WeightMutation::AllWeights,
-            real_mutation: RealMutation::Fixed,
-            tau_exponents: TauExponents::Printed,
-            hybrid_genes: HybridGenes::Compact,
+/// The table of readings, one line each: its config / run.json key and its type (a
+/// [`reading!`] enum, whose first value is the default). Everything that lists the readings
+/// is generated from this one list: [`Readings`] and its default, [`KEYS`],
+/// [`Readings::set`], [`Readings::entries`], [`Readings::values_of`] and the study config's
+/// keys (`settings::StudyFile`), hence TOML, run.json, Python and the ablation's variants.
+/// A new reading is one `reading!` enum, one line here, one row in docs/model.md section 8
+/// (a test checks the rows) and the code that acts on it.
+macro_rules! each_reading {
+    ($then:ident) => {
+        $then! {
+            pnn_signs: PnnSigns,
+            pnn_presynaptic: PnnPresynaptic,
+            recurrent_weights: RecurrentWeights,
+            arc_direction: ArcDirection,
+            center_crossing: CenterCrossing,
+            weight_mutation: WeightMutation,
+            real_mutation: RealMutation,
+            tau_exponents: TauExponents,
+            hybrid_genes: HybridGenes,
         }
-    }
+    };
 }
+pub(crate) use each_reading;
 
-/// The config / run.json keys of [`Readings`], in order.
-pub const KEYS: [&str; 9] = [
-    "pnn_signs",
-    "pnn_presynaptic",
-    "recurrent_weights",
-    "arc_direction",
-    "center_crossing",
-    "weight_mutation",
-    "real_mutation",
-    "tau_exponents",
-    "hybrid_genes",
-];
+macro_rules! define_readings {
+    ($($key:ident: $ty:ident),+ $(,)?) => {
+        /// Every reading that is neither the GasNet input term nor the fall (see the module doc).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub struct Readings {
+            $(pub $key: $ty,)+
+        }
+
+        impl Default for Readings {
+            /// Each reading's first value: the one this project takes.
+            fn default() -> Self {
+                Readings {
+                    $($key: $ty::parse($ty::VALUES[0]).expect("a reading's first value parses"),)+
+                }
+            }
+        }
+
+        /// The config / run.json keys of [`Readings`], in the table's order.
+        pub const KEYS: [&str; [$(stringify!($key)),+].len()] = [$(stringify!($key)),+];
+
+        impl Readings {
+            /// Set one reading by its key; `Ok(false)` if the key is not a reading.
+            pub fn set(&mut self, key: &str, value: &str, ctx: &str) -> Result<bool> {
+                match key {
+                    $(stringify!($key) => {
+                        self.$key = parse_value(ctx, key, value, $ty::VALUES, $ty::parse)?
+                    })+
+                    _ => return Ok(false),
+                }
+                Ok(true)
+            }
+
+            /// (key, value) of every reading, in [`KEYS`] order.
+            pub fn entries(&self) -> [(&'static str, &'static str); KEYS.len()] {
+                [$((stringify!($key), self.$key.name())),+]
+            }
+
+            /// The values allowed for a reading key, the default first.
+            pub fn values_of(key: &str) -> Option<&'static [&'static str]> {
+                match key {
+                    $(stringify!($key) => Some($ty::VALUES),)+
+                    _ => None,
+                }
+            }
+        }
+    };
+}
+each_reading!(define_readings);
 
 /// "unknown value" message: the key, the value and the values allowed.
 fn unknown(ctx: &str, key: &str, value: &str, allowed: &[&str]) -> String {
@@ -193,59 +223,6 @@ pub fn parse_value<T>(
 }
 
 impl Readings {
-    /// Set one reading by its key; `Ok(false)` if the key is not a reading.
-    pub fn set(&mut self, key: &str, value: &str, ctx: &str) -> Result<bool> {
-        macro_rules! set {
-            ($field:ident, $ty:ident) => {
-                self.$field = parse_value(ctx, key, value, $ty::VALUES, $ty::parse)?
-            };
-        }
-        match key {
-            "pnn_signs" => set!(pnn_signs, PnnSigns),
-            "pnn_presynaptic" => set!(pnn_presynaptic, PnnPresynaptic),
-            "recurrent_weights" => set!(recurrent_weights, RecurrentWeights),
-            "arc_direction" => set!(arc_direction, ArcDirection),
-            "center_crossing" => set!(center_crossing, CenterCrossing),
-            "weight_mutation" => set!(weight_mutation, WeightMutation),
-            "real_mutation" => set!(real_mutation, RealMutation),
-            "tau_exponents" => set!(tau_exponents, TauExponents),
-            "hybrid_genes" => set!(hybrid_genes, HybridGenes),
-            _ => return Ok(false),
-        }
-        Ok(true)
-    }
-
-    /// (key, value) of every reading, in [`KEYS`] order.
-    pub fn entries(&self) -> [(&'static str, &'static str); 9] {
-        [
-            ("pnn_signs", self.pnn_signs.name()),
-            ("pnn_presynaptic", self.pnn_presynaptic.name()),
-            ("recurrent_weights", self.recurrent_weights.name()),
-            ("arc_direction", self.arc_direction.name()),
-            ("center_crossing", self.center_crossing.name()),
-            ("weight_mutation", self.weight_mutation.name()),
-            ("real_mutation", self.real_mutation.name()),
-            ("tau_exponents", self.tau_exponents.name()),
-            ("hybrid_genes", self.hybrid_genes.name()),
-        ]
-    }
-
-    /// The values allowed for a reading key.
-    pub fn values_of(key: &str) -> Option<&'static [&'static str]> {
-        Some(match key {
-            "pnn_signs" => PnnSigns::VALUES,
-            "pnn_presynaptic" => PnnPresynaptic::VALUES,
-            "recurrent_weights" => RecurrentWeights::VALUES,
-            "arc_direction" => ArcDirection::VALUES,
-            "center_crossing" => CenterCrossing::VALUES,
-            "weight_mutation" => WeightMutation::VALUES,
-            "real_mutation" => RealMutation::VALUES,
-            "tau_exponents" => TauExponents::VALUES,
-            "hybrid_genes" => HybridGenes::VALUES,
-            _ => return None,
-        })
-    }
-
     /// The exponents f of eq. 1 drawn at initialisation.
     pub fn tau_exponent_set(&self) -> &'static [i32] {
         match self.tau_exponents {

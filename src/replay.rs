@@ -1,9 +1,11 @@
 //! Re-simulate one genome and record its trajectory (`replay`): the same trial as the
 //! evaluator computes (a scalar lane gives identical bits), sampled every network step.
 
-use crate::evolution::trial::{EvalSettings, Outcome};
+use crate::error::{Error, Result};
+use crate::evolution::trial::{Ending, EvalSettings, Outcome};
 use crate::genome::Genome;
 use crate::phenotype::{decode, layout_for, WeightsKey};
+use crate::records::genome_file::Evaluation;
 use crate::simulate::{sample, Sample};
 use gaswalk_kernels::biped::{self, BipedLanes, EXPLODED, RUNNING};
 use gaswalk_kernels::trial::{network_step, TrialModel};
@@ -31,6 +33,73 @@ impl Replay {
     /// The sample at which the trial ended (its last sample if it ran its length).
     pub fn end(&self) -> usize {
         self.ended_at.unwrap_or(self.samples.len() - 1)
+    }
+    /// How the trial ended, as summary.json and Python name it.
+    pub fn ending(&self) -> &'static str {
+        match self.ended_at {
+            None => Ending::Completed,
+            Some(_) if self.exploded => Ending::Exploded,
+            Some(_) => Ending::Fell,
+        }
+        .name()
+    }
+}
+
+/// The longest replay either surface simulates, in seconds.
+pub const MAX_SECONDS: f64 = 3600.0;
+
+/// A genome file's replay as `gaswalk replay` and `gaswalk.replay` both give it: the trial
+/// of an [`Evaluation`] re-simulated for `seconds` (default: the trial's length), its
+/// fitness checked against the record's, and the samples every output shows.
+pub struct FileReplay {
+    pub replay: Replay,
+    /// The line that compares the fitness with a record made under other settings, if any.
+    pub compared: Option<String>,
+    /// Whether the biped was simulated on past a fall (seconds asked for beyond it).
+    pub past_end: bool,
+}
+
+impl FileReplay {
+    /// Replay `ev` (read from `source`) for `seconds`; `seconds_name` is how the surface
+    /// spells the parameter in its refusal (`--seconds`, `seconds`). Under the record's own
+    /// settings a different fitness is refused, naming both numbers.
+    pub fn run(
+        ev: &Evaluation,
+        source: &str,
+        seconds: Option<f64>,
+        seconds_name: &str,
+    ) -> Result<FileReplay> {
+        let eval = &ev.eval;
+        let secs = seconds.unwrap_or(eval.steps as f64 * eval.model.network_dt);
+        if !(secs > 0.0 && secs <= MAX_SECONDS) {
+            return Err(Error::Input(format!(
+                "{seconds_name} must be in (0, {MAX_SECONDS}], got {secs}"
+            )));
+        }
+        let steps = (secs / eval.model.network_dt).round() as usize;
+        let replay = self::replay(&ev.genome, ev.key, eval, steps);
+        let compared = ev.check_fitness(source, replay.fitness)?;
+        // by default every output stops where the trial ended; with seconds past a fall
+        // the biped is simulated on, and every output says where the trial ended
+        let past_end = seconds.is_some()
+            && replay
+                .ended_at
+                .is_some_and(|e| e + 1 < replay.samples.len());
+        Ok(FileReplay {
+            replay,
+            compared,
+            past_end,
+        })
+    }
+
+    /// The samples the outputs show: up to the trial's end, or all simulated past it.
+    pub fn samples(&self) -> &[Sample] {
+        let s = &self.replay.samples;
+        if self.past_end {
+            s
+        } else {
+            &s[..=self.replay.end().min(s.len() - 1)]
+        }
     }
 }
 

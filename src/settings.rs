@@ -92,47 +92,34 @@ impl Default for Settings {
     }
 }
 
-/// A study config file as written: every key optional, unknown keys rejected by serde.
-/// Values stay raw here (strings, integers, the `[model]` table) so that
-/// [`Settings::from_toml`] can check each one with a message naming the key and what it
-/// allows. The readings of [`crate::readings::KEYS`] are the last nine fields.
-#[derive(serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct StudyFile {
-    generations: Option<u64>,
-    batching: Option<String>,
-    gasnet_input: Option<String>,
-    fall: Option<String>,
-    trial_steps: Option<u64>,
-    lane_width: Option<u64>,
-    model: Option<toml::Table>,
-    pnn_signs: Option<String>,
-    pnn_presynaptic: Option<String>,
-    recurrent_weights: Option<String>,
-    arc_direction: Option<String>,
-    center_crossing: Option<String>,
-    weight_mutation: Option<String>,
-    real_mutation: Option<String>,
-    tau_exponents: Option<String>,
-    hybrid_genes: Option<String>,
-}
+macro_rules! define_study_file {
+    ($($key:ident: $ty:ident),+ $(,)?) => {
+        /// A study config file as written: every key optional, unknown keys rejected by
+        /// serde. Values stay raw here (strings, integers, the `[model]` table) so that
+        /// [`Settings::from_toml`] can check each one with a message naming the key and what
+        /// it allows. The readings' keys come from the table `readings::each_reading`.
+        #[derive(serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct StudyFile {
+            generations: Option<u64>,
+            batching: Option<String>,
+            gasnet_input: Option<String>,
+            fall: Option<String>,
+            trial_steps: Option<u64>,
+            lane_width: Option<u64>,
+            model: Option<toml::Table>,
+            $($key: Option<String>,)+
+        }
 
-impl StudyFile {
-    /// The readings given, as (key, value), in [`crate::readings::KEYS`] order.
-    fn readings(&self) -> [(&'static str, &Option<String>); 9] {
-        [
-            ("pnn_signs", &self.pnn_signs),
-            ("pnn_presynaptic", &self.pnn_presynaptic),
-            ("recurrent_weights", &self.recurrent_weights),
-            ("arc_direction", &self.arc_direction),
-            ("center_crossing", &self.center_crossing),
-            ("weight_mutation", &self.weight_mutation),
-            ("real_mutation", &self.real_mutation),
-            ("tau_exponents", &self.tau_exponents),
-            ("hybrid_genes", &self.hybrid_genes),
-        ]
-    }
+        impl StudyFile {
+            /// The readings given, as (key, value), in [`crate::readings::KEYS`] order.
+            fn readings(&self) -> [(&'static str, &Option<String>); crate::readings::KEYS.len()] {
+                [$((stringify!($key), &self.$key)),+]
+            }
+        }
+    };
 }
+crate::readings::each_reading!(define_study_file);
 
 /// A TOML document into a derived struct; errors say where, in the words of the other
 /// parsers ("unknown key", the keys allowed).

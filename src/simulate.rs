@@ -44,6 +44,111 @@ const TOP_KEYS: [&str; 7] = [
     "schedule",
 ];
 
+/// `[initial]`: the coordinates q and rates qdot to start from (default: standing, at rest),
+/// each within its physical bounds.
+fn parse_initial(
+    v: &toml::Value,
+    model: &BipedModel,
+    context: &str,
+) -> Result<([f64; 7], [f64; 7])> {
+    let t = v.as_table().ok_or_else(|| {
+        crate::error::Error::Input(format!("{context}: [initial] must be a table"))
+    })?;
+    for key in t.keys() {
+        if key != "q" && key != "qdot" {
+            return input(format!(
+                "{context}: unknown key `initial.{key}` (allowed: q, qdot)"
+            ));
+        }
+    }
+    let standing = BipedLanes::<f64>::standing(model);
+    let q = match t.get("q") {
+        Some(v) => numbers::<7>(v, "initial.q", context)?,
+        None => standing.q,
+    };
+    let qd = match t.get("qdot") {
+        Some(v) => numbers::<7>(v, "initial.qdot", context)?,
+        None => [0.0; 7],
+    };
+    // physical bounds: positions within a km, heights within [-1, 100] m, angles
+    // within two turns, speeds below the model's blow-up speed
+    let limits = [
+        1000.0,
+        100.0,
+        4.0 * PI,
+        4.0 * PI,
+        4.0 * PI,
+        4.0 * PI,
+        4.0 * PI,
+    ];
+    for k in 0..7 {
+        if q[k].abs() > limits[k] || (k == 1 && q[k] < -1.0) {
+            return input(format!(
+                "{context}: initial.q[{k}] ({}) = {} is outside its range (|x| <= 1000 m, z in [-1, 100] m, angles within +-4 pi rad)",
+                COORD_NAMES[k], q[k]
+            ));
+        }
+        if qd[k].abs() > model.max_speed {
+            return input(format!(
+                "{context}: initial.qdot[{k}] ({}) = {} exceeds max_speed ({})",
+                COORD_NAMES[k], qd[k], model.max_speed
+            ));
+        }
+    }
+    Ok((q, qd))
+}
+
+/// `[[schedule]]`: rest angles (rad) taking effect at times t (s), in increasing order.
+fn parse_schedule(v: &toml::Value, context: &str) -> Result<Vec<(f64, [f64; 4])>> {
+    let mut schedule = Vec::new();
+    let arr = v.as_array().ok_or_else(|| {
+        crate::error::Error::Input(format!(
+            "{context}: `schedule` must be an array of tables ([[schedule]])"
+        ))
+    })?;
+    for (i, e) in arr.iter().enumerate() {
+        let e = e.as_table().ok_or_else(|| {
+            crate::error::Error::Input(format!("{context}: schedule[{i}] must be a table"))
+        })?;
+        for key in e.keys() {
+            if key != "t" && key != "rest" {
+                return input(format!(
+                    "{context}: unknown key `schedule[{i}].{key}` (allowed: t, rest)"
+                ));
+            }
+        }
+        let t = number(
+            e.get("t").ok_or_else(|| {
+                crate::error::Error::Input(format!("{context}: schedule[{i}] needs `t`"))
+            })?,
+            &format!("schedule[{i}].t"),
+            context,
+        )?;
+        let rest = numbers::<4>(
+            e.get("rest").ok_or_else(|| {
+                crate::error::Error::Input(format!("{context}: schedule[{i}] needs `rest`"))
+            })?,
+            &format!("schedule[{i}].rest"),
+            context,
+        )?;
+        if t < 0.0 {
+            return input(format!("{context}: schedule[{i}].t must be >= 0"));
+        }
+        if let Some(r) = rest.iter().find(|r| r.abs() > 2.0 * PI) {
+            return input(format!(
+                "{context}: schedule[{i}].rest has {r} rad; rest angles lie within +-2 pi"
+            ));
+        }
+        schedule.push((t, rest));
+    }
+    if schedule.windows(2).any(|w| w[1].0 < w[0].0) {
+        return input(format!(
+            "{context}: schedule entries must be in increasing order of t"
+        ));
+    }
+    Ok(schedule)
+}
+
 impl Scenario {
     pub fn parse(text: &str, context: &str) -> Result<Scenario> {
         let table: toml::Table = text
@@ -93,98 +198,10 @@ impl Scenario {
                 .or_else(|e| input(format!("{context}: {e}")))?;
         }
         if let Some(v) = table.get("initial") {
-            let t = v.as_table().ok_or_else(|| {
-                crate::error::Error::Input(format!("{context}: [initial] must be a table"))
-            })?;
-            for key in t.keys() {
-                if key != "q" && key != "qdot" {
-                    return input(format!(
-                        "{context}: unknown key `initial.{key}` (allowed: q, qdot)"
-                    ));
-                }
-            }
-            let standing = BipedLanes::<f64>::standing(&sc.model);
-            let q = match t.get("q") {
-                Some(v) => numbers::<7>(v, "initial.q", context)?,
-                None => standing.q,
-            };
-            let qd = match t.get("qdot") {
-                Some(v) => numbers::<7>(v, "initial.qdot", context)?,
-                None => [0.0; 7],
-            };
-            // physical bounds: positions within a km, heights within [-1, 100] m, angles
-            // within two turns, speeds below the model's blow-up speed
-            let limits = [
-                1000.0,
-                100.0,
-                4.0 * PI,
-                4.0 * PI,
-                4.0 * PI,
-                4.0 * PI,
-                4.0 * PI,
-            ];
-            for k in 0..7 {
-                if q[k].abs() > limits[k] || (k == 1 && q[k] < -1.0) {
-                    return input(format!(
-                        "{context}: initial.q[{k}] ({}) = {} is outside its range (|x| <= 1000 m, z in [-1, 100] m, angles within +-4 pi rad)",
-                        COORD_NAMES[k], q[k]
-                    ));
-                }
-                if qd[k].abs() > sc.model.max_speed {
-                    return input(format!(
-                        "{context}: initial.qdot[{k}] ({}) = {} exceeds max_speed ({})",
-                        COORD_NAMES[k], qd[k], sc.model.max_speed
-                    ));
-                }
-            }
-            sc.initial = Some((q, qd));
+            sc.initial = Some(parse_initial(v, &sc.model, context)?);
         }
         if let Some(v) = table.get("schedule") {
-            let arr = v.as_array().ok_or_else(|| {
-                crate::error::Error::Input(format!(
-                    "{context}: `schedule` must be an array of tables ([[schedule]])"
-                ))
-            })?;
-            for (i, e) in arr.iter().enumerate() {
-                let e = e.as_table().ok_or_else(|| {
-                    crate::error::Error::Input(format!("{context}: schedule[{i}] must be a table"))
-                })?;
-                for key in e.keys() {
-                    if key != "t" && key != "rest" {
-                        return input(format!(
-                            "{context}: unknown key `schedule[{i}].{key}` (allowed: t, rest)"
-                        ));
-                    }
-                }
-                let t = number(
-                    e.get("t").ok_or_else(|| {
-                        crate::error::Error::Input(format!("{context}: schedule[{i}] needs `t`"))
-                    })?,
-                    &format!("schedule[{i}].t"),
-                    context,
-                )?;
-                let rest = numbers::<4>(
-                    e.get("rest").ok_or_else(|| {
-                        crate::error::Error::Input(format!("{context}: schedule[{i}] needs `rest`"))
-                    })?,
-                    &format!("schedule[{i}].rest"),
-                    context,
-                )?;
-                if t < 0.0 {
-                    return input(format!("{context}: schedule[{i}].t must be >= 0"));
-                }
-                if let Some(r) = rest.iter().find(|r| r.abs() > 2.0 * PI) {
-                    return input(format!(
-                        "{context}: schedule[{i}].rest has {r} rad; rest angles lie within +-2 pi"
-                    ));
-                }
-                sc.schedule.push((t, rest));
-            }
-            if sc.schedule.windows(2).any(|w| w[1].0 < w[0].0) {
-                return input(format!(
-                    "{context}: schedule entries must be in increasing order of t"
-                ));
-            }
+            sc.schedule = parse_schedule(v, context)?;
         }
         Ok(sc)
     }

@@ -2,11 +2,11 @@
 //! runs, extension, atomic --force, no temporary file left behind, bad input refused.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::Command;
 use std::time::{Duration, Instant};
 
 mod common;
-use common::temporaries;
+use common::{argv, gw, temporaries, Gw};
 
 const RESULTS: [&str; 4] = [
     "run.json",
@@ -14,14 +14,6 @@ const RESULTS: [&str; 4] = [
     "peak.json",
     "final_best.json",
 ];
-
-fn gaswalk(args: &[&str]) -> Output {
-    common::command()
-        .args(args)
-        .env("RAYON_NUM_THREADS", "2")
-        .output()
-        .expect("gaswalk runs")
-}
 
 fn fast_config(dir: &Path) -> String {
     let p = dir.join("fast.toml");
@@ -31,36 +23,10 @@ fn fast_config(dir: &Path) -> String {
 
 fn evolve_args(out: &Path, cfg: &str, generations: u32) -> Vec<String> {
     let g = generations.to_string();
-    [
-        "evolve",
-        "--type",
-        "1R",
-        "--seed",
-        "3",
-        "--generations",
-        &g,
-        "--config",
-        cfg,
-        "--out",
-        out.to_str().unwrap(),
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect()
-}
-
-/// The command was refused as bad input: exit 2 (its message shown if not).
-fn assert_refused(o: &Output) {
-    assert_eq!(
-        o.status.code(),
-        Some(2),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-}
-
-fn run(args: &[String]) -> Output {
-    gaswalk(&args.iter().map(String::as_str).collect::<Vec<_>>())
+    argv(
+        "evolve --type 1R --seed 3 --generations {} --config {} --out {}",
+        &[&g, &cfg, &out],
+    )
 }
 
 fn same_results(a: &Path, b: &Path) {
@@ -97,13 +63,9 @@ fn a_second_run_on_a_folder_in_use_is_refused_and_the_first_is_undisturbed() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = fast_config(tmp.path());
     let (busy, alone) = (tmp.path().join("busy"), tmp.path().join("alone"));
-    let mut first = common::command()
-        .args(evolve_args(&busy, &cfg, 60))
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut first = Gw::new(evolve_args(&busy, &cfg, 60)).spawn_quiet();
     wait_for_generations(&busy, 2, &mut first);
-    let second = run(&evolve_args(&busy, &cfg, 60));
+    let second = Gw::new(evolve_args(&busy, &cfg, 60)).output();
     let err = String::from_utf8_lossy(&second.stderr);
     assert_eq!(second.status.code(), Some(2), "{err}");
     assert!(err.contains("in use by gaswalk process"), "{err}");
@@ -114,9 +76,9 @@ fn a_second_run_on_a_folder_in_use_is_refused_and_the_first_is_undisturbed() {
     // a different seed into the same folder is refused too
     let mut other = evolve_args(&busy, &cfg, 60);
     other[4] = "4".into();
-    assert_eq!(run(&other).status.code(), Some(2));
+    assert_eq!(Gw::new(&other).output().status.code(), Some(2));
     assert!(first.wait().unwrap().success());
-    assert!(run(&evolve_args(&alone, &cfg, 60)).status.success());
+    Gw::new(evolve_args(&alone, &cfg, 60)).ok();
     same_results(&busy, &alone);
     assert!(temporaries(tmp.path()).is_empty());
 }
@@ -127,31 +89,15 @@ fn concurrent_study_shards_into_one_folder_equal_one_study() {
     let cfg = fast_config(tmp.path());
     let (shared, one) = (tmp.path().join("shared"), tmp.path().join("one"));
     let study = |out: &Path, shard: Option<&str>| {
-        let mut a: Vec<String> = [
-            "study",
-            "--types",
-            "1R,6R",
-            "--seeds",
-            "0-2",
-            "--generations",
-            "3",
-            "--config",
-            &cfg,
-            "--out",
-            out.to_str().unwrap(),
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+        let mut a: Vec<String> = argv(
+            "study --types 1R,6R --seeds 0-2 --generations 3 --config {} --out {}",
+            &[&cfg, &out],
+        );
         if let Some(s) = shard {
             a.push("--shard".into());
             a.push(s.into());
         }
-        common::command()
-            .args(a)
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap()
+        Gw::new(a).spawn()
     };
     let children: Vec<_> = ["1/2", "2/2"]
         .iter()
@@ -177,25 +123,13 @@ fn concurrent_study_shards_into_one_folder_equal_one_study() {
     // a report refuses a folder a study is writing; afterwards it works
     let cfg_long = tmp.path().join("long.toml");
     std::fs::write(&cfg_long, "trial_steps = 400\n").unwrap();
-    let mut busy = common::command()
-        .args([
-            "study",
-            "--types",
-            "5R",
-            "--seeds",
-            "0",
-            "--generations",
-            "30",
-            "--config",
-            cfg_long.to_str().unwrap(),
-            "--out",
-            shared.to_str().unwrap(),
-        ])
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut busy = gw(
+        "study --types 5R --seeds 0 --generations 30 --config {} --out {}",
+        &[&cfg_long, &shared],
+    )
+    .spawn_quiet();
     wait_for_generations(&shared.join("5R/seed0"), 1, &mut busy);
-    let rep = gaswalk(&["report", shared.to_str().unwrap(), "--no-figures"]);
+    let rep = gw("report {} --no-figures", &[&shared]).output();
     let still_running = busy.try_wait().unwrap().is_none();
     busy.kill().ok();
     busy.wait().ok();
@@ -216,7 +150,7 @@ fn a_finished_run_with_other_settings_is_refused_naming_the_setting() {
     let cfg = fast_config(tmp.path());
     let res = tmp.path().join("res");
     let dir = res.join("1R").join("seed3");
-    assert!(run(&evolve_args(&dir, &cfg, 2)).status.success());
+    Gw::new(evolve_args(&dir, &cfg, 2)).ok();
     let before: Vec<Vec<u8>> = RESULTS
         .iter()
         .map(|f| std::fs::read(dir.join(f)).unwrap())
@@ -247,9 +181,7 @@ fn a_finished_run_with_other_settings_is_refused_naming_the_setting() {
         ),
     ];
     for (args, needle) in cases {
-        let o = run(&args);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        let err = Gw::new(&args).exits(2);
         assert!(err.contains(needle), "{args:?}: {err}");
     }
     let after: Vec<Vec<u8>> = RESULTS
@@ -258,47 +190,33 @@ fn a_finished_run_with_other_settings_is_refused_naming_the_setting() {
         .collect();
     assert!(before == after, "refusals touched nothing");
     // a study counts it as finished only with its own settings
-    let o = gaswalk(&[
-        "study",
-        "--types",
-        "1R",
-        "--seeds",
-        "3",
-        "--generations",
-        "2",
-        "--config",
-        other_cfg.to_str().unwrap(),
-        "--out",
-        res.to_str().unwrap(),
-    ]);
-    assert_refused(&o);
-    assert!(String::from_utf8_lossy(&o.stderr).contains("trunk_mass"));
+    let err = gw(
+        "study --types 1R --seeds 3 --generations 2 --config {} --out {}",
+        &[&other_cfg, &res],
+    )
+    .exits(2);
+    assert!(err.contains("trunk_mass"), "{err}");
     // and a report refuses to pool runs of one type made with different settings
     let pool = tmp.path().join("pool");
     let mk = |seed: &str, c: &str| {
-        let o = gaswalk(&[
-            "evolve",
-            "--type",
-            "1R",
-            "--seed",
-            seed,
-            "--generations",
-            "1",
-            "--config",
-            c,
-            "--out",
-            pool.join("1R")
-                .join(format!("seed{seed}"))
-                .to_str()
-                .unwrap(),
-        ]);
+        let o = gw(
+            "evolve --type 1R --seed {} --generations 1 --config {} --out {}",
+            &[
+                &seed,
+                &c,
+                &pool
+                    .join("1R")
+                    .join(format!("seed{seed}"))
+                    .to_str()
+                    .unwrap(),
+            ],
+        )
+        .output();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     };
     mk("0", &cfg);
     mk("1", other_cfg.to_str().unwrap());
-    let o = gaswalk(&["report", pool.to_str().unwrap(), "--no-figures"]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = gw("report {} --no-figures", &[&pool]).exits(2);
     assert!(err.contains("trunk_mass") && err.contains("seed1"), "{err}");
 }
 
@@ -307,26 +225,20 @@ fn extending_a_finished_run_equals_a_fresh_longer_run() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = fast_config(tmp.path());
     let (ext, fresh) = (tmp.path().join("ext"), tmp.path().join("fresh"));
-    assert!(run(&evolve_args(&ext, &cfg, 6)).status.success());
-    let o = run(&evolve_args(&ext, &cfg, 9));
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(run(&evolve_args(&fresh, &cfg, 9)).status.success());
+    Gw::new(evolve_args(&ext, &cfg, 6)).ok();
+    Gw::new(evolve_args(&ext, &cfg, 9)).ok();
+    Gw::new(evolve_args(&fresh, &cfg, 9)).ok();
     same_results(&ext, &fresh);
     // and an extension killed midway is not finished; the next command completes it
     let twice = tmp.path().join("twice");
-    assert!(run(&evolve_args(&twice, &cfg, 6)).status.success());
-    let mut child = common::command()
-        .args(evolve_args(&twice, &cfg, 30))
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+    Gw::new(evolve_args(&twice, &cfg, 6)).ok();
+    let mut child = Gw::new(evolve_args(&twice, &cfg, 30)).spawn_quiet();
     wait_for_generations(&twice, 9, &mut child);
     child.kill().ok();
     child.wait().ok();
     if !twice.join("final_best.json").exists() {
-        let o = run(&evolve_args(&twice, &cfg, 30));
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        assert!(String::from_utf8_lossy(&o.stderr).contains("1 run(s) done"));
+        let said = Gw::new(evolve_args(&twice, &cfg, 30)).ok();
+        assert!(said.contains("1 run(s) done"));
     }
 }
 
@@ -337,7 +249,7 @@ fn an_extension_refused_for_a_damaged_checkpoint_keeps_the_finished_run() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = fast_config(tmp.path());
     let dir = tmp.path().join("r");
-    assert!(run(&evolve_args(&dir, &cfg, 4)).status.success());
+    Gw::new(evolve_args(&dir, &cfg, 4)).ok();
     let old: Vec<Vec<u8>> = RESULTS
         .iter()
         .map(|f| std::fs::read(dir.join(f)).unwrap())
@@ -345,15 +257,13 @@ fn an_extension_refused_for_a_damaged_checkpoint_keeps_the_finished_run() {
     let cp = dir.join("checkpoint.json");
     let text = std::fs::read(&cp).unwrap();
     std::fs::write(&cp, &text[..text.len() / 2]).unwrap();
-    let o = run(&evolve_args(&dir, &cfg, 6));
-    assert_refused(&o);
-    assert!(String::from_utf8_lossy(&o.stderr).contains("checkpoint.json"));
+    let err = Gw::new(evolve_args(&dir, &cfg, 6)).exits(2);
+    assert!(err.contains("checkpoint.json"));
     for (f, bytes) in RESULTS.iter().zip(&old) {
         assert_eq!(&std::fs::read(dir.join(f)).unwrap(), bytes, "{f} unchanged");
     }
     // the original command still sees a finished run
-    let o = run(&evolve_args(&dir, &cfg, 4));
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    Gw::new(evolve_args(&dir, &cfg, 4)).ok();
 }
 
 #[test]
@@ -361,7 +271,7 @@ fn a_forced_run_killed_midway_is_never_taken_for_a_finished_one() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = fast_config(tmp.path());
     let dir = tmp.path().join("r");
-    assert!(run(&evolve_args(&dir, &cfg, 8)).status.success());
+    Gw::new(evolve_args(&dir, &cfg, 8)).ok();
     let old: Vec<Vec<u8>> = RESULTS
         .iter()
         .map(|f| std::fs::read(dir.join(f)).unwrap())
@@ -369,11 +279,7 @@ fn a_forced_run_killed_midway_is_never_taken_for_a_finished_one() {
     for delay_ms in [30u64, 150, 400] {
         let mut args = evolve_args(&dir, &cfg, 8);
         args.push("--force".into());
-        let mut child = common::command()
-            .args(&args)
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
+        let mut child = Gw::new(&args).spawn_quiet();
         std::thread::sleep(Duration::from_millis(delay_ms));
         child.kill().ok();
         let finished_by_then = child.wait().map(|s| s.success()).unwrap_or(false);
@@ -394,7 +300,7 @@ fn a_forced_run_killed_midway_is_never_taken_for_a_finished_one() {
         }
         // the next plain command never takes it for finished: it completes the forced run
         // or (the same settings) restores the run set aside; either way the old bytes
-        let o = run(&evolve_args(&dir, &cfg, 8));
+        let o = Gw::new(evolve_args(&dir, &cfg, 8)).output();
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(o.status.success(), "{err}");
         assert!(
@@ -412,7 +318,7 @@ fn a_forced_run_killed_midway_is_never_taken_for_a_finished_one() {
         );
     }
     let fresh = tmp.path().join("fresh");
-    assert!(run(&evolve_args(&fresh, &cfg, 8)).status.success());
+    Gw::new(evolve_args(&fresh, &cfg, 8)).ok();
     same_results(&dir, &fresh);
 }
 
@@ -426,14 +332,14 @@ fn bad_inputs_exit_2_without_a_panic_or_a_file_left_behind() {
         std::fs::write(&f, text).unwrap();
         f.display().to_string()
     };
-    let good = String::from_utf8(gaswalk(&["random-genome", "--type", "6R"]).stdout).unwrap();
+    let good = String::from_utf8(gw("random-genome --type 6R", &[]).output().stdout).unwrap();
     let genome: serde_json::Value = serde_json::from_str(&good).unwrap();
     let edit = |f: &dyn Fn(&mut serde_json::Value)| {
         let mut g = genome.clone();
         f(&mut g);
         g.to_string()
     };
-    let tau = String::from_utf8(gaswalk(&["random-genome", "--type", "1R"]).stdout).unwrap();
+    let tau = String::from_utf8(gw("random-genome --type 1R", &[]).output().stdout).unwrap();
     let mut tau_bad: serde_json::Value = serde_json::from_str(&tau).unwrap();
     tau_bad["nodes"][0]["tau"]["f"] = serde_json::json!(99999999999i64);
     let a_file = p("plain.txt", "x");
@@ -441,304 +347,209 @@ fn bad_inputs_exit_2_without_a_panic_or_a_file_left_behind() {
     let run_out = work.join("run").display().to_string();
     let cases: Vec<(Vec<String>, &str)> = vec![
         (
-            vec!["inspect".into(), p("g1.json", "{not json")],
+            argv("inspect {}", &[&p("g1.json", "{not json")]),
             "not valid JSON",
         ),
         (
-            vec![
-                "inspect".into(),
-                p("g2.json", &edit(&|g| g["type"] = "99X".into())),
-            ],
+            argv(
+                "inspect {}",
+                &[&p("g2.json", &edit(&|g| g["type"] = "99X".into()))],
+            ),
             "unknown network type",
         ),
         (
-            vec![
-                "inspect".into(),
-                p("g3.json", &edit(&|g| g["nodes"][3]["bias"] = 7.5.into())),
-            ],
+            argv(
+                "inspect {}",
+                &[&p(
+                    "g3.json",
+                    &edit(&|g| g["nodes"][3]["bias"] = 7.5.into()),
+                )],
+            ),
             "node 4, gene `bias`",
         ),
         (
-            vec![
-                "inspect".into(),
-                p(
+            argv(
+                "inspect {}",
+                &[&p(
                     "g4.json",
                     &edit(&|g| {
                         g["nodes"].as_array_mut().unwrap().pop();
                     }),
-                ),
-            ],
+                )],
+            ),
             "has 16 nodes",
         ),
         (
-            vec![
-                "inspect".into(),
-                p("g5.json", &edit(&|g| g["nodes"][2]["node"] = 9.into())),
-            ],
+            argv(
+                "inspect {}",
+                &[&p("g5.json", &edit(&|g| g["nodes"][2]["node"] = 9.into()))],
+            ),
             "numbered 9",
         ),
         (
-            vec![
-                "inspect".into(),
-                p("g6.json", &edit(&|g| g["nodes"][0]["colour"] = 1.into())),
-            ],
+            argv(
+                "inspect {}",
+                &[&p(
+                    "g6.json",
+                    &edit(&|g| g["nodes"][0]["colour"] = 1.into()),
+                )],
+            ),
             "unknown gene",
         ),
         (
-            vec!["inspect".into(), p("g7.json", &tau_bad.to_string())],
+            argv("inspect {}", &[&p("g7.json", &tau_bad.to_string())]),
             "f = 99999999999",
         ),
         (
-            vec![
-                "inspect".into(),
-                tmp.path().join("absent.json").display().to_string(),
-            ],
+            argv("inspect {}", &[&tmp.path().join("absent.json")]),
             "cannot read",
         ),
         (
-            vec![
-                "evolve".into(),
-                "--type".into(),
-                "17Q".into(),
-                "--out".into(),
-                run_out.clone(),
-            ],
+            argv("evolve --type 17Q --out {}", &[&run_out]),
             "unknown network type",
         ),
         (
-            vec![
-                "evolve".into(),
-                "--type".into(),
-                "1R".into(),
-                "--out".into(),
-                run_out.clone(),
-                "--config".into(),
-                p("c1.toml", "trial_steps = -3\n"),
-            ],
+            argv(
+                "evolve --type 1R --out {} --config {}",
+                &[&run_out, &p("c1.toml", "trial_steps = -3\n")],
+            ),
             "trial_steps",
         ),
         (
-            vec![
-                "evolve".into(),
-                "--type".into(),
-                "1R".into(),
-                "--out".into(),
-                run_out.clone(),
-                "--config".into(),
-                p("c2.toml", "[model]\nthigh_mass = -1.0\n"),
-            ],
+            argv(
+                "evolve --type 1R --out {} --config {}",
+                &[&run_out, &p("c2.toml", "[model]\nthigh_mass = -1.0\n")],
+            ),
             "thigh_mass",
         ),
         (
-            vec![
-                "evolve".into(),
-                "--type".into(),
-                "1R".into(),
-                "--out".into(),
-                run_out.clone(),
-                "--config".into(),
-                p("c3.toml", "[model]\ntrunk_mass = 1e300\n"),
-            ],
+            argv(
+                "evolve --type 1R --out {} --config {}",
+                &[&run_out, &p("c3.toml", "[model]\ntrunk_mass = 1e300\n")],
+            ),
             "outside its range",
         ),
         (
-            vec![
-                "evolve".into(),
-                "--type".into(),
-                "1R".into(),
-                "--out".into(),
-                run_out.clone(),
-                "--config".into(),
-                p("c4.toml", "colour = 3\n"),
-            ],
+            argv(
+                "evolve --type 1R --out {} --config {}",
+                &[&run_out, &p("c4.toml", "colour = 3\n")],
+            ),
             "unknown key",
         ),
         (
-            vec![
-                "evolve".into(),
-                "--type".into(),
-                "1R".into(),
-                "--out".into(),
-                run_out.clone(),
-                "--config".into(),
-                p("c5.toml", "pnn_signs = \"maybe\"\n"),
-            ],
+            argv(
+                "evolve --type 1R --out {} --config {}",
+                &[&run_out, &p("c5.toml", "pnn_signs = \"maybe\"\n")],
+            ),
             "pnn_signs",
         ),
         (
-            vec![
-                "evolve".into(),
-                "--type".into(),
-                "1R".into(),
-                "--out".into(),
-                run_out.clone(),
-                "--config".into(),
-                p("c6.toml", "[model]\npreset = \"feeble\"\n"),
-            ],
+            argv(
+                "evolve --type 1R --out {} --config {}",
+                &[&run_out, &p("c6.toml", "[model]\npreset = \"feeble\"\n")],
+            ),
             "preset",
         ),
         (
-            vec![
-                "evolve".into(),
-                "--type".into(),
-                "1R".into(),
-                "--out".into(),
-                run_out.clone(),
-                "--config".into(),
-                p("c7.toml", "generations = [\n"),
-            ],
+            argv(
+                "evolve --type 1R --out {} --config {}",
+                &[&run_out, &p("c7.toml", "generations = [\n")],
+            ),
             "not valid TOML",
         ),
         (
-            vec![
-                "evolve".into(),
-                "--type".into(),
-                "1R".into(),
-                "--out".into(),
-                run_out.clone(),
-                "--lane-width".into(),
-                "5".into(),
-            ],
+            argv("evolve --type 1R --out {} --lane-width 5", &[&run_out]),
             "lane width",
         ),
+        (argv("evolve --type 1R --out {}", &[&a_file]), "plain.txt"),
+        (argv("study --seeds 3-1 --out {}", &[&out]), "seed list"),
+        (argv("study --shard 4/3 --out {}", &[&out]), "shard"),
         (
-            vec![
-                "evolve".into(),
-                "--type".into(),
-                "1R".into(),
-                "--out".into(),
-                a_file.clone(),
-            ],
-            "plain.txt",
-        ),
-        (
-            vec![
-                "study".into(),
-                "--seeds".into(),
-                "3-1".into(),
-                "--out".into(),
-                out.clone(),
-            ],
-            "seed list",
-        ),
-        (
-            vec![
-                "study".into(),
-                "--shard".into(),
-                "4/3".into(),
-                "--out".into(),
-                out.clone(),
-            ],
-            "shard",
-        ),
-        (
-            vec![
-                "study".into(),
-                "--types".into(),
-                "1R,zz".into(),
-                "--out".into(),
-                out.clone(),
-            ],
+            argv("study --types 1R,zz --out {}", &[&out]),
             "unknown network type",
         ),
         (
-            vec![
-                "simulate".into(),
-                p("s1.toml", "[initial]\nq = [1.0, 2.0]\n"),
-            ],
+            argv(
+                "simulate {}",
+                &[&p("s1.toml", "[initial]\nq = [1.0, 2.0]\n")],
+            ),
             "initial.q",
         ),
         (
-            vec![
-                "simulate".into(),
-                p("s2.toml", "[model]\nshank_mass = nan\n"),
-            ],
+            argv(
+                "simulate {}",
+                &[&p("s2.toml", "[model]\nshank_mass = nan\n")],
+            ),
             "shank_mass",
         ),
         (
-            vec!["simulate".into(), p("s3.toml", "speed = 1\n")],
+            argv("simulate {}", &[&p("s3.toml", "speed = 1\n")]),
             "unknown key",
         ),
         (
-            vec![
-                "simulate".into(),
-                p("s4.toml", "[initial]\nqdot = [1e300, 0, 0, 0, 0, 0, 0]\n"),
-            ],
+            argv(
+                "simulate {}",
+                &[&p(
+                    "s4.toml",
+                    "[initial]\nqdot = [1e300, 0, 0, 0, 0, 0, 0]\n",
+                )],
+            ),
             "max_speed",
         ),
         (
-            vec![
-                "simulate".into(),
-                p("s5.toml", "[[schedule]]\nt = 0\nrest = [99, 0, 0, 0]\n"),
-            ],
+            argv(
+                "simulate {}",
+                &[&p("s5.toml", "[[schedule]]\nt = 0\nrest = [99, 0, 0, 0]\n")],
+            ),
             "rest angles",
         ),
         (
-            vec![
-                "simulate".into(),
-                p("s6.toml", "duration_s = 0.1\n"),
-                "--out".into(),
-                work.display().to_string(),
-            ],
+            argv(
+                "simulate {} --out {}",
+                &[&p("s6.toml", "duration_s = 0.1\n"), &work],
+            ),
             "is a folder",
         ),
         (
-            vec![
-                "replay".into(),
-                p("g8.json", &good),
-                "--frames".into(),
-                "0.5,100".into(),
-                "--out".into(),
-                work.join("rp").display().to_string(),
-            ],
+            argv(
+                "replay {} --frames 0.5,100 --out {}",
+                &[&p("g8.json", &good), &work.join("rp")],
+            ),
             "--frames",
         ),
         (
-            vec![
-                "replay".into(),
-                p("g9.json", &good),
-                "--weights-key".into(),
-                "1-2".into(),
-                "--out".into(),
-                work.join("rp").display().to_string(),
-            ],
+            argv(
+                "replay {} --weights-key 1-2 --out {}",
+                &[&p("g9.json", &good), &work.join("rp")],
+            ),
             "weights-key",
         ),
         (
-            vec![
-                "report".into(),
-                tmp.path().join("nothing").display().to_string(),
-            ],
+            argv("report {}", &[&tmp.path().join("nothing")]),
             "no such results folder",
         ),
         (
-            vec![
-                "sweep".into(),
-                p("w1.toml", "[[variant]]\nname = \"a/b\"\n"),
-                "--out".into(),
-                work.join("sw").display().to_string(),
-            ],
+            argv(
+                "sweep {} --out {}",
+                &[
+                    &p("w1.toml", "[[variant]]\nname = \"a/b\"\n"),
+                    &work.join("sw"),
+                ],
+            ),
             "name",
         ),
         (
-            vec![
-                "sweep".into(),
-                p("w2.toml", "types = \"all\"\n"),
-                "--out".into(),
-                work.join("sw").display().to_string(),
-            ],
+            argv(
+                "sweep {} --out {}",
+                &[&p("w2.toml", "types = \"all\"\n"), &work.join("sw")],
+            ),
             "no variants",
         ),
-        (
-            vec!["model".into(), "--preset".into(), "feeble".into()],
-            "unknown preset",
-        ),
+        (argv("model --preset feeble", &[]), "unknown preset"),
     ];
     assert!(cases.len() >= 25);
     for (args, needle) in &cases {
-        let o = gaswalk(&args.iter().map(String::as_str).collect::<Vec<_>>());
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        let err = Gw::new(args).exits(2);
         assert!(
             err.contains(needle),
             "{args:?}: message `{err}` should mention `{needle}`"
@@ -768,25 +579,13 @@ fn a_refused_sweep_leaves_the_sweep_file_as_it_was() {
     std::fs::write(&f1, one).unwrap();
     std::fs::write(&f2, two).unwrap();
     let out = tmp.path().join("sw");
-    let o = gaswalk(&[
-        "sweep",
-        f1.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    gw("sweep {} --out {}", &[&f1, &out]).ok();
     let before = std::fs::read(out.join("sweep.toml")).unwrap();
     // another writer holds variant a's run
     let _held =
         gaswalk::files::FolderLock::take(&out.join("a").join("1R").join("seed0"), false, "a test")
             .unwrap();
-    let o = gaswalk(&[
-        "sweep",
-        f2.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_refused(&o);
+    gw("sweep {} --out {}", &[&f2, &out]).exits(2);
     assert_eq!(
         std::fs::read(out.join("sweep.toml")).unwrap(),
         before,
@@ -809,28 +608,13 @@ fn a_pnn_record_without_its_weights_key_is_refused() {
     let f = tmp.path().join("peak.json");
     std::fs::write(&f, j.to_string()).unwrap();
     let out = tmp.path().join("r");
-    let o = gaswalk(&[
-        "replay",
-        f.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = gw("replay {} --out {}", &[&f, &out]).exits(2);
     assert!(
         err.contains("weights_key") && err.contains("--weights-key"),
         "{err}"
     );
     assert!(!out.exists());
-    let o = gaswalk(&[
-        "replay",
-        f.to_str().unwrap(),
-        "--weights-key",
-        "0:5",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    gw("replay {} --weights-key 0:5 --out {}", &[&f, &out]).ok();
 }
 
 /// An output path under a regular file is a bad path (exit 2, said so), for `draw` and
@@ -847,18 +631,10 @@ fn an_output_under_a_regular_file_exits_2() {
     let results = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/results/runs");
     let under = file.join("out");
     for args in [
-        vec!["draw", peak, "--out", under.to_str().unwrap()],
-        vec![
-            "report",
-            results,
-            "--no-figures",
-            "--out",
-            under.to_str().unwrap(),
-        ],
+        argv("draw {} --out {}", &[&peak, &under]),
+        argv("report {} --no-figures --out {}", &[&results, &under]),
     ] {
-        let o = gaswalk(&args);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        let err = Gw::new(&args).exits(2);
         assert!(err.contains("cannot write there"), "{err}");
     }
 }
@@ -867,13 +643,11 @@ fn an_output_under_a_regular_file_exits_2() {
 #[test]
 fn a_negative_option_value_names_the_option() {
     for (args, option) in [
-        (vec!["evolve", "--type", "1R", "--seed", "-1"], "--seed"),
-        (vec!["study", "--generations", "-5"], "--generations"),
-        (vec!["study", "--lane-width", "-8"], "--lane-width"),
+        (argv("evolve --type 1R --seed -1", &[]), "--seed"),
+        (argv("study --generations -5", &[]), "--generations"),
+        (argv("study --lane-width -8", &[]), "--lane-width"),
     ] {
-        let o = gaswalk(&args);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        let err = Gw::new(&args).exits(2);
         assert!(err.contains(option), "{args:?}: {err}");
     }
 }
@@ -885,12 +659,11 @@ fn an_empty_final_best_is_rewritten_by_the_rerun() {
     let tmp = tempfile::tempdir().unwrap();
     let cfg = fast_config(tmp.path());
     let dir = tmp.path().join("r");
-    assert!(run(&evolve_args(&dir, &cfg, 3)).status.success());
+    Gw::new(evolve_args(&dir, &cfg, 3)).ok();
     let before = std::fs::read(dir.join("final_best.json")).unwrap();
     std::fs::write(dir.join("final_best.json"), b"").unwrap();
-    let o = run(&evolve_args(&dir, &cfg, 3));
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("not a finished result"));
+    let said = Gw::new(evolve_args(&dir, &cfg, 3)).ok();
+    assert!(said.contains("not a finished result"));
     assert_eq!(std::fs::read(dir.join("final_best.json")).unwrap(), before);
 }
 
@@ -902,14 +675,7 @@ fn a_simulation_too_large_for_memory_is_refused_before_it_runs() {
     std::fs::write(&sc, "duration_s = 3600.0\nlanes = 100000\n").unwrap();
     let out = dir.path().join("big.csv");
     let started = Instant::now();
-    let o = gaswalk(&[
-        "simulate",
-        sc.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = gw("simulate {} --out {}", &[&sc, &out]).exits(2);
     assert!(
         err.contains("trajectory rows") && err.contains("fewer lanes"),
         "{err}"
@@ -921,13 +687,7 @@ fn a_simulation_too_large_for_memory_is_refused_before_it_runs() {
     assert!(!out.exists());
     // the same with a size that fits runs
     std::fs::write(&sc, "duration_s = 1.0\nlanes = 3\n").unwrap();
-    let o = gaswalk(&[
-        "simulate",
-        sc.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    gw("simulate {} --out {}", &[&sc, &out]).ok();
     assert_eq!(
         std::fs::read_to_string(&out).unwrap().lines().count(),
         1 + 3 * 41
@@ -948,13 +708,7 @@ fn a_killed_writers_temporary_is_removed_by_the_next_write_of_that_file() {
     for p in [&dead, &live, &other] {
         std::fs::write(p, "partial").unwrap();
     }
-    let o = gaswalk(&[
-        "simulate",
-        sc.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    gw("simulate {} --out {}", &[&sc, &out]).ok();
     assert!(out.exists());
     assert!(!dead.exists(), "a dead writer's temporary is removed");
     assert!(live.exists(), "a live writer's temporary is kept");
@@ -969,11 +723,9 @@ fn drawing_into_a_folder_that_takes_no_file_exits_2_with_one_line() {
     }
     let dir = tempfile::tempdir().unwrap();
     let g = dir.path().join("g.json");
-    let o = gaswalk(&["random-genome", "--type", "6R"]);
+    let o = gw("random-genome --type 6R", &[]).output();
     std::fs::write(&g, &o.stdout).unwrap();
-    let o = gaswalk(&["draw", g.to_str().unwrap(), "--out", "/sys/gaswalk-network"]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = gw("draw {} --out /sys/gaswalk-network", &[&g]).exits(2);
     assert!(err.contains("/sys: cannot write there"), "{err}");
     assert!(
         !err.contains("Os {") && !err.contains("Error("),
@@ -988,19 +740,11 @@ fn a_report_reads_a_read_only_results_folder_into_a_writable_out() {
     let cfg = dir.path().join("c.toml");
     std::fs::write(&cfg, "trial_steps = 40\n").unwrap();
     let study = dir.path().join("study");
-    let o = gaswalk(&[
-        "study",
-        "--types",
-        "1R",
-        "--seeds",
-        "0",
-        "--generations",
-        "2",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        study.to_str().unwrap(),
-    ]);
+    let o = gw(
+        "study --types 1R --seeds 0 --generations 2 --config {} --out {}",
+        &[&cfg, &study],
+    )
+    .output();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // a read-only copy: a tmpfs remounted read-only (root ignores file modes, not mounts)
     let ro = dir.path().join("ro");
@@ -1034,13 +778,7 @@ fn a_report_reads_a_read_only_results_folder_into_a_writable_out() {
     std::fs::remove_file(ro.join(".lock")).ok();
     let remounted = mount(&["-o", "remount,ro", ro.to_str().unwrap()]);
     let out = dir.path().join("report");
-    let o = gaswalk(&[
-        "report",
-        ro.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--no-figures",
-    ]);
+    let o = gw("report {} --out {} --no-figures", &[&ro, &out]).output();
     let _ = Command::new("umount").arg(&ro).status();
     assert!(remounted, "remount read-only");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -1056,20 +794,11 @@ fn a_refused_study_leaves_no_folder_it_made() {
     // locked (and so made) the folders of runs 1 and 2
     std::fs::create_dir_all(out.join("1R/seed2")).unwrap();
     std::fs::write(out.join("1R/seed2/checkpoint.json"), "garbage").unwrap();
-    let o = gaswalk(&[
-        "study",
-        "--types",
-        "1R,2R",
-        "--seeds",
-        "0-2",
-        "--generations",
-        "2",
-        "--config",
-        &cfg,
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_refused(&o);
+    gw(
+        "study --types 1R,2R --seeds 0-2 --generations 2 --config {} --out {}",
+        &[&cfg, &out],
+    )
+    .exits(2);
     assert!(!out.join("1R/seed0").exists() && !out.join("1R/seed1").exists());
     assert!(!out.join("2R").exists());
     assert_eq!(
@@ -1087,13 +816,7 @@ fn a_refused_study_leaves_no_folder_it_made() {
     let sw = dir.path().join("sw");
     std::fs::create_dir_all(sw.join("b/1R/seed1")).unwrap();
     std::fs::write(sw.join("b/1R/seed1/checkpoint.json"), "garbage").unwrap();
-    let o = gaswalk(&[
-        "sweep",
-        sweep.to_str().unwrap(),
-        "--out",
-        sw.to_str().unwrap(),
-    ]);
-    assert_refused(&o);
+    gw("sweep {} --out {}", &[&sweep, &sw]).exits(2);
     assert!(
         !sw.join("a").exists(),
         "variant a's folder was made by the refused sweep"
@@ -1114,7 +837,7 @@ fn an_interrupted_force_leaves_the_old_run_restorable() {
     std::fs::write(&other, "trial_steps = 100\n").unwrap();
     let dir = tmp.path().join("r");
     let original = evolve_args(&dir, &cfg, 6);
-    assert!(run(&original).status.success());
+    Gw::new(&original).ok();
     let read_results = || -> Vec<Vec<u8>> {
         RESULTS
             .iter()
@@ -1126,11 +849,7 @@ fn an_interrupted_force_leaves_the_old_run_restorable() {
     forced.push("--force".into());
     // a force killed once it has set the old run aside and started its own
     let kill_started = |args: &[String]| {
-        let mut child = common::command()
-            .args(args)
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
+        let mut child = Gw::new(args).spawn_quiet();
         let started = Instant::now();
         while !(dir.join(".replaced/SET_ASIDE_DONE").exists() && dir.join("run.json").exists())
             && started.elapsed() < Duration::from_secs(60)
@@ -1154,15 +873,13 @@ fn an_interrupted_force_leaves_the_old_run_restorable() {
     // a third setting without --force: refused, naming where the old run is
     let third = tmp.path().join("third.toml");
     std::fs::write(&third, "trial_steps = 90\n").unwrap();
-    let o = run(&evolve_args(&dir, third.to_str().unwrap(), 6));
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
+    let err = Gw::new(evolve_args(&dir, third.to_str().unwrap(), 6)).exits(2);
     assert!(
         err.contains(".replaced") && err.contains("--force"),
         "{err}"
     );
     // the original command restores the finished run
-    let o = run(&original);
+    let o = Gw::new(&original).output();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(err.contains("restoring it"), "{err}");
@@ -1175,18 +892,18 @@ fn an_interrupted_force_leaves_the_old_run_restorable() {
     // settings' 3-generation run, put in place): the forced command without --force
     // resumes it, and the result is the forced settings' own run
     let part = tmp.path().join("part");
-    assert!(run(&evolve_args(&part, other.to_str().unwrap(), 3))
+    assert!(Gw::new(evolve_args(&part, other.to_str().unwrap(), 3))
+        .output()
         .status
         .success());
     kill_started(&forced);
     std::fs::copy(part.join("checkpoint.json"), dir.join("checkpoint.json")).unwrap();
     let mut resumed = evolve_args(&dir, other.to_str().unwrap(), 12);
-    let o = run(&resumed);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    Gw::new(&resumed).ok();
     assert!(!dir.join(".replaced").exists());
     let fresh = tmp.path().join("fresh");
     resumed = evolve_args(&fresh, other.to_str().unwrap(), 12);
-    assert!(run(&resumed).status.success());
+    Gw::new(&resumed).ok();
     same_results(&dir, &fresh);
 }
 
@@ -1195,31 +912,19 @@ fn a_report_with_a_missing_compare_folder_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = fast_config(dir.path());
     let study = dir.path().join("study");
-    let o = gaswalk(&[
-        "study",
-        "--types",
-        "1R",
-        "--seeds",
-        "0",
-        "--generations",
-        "2",
-        "--config",
-        &cfg,
-        "--out",
-        study.to_str().unwrap(),
-    ]);
+    let o = gw(
+        "study --types 1R --seeds 0 --generations 2 --config {} --out {}",
+        &[&cfg, &study],
+    )
+    .output();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let out = dir.path().join("report");
     let missing = dir.path().join("missing");
-    let o = gaswalk(&[
-        "report",
-        study.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--no-figures",
-        "--compare",
-        missing.to_str().unwrap(),
-    ]);
+    let o = gw(
+        "report {} --out {} --no-figures --compare {}",
+        &[&study, &out, &missing],
+    )
+    .output();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("missing"), "{err}");
@@ -1241,19 +946,7 @@ fn two_sweeps_racing_on_one_folder_leave_it_to_the_winner() {
     for race in 0..6 {
         let out = dir.path().join(format!("race{race}"));
         let spawn = |file: &Path, shard: &str| {
-            common::command()
-                .args([
-                    "sweep",
-                    file.to_str().unwrap(),
-                    "--out",
-                    out.to_str().unwrap(),
-                    "--shard",
-                    shard,
-                ])
-                .stdout(Stdio::null())
-                .stderr(Stdio::piped())
-                .spawn()
-                .unwrap()
+            gw("sweep {} --out {} --shard {}", &[&file, &out, &shard]).spawn()
         };
         let (pa, pb) = (spawn(&a, "1/2"), spawn(&b, "2/2"));
         let (oa, ob) = (
@@ -1287,14 +980,11 @@ fn two_sweeps_racing_on_one_folder_leave_it_to_the_winner() {
             );
         }
         // and the winner's file completes the folder
-        let o = gaswalk(&[
-            "sweep",
-            winner.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--shard",
-            other_shard,
-        ]);
+        let o = gw(
+            "sweep {} --out {} --shard {}",
+            &[&winner, &out, &other_shard],
+        )
+        .output();
         assert!(
             o.status.success(),
             "race {race}: {}",
@@ -1308,7 +998,7 @@ fn two_sweeps_racing_on_one_folder_leave_it_to_the_winner() {
 fn a_figure_that_hits_a_file_size_limit_leaves_nothing_and_says_so_in_one_line() {
     let dir = tempfile::tempdir().unwrap();
     let g = dir.path().join("g.json");
-    std::fs::write(&g, gaswalk(&["random-genome", "--type", "6R"]).stdout).unwrap();
+    std::fs::write(&g, gw("random-genome --type 6R", &[]).output().stdout).unwrap();
     let out = dir.path().join("fig");
     std::fs::create_dir(&out).unwrap();
     // what a killed draw left: removed by the next draw of that figure
@@ -1343,14 +1033,7 @@ fn a_refused_report_leaves_no_lock_file_behind() {
     std::fs::create_dir(&empty).unwrap();
     std::fs::write(empty.join("notes.txt"), "mine").unwrap();
     let out = dir.path().join("rep");
-    let o = gaswalk(&[
-        "report",
-        empty.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--no-figures",
-    ]);
-    assert_refused(&o);
+    gw("report {} --out {} --no-figures", &[&empty, &out]).exits(2);
     let left: Vec<_> = std::fs::read_dir(&empty)
         .unwrap()
         .flatten()

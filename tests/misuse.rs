@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 mod common;
-use common::temporaries;
+use common::{argv, temporaries, Gw};
 
 const RESULTS: [&str; 4] = [
     "run.json",
@@ -16,32 +16,18 @@ const RESULTS: [&str; 4] = [
     "final_best.json",
 ];
 
-fn gaswalk(args: &[String], abort_at: Option<u64>) -> Output {
-    let mut c = common::command();
-    c.args(args).env("RAYON_NUM_THREADS", "2");
-    if let Some(n) = abort_at {
-        c.env("GASWALK_ABORT_AT_RENAME", n.to_string());
-    }
-    c.output().expect("gaswalk runs")
+/// `gaswalk ARGS`, aborted just before its `n`-th rename (src/environment.rs's test hook).
+fn aborted_at(args: &[String], n: u64) -> Output {
+    Gw::new(args)
+        .env("GASWALK_ABORT_AT_RENAME", n.to_string())
+        .output()
 }
 
 fn evolve(out: &Path, cfg: &Path, generations: u32, force: bool) -> Vec<String> {
-    let mut a: Vec<String> = [
-        "evolve",
-        "--type",
-        "1R",
-        "--seed",
-        "3",
-        "--generations",
-        &generations.to_string(),
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    let mut a: Vec<String> = argv(
+        "evolve --type 1R --seed 3 --generations {} --config {} --out {}",
+        &[&generations.to_string(), &cfg, &out],
+    );
     if force {
         a.push("--force".into());
     }
@@ -97,7 +83,7 @@ fn at_every_rename(
 ) -> u64 {
     for n in 1..200 {
         copy_dir(pristine, work);
-        let o = gaswalk(&args(work), Some(n));
+        let o = aborted_at(&args(work), n);
         if o.status.success() {
             return n - 1;
         }
@@ -115,14 +101,10 @@ fn at_every_rename(
 fn a_force_killed_at_any_rename_leaves_the_old_run_or_gives_the_new_one() {
     let s = setup();
     let pristine = s.root.join("pristine");
-    assert!(gaswalk(&evolve(&pristine, &s.cfg_old, 6, false), None)
-        .status
-        .success());
+    Gw::new(evolve(&pristine, &s.cfg_old, 6, false)).ok();
     let old = results(&pristine);
     let fresh_new = s.root.join("fresh-new");
-    assert!(gaswalk(&evolve(&fresh_new, &s.cfg_new, 6, false), None)
-        .status
-        .success());
+    Gw::new(evolve(&fresh_new, &s.cfg_new, 6, false)).ok();
     let new = results(&fresh_new);
     let work = s.root.join("work");
     let aside = s.root.join("aside");
@@ -135,7 +117,7 @@ fn a_force_killed_at_any_rename_leaves_the_old_run_or_gives_the_new_one() {
         &mut |n, w| {
             copy_dir(w, &aside);
             // the old command: the old run, byte for byte
-            let o = gaswalk(&evolve(w, &cfg_old, 6, false), None);
+            let o = Gw::new(evolve(w, &cfg_old, 6, false)).output();
             assert!(
                 o.status.success(),
                 "abort {n}: {}",
@@ -144,7 +126,7 @@ fn a_force_killed_at_any_rename_leaves_the_old_run_or_gives_the_new_one() {
             assert!(results(w) == old, "abort {n}: the old run is back");
             assert!(!w.join(".replaced").exists(), "abort {n}");
             // or the force again: the new run
-            let o = gaswalk(&evolve(&aside, &cfg_new, 6, true), None);
+            let o = Gw::new(evolve(&aside, &cfg_new, 6, true)).output();
             assert!(
                 o.status.success(),
                 "abort {n}: {}",
@@ -165,13 +147,9 @@ fn a_force_killed_at_any_rename_leaves_the_old_run_or_gives_the_new_one() {
 fn an_extension_killed_at_any_rename_completes_to_the_longer_run() {
     let s = setup();
     let pristine = s.root.join("pristine");
-    assert!(gaswalk(&evolve(&pristine, &s.cfg_old, 6, false), None)
-        .status
-        .success());
+    Gw::new(evolve(&pristine, &s.cfg_old, 6, false)).ok();
     let fresh_long = s.root.join("fresh-long");
-    assert!(gaswalk(&evolve(&fresh_long, &s.cfg_old, 11, false), None)
-        .status
-        .success());
+    Gw::new(evolve(&fresh_long, &s.cfg_old, 11, false)).ok();
     let long = results(&fresh_long);
     let work = s.root.join("work");
     let cfg = s.cfg_old.clone();
@@ -180,7 +158,7 @@ fn an_extension_killed_at_any_rename_completes_to_the_longer_run() {
         &pristine,
         &work,
         &mut |n, w| {
-            let o = gaswalk(&evolve(w, &cfg, 11, false), None);
+            let o = Gw::new(evolve(w, &cfg, 11, false)).output();
             assert!(
                 o.status.success(),
                 "abort {n}: {}",
@@ -202,9 +180,7 @@ fn a_run_killed_at_any_rename_resumes_to_the_same_bytes() {
     let empty = s.root.join("empty");
     std::fs::create_dir(&empty).unwrap();
     let fresh = s.root.join("fresh");
-    assert!(gaswalk(&evolve(&fresh, &s.cfg_old, 6, false), None)
-        .status
-        .success());
+    Gw::new(evolve(&fresh, &s.cfg_old, 6, false)).ok();
     let want = results(&fresh);
     let work = s.root.join("work");
     let cfg = s.cfg_old.clone();
@@ -213,7 +189,7 @@ fn a_run_killed_at_any_rename_resumes_to_the_same_bytes() {
         &empty,
         &work,
         &mut |n, w| {
-            let o = gaswalk(&evolve(w, &cfg, 6, false), None);
+            let o = Gw::new(evolve(w, &cfg, 6, false)).output();
             assert!(
                 o.status.success(),
                 "abort {n}: {}",
@@ -245,7 +221,7 @@ fn a_report_killed_at_any_rename_is_completed_by_the_next_report() {
     .iter()
     .map(|x| x.to_string())
     .collect();
-    assert!(gaswalk(&args, None).status.success());
+    Gw::new(&args).ok();
     let report = |out: &Path| -> Vec<String> {
         [
             "report",
@@ -258,7 +234,7 @@ fn a_report_killed_at_any_rename_is_completed_by_the_next_report() {
         .collect()
     };
     let clean = s.root.join("clean");
-    assert!(gaswalk(&report(&clean), None).status.success());
+    Gw::new(report(&clean)).ok();
     let listing = |d: &Path| {
         let mut v: Vec<String> = std::fs::read_dir(d)
             .unwrap()
@@ -272,7 +248,7 @@ fn a_report_killed_at_any_rename_is_completed_by_the_next_report() {
     std::fs::create_dir(&empty).unwrap();
     let work = s.root.join("work");
     let renames = at_every_rename(&|w: &Path| report(w), &empty, &work, &mut |n, w| {
-        let o = gaswalk(&report(w), None);
+        let o = Gw::new(report(w)).output();
         assert!(
             o.status.success(),
             "abort {n}: {}",
@@ -296,22 +272,10 @@ fn a_report_killed_at_any_rename_is_completed_by_the_next_report() {
 
 /// `study` over three types and two seeds, into `out`.
 fn study(out: &Path, cfg: &Path, generations: u32, force: bool) -> Vec<String> {
-    let mut a: Vec<String> = [
-        "study",
-        "--types",
-        "1R,6R,12I",
-        "--seeds",
-        "0-1",
-        "--generations",
-        &generations.to_string(),
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    let mut a: Vec<String> = argv(
+        "study --types 1R,6R,12I --seeds 0-1 --generations {} --config {} --out {}",
+        &[&generations.to_string(), &cfg, &out],
+    );
     if force {
         a.push("--force".into());
     }
@@ -338,14 +302,10 @@ fn no_journal(out: &Path) -> bool {
 fn a_study_force_killed_anywhere_is_finished_by_its_command_or_undone_by_the_old_one() {
     let s = setup();
     let pristine = s.root.join("pristine");
-    assert!(gaswalk(&study(&pristine, &s.cfg_old, 3, false), None)
-        .status
-        .success());
+    Gw::new(study(&pristine, &s.cfg_old, 3, false)).ok();
     let old = study_results(&pristine);
     let fresh_new = s.root.join("fresh-new");
-    assert!(gaswalk(&study(&fresh_new, &s.cfg_new, 5, false), None)
-        .status
-        .success());
+    Gw::new(study(&fresh_new, &s.cfg_new, 5, false)).ok();
     let new = study_results(&fresh_new);
     let other = s.root.join("other.toml");
     std::fs::write(&other, "trial_steps = 90\n").unwrap();
@@ -360,7 +320,7 @@ fn a_study_force_killed_anywhere_is_finished_by_its_command_or_undone_by_the_old
     for k in 0..20u64 {
         let n = 1 + (k * 53 + 7) % 130;
         copy_dir(&pristine, &work);
-        let o = gaswalk(&study(&work, &s.cfg_new, 5, true), Some(n));
+        let o = aborted_at(&study(&work, &s.cfg_new, 5, true), n);
         if o.status.success() {
             assert!(
                 study_results(&work) == new,
@@ -379,7 +339,7 @@ fn a_study_force_killed_anywhere_is_finished_by_its_command_or_undone_by_the_old
         // a third command is refused and changes nothing, or (no journal yet) is refused as
         // finished runs of other settings
         let before = snapshot_bytes(&third);
-        let o = gaswalk(&study(&third, &other, 5, false), None);
+        let o = Gw::new(study(&third, &other, 5, false)).output();
         assert_eq!(
             o.status.code(),
             Some(2),
@@ -391,7 +351,7 @@ fn a_study_force_killed_anywhere_is_finished_by_its_command_or_undone_by_the_old
             "abort {n}: a refused command changes nothing"
         );
         // the old command: the old study, byte for byte
-        let o = gaswalk(&study(&work, &s.cfg_old, 3, false), None);
+        let o = Gw::new(study(&work, &s.cfg_old, 3, false)).output();
         assert!(
             o.status.success(),
             "abort {n}: old: {}",
@@ -403,7 +363,7 @@ fn a_study_force_killed_anywhere_is_finished_by_its_command_or_undone_by_the_old
         );
         assert!(no_journal(&work), "abort {n}");
         // the forced command, without --force: the new study, byte for byte
-        let o = gaswalk(&study(&aside, &s.cfg_new, 5, false), None);
+        let o = Gw::new(study(&aside, &s.cfg_new, 5, false)).output();
         assert!(
             o.status.success(),
             "abort {n}: new: {}",

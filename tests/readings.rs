@@ -487,3 +487,51 @@ fn readings_are_recorded_and_unknown_values_refused() {
         assert!(!dir.path().join("x").exists(), "nothing written");
     }
 }
+
+/// The table of readings is what the documentation shows: every reading (the nine of
+/// `readings::KEYS`, `gasnet_input` and `fall`) is a row of docs/model.md section 8 that
+/// names its default first and every other value, and a line of README's configuration
+/// with its default.
+#[test]
+fn every_reading_of_the_table_is_documented_with_its_values() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let model = std::fs::read_to_string(root.join("docs/model.md")).unwrap();
+    let section = model
+        .split("## 8. Readings")
+        .nth(1)
+        .and_then(|s| s.split("\n## ").next())
+        .expect("docs/model.md has section 8, Readings");
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let mut all: Vec<(&str, &[&str])> = KEYS
+        .iter()
+        .map(|k| (*k, Readings::values_of(k).unwrap()))
+        .collect();
+    all.push(("gasnet_input", &gaswalk::settings::GASNET_INPUTS));
+    all.push(("fall", &gaswalk::settings::FALLS));
+    assert_eq!(all.len(), 11);
+    for (key, values) in all {
+        let row = section
+            .lines()
+            .find(|l| l.starts_with(&format!("| `{key}` |")))
+            .unwrap_or_else(|| panic!("docs/model.md section 8 has no row for `{key}`"));
+        let cells: Vec<&str> = row.split(" | ").collect();
+        assert!(
+            cells[1].starts_with(&format!("`{}`", values[0])),
+            "{key}: the default `{}` first: {row}",
+            values[0]
+        );
+        for v in &values[1..] {
+            assert!(
+                cells[2].contains(&format!("`{v}`")),
+                "{key}: value `{v}` in {row}"
+            );
+        }
+        assert!(
+            readme
+                .lines()
+                .any(|l| l.starts_with(&format!("{key} = \"{}\"", values[0]))),
+            "README's configuration shows `{key} = \"{}\"`",
+            values[0]
+        );
+    }
+}

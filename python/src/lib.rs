@@ -14,6 +14,7 @@ use gaswalk::kernels::biped::model::{PARAMS, PRESETS};
 use gaswalk::phenotype::{decode, Phenotype};
 use gaswalk::readings::{Readings, KEYS as READING_KEYS};
 use gaswalk::records::genome_file::{open_genome, parse_genome_file, GenomeFile, Given};
+use gaswalk::replay::FileReplay;
 use gaswalk::rng::WeightsKey;
 use gaswalk::settings::SettingsInput;
 use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2};
@@ -529,7 +530,7 @@ impl PyEvaluator {
             "steps",
             PyArray1::from_iter(py, outcomes.iter().map(|o| o.steps as i64)),
         )?;
-        let endings: Vec<&str> = outcomes.iter().map(|o| ending_name(o.ending)).collect();
+        let endings: Vec<&str> = outcomes.iter().map(|o| o.ending.name()).collect();
         d.set_item("ending", endings)?;
         Ok(d.into_any())
     }
@@ -635,14 +636,6 @@ impl Batch<'_> {
                 .collect(),
             Batch::Rows(r) => Ok(vec![gaswalk::records::genome_file::NO_KEY; r.len()]),
         }
-    }
-}
-
-fn ending_name(e: Ending) -> &'static str {
-    match e {
-        Ending::Completed => "completed",
-        Ending::Fell => "fell",
-        Ending::Exploded => "exploded",
     }
 }
 
@@ -807,25 +800,11 @@ fn replay<'py>(
         })
         .map_err(value_error)?;
     let (key, eval) = (ev.key, &ev.eval);
-    let default_seconds = eval.steps as f64 * eval.model.network_dt;
-    let secs = seconds.unwrap_or(default_seconds);
-    if !(secs > 0.0 && secs <= 3600.0) {
-        return Err(value_error(format!(
-            "seconds must be in (0, 3600], got {secs}"
-        )));
-    }
-    let steps = (secs / eval.model.network_dt).round() as usize;
-    let genome = g.genome.clone();
-    let rep = py.detach(|| gaswalk::replay::replay(&genome, key, eval, steps));
-    // under the record's own settings a different fitness raises, naming both numbers
-    ev.check_fitness(&g.file.source, rep.fitness)
+    let source = g.file.source.clone();
+    let played = py
+        .detach(|| FileReplay::run(&ev, &source, seconds, "seconds"))
         .map_err(value_error)?;
-    let end = rep.end();
-    let samples = if seconds.is_some() {
-        &rep.samples[..]
-    } else {
-        &rep.samples[..=end.min(rep.samples.len() - 1)]
-    };
+    let (rep, samples) = (&played.replay, played.samples());
     let d = PyDict::new(py);
     let col = |f: &dyn Fn(&gaswalk::simulate::Sample) -> f64| {
         PyArray1::from_iter(py, samples.iter().map(f))
@@ -853,21 +832,14 @@ fn replay<'py>(
     d.set_item("energy", col(&|s| s.energy))?;
     d.set_item("status", col(&|s| s.status))?;
     d.set_item("fitness", rep.fitness)?;
-    d.set_item(
-        "ending",
-        match rep.ended_at {
-            None => "completed",
-            Some(_) if rep.exploded => "exploded",
-            Some(_) => "fell",
-        },
-    )?;
+    d.set_item("ending", rep.ending())?;
     d.set_item("duration_s", rep.duration(eval))?;
     d.set_item("settings_from", ev.settings_from.describe())?;
     d.set_item(
         "recorded_fitness",
         g.file.record.as_ref().map(|r| r.champion.fitness),
     )?;
-    d.set_item("trial_end", end)?;
+    d.set_item("trial_end", rep.end())?;
     d.set_item("weights_key", (key.seed, key.evaluation))?;
     Ok(d)
 }

@@ -227,17 +227,48 @@ impl Prepared {
 fn run_checked(checked: Vec<CheckedRun>, verbosity: Verbosity) -> Result<StudySummary> {
     let started = Instant::now();
     let mut summary = StudySummary::default();
-    let mut active: Vec<Active> = Vec::new();
+    let folders: Vec<RunDir> = checked.iter().map(|c| c.1.clone()).collect();
+    // every run folder stays locked until the end, when the set-aside runs are cleared
+    let (active, locks) = open_runs(checked, &mut summary, verbosity)?;
+    let progress = Progress::new(&active, verbosity, started);
+    let (outcomes, first_idle) = run_groups(active, &progress);
+    if let Some(b) = &progress.bar {
+        b.finish_and_clear();
+    }
+    for o in outcomes {
+        let g = o?;
+        summary.runs_done += g.runs_done;
+        summary.evaluations += g.evaluations;
+        summary.warnings += g.warnings;
+        summary.usage.add(g.usage);
+    }
+    // every run of the command finished: the runs a force replaced are no longer needed
+    for dir in &folders {
+        dir.clear_replaced();
+    }
+    drop(locks);
+    summary.seconds = started.elapsed().as_secs_f64();
+    summary.tail_seconds = first_idle.map_or(0.0, |t| t.elapsed().as_secs_f64());
+    Ok(summary)
+}
+
+/// Settle each checked run folder (journals, force, set-aside) and open the runs that have
+/// work left; finished and skipped runs are counted in `summary`. Returns the runs to
+/// compute and the folder locks, held until the command ends.
+fn open_runs(
+    checked: Vec<CheckedRun>,
+    summary: &mut StudySummary,
+    verbosity: Verbosity,
+) -> Result<(Vec<Active>, Vec<crate::files::FolderLock>)> {
     // A force is old-or-new across the command: first every forced run records what it is
     // forced to, then journals are settled (restores, set-asides), and the old runs stay in
-    // `.replaced/` until every run of the command has finished (cleared below).
+    // `.replaced/` until every run of the command has finished.
     for (plan, dir, _, verdict, _) in &checked {
         if verdict.decision == Decision::Replace {
             dir.write_force_intent(&plan.spec)?;
         }
     }
-    let folders: Vec<RunDir> = checked.iter().map(|c| c.1.clone()).collect();
-    // every run folder stays locked until the end, when the set-aside runs are cleared
+    let mut active: Vec<Active> = Vec::new();
     let mut locks = Vec::new();
     for (plan, dir, lock, verdict, state) in checked {
         locks.push(lock);
@@ -279,35 +310,20 @@ fn run_checked(checked: Vec<CheckedRun>, verbosity: Verbosity) -> Result<StudySu
             last_written: None,
         });
     }
-    let total: u64 = active
-        .iter()
-        .map(|a| a.state.total_evaluations() - a.state.evaluations)
-        .sum();
-    let bar = (verbosity == Verbosity::Summary && std::io::stderr().is_terminal()).then(|| {
-        let b = ProgressBar::new(total);
-        b.set_style(
-            ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {percent}% {human_pos}/{human_len} evals, {per_sec}, ETA {eta} {msg}")
-                .expect("valid template")
-                .progress_chars("=> "),
-        );
-        b
-    });
-    let progress = Progress {
-        bar,
-        verbosity,
-        total,
-        runs_total: active.len(),
-        started,
-        done: AtomicU64::new(0),
-        runs_done: AtomicUsize::new(0),
-        last_line: Mutex::new(Instant::now()),
-    };
+    Ok((active, locks))
+}
+
+/// Compute the runs on every worker: the runs are partitioned into lane-pool groups, which
+/// workers take in plan order (so a long sweep finishes its variants in order, and an
+/// interrupted one leaves whole variants done; results do not depend on it). Returns each
+/// group's outcome and when the first worker found the queue empty.
+fn run_groups(
+    active: Vec<Active>,
+    progress: &Progress,
+) -> (Vec<Result<GroupSummary>>, Option<Instant>) {
     let workers = rayon::current_num_threads();
-    let groups = partition(active, workers);
-    // Workers take groups in plan order, so a long sweep finishes its variants in order
-    // (and an interrupted one leaves whole variants done); results do not depend on it.
     let queue = Mutex::new(
-        groups
+        partition(active, workers)
             .into_iter()
             .collect::<std::collections::VecDeque<_>>(),
     );
@@ -322,7 +338,7 @@ fn run_checked(checked: Vec<CheckedRun>, verbosity: Verbosity) -> Result<StudySu
                 loop {
                     let next = queue.lock().expect("queue lock").pop_front();
                     let Some(group) = next else { break };
-                    let result = run_group(group, &progress, &idle);
+                    let result = run_group(group, progress, &idle);
                     outcomes.lock().expect("outcome lock").push(result);
                 }
                 idle.fetch_add(1, Ordering::Relaxed);
@@ -333,28 +349,10 @@ fn run_checked(checked: Vec<CheckedRun>, verbosity: Verbosity) -> Result<StudySu
             });
         }
     });
-    let outcomes = outcomes.into_inner().expect("outcome lock");
-    if let Some(b) = &progress.bar {
-        b.finish_and_clear();
-    }
-    for o in outcomes {
-        let g = o?;
-        summary.runs_done += g.runs_done;
-        summary.evaluations += g.evaluations;
-        summary.warnings += g.warnings;
-        summary.usage.add(g.usage);
-    }
-    // every run of the command finished: the runs a force replaced are no longer needed
-    for dir in &folders {
-        dir.clear_replaced();
-    }
-    drop(locks);
-    summary.seconds = started.elapsed().as_secs_f64();
-    summary.tail_seconds = first_idle
-        .into_inner()
-        .expect("idle lock")
-        .map_or(0.0, |t| t.elapsed().as_secs_f64());
-    Ok(summary)
+    (
+        outcomes.into_inner().expect("outcome lock"),
+        first_idle.into_inner().expect("idle lock"),
+    )
 }
 
 /// Shared progress reporting of all groups.
@@ -367,6 +365,36 @@ struct Progress {
     done: AtomicU64,
     runs_done: AtomicUsize,
     last_line: Mutex<Instant>,
+}
+
+impl Progress {
+    /// Progress of the evaluations the `active` runs have left: a bar on a terminal at the
+    /// summary verbosity, plain lines otherwise.
+    fn new(active: &[Active], verbosity: Verbosity, started: Instant) -> Progress {
+        let total: u64 = active
+            .iter()
+            .map(|a| a.state.total_evaluations() - a.state.evaluations)
+            .sum();
+        let bar = (verbosity == Verbosity::Summary && std::io::stderr().is_terminal()).then(|| {
+            let b = ProgressBar::new(total);
+            b.set_style(
+                ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {percent}% {human_pos}/{human_len} evals, {per_sec}, ETA {eta} {msg}")
+                    .expect("valid template")
+                    .progress_chars("=> "),
+            );
+            b
+        });
+        Progress {
+            bar,
+            verbosity,
+            total,
+            runs_total: active.len(),
+            started,
+            done: AtomicU64::new(0),
+            runs_done: AtomicUsize::new(0),
+            last_line: Mutex::new(Instant::now()),
+        }
+    }
 }
 
 impl Progress {

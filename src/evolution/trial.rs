@@ -18,6 +18,17 @@ pub enum Ending {
     Exploded,
 }
 
+impl Ending {
+    /// The ending's name in summary.json and in Python's results.
+    pub fn name(self) -> &'static str {
+        match self {
+            Ending::Completed => "completed",
+            Ending::Fell => "fell",
+            Ending::Exploded => "exploded",
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Outcome {
     /// m: min forward displacement of the feet and the hip (docs/model.md section 4). Always finite.

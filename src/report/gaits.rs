@@ -6,6 +6,66 @@ use super::*;
 /// The gait census per type (classes, median steps, median time up) and `gaits.csv`: every
 /// run's peak genome and final best, with the cyclic detector's figures of the peak.
 pub(super) fn census_section(md: &mut String, path: &Path, types_res: &[TypeResult]) -> Result<()> {
+    let header = census_header();
+    let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
+    let _ = writeln!(md, "## Gait census of the runs' peak genomes\n\nEach run's peak genome replayed and its trial classified (docs/model.md section 6, gait census: `no step`, `steps` = 1-3 steps, `walk`, `step-to`, `shuffle`, `hop/run`, `slide/skip` = travel mostly without steps (sliding feet, hops shorter than a step), `other` = the physics blew up). Time up: until the fall (20 s when upright at the end). Cyclic: the detector of the paper's result 1 (docs/model.md section 6). Foot movements: each foot's forward movements of at least 0.1 m from a liftoff, counted at the next touchdown or, still in the air, at the trial's end (steps count touchdowns only). Per run, peak and final best: `gaits.csv`.\n\n| type | runs | classes | median steps | median foot movements | median time up (s) | upright at the end | cyclic runs |\n|---|---|---|---|---|---|---|---|");
+    for t in types_res {
+        let cs: Vec<&Census> = t.runs.iter().filter_map(|r| r.census.as_ref()).collect();
+        let classes = census::class_counts(cs.iter().map(|c| c.class))
+            .iter()
+            .map(|(c, n)| format!("{c} {n}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let steps: Vec<f64> = cs.iter().map(|c| c.steps as f64).collect();
+        let moves: Vec<f64> = cs.iter().map(|c| c.foot_moves as f64).collect();
+        let up: Vec<f64> = cs.iter().map(|c| c.duration).collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            t.net.id,
+            t.runs.len(),
+            classes,
+            plain_number(stats::median(&steps)),
+            plain_number(stats::median(&moves)),
+            f2(stats::median(&up)),
+            cs.iter().filter(|c| c.upright).count(),
+            t.cyclic_runs()
+        );
+        for r in &t.runs {
+            csv.row(census_csv_row(t, r));
+        }
+    }
+    let all: Vec<&str> = types_res
+        .iter()
+        .flat_map(|t| {
+            t.runs
+                .iter()
+                .filter_map(|r| r.census.as_ref().map(|c| c.class))
+        })
+        .collect();
+    let totals = census::class_counts(all.iter().copied())
+        .iter()
+        .map(|(c, n)| format!("{c} {n}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let _ = writeln!(md, "\nAll {} runs: {totals}.\n", all.len());
+    // the paper's "bipeds that have traveled around 1 meter have typically taken around two
+    // steps", under both counts (S of the calibration's L3, docs/model.md section 11)
+    let runs = peak_runs(types_res);
+    let (s, n) = calibration::steps_near_1m(&runs);
+    let (sm, nm) = calibration::counted_near_1m(&runs, |c| c.foot_moves);
+    let _ = writeln!(
+        md,
+        "Near 1 m (the runs whose peak lies in [0.75, 1.25] m, or [0.5, 1.5] m if fewer than 10 do): median steps {} over {n} runs counted by touchdowns, {} over {nm} runs counted by foot movements (the paper: \"bipeds that have traveled around 1 meter have typically taken around two steps\").\n",
+        plain_number(s),
+        plain_number(sm)
+    );
+    csv.write(path)
+}
+
+/// The columns of gaits.csv: the run, each champion's census (peak and final best), the
+/// cyclic-gait detector's numbers on the peak genome.
+fn census_header() -> Vec<String> {
     let mut header: Vec<String> = ["type", "seed", "peak_m", "final_best_m"]
         .map(String::from)
         .to_vec();
@@ -40,107 +100,59 @@ pub(super) fn census_section(md: &mut String, path: &Path, types_res: &[TypeResu
     ] {
         header.push(col.to_string());
     }
-    let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
-    let _ = writeln!(md, "## Gait census of the runs' peak genomes\n\nEach run's peak genome replayed and its trial classified (docs/model.md section 6, gait census: `no step`, `steps` = 1-3 steps, `walk`, `step-to`, `shuffle`, `hop/run`, `slide/skip` = travel mostly without steps (sliding feet, hops shorter than a step), `other` = the physics blew up). Time up: until the fall (20 s when upright at the end). Cyclic: the detector of the paper's result 1 (docs/model.md section 6). Foot movements: each foot's forward movements of at least 0.1 m from a liftoff, counted at the next touchdown or, still in the air, at the trial's end (steps count touchdowns only). Per run, peak and final best: `gaits.csv`.\n\n| type | runs | classes | median steps | median foot movements | median time up (s) | upright at the end | cyclic runs |\n|---|---|---|---|---|---|---|---|");
-    for t in types_res {
-        let cs: Vec<&Census> = t.runs.iter().filter_map(|r| r.census.as_ref()).collect();
-        let classes = census::class_counts(cs.iter().map(|c| c.class))
-            .iter()
-            .map(|(c, n)| format!("{c} {n}"))
-            .collect::<Vec<_>>()
-            .join(", ");
-        let steps: Vec<f64> = cs.iter().map(|c| c.steps as f64).collect();
-        let moves: Vec<f64> = cs.iter().map(|c| c.foot_moves as f64).collect();
-        let up: Vec<f64> = cs.iter().map(|c| c.duration).collect();
-        let _ = writeln!(
-            md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} |",
-            t.net.id,
-            t.runs.len(),
-            classes,
-            plain_number(stats::median(&steps)),
-            plain_number(stats::median(&moves)),
-            f2(stats::median(&up)),
-            cs.iter().filter(|c| c.upright).count(),
-            t.cyclic_runs()
-        );
-        for r in &t.runs {
-            let g = r.gait.as_ref().expect("analysed");
-            let mut row = vec![
-                t.net.id.to_string(),
-                r.seed.to_string(),
-                r.peak.fitness.to_string(),
-                r.final_best.fitness.to_string(),
-            ];
-            for c in [&r.census, &r.final_census] {
-                let c = c.as_ref().expect("analysed");
-                let class = if c.reason.is_empty() {
-                    c.class.to_string()
-                } else {
-                    format!("{} ({})", c.class, c.reason)
-                };
-                row.extend([
-                    class,
-                    c.steps.to_string(),
-                    c.passes.to_string(),
-                    format!("{:.3}", c.travel),
-                    format!("{:.3}", c.step_travel),
-                    format!("{:.3}", c.slide_travel),
-                    if c.upright {
-                        "upright".into()
-                    } else {
-                        "fell".into()
-                    },
-                    format!("{:.3}", c.duration),
-                    format!("{:.3}", c.speed),
-                    format!("{:.3}", c.mean_step),
-                    format!("{:.3}", c.duty_factor),
-                ]);
-            }
-            row.extend([
-                g.cyclic.to_string(),
-                g.touchdowns.to_string(),
-                format!("{:.3}", g.alternation),
-                format!("{:.3}", g.forward_strides),
-                format!("{:.3}", g.mean_stride_m),
-                format!("{:.3}", g.stride_cv),
-                format!("{:.3}", g.hip_autocorrelation),
-                g.verdict.clone(),
-                r.census.as_ref().map_or(0, |c| c.foot_moves).to_string(),
-                r.final_census
-                    .as_ref()
-                    .map_or(0, |c| c.foot_moves)
-                    .to_string(),
-            ]);
-            csv.row(row);
-        }
+    header
+}
+
+/// One run's row of gaits.csv, in [`census_header`]'s order.
+fn census_csv_row(t: &TypeResult, r: &super::RunResult) -> Vec<String> {
+    let g = r.gait.as_ref().expect("analysed");
+    let mut row = vec![
+        t.net.id.to_string(),
+        r.seed.to_string(),
+        r.peak.fitness.to_string(),
+        r.final_best.fitness.to_string(),
+    ];
+    for c in [&r.census, &r.final_census] {
+        let c = c.as_ref().expect("analysed");
+        let class = if c.reason.is_empty() {
+            c.class.to_string()
+        } else {
+            format!("{} ({})", c.class, c.reason)
+        };
+        row.extend([
+            class,
+            c.steps.to_string(),
+            c.passes.to_string(),
+            format!("{:.3}", c.travel),
+            format!("{:.3}", c.step_travel),
+            format!("{:.3}", c.slide_travel),
+            if c.upright {
+                "upright".into()
+            } else {
+                "fell".into()
+            },
+            format!("{:.3}", c.duration),
+            format!("{:.3}", c.speed),
+            format!("{:.3}", c.mean_step),
+            format!("{:.3}", c.duty_factor),
+        ]);
     }
-    let all: Vec<&str> = types_res
-        .iter()
-        .flat_map(|t| {
-            t.runs
-                .iter()
-                .filter_map(|r| r.census.as_ref().map(|c| c.class))
-        })
-        .collect();
-    let totals = census::class_counts(all.iter().copied())
-        .iter()
-        .map(|(c, n)| format!("{c} {n}"))
-        .collect::<Vec<_>>()
-        .join(", ");
-    let _ = writeln!(md, "\nAll {} runs: {totals}.\n", all.len());
-    // the paper's "bipeds that have traveled around 1 meter have typically taken around two
-    // steps", under both counts (S of the calibration's L3, docs/model.md section 11)
-    let runs = peak_runs(types_res);
-    let (s, n) = calibration::steps_near_1m(&runs);
-    let (sm, nm) = calibration::counted_near_1m(&runs, |c| c.foot_moves);
-    let _ = writeln!(
-        md,
-        "Near 1 m (the runs whose peak lies in [0.75, 1.25] m, or [0.5, 1.5] m if fewer than 10 do): median steps {} over {n} runs counted by touchdowns, {} over {nm} runs counted by foot movements (the paper: \"bipeds that have traveled around 1 meter have typically taken around two steps\").\n",
-        plain_number(s),
-        plain_number(sm)
-    );
-    csv.write(path)
+    row.extend([
+        g.cyclic.to_string(),
+        g.touchdowns.to_string(),
+        format!("{:.3}", g.alternation),
+        format!("{:.3}", g.forward_strides),
+        format!("{:.3}", g.mean_stride_m),
+        format!("{:.3}", g.stride_cv),
+        format!("{:.3}", g.hip_autocorrelation),
+        g.verdict.clone(),
+        r.census.as_ref().map_or(0, |c| c.foot_moves).to_string(),
+        r.final_census
+            .as_ref()
+            .map_or(0, |c| c.foot_moves)
+            .to_string(),
+    ]);
+    row
 }
 
 /// The robustness census: robustness.csv (every run's peak genome under each change) and a

@@ -67,37 +67,17 @@ pub(super) fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<
         std::path::PathBuf::from(name)
     };
     let (png, svg) = (with("png"), with("svg"));
-    // Both files atomically: the PNG is encoded into a temporary file beside it (named so
-    // that the next run of a command removes it if this one is killed), fsynced and renamed;
-    // the SVG is drawn into memory and written by write_atomic.
-    let dir = png.parent().unwrap_or(Path::new("."));
-    let tmp = dir.join(format!(
-        ".{}.tmp{}.png",
-        png.file_name()
-            .map_or("figure".into(), |n| n.to_string_lossy()),
-        std::process::id()
-    ));
-    // the folder must take the file before anything is drawn (a clear message, exit 2)
-    if let Some(name) = png.file_name() {
-        crate::files::remove_stale_temporaries(dir, &name.to_string_lossy());
+    // Both files are drawn into memory and written atomically (write_atomic: a temporary
+    // beside the file, fsynced and renamed; the next write removes a killed one's leftover).
+    let (width, height) = size;
+    let mut pixels = vec![0u8; width as usize * height as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
+        root.fill(&WHITE).map_err(err(&png))?;
+        fig.draw(&root).map_err(err(&png))?;
+        root.present().map_err(err(&png))?;
     }
-    drop(crate::files::create_file(&tmp)?);
-    let drawn = (|| {
-        {
-            let root = BitMapBackend::new(&tmp, size).into_drawing_area();
-            root.fill(&WHITE).map_err(err(&png))?;
-            fig.draw(&root).map_err(err(&png))?;
-            root.present().map_err(err(&png))?;
-        }
-        std::fs::File::open(&tmp)
-            .and_then(|f| f.sync_all())
-            .map_err(|e| crate::error::io_err(&png, e))?;
-        crate::files::rename(&tmp, &png).map_err(|e| crate::error::io_err(&png, e))
-    })();
-    if drawn.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    drawn?;
+    write_figure(&png, &encode_png(&pixels, size).map_err(err(&png))?)?;
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
@@ -105,7 +85,43 @@ pub(super) fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<
         fig.draw(&root).map_err(err(&svg))?;
         root.present().map_err(err(&svg))?;
     }
-    crate::files::write_atomic(&svg, text.as_bytes())
+    write_figure(&svg, text.as_bytes())
+}
+
+/// An RGB image as PNG bytes, losslessly and as small as the png crate makes it: no row
+/// filter and its best deflate level. Plots are flat colour with long runs, on which the
+/// unfiltered rows compress 2-4x better than the filters plotters' own encoder picks
+/// (measured on docs/results/figures, 2026-12-22). Pure Rust (miniz_oxide), so the bytes are
+/// the same on every platform.
+fn encode_png(
+    rgb: &[u8],
+    (width, height): (u32, u32),
+) -> std::result::Result<Vec<u8>, png::EncodingError> {
+    let mut bytes = Vec::new();
+    let mut encoder = png::Encoder::new(&mut bytes, width, height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Best);
+    encoder.set_filter(png::FilterType::NoFilter);
+    encoder.set_adaptive_filter(png::AdaptiveFilterType::NonAdaptive);
+    let mut writer = encoder.write_header()?;
+    writer.write_image_data(rgb)?;
+    writer.finish()?;
+    Ok(bytes)
+}
+
+/// Write a finished figure atomically; a failure names the figure and the system's reason.
+fn write_figure(path: &Path, bytes: &[u8]) -> Result<()> {
+    crate::files::write_atomic(path, bytes).map_err(|e| match e {
+        Error::Run(m) => {
+            let reason = m.rsplit_once(": ").map_or(m.as_str(), |(_, r)| r);
+            Error::Run(format!(
+                "{}: could not write the figure ({reason})",
+                path.display()
+            ))
+        }
+        other => other,
+    })
 }
 
 /// One type's curve: generation -> (mean, min, max) over its runs of the best-so-far.

@@ -219,299 +219,401 @@ pub fn judge(types: &[TypeResult]) -> Vec<Judgement> {
     judge_outcomes(&outcomes)
 }
 
+/// One of the paper's principal results: what it says, the types it needs runs of (`needs_all`:
+/// every type), and its test on the data (whether it holds, and the numbers that bear on it).
+struct PrincipalResult {
+    number: usize,
+    statement: &'static str,
+    needs: &'static [&'static str],
+    needs_all: bool,
+    test: fn(&Data) -> (bool, String),
+}
+
+/// The eleven results in the paper's order; their criteria are [`CRITERIA`].
+const RESULTS: [PrincipalResult; 11] = [
+    PrincipalResult {
+        number: 1,
+        statement: "Only conventional GasNets walk cyclically",
+        needs: &["6R", "10I", "11I"],
+        needs_all: true,
+        test: only_gasnets_walk_cyclically,
+    },
+    PrincipalResult {
+        number: 2,
+        statement: "2R has the highest peak after the conventional GasNets",
+        needs: &["2R", "6R", "10I"],
+        needs_all: true,
+        test: center_crossing_peaks_after_gasnets,
+    },
+    PrincipalResult {
+        number: 3,
+        statement: "2R and 1R have the two highest Table 3 means",
+        needs: &["1R", "2R"],
+        needs_all: true,
+        test: ctrnns_have_the_highest_means,
+    },
+    PrincipalResult {
+        number: 4,
+        statement: "2R beats 1R marginally",
+        needs: &["1R", "2R"],
+        needs_all: false,
+        test: center_crossing_beats_ctrnn,
+    },
+    PrincipalResult {
+        number: 5,
+        statement: "3R is the worst",
+        needs: &["3R"],
+        needs_all: true,
+        test: basic_pnn_is_the_worst,
+    },
+    PrincipalResult {
+        number: 6,
+        statement: "5R and 4R both improve on 3R",
+        needs: &["3R", "4R", "5R"],
+        needs_all: false,
+        test: gas_and_hybrid_improve_on_pnn,
+    },
+    PrincipalResult {
+        number: 7,
+        statement: "5R is comparable to 1R",
+        needs: &["1R", "5R"],
+        needs_all: false,
+        test: hybrid_pnn_comparable_to_ctrnn,
+    },
+    PrincipalResult {
+        number: 8,
+        statement: "Full connectivity hurts GasNets",
+        needs: &["6R", "7R", "10I", "11I", "12I"],
+        needs_all: false,
+        test: full_connectivity_hurts_gasnets,
+    },
+    PrincipalResult {
+        number: 9,
+        statement: "Conventional GasNets vary most",
+        needs: &["6R", "10I", "1R"],
+        needs_all: true,
+        test: gasnets_vary_most,
+    },
+    PrincipalResult {
+        number: 10,
+        statement: "Gas helps",
+        needs: &["8R", "9R", "13I", "14I"],
+        needs_all: false,
+        test: gas_helps,
+    },
+    PrincipalResult {
+        number: 11,
+        statement: "R vs I barely matters for GasNets",
+        needs: &["6R", "10I"],
+        needs_all: false,
+        test: sensor_layout_barely_matters,
+    },
+];
+
 fn judge_outcomes(types: &[TypeOutcomes]) -> Vec<Judgement> {
     let d = Data { types };
-    let mut out = Vec::new();
-    // the power to judge: every type involved needs MIN_RUNS finished runs (then the
-    // smallest two-sided Mann-Whitney p, 2 / C(10, 5) = 0.008, is below alpha)
-    let runs_of = |id: &str| d.get(id).map_or(0, |t| t.runs.len());
-    let missing = |ids: &[&str]| -> Option<String> {
-        let m: Vec<String> = ids
+    let mut out: Vec<Judgement> = RESULTS
+        .iter()
+        .map(|r| {
+            let (verdict_, evidence) = match d.too_few_runs(r) {
+                Some(why) => (Verdict::CannotBeJudged, why),
+                None => {
+                    let (ok, e) = (r.test)(&d);
+                    (verdict(ok), e)
+                }
+            };
+            Judgement {
+                number: r.number,
+                statement: r.statement,
+                verdict: verdict_,
+                evidence,
+                second: None,
+            }
+        })
+        .collect();
+    // result 4's second reading, judged when the frozen one can be
+    if out[3].verdict != Verdict::CannotBeJudged {
+        out[3].second = Some(marginally(&d));
+    }
+    out
+}
+
+impl Data<'_> {
+    /// Why `r` cannot be judged on these runs, if it cannot: the power to judge needs
+    /// MIN_RUNS finished runs of every type involved (then the smallest two-sided
+    /// Mann-Whitney p, 2 / C(10, 5) = 0.008, is below alpha).
+    fn too_few_runs(&self, r: &PrincipalResult) -> Option<String> {
+        let runs_of = |id: &str| self.get(id).map_or(0, |t| t.runs.len());
+        let missing: Vec<String> = r
+            .needs
             .iter()
             .filter(|id| runs_of(id) < MIN_RUNS)
             .map(|id| format!("{id} (n = {})", runs_of(id)))
             .collect();
-        (!m.is_empty()).then(|| {
-            format!(
+        if !missing.is_empty() {
+            return Some(format!(
                 "too few finished runs of {} (at least {MIN_RUNS} per type)",
-                m.join(", ")
-            )
-        })
-    };
-    let mut push = |number,
-                    statement,
-                    need: &[&str],
-                    needs_all: bool,
-                    f: &dyn Fn() -> (bool, String)| {
-        let (verdict_, evidence) = if let Some(m) = missing(need) {
-            (Verdict::CannotBeJudged, m)
-        } else if needs_all && (!d.all_present() || d.types.iter().any(|t| t.runs.len() < MIN_RUNS))
-        {
-            (
-                    Verdict::CannotBeJudged,
-                    format!(
-                        "needs all 14 types with at least {MIN_RUNS} runs each; {} types have finished runs, the fewest {}",
-                        d.types.len(),
-                        d.types.iter().map(|t| t.runs.len()).min().unwrap_or(0)
-                    ),
-                )
-        } else {
-            let (ok, e) = f();
-            (verdict(ok), e)
-        };
-        out.push(Judgement {
-            number,
-            statement,
-            verdict: verdict_,
-            evidence,
-            second: None,
-        });
-    };
-    let pk = |id: &str| d.get(id).map_or(f64::NAN, |t| t.peak());
-    let mn = |id: &str| d.get(id).map_or(f64::NAN, |t| t.mean());
-
-    push(
-        1,
-        "Only conventional GasNets walk cyclically",
-        &["6R", "10I", "11I"],
-        true,
-        &|| {
-            let gas: usize = ["6R", "10I", "11I"]
-                .iter()
-                .map(|id| d.get(id).map_or(0, |t| t.cyclic_runs()))
-                .sum();
-            let others: Vec<String> = d
-                .types
-                .iter()
-                .filter(|t| !["6R", "10I", "11I"].contains(&t.net.id) && t.cyclic_runs() > 0)
-                .map(|t| format!("{} ({} of {})", t.net.id, t.cyclic_runs(), t.runs.len()))
-                .collect();
-            (
-            gas > 0 && others.is_empty(),
-            format!(
-                "cyclic peak gaits: {gas} run(s) among 6R, 10I, 11I; other types with cyclic runs: {}",
-                if others.is_empty() { "none".to_string() } else { others.join(", ") }
-            ),
-        )
-        },
-    );
-    push(
-        2,
-        "2R has the highest peak after the conventional GasNets",
-        &["2R", "6R", "10I"],
-        true,
-        &|| {
-            let beats: Vec<&str> = d
-                .types
-                .iter()
-                .filter(|t| !["2R", "6R", "10I"].contains(&t.net.id) && t.peak() >= pk("2R"))
-                .map(|t| t.net.id)
-                .collect();
-            let below = pk("2R") < pk("6R").max(pk("10I"));
-            (
-            beats.is_empty() && below,
-            format!(
-                "2R peak {:.2} m; types other than 6R, 10I at or above it: {}; max(6R, 10I) = {:.2} m",
-                pk("2R"),
-                if beats.is_empty() { "none".to_string() } else { beats.join(", ") },
-                pk("6R").max(pk("10I"))
-            ),
-        )
-        },
-    );
-    push(
-        3,
-        "2R and 1R have the two highest Table 3 means",
-        &["1R", "2R"],
-        true,
-        &|| {
-            let mut order: Vec<(&str, f64)> =
-                d.types.iter().map(|t| (t.net.id, t.mean())).collect();
-            order.sort_by(|a, b| b.1.total_cmp(&a.1));
-            let top: Vec<&str> = order.iter().take(2).map(|x| x.0).collect();
-            (
-                top.contains(&"1R") && top.contains(&"2R"),
-                format!(
-                    "highest means: {} ({:.2} m), {} ({:.2} m)",
-                    order[0].0, order[0].1, order[1].0, order[1].1
-                ),
-            )
-        },
-    );
-    push(4, "2R beats 1R marginally", &["1R", "2R"], false, &|| {
-        (
-            pk("2R") > pk("1R") && mn("2R") > mn("1R"),
-            format!(
-                "peak 2R {:.2} vs 1R {:.2} m; mean 2R {:.2} vs 1R {:.2} m",
-                pk("2R"),
-                pk("1R"),
-                mn("2R"),
-                mn("1R")
-            ),
-        )
-    });
-    push(5, "3R is the worst", &["3R"], true, &|| {
-        let lowest_peak = d
-            .types
-            .iter()
-            .min_by(|a, b| a.peak().total_cmp(&b.peak()))
-            .unwrap();
-        let lowest_mean = d
-            .types
-            .iter()
-            .min_by(|a, b| a.mean().total_cmp(&b.mean()))
-            .unwrap();
-        (
-            lowest_peak.net.id == "3R" && lowest_mean.net.id == "3R",
-            format!(
-                "lowest peak: {} ({:.2} m); lowest mean: {} ({:.2} m); 3R peak {:.2}, mean {:.2} m",
-                lowest_peak.net.id,
-                lowest_peak.peak(),
-                lowest_mean.net.id,
-                lowest_mean.mean(),
-                pk("3R"),
-                mn("3R")
-            ),
-        )
-    });
-    push(
-        6,
-        "5R and 4R both improve on 3R",
-        &["3R", "4R", "5R"],
-        false,
-        &|| {
-            let ok = ["4R", "5R"]
-                .iter()
-                .all(|id| pk(id) > pk("3R") && mn(id) > mn("3R"));
-            (
-                ok,
-                format!(
-                    "peak 3R {:.2}, 4R {:.2}, 5R {:.2} m; mean 3R {:.2}, 4R {:.2}, 5R {:.2} m",
-                    pk("3R"),
-                    pk("4R"),
-                    pk("5R"),
-                    mn("3R"),
-                    mn("4R"),
-                    mn("5R")
-                ),
-            )
-        },
-    );
-    push(7, "5R is comparable to 1R", &["1R", "5R"], false, &|| {
-        let r = mann_whitney(
-            &d.get("5R").unwrap().finals(),
-            &d.get("1R").unwrap().finals(),
-        );
-        (
-            r.p >= 0.05,
-            format!(
-                "Mann-Whitney U = {:.1}, p = {} (final bests, two-sided)",
-                r.u,
-                super::stats::p_text(r.p)
-            ),
-        )
-    });
-    push(
-        8,
-        "Full connectivity hurts GasNets",
-        &["6R", "7R", "10I", "11I", "12I"],
-        false,
-        &|| {
-            let ok = pk("7R") < pk("6R")
-                && mn("7R") < mn("6R")
-                && pk("12I") < pk("10I")
-                && mn("12I") < mn("10I")
-                && pk("11I") < pk("10I")
-                && pk("11I") < pk("6R");
-            (
-            ok,
-            format!(
-                "peak 7R {:.2} vs 6R {:.2}, 12I {:.2} vs 10I {:.2}, 11I {:.2}; mean 7R {:.2} vs 6R {:.2}, 12I {:.2} vs 10I {:.2} m",
-                pk("7R"),
-                pk("6R"),
-                pk("12I"),
-                pk("10I"),
-                pk("11I"),
-                mn("7R"),
-                mn("6R"),
-                mn("12I"),
-                mn("10I")
-            ),
-        )
-        },
-    );
-    push(
-        9,
-        "Conventional GasNets vary most",
-        &["6R", "10I", "1R"],
-        true,
-        &|| {
-            let mut order: Vec<(&str, f64)> = d.types.iter().map(|t| (t.net.id, t.sd())).collect();
-            order.sort_by(|a, b| b.1.total_cmp(&a.1));
-            let top: Vec<&str> = order.iter().take(2).map(|x| x.0).collect();
-            let rank_1r = order.iter().position(|x| x.0 == "1R").unwrap() + 1;
-            (
-                top.contains(&"6R") && top.contains(&"10I") && rank_1r > order.len() / 2,
-                format!(
-                    "largest SDs: {} ({:.2}), {} ({:.2}); 1R's SD ({:.2}) ranks {rank_1r} of {}",
-                    order[0].0,
-                    order[0].1,
-                    order[1].0,
-                    order[1].1,
-                    d.get("1R").unwrap().sd(),
-                    order.len()
-                ),
-            )
-        },
-    );
-    push(10, "Gas helps", &["8R", "9R", "13I", "14I"], false, &|| {
-        let ok = pk("9R") > pk("8R")
-            && mn("9R") > mn("8R")
-            && pk("14I") > pk("13I")
-            && mn("14I") > mn("13I");
-        (ok, format!("peak 9R {:.2} vs 8R {:.2}, 14I {:.2} vs 13I {:.2}; mean 9R {:.2} vs 8R {:.2}, 14I {:.2} vs 13I {:.2} m", pk("9R"), pk("8R"), pk("14I"), pk("13I"), mn("9R"), mn("8R"), mn("14I"), mn("13I")))
-    });
-    push(
-        11,
-        "R vs I barely matters for GasNets",
-        &["6R", "10I"],
-        false,
-        &|| {
-            let r = mann_whitney(
-                &d.get("6R").unwrap().finals(),
-                &d.get("10I").unwrap().finals(),
-            );
-            let (a, b) = (pk("6R"), pk("10I"));
-            let rel = (a - b).abs() / a.max(b);
-            (
-                r.p >= 0.05 && rel < 0.2,
-                format!(
-                    "Mann-Whitney p = {}; peaks 6R {a:.2}, 10I {b:.2} m differ by {:.0} %",
-                    super::stats::p_text(r.p),
-                    100.0 * rel
-                ),
-            )
-        },
-    );
-    // result 4's second reading, judged when the frozen one can be
-    if let Some(j4) = out.iter_mut().find(|j| j.number == 4) {
-        if j4.verdict != Verdict::CannotBeJudged {
-            let r = mann_whitney(
-                &d.get("2R").unwrap().finals(),
-                &d.get("1R").unwrap().finals(),
-            );
-            let ratio = pk("2R") / pk("1R");
-            let ok = pk("2R") > pk("1R") && mn("2R") > mn("1R") && ratio < 1.5 && r.p >= 0.05;
-            j4.second = Some((
-                verdict(ok),
-                format!(
-                    "2R's peak is {ratio:.2} times 1R's; Mann-Whitney p = {} (final bests)",
-                    super::stats::p_text(r.p)
-                ),
+                missing.join(", ")
             ));
         }
+        let all_with_runs =
+            self.all_present() && self.types.iter().all(|t| t.runs.len() >= MIN_RUNS);
+        (r.needs_all && !all_with_runs).then(|| {
+            format!(
+                "needs all 14 types with at least {MIN_RUNS} runs each; {} types have finished runs, the fewest {}",
+                self.types.len(),
+                self.types.iter().map(|t| t.runs.len()).min().unwrap_or(0)
+            )
+        })
     }
-    out
+    /// m: a type's Table 2 peak (NaN if it has no runs).
+    fn pk(&self, id: &str) -> f64 {
+        self.get(id).map_or(f64::NAN, |t| t.peak())
+    }
+    /// m: a type's Table 3 mean (NaN if it has no runs).
+    fn mn(&self, id: &str) -> f64 {
+        self.get(id).map_or(f64::NAN, |t| t.mean())
+    }
+    /// Mann-Whitney of two types' final bests.
+    fn final_bests_test(&self, a: &str, b: &str) -> super::stats::MannWhitney {
+        mann_whitney(
+            &self.get(a).unwrap().finals(),
+            &self.get(b).unwrap().finals(),
+        )
+    }
+}
+
+fn none_or(list: &[String]) -> String {
+    if list.is_empty() {
+        "none".to_string()
+    } else {
+        list.join(", ")
+    }
+}
+
+/// Result 1.
+fn only_gasnets_walk_cyclically(d: &Data) -> (bool, String) {
+    const GASNETS: [&str; 3] = ["6R", "10I", "11I"];
+    let gas: usize = GASNETS
+        .iter()
+        .map(|id| d.get(id).map_or(0, |t| t.cyclic_runs()))
+        .sum();
+    let others: Vec<String> = d
+        .types
+        .iter()
+        .filter(|t| !GASNETS.contains(&t.net.id) && t.cyclic_runs() > 0)
+        .map(|t| format!("{} ({} of {})", t.net.id, t.cyclic_runs(), t.runs.len()))
+        .collect();
+    (
+        gas > 0 && others.is_empty(),
+        format!(
+            "cyclic peak gaits: {gas} run(s) among 6R, 10I, 11I; other types with cyclic runs: {}",
+            none_or(&others)
+        ),
+    )
+}
+
+/// Result 2.
+fn center_crossing_peaks_after_gasnets(d: &Data) -> (bool, String) {
+    let beats: Vec<String> = d
+        .types
+        .iter()
+        .filter(|t| !["2R", "6R", "10I"].contains(&t.net.id) && t.peak() >= d.pk("2R"))
+        .map(|t| t.net.id.to_string())
+        .collect();
+    let best_gasnet = d.pk("6R").max(d.pk("10I"));
+    (
+        beats.is_empty() && d.pk("2R") < best_gasnet,
+        format!(
+            "2R peak {:.2} m; types other than 6R, 10I at or above it: {}; max(6R, 10I) = {best_gasnet:.2} m",
+            d.pk("2R"),
+            none_or(&beats),
+        ),
+    )
+}
+
+/// Result 3.
+fn ctrnns_have_the_highest_means(d: &Data) -> (bool, String) {
+    let mut order: Vec<(&str, f64)> = d.types.iter().map(|t| (t.net.id, t.mean())).collect();
+    order.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let top: Vec<&str> = order.iter().take(2).map(|x| x.0).collect();
+    (
+        top.contains(&"1R") && top.contains(&"2R"),
+        format!(
+            "highest means: {} ({:.2} m), {} ({:.2} m)",
+            order[0].0, order[0].1, order[1].0, order[1].1
+        ),
+    )
+}
+
+/// Result 4, the frozen criterion.
+fn center_crossing_beats_ctrnn(d: &Data) -> (bool, String) {
+    (
+        d.pk("2R") > d.pk("1R") && d.mn("2R") > d.mn("1R"),
+        format!(
+            "peak 2R {:.2} vs 1R {:.2} m; mean 2R {:.2} vs 1R {:.2} m",
+            d.pk("2R"),
+            d.pk("1R"),
+            d.mn("2R"),
+            d.mn("1R")
+        ),
+    )
+}
+
+/// Result 4's second reading, [`MARGINALLY`] (reported, not counted).
+fn marginally(d: &Data) -> (Verdict, String) {
+    let r = d.final_bests_test("2R", "1R");
+    let ratio = d.pk("2R") / d.pk("1R");
+    let ok = d.pk("2R") > d.pk("1R") && d.mn("2R") > d.mn("1R") && ratio < 1.5 && r.p >= 0.05;
+    (
+        verdict(ok),
+        format!(
+            "2R's peak is {ratio:.2} times 1R's; Mann-Whitney p = {} (final bests)",
+            super::stats::p_text(r.p)
+        ),
+    )
+}
+
+/// Result 5.
+fn basic_pnn_is_the_worst(d: &Data) -> (bool, String) {
+    let lowest_peak = d
+        .types
+        .iter()
+        .min_by(|a, b| a.peak().total_cmp(&b.peak()))
+        .unwrap();
+    let lowest_mean = d
+        .types
+        .iter()
+        .min_by(|a, b| a.mean().total_cmp(&b.mean()))
+        .unwrap();
+    (
+        lowest_peak.net.id == "3R" && lowest_mean.net.id == "3R",
+        format!(
+            "lowest peak: {} ({:.2} m); lowest mean: {} ({:.2} m); 3R peak {:.2}, mean {:.2} m",
+            lowest_peak.net.id,
+            lowest_peak.peak(),
+            lowest_mean.net.id,
+            lowest_mean.mean(),
+            d.pk("3R"),
+            d.mn("3R")
+        ),
+    )
+}
+
+/// Result 6.
+fn gas_and_hybrid_improve_on_pnn(d: &Data) -> (bool, String) {
+    let ok = ["4R", "5R"]
+        .iter()
+        .all(|id| d.pk(id) > d.pk("3R") && d.mn(id) > d.mn("3R"));
+    (
+        ok,
+        format!(
+            "peak 3R {:.2}, 4R {:.2}, 5R {:.2} m; mean 3R {:.2}, 4R {:.2}, 5R {:.2} m",
+            d.pk("3R"),
+            d.pk("4R"),
+            d.pk("5R"),
+            d.mn("3R"),
+            d.mn("4R"),
+            d.mn("5R")
+        ),
+    )
+}
+
+/// Result 7.
+fn hybrid_pnn_comparable_to_ctrnn(d: &Data) -> (bool, String) {
+    let r = d.final_bests_test("5R", "1R");
+    (
+        r.p >= 0.05,
+        format!(
+            "Mann-Whitney U = {:.1}, p = {} (final bests, two-sided)",
+            r.u,
+            super::stats::p_text(r.p)
+        ),
+    )
+}
+
+/// Result 8.
+fn full_connectivity_hurts_gasnets(d: &Data) -> (bool, String) {
+    let (pk, mn) = (|id| d.pk(id), |id| d.mn(id));
+    let ok = pk("7R") < pk("6R")
+        && mn("7R") < mn("6R")
+        && pk("12I") < pk("10I")
+        && mn("12I") < mn("10I")
+        && pk("11I") < pk("10I")
+        && pk("11I") < pk("6R");
+    (
+        ok,
+        format!(
+            "peak 7R {:.2} vs 6R {:.2}, 12I {:.2} vs 10I {:.2}, 11I {:.2}; mean 7R {:.2} vs 6R {:.2}, 12I {:.2} vs 10I {:.2} m",
+            pk("7R"),
+            pk("6R"),
+            pk("12I"),
+            pk("10I"),
+            pk("11I"),
+            mn("7R"),
+            mn("6R"),
+            mn("12I"),
+            mn("10I")
+        ),
+    )
+}
+
+/// Result 9.
+fn gasnets_vary_most(d: &Data) -> (bool, String) {
+    let mut order: Vec<(&str, f64)> = d.types.iter().map(|t| (t.net.id, t.sd())).collect();
+    order.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let top: Vec<&str> = order.iter().take(2).map(|x| x.0).collect();
+    let rank_1r = order.iter().position(|x| x.0 == "1R").unwrap() + 1;
+    (
+        top.contains(&"6R") && top.contains(&"10I") && rank_1r > order.len() / 2,
+        format!(
+            "largest SDs: {} ({:.2}), {} ({:.2}); 1R's SD ({:.2}) ranks {rank_1r} of {}",
+            order[0].0,
+            order[0].1,
+            order[1].0,
+            order[1].1,
+            d.get("1R").unwrap().sd(),
+            order.len()
+        ),
+    )
+}
+
+/// Result 10.
+fn gas_helps(d: &Data) -> (bool, String) {
+    let (pk, mn) = (|id| d.pk(id), |id| d.mn(id));
+    let ok = pk("9R") > pk("8R")
+        && mn("9R") > mn("8R")
+        && pk("14I") > pk("13I")
+        && mn("14I") > mn("13I");
+    (
+        ok,
+        format!(
+            "peak 9R {:.2} vs 8R {:.2}, 14I {:.2} vs 13I {:.2}; mean 9R {:.2} vs 8R {:.2}, 14I {:.2} vs 13I {:.2} m",
+            pk("9R"),
+            pk("8R"),
+            pk("14I"),
+            pk("13I"),
+            mn("9R"),
+            mn("8R"),
+            mn("14I"),
+            mn("13I")
+        ),
+    )
+}
+
+/// Result 11.
+fn sensor_layout_barely_matters(d: &Data) -> (bool, String) {
+    let r = d.final_bests_test("6R", "10I");
+    let (a, b) = (d.pk("6R"), d.pk("10I"));
+    let rel = (a - b).abs() / a.max(b);
+    (
+        r.p >= 0.05 && rel < 0.2,
+        format!(
+            "Mann-Whitney p = {}; peaks 6R {a:.2}, 10I {b:.2} m differ by {:.0} %",
+            super::stats::p_text(r.p),
+            100.0 * rel
+        ),
+    )
 }
 
 /// What each result needs to hold on our data (docs/model.md section 10), in order.

@@ -125,43 +125,13 @@ fn with_range(v: Option<f64>, r: &super::ceiling::Ceiling) -> String {
 pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathBuf> {
     let file = dir.join(SWEEP_FILE);
     let sweep = Sweep::parse(&read_to_string(&file)?, &file.display().to_string())?;
-    let mut rows: Vec<(&Variant, Option<Summary>)> = Vec::new();
-    for v in &sweep.variants {
-        let vdir = dir.join(&v.name);
-        let has_runs = vdir.is_dir() && super::load(&vdir).is_ok();
-        if !has_runs {
-            crate::say!("{}: no finished runs yet", vdir.display());
-            rows.push((v, None));
-            continue;
-        }
-        crate::say!("report of variant {}", v.name);
-        // tables only: a variant's figures come from `gaswalk report <dir>/<variant>`
-        let (_, s) =
-            write_report_summary(&vdir, &out.join(&v.name).join("report"), false, None, false)?;
-        rows.push((v, Some(s)));
-    }
-    if rows.iter().all(|r| r.1.is_none()) {
-        return Err(Error::Input(format!(
-            "{}: no variant has finished runs yet (run `gaswalk sweep` first)",
-            dir.display()
-        )));
-    }
+    let rows = variant_reports(dir, out, &sweep)?;
     crate::files::create_dir(out)?;
     let expected_runs = crate::settings::parse_types(&sweep.types)?.len()
         * crate::settings::parse_seeds(&sweep.seeds)?.len();
     let mut md = String::new();
-    let mut header: Vec<String> = "variant,candidate,settings,runs,torque_limit_n_m,stiffness_n_m_rad,damping_n_m_s_rad,l3,l3_peaks,l3_means,l3_steps,l3_duration,s_steps,s_runs,d_s,l3_without_duration,peak_max_m,peak_median_m,mean_median_m,loss_v2,loss_v2_peak_max,loss_v2_peak_median,loss_v2_mean_median,best_speed_m_s,best_stride_m,cyclic_fraction,rho_table2,rho_table2_own_p05,rho_table2_own_p95,rho_table3,rho_table3_own_p05,rho_table3_own_p95,results_hold"
-        .split(',')
-        .map(String::from)
-        .collect();
-    header.extend(
-        CLASSES
-            .iter()
-            .map(|c| format!("fraction_{}", c.replace([' ', '/', '-'], "_"))),
-    );
-    header.extend((1..=11).map(|k| format!("result_{k}")));
+    let header = csv_header();
     let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
-    let width = header.len();
     let _ = writeln!(md, "# Sweep report\n\nSweep folder `{}` ({} variants; grid: types `{}`, seeds `{}`). Each variant's report (tables): `<variant>/report/report.md`; its figures: `gaswalk report <folder>/<variant>`.\n", dir.display(), sweep.variants.len(), sweep.types, sweep.seeds);
     let _ = writeln!(md, "Losses (docs/model.md section 11). L3 = (1/14) sum |ln(P_(i)/P*_(i))| + (1/14) sum |ln(M_(i)/M*_(i))| + |ln(S/2)| + |ln(D/15)|: the sorted Table 2 peaks and Table 3 means against the paper's, S the median steps of the peak genomes near 1 m (n: how many runs), D the mean time up (s) of the best runs of the two types with the highest peaks. Version 2's L = |ln(P_max/2.63)| + |ln(P_med/1.23)| + |ln(M_med/0.91)|. Values below 0.01 m count as 0.01 m. Speed and stride: the study's best peak genome (fitness over the time it was up; mean stride of its gait). Spearman rho against the paper's Table 2 peaks and Table 3 means.\n");
     let ceiling = rows.iter().find_map(|r| r.1.as_ref()).map(|s| s.ceiling);
@@ -169,28 +139,16 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
         let _ = writeln!(md, "Replication ceiling of the Spearman correlations (an exact replication of the paper, parametric bootstrap of its own tables; see any variant's report for the model): Table 2 {}, Table 3 {}.\n", c2.text(), c3.text());
     }
     let _ = writeln!(md, "| variant | tau_max | c | runs | L3 = peaks + means + steps + duration | S (n) | D (s) | L (v2) | P_max | speed (m/s) | cyclic | rho T2 (ours 5-95 %) | rho T3 (ours 5-95 %) | results hold |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
-    let mut census_md = String::from("\n## Gait census by variant\n\nFraction of the runs' peak genomes in each class (docs/model.md section 6, gait census), and the median steps of the runs whose peak lies near 1 m (S of L3 before its floor; n runs).\n\n| variant |");
-    for c in CLASSES {
-        let _ = write!(census_md, " {c} |");
-    }
-    census_md.push_str(" steps near 1 m (n) |\n|---|");
-    for _ in 0..=CLASSES.len() {
-        census_md.push_str("---|");
-    }
-    census_md.push('\n');
+    let mut census_md = census_header();
     let mut losses: Vec<(&Variant, f64)> = Vec::new();
     let mut losses_v3: Vec<(&Variant, L3)> = Vec::new();
     for (v, s) in &rows {
-        let name = if v.candidate {
-            v.name.clone()
-        } else {
-            format!("{} (robustness)", v.name)
-        };
-        let (tau, k, c) = calibration::actuator(v);
         let Some(s) = s else {
+            let (tau, _, c) = calibration::actuator(v);
             let _ = writeln!(
                 md,
-                "| {name} | {} | {} | 0 | not run yet | | | | | | | | | |",
+                "| {} | {} | {} | 0 | not run yet | | | | | | | | | |",
+                display_name(v),
                 super::plain_number(tau),
                 super::plain_number(c)
             );
@@ -200,126 +158,24 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
                 settings_text(v),
                 "0".into(),
             ];
-            row.resize(width, String::new());
+            row.resize(header.len(), String::new());
             csv.row(row);
             continue;
         };
-        let terms = loss_terms(s);
-        let l = loss(s);
-        let complete = s.runs == expected_runs;
         let peaks: Vec<f64> = s.per_type.iter().map(|t| t.1).collect();
         let means: Vec<f64> = s.per_type.iter().map(|t| t.2).collect();
         let l3 = calibration::l3(&peaks, &means, &s.peak_runs);
+        let complete = s.runs == expected_runs;
         if v.candidate && complete {
-            losses.push((v, l));
+            losses.push((v, loss(s)));
             if let Some(x) = l3 {
                 losses_v3.push((v, x));
             }
         }
-        let holds = s.verdicts.iter().filter(|x| **x == Verdict::Holds).count();
-        let l3_text = l3.map_or("-".into(), |x| {
-            format!(
-                "{:.3} + {:.3} + {:.3} + {:.3} = **{:.3}**",
-                x.peaks,
-                x.means,
-                x.steps,
-                x.duration,
-                x.total()
-            )
-        });
-        let _ = writeln!(
-            md,
-            "| {name} | {} | {} | {}{} | {l3_text} | {} | {} | {} | {} | {} | {:.0} % | {} | {} | {} of {} |",
-            super::plain_number(tau),
-            super::plain_number(c),
-            s.runs,
-            if complete { "" } else { " (incomplete)" },
-            l3.map_or("-".into(), |x| format!(
-                "{} ({}); by foot movements {} ({})",
-                super::plain_number(x.s),
-                x.s_runs,
-                super::plain_number(x.s_moves),
-                x.s_moves_runs
-            )),
-            l3.map_or("-".into(), |x| f(x.d, 2)),
-            f(l, 3),
-            f(s.peak_max, 2),
-            f(s.best_speed, 2),
-            100.0 * s.cyclic_fraction,
-            with_range(s.rho_peak, &s.own_range.0),
-            with_range(s.rho_mean, &s.own_range.1),
-            holds,
-            s.verdicts.len()
-        );
-        let classes = super::census::class_counts(s.peak_runs.iter().map(|r| r.census.class));
-        let fraction = |c: &str| {
-            classes.iter().find(|x| x.0 == c).map_or(0, |x| x.1) as f64
-                / s.peak_runs.len().max(1) as f64
-        };
-        let _ = write!(census_md, "| {} |", v.name);
-        for c in CLASSES {
-            let _ = write!(census_md, " {:.2} |", fraction(c));
-        }
-        let near = calibration::steps_near_1m(&s.peak_runs);
-        let _ = writeln!(
-            census_md,
-            " {} ({}) |",
-            if near.1 == 0 {
-                "-".into()
-            } else {
-                super::plain_number(near.0)
-            },
-            near.1
-        );
-        let l3_cols: Vec<String> = match l3 {
-            Some(x) => [
-                x.total(),
-                x.peaks,
-                x.means,
-                x.steps,
-                x.duration,
-                x.s,
-                x.s_runs as f64,
-                x.d,
-                x.without_duration(),
-            ]
-            .iter()
-            .map(|v| v.to_string())
-            .collect(),
-            None => vec![String::new(); 9],
-        };
-        let mut row = vec![
-            v.name.clone(),
-            v.candidate.to_string(),
-            settings_text(v),
-            s.runs.to_string(),
-            tau.to_string(),
-            k.to_string(),
-            c.to_string(),
-        ];
-        row.extend(l3_cols);
-        row.extend([
-            s.peak_max.to_string(),
-            s.peak_median.to_string(),
-            s.mean_median.to_string(),
-            l.to_string(),
-            terms[0].to_string(),
-            terms[1].to_string(),
-            terms[2].to_string(),
-            s.best_speed.to_string(),
-            s.best_stride.to_string(),
-            s.cyclic_fraction.to_string(),
-            s.rho_peak.map_or(String::new(), |x| x.to_string()),
-            s.own_range.0.p05.to_string(),
-            s.own_range.0.p95.to_string(),
-            s.rho_mean.map_or(String::new(), |x| x.to_string()),
-            s.own_range.1.p05.to_string(),
-            s.own_range.1.p95.to_string(),
-            holds.to_string(),
-        ]);
-        row.extend(CLASSES.iter().map(|c| fraction(c).to_string()));
-        row.extend(s.verdicts.iter().map(|x| x.text().to_string()));
-        row.resize(width, String::new());
+        loss_row(&mut md, v, s, l3, complete);
+        census_row(&mut census_md, v, s);
+        let mut row = csv_row(v, s, l3);
+        row.resize(header.len(), String::new());
         csv.row(row);
     }
     md.push_str(&census_md);
@@ -356,6 +212,199 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     let path = out.join("sweep.md");
     write_atomic(&path, md.as_bytes())?;
     Ok(path)
+}
+
+/// Each variant's report (tables only: a variant's figures come from `gaswalk report
+/// <dir>/<variant>`) and its summary; `None` for a variant without finished runs.
+fn variant_reports<'a>(
+    dir: &Path,
+    out: &Path,
+    sweep: &'a Sweep,
+) -> Result<Vec<(&'a Variant, Option<Summary>)>> {
+    let mut rows = Vec::new();
+    for v in &sweep.variants {
+        let vdir = dir.join(&v.name);
+        let has_runs = vdir.is_dir() && super::load(&vdir).is_ok();
+        if !has_runs {
+            crate::say!("{}: no finished runs yet", vdir.display());
+            rows.push((v, None));
+            continue;
+        }
+        crate::say!("report of variant {}", v.name);
+        let (_, s) =
+            write_report_summary(&vdir, &out.join(&v.name).join("report"), false, None, false)?;
+        rows.push((v, Some(s)));
+    }
+    if rows.iter().all(|r| r.1.is_none()) {
+        return Err(Error::Input(format!(
+            "{}: no variant has finished runs yet (run `gaswalk sweep` first)",
+            dir.display()
+        )));
+    }
+    Ok(rows)
+}
+
+/// A variant as the tables name it (a robustness variant says so).
+fn display_name(v: &Variant) -> String {
+    if v.candidate {
+        v.name.clone()
+    } else {
+        format!("{} (robustness)", v.name)
+    }
+}
+
+/// The columns of sweep.csv.
+fn csv_header() -> Vec<String> {
+    let mut header: Vec<String> = "variant,candidate,settings,runs,torque_limit_n_m,stiffness_n_m_rad,damping_n_m_s_rad,l3,l3_peaks,l3_means,l3_steps,l3_duration,s_steps,s_runs,d_s,l3_without_duration,peak_max_m,peak_median_m,mean_median_m,loss_v2,loss_v2_peak_max,loss_v2_peak_median,loss_v2_mean_median,best_speed_m_s,best_stride_m,cyclic_fraction,rho_table2,rho_table2_own_p05,rho_table2_own_p95,rho_table3,rho_table3_own_p05,rho_table3_own_p95,results_hold"
+        .split(',')
+        .map(String::from)
+        .collect();
+    header.extend(
+        CLASSES
+            .iter()
+            .map(|c| format!("fraction_{}", c.replace([' ', '/', '-'], "_"))),
+    );
+    header.extend((1..=11).map(|k| format!("result_{k}")));
+    header
+}
+
+/// The fraction of a variant's peak genomes in a census class.
+fn class_fraction(s: &Summary, class: &str) -> f64 {
+    let classes = super::census::class_counts(s.peak_runs.iter().map(|r| r.census.class));
+    classes.iter().find(|x| x.0 == class).map_or(0, |x| x.1) as f64
+        / s.peak_runs.len().max(1) as f64
+}
+
+fn holding(s: &Summary) -> usize {
+    s.verdicts.iter().filter(|x| **x == Verdict::Holds).count()
+}
+
+/// A variant's row of the losses table.
+fn loss_row(md: &mut String, v: &Variant, s: &Summary, l3: Option<L3>, complete: bool) {
+    let (tau, _, c) = calibration::actuator(v);
+    let l3_text = l3.map_or("-".into(), |x| {
+        format!(
+            "{:.3} + {:.3} + {:.3} + {:.3} = **{:.3}**",
+            x.peaks,
+            x.means,
+            x.steps,
+            x.duration,
+            x.total()
+        )
+    });
+    let _ = writeln!(
+        md,
+        "| {} | {} | {} | {}{} | {l3_text} | {} | {} | {} | {} | {} | {:.0} % | {} | {} | {} of {} |",
+        display_name(v),
+        super::plain_number(tau),
+        super::plain_number(c),
+        s.runs,
+        if complete { "" } else { " (incomplete)" },
+        l3.map_or("-".into(), |x| format!(
+            "{} ({}); by foot movements {} ({})",
+            super::plain_number(x.s),
+            x.s_runs,
+            super::plain_number(x.s_moves),
+            x.s_moves_runs
+        )),
+        l3.map_or("-".into(), |x| f(x.d, 2)),
+        f(loss(s), 3),
+        f(s.peak_max, 2),
+        f(s.best_speed, 2),
+        100.0 * s.cyclic_fraction,
+        with_range(s.rho_peak, &s.own_range.0),
+        with_range(s.rho_mean, &s.own_range.1),
+        holding(s),
+        s.verdicts.len()
+    );
+}
+
+/// The census table's header.
+fn census_header() -> String {
+    let mut md = String::from("\n## Gait census by variant\n\nFraction of the runs' peak genomes in each class (docs/model.md section 6, gait census), and the median steps of the runs whose peak lies near 1 m (S of L3 before its floor; n runs).\n\n| variant |");
+    for c in CLASSES {
+        let _ = write!(md, " {c} |");
+    }
+    md.push_str(" steps near 1 m (n) |\n|---|");
+    for _ in 0..=CLASSES.len() {
+        md.push_str("---|");
+    }
+    md.push('\n');
+    md
+}
+
+/// A variant's row of the census table.
+fn census_row(md: &mut String, v: &Variant, s: &Summary) {
+    let _ = write!(md, "| {} |", v.name);
+    for c in CLASSES {
+        let _ = write!(md, " {:.2} |", class_fraction(s, c));
+    }
+    let near = calibration::steps_near_1m(&s.peak_runs);
+    let _ = writeln!(
+        md,
+        " {} ({}) |",
+        if near.1 == 0 {
+            "-".into()
+        } else {
+            super::plain_number(near.0)
+        },
+        near.1
+    );
+}
+
+/// A variant's row of sweep.csv, in [`csv_header`]'s order.
+fn csv_row(v: &Variant, s: &Summary, l3: Option<L3>) -> Vec<String> {
+    let (tau, k, c) = calibration::actuator(v);
+    let terms = loss_terms(s);
+    let l3_cols: Vec<String> = match l3 {
+        Some(x) => [
+            x.total(),
+            x.peaks,
+            x.means,
+            x.steps,
+            x.duration,
+            x.s,
+            x.s_runs as f64,
+            x.d,
+            x.without_duration(),
+        ]
+        .iter()
+        .map(|v| v.to_string())
+        .collect(),
+        None => vec![String::new(); 9],
+    };
+    let mut row = vec![
+        v.name.clone(),
+        v.candidate.to_string(),
+        settings_text(v),
+        s.runs.to_string(),
+        tau.to_string(),
+        k.to_string(),
+        c.to_string(),
+    ];
+    row.extend(l3_cols);
+    row.extend([
+        s.peak_max.to_string(),
+        s.peak_median.to_string(),
+        s.mean_median.to_string(),
+        loss(s).to_string(),
+        terms[0].to_string(),
+        terms[1].to_string(),
+        terms[2].to_string(),
+        s.best_speed.to_string(),
+        s.best_stride.to_string(),
+        s.cyclic_fraction.to_string(),
+        s.rho_peak.map_or(String::new(), |x| x.to_string()),
+        s.own_range.0.p05.to_string(),
+        s.own_range.0.p95.to_string(),
+        s.rho_mean.map_or(String::new(), |x| x.to_string()),
+        s.own_range.1.p05.to_string(),
+        s.own_range.1.p95.to_string(),
+        holding(s).to_string(),
+    ]);
+    row.extend(CLASSES.iter().map(|c| class_fraction(s, c).to_string()));
+    row.extend(s.verdicts.iter().map(|x| x.text().to_string()));
+    row
 }
 
 /// The matrix of verdicts: each principal result per variant with its support, and the

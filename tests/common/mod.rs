@@ -96,3 +96,100 @@ pub fn files_under(dir: &Path) -> Vec<PathBuf> {
     out.sort();
     out
 }
+
+/// A command line from a template: its words split on spaces, each `{}` word replaced by
+/// the next of `values` whole (so a path with spaces stays one argument).
+pub fn argv(template: &str, values: &[&dyn AsRef<std::ffi::OsStr>]) -> Vec<String> {
+    let mut values = values.iter();
+    let line: Vec<String> = template
+        .split_whitespace()
+        .map(|w| match w {
+            "{}" => values
+                .next()
+                .expect("a value for every {}")
+                .as_ref()
+                .to_str()
+                .expect("test paths are UTF-8")
+                .to_string(),
+            w => w.to_string(),
+        })
+        .collect();
+    assert!(
+        values.next().is_none(),
+        "a {{}} for every value: {template}"
+    );
+    line
+}
+
+/// A gaswalk command to run, as ripgrep's tests build theirs: [`command`]'s environment,
+/// the arguments of [`argv`], and an exit code it is held to.
+pub struct Gw {
+    cmd: Command,
+    line: Vec<String>,
+}
+
+/// `gaswalk` with the command line of `template` and `values` ([`argv`]).
+pub fn gw(template: &str, values: &[&dyn AsRef<std::ffi::OsStr>]) -> Gw {
+    Gw::new(argv(template, values))
+}
+
+impl Gw {
+    /// `gaswalk ARGS`.
+    pub fn new<S: AsRef<str>>(args: impl IntoIterator<Item = S>) -> Gw {
+        let line: Vec<String> = args.into_iter().map(|a| a.as_ref().to_string()).collect();
+        let mut cmd = command();
+        cmd.args(&line);
+        Gw { cmd, line }
+    }
+    pub fn env(mut self, key: &str, value: impl AsRef<std::ffi::OsStr>) -> Gw {
+        self.cmd.env(key, value);
+        self
+    }
+    pub fn current_dir(mut self, dir: &Path) -> Gw {
+        self.cmd.current_dir(dir);
+        self
+    }
+    /// Run it to the end.
+    pub fn output(mut self) -> Output {
+        self.cmd.output().expect("gaswalk runs")
+    }
+    /// Start it, its standard error discarded (a process to race or to kill).
+    pub fn spawn_quiet(mut self) -> std::process::Child {
+        self.cmd
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("gaswalk starts")
+    }
+    /// Start it, its output captured.
+    pub fn spawn(mut self) -> std::process::Child {
+        self.cmd
+            .stderr(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .spawn()
+            .expect("gaswalk starts")
+    }
+    /// Run it; it must succeed. Its stdout and stderr.
+    pub fn ok(self) -> String {
+        let line = self.line.join(" ");
+        let o = self.output();
+        assert!(
+            o.status.success(),
+            "gaswalk {line}: exit {:?}: {}",
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr)
+    }
+    /// Run it; it must exit with `code`. Its stderr.
+    pub fn exits(self, code: i32) -> String {
+        let line = self.line.join(" ");
+        let o = self.output();
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(code), "gaswalk {line}: {err}");
+        err
+    }
+    /// Run it; it must be refused as bad input (exit 2, one error line). Its message.
+    pub fn refused(self) -> String {
+        refused(&self.output())
+    }
+}
