@@ -246,3 +246,30 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
         self.steps_done.truncate(chunks * w);
     }
 }
+
+#[cfg(test)]
+mod lane_width_table {
+    use super::{at_lane_width, AtLaneWidth};
+    use gaswalk_kernels::SinCos;
+
+    struct Width;
+    impl AtLaneWidth for Width {
+        type Output = usize;
+        fn run<L: SinCos>(self) -> usize {
+            L::WIDTH
+        }
+    }
+
+    /// The widths settings accept are exactly the ones the dispatch runs, each at its own
+    /// lane type.
+    #[test]
+    fn every_accepted_lane_width_dispatches_to_a_lane_of_that_width() {
+        for w in crate::settings::LANE_WIDTHS {
+            assert!(crate::settings::check_lane_width(w).is_ok());
+            assert_eq!(at_lane_width(w, Width), w);
+        }
+        for w in [0, 2, 4, 32] {
+            assert!(crate::settings::check_lane_width(w).is_err(), "{w}");
+        }
+    }
+}

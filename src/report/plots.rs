@@ -622,3 +622,22 @@ impl Figure for SweepBars<'_> {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod png_encoding {
+    /// The encoder is lossless: a drawn figure's pixels come back from its PNG bytes.
+    #[test]
+    fn a_figure_png_decodes_to_the_pixels_drawn() {
+        let (w, h) = (37u32, 11u32);
+        let rgb: Vec<u8> = (0..w * h * 3).map(|i| (i * 7 % 251) as u8).collect();
+        let bytes = super::encode_png(&rgb, (w, h)).unwrap();
+        let mut reader = png::Decoder::new(std::io::Cursor::new(&bytes))
+            .read_info()
+            .unwrap();
+        let mut back = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut back).unwrap();
+        assert_eq!((info.width, info.height), (w, h));
+        assert_eq!(info.color_type, png::ColorType::Rgb);
+        assert_eq!(&back[..info.buffer_size()], &rgb[..]);
+    }
+}
