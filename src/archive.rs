@@ -69,11 +69,14 @@ pub struct Packed {
     pub archive_bytes: u64,
 }
 
-/// Archive the run files of `folder` into `archive` and list them in `manifest`. Both are
-/// written atomically; the folder is only read.
-pub fn pack(folder: &Path, archive: &Path, manifest: &Path, equal: &[Equal]) -> Result<Packed> {
-    // a study recorded as equal to another manifest's is checked against it and not stored
-    let mut files = run_files(folder)?;
+/// A study recorded as equal to another manifest's is checked against it, file by file, and
+/// left out of `files` (it is not stored again).
+fn leave_out_equal_studies(
+    folder: &Path,
+    manifest: &Path,
+    equal: &[Equal],
+    files: &mut Vec<String>,
+) -> Result<()> {
     for e in equal {
         let other = Manifest::read(&beside(manifest, &e.manifest))?;
         let theirs: HashMap<String, &Entry> = selected(&other, Some(e))
@@ -107,6 +110,14 @@ pub fn pack(folder: &Path, archive: &Path, manifest: &Path, equal: &[Equal]) -> 
         }
         files.retain(|p| !p.starts_with(&format!("{}/", e.prefix)));
     }
+    Ok(())
+}
+
+/// Archive the run files of `folder` into `archive` and list them in `manifest`. Both are
+/// written atomically; the folder is only read.
+pub fn pack(folder: &Path, archive: &Path, manifest: &Path, equal: &[Equal]) -> Result<Packed> {
+    let mut files = run_files(folder)?;
+    leave_out_equal_studies(folder, manifest, equal, &mut files)?;
     if files.is_empty() {
         return Err(Error::Input(format!(
             "{}: no run files (run.json, peak.json, final_best.json, generations.csv in seed<k> folders)",
