@@ -205,34 +205,12 @@ fn a_run_killed_at_any_rename_resumes_to_the_same_bytes() {
 fn a_report_killed_at_any_rename_is_completed_by_the_next_report() {
     let s = setup();
     let study = s.root.join("study");
-    let args: Vec<String> = [
-        "study",
-        "--types",
-        "1R,6R",
-        "--seeds",
-        "0",
-        "--generations",
-        "2",
-        "--config",
-        s.cfg_old.to_str().unwrap(),
-        "--out",
-        study.to_str().unwrap(),
-    ]
-    .iter()
-    .map(|x| x.to_string())
-    .collect();
+    let args = argv(
+        "study --types 1R,6R --seeds 0 --generations 2 --config {} --out {}",
+        &[&s.cfg_old, &study],
+    );
     Gw::new(&args).ok();
-    let report = |out: &Path| -> Vec<String> {
-        [
-            "report",
-            study.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]
-        .iter()
-        .map(|x| x.to_string())
-        .collect()
-    };
+    let report = |out: &Path| argv("report {} --out {}", &[&study, &out]);
     let clean = s.root.join("clean");
     Gw::new(report(&clean)).ok();
     let listing = |d: &Path| {
