@@ -2,8 +2,8 @@
 //! the files their manifests list, byte for byte; a rerun by a later build checks against a
 //! manifest by its results; pack, unpack and verify refuse what they must.
 
-mod common;
-use common::{gaswalk_in, ok, refused};
+use crate::common;
+use crate::common::{gaswalk_in, ok, refused};
 use std::path::{Path, PathBuf};
 
 fn repo(p: &str) -> PathBuf {

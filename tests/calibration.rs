@@ -1,7 +1,7 @@
 //! The committed calibration sweep (docs/calibration/sweep.toml, docs/model.md section 11):
 //! version 3's grid, its bodies within the damping bound, and version 2's body among them.
 
-mod common;
+use crate::common;
 use gaswalk::kernels::biped::inertia::inertia_bound;
 use gaswalk::kernels::biped::BipedModel;
 use gaswalk::sweep::{Choice, Sweep};

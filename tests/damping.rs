@@ -4,7 +4,7 @@
 // Index loops read like the matrix sums they check.
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use crate::common;
 use gaswalk::kernels::biped::inertia::{inertia_bound, inertia_bound_on, inverse, mass_matrix};
 use gaswalk::kernels::biped::{BipedModel, KNEE_R};
 use gaswalk::simulate::{run, Scenario};

@@ -1,6 +1,6 @@
 //! docs/model.md stays true to the code where the code can say it: the gene table.
 
-mod common;
+use crate::common;
 #[test]
 fn the_gene_table_of_the_docs_is_the_codes() {
     let doc =

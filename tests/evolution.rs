@@ -1,7 +1,7 @@
 //! The GA of docs/model.md section 5 and the run files of `gaswalk evolve`: operators, the sequential
 //! algorithm under exact batching, determinism across threads and lane widths, resume.
 
-mod common;
+use crate::common;
 
 use gaswalk::evaluate::{evaluate_genomes, Ending, EvalSettings};
 use gaswalk::ga::{self, Batching, POPULATION};

@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-mod common;
-use common::{argv, gw, temporaries, Gw};
+use crate::common;
+use crate::common::{argv, gw, temporaries, Gw};
 
 const RESULTS: [&str; 4] = [
     "run.json",

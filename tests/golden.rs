@@ -7,7 +7,7 @@
 //! is intended, bump `records::MODEL_VERSION`, say so in CHANGELOG.md and replace the table
 //! with the one this test prints.
 
-mod common;
+use crate::common;
 
 use sha2::{Digest, Sha256};
 use std::path::Path;

@@ -4,7 +4,7 @@
 
 use std::collections::BTreeSet;
 
-mod common;
+use crate::common;
 use std::path::{Path, PathBuf};
 
 /// The modules of one declared order, lowest first: the line of ARCHITECTURE.md that starts

@@ -6,8 +6,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-mod common;
-use common::{argv, temporaries, Gw};
+use crate::common;
+use crate::common::{argv, temporaries, Gw};
 
 const RESULTS: [&str; 4] = [
     "run.json",

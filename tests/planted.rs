@@ -3,9 +3,9 @@
 //! its own files is found before the first write; no output overwrites an input; an output
 //! that cannot be created is exit 2 in one line for every command.
 
+use crate::common;
+use crate::common::{gaswalk_in, ok, refused};
 use std::path::Path;
-mod common;
-use common::{gaswalk_in, ok, refused};
 
 /// Every file under `dir` and a digest of its bytes (a symlink: of its target's path).
 fn snapshot(dir: &Path) -> Vec<(String, u64)> {

@@ -2,7 +2,7 @@
 //! its place in run.json, and the refusal of an unknown value. (The fall reading is tested
 //! in tests/trials.rs.)
 
-mod common;
+use crate::common;
 
 use gaswalk::ga;
 use gaswalk::genome::{types, Genome, Kind, Value};

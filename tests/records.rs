@@ -3,9 +3,8 @@
 //! away from its run is refused; inspect, draw and replay open a genome the same way; the
 //! report tabulates only runs whose records it has checked.
 
+use crate::common::{gaswalk_in, ok, refused};
 use std::path::{Path, PathBuf};
-mod common;
-use common::{gaswalk_in, ok, refused};
 
 fn json(p: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()

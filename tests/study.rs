@@ -1,7 +1,7 @@
 //! The study and its report: shards, batched runs equal runs alone, the report's tables on a
 //! real small study checked against numbers recomputed from its folders, statistics and the cyclic-gait detector.
 
-mod common;
+use crate::common;
 
 use gaswalk::genome::types;
 use gaswalk::report::cyclic::analyse;

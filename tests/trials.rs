@@ -2,7 +2,7 @@
 //! evaluation, streams are keyed by type, a knee or the hip on the ground is a fall, torque
 //! limits hold, every saved peak replays to its fitness, a sweep's variant is its study.
 
-mod common;
+use crate::common;
 
 use gaswalk::evaluate::{evaluate, EvalSettings};
 use gaswalk::ga;
