@@ -3,12 +3,8 @@
 //! manifest by its results; pack, unpack and verify refuse what they must.
 
 use crate::common;
-use crate::common::{gaswalk_in, ok, refused};
-use std::path::{Path, PathBuf};
-
-fn repo(p: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
-}
+use crate::common::{copy_tree, gaswalk_in, ok, refused, repo};
+use std::path::Path;
 
 /// The manifest's entries: path -> (bytes sha256, results sha256).
 fn entries(manifest: &Path) -> std::collections::BTreeMap<String, (String, String)> {
@@ -29,14 +25,6 @@ fn sha256(path: &Path) -> String {
         .iter()
         .map(|b| format!("{b:02x}"))
         .collect()
-}
-
-fn copy_tree(from: &Path, to: &Path) {
-    for f in common::files_under(from) {
-        let rel = f.strip_prefix(from).unwrap();
-        std::fs::create_dir_all(to.join(rel).parent().unwrap()).unwrap();
-        std::fs::copy(&f, to.join(rel)).unwrap();
-    }
 }
 
 #[test]

@@ -25,6 +25,7 @@ mod physics;
 mod planted;
 mod readings;
 mod records;
+mod reports;
 mod streams;
 mod study;
 mod trials;

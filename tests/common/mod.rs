@@ -1,7 +1,7 @@
 //! Helpers shared by the tests that run the binary: one way to run it ([`command`]: Slurm
 //! variables cleared, two threads) and to hold it to its exit code.
 
-// each test binary uses its own subset
+// tests/extension.rs uses a subset
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
@@ -50,9 +50,14 @@ pub fn gaswalk_in(dir: &Path, args: &[&str]) -> Output {
 
 /// Assert success; the command's stdout and stderr.
 pub fn ok(o: &Output) -> String {
+    ok_named(o, "")
+}
+
+/// [`ok`], naming the command line (`what`, may be empty) when it fails.
+fn ok_named(o: &Output, what: &str) -> String {
     assert!(
         o.status.success(),
-        "exit {:?}: {}",
+        "{what}exit {:?}: {}",
         o.status.code(),
         String::from_utf8_lossy(&o.stderr)
     );
@@ -69,6 +74,20 @@ pub fn refused(o: &Output) -> String {
         "one line: {e}"
     );
     e
+}
+
+/// A path in the repository (`p` relative to its top folder).
+pub fn repo(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
+}
+
+/// Copy every file under `from` to the same relative path under `to`.
+pub fn copy_tree(from: &Path, to: &Path) {
+    for f in files_under(from) {
+        let rel = f.strip_prefix(from).unwrap();
+        std::fs::create_dir_all(to.join(rel).parent().unwrap()).unwrap();
+        std::fs::copy(&f, to.join(rel)).unwrap();
+    }
 }
 
 /// Files a command left under `dir` that are temporary (`.tmp` in their name).
@@ -170,15 +189,8 @@ impl Gw {
     }
     /// Run it; it must succeed. Its stdout and stderr.
     pub fn ok(self) -> String {
-        let line = self.line.join(" ");
-        let o = self.output();
-        assert!(
-            o.status.success(),
-            "gaswalk {line}: exit {:?}: {}",
-            o.status.code(),
-            String::from_utf8_lossy(&o.stderr)
-        );
-        String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr)
+        let line = format!("gaswalk {}: ", self.line.join(" "));
+        ok_named(&self.output(), &line)
     }
     /// Run it; it must exit with `code`. Its stderr.
     pub fn exits(self, code: i32) -> String {
