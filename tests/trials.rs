@@ -376,6 +376,11 @@ fn a_sweep_variant_equals_its_study_run_alone() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let md = std::fs::read_to_string(sw.join("sweep.md")).unwrap();
     assert!(md.contains("| weak |") && md.contains("| signed |"), "{md}");
+    // and says plainly whether any champion walks (2 variants x 2 types x 2 seeds)
+    assert!(
+        md.contains("**No evolved biped walks** in any variant: none of the 8 champions"),
+        "{md}"
+    );
     // a changed variant on the same folder is refused
     std::fs::write(
         &sweep,

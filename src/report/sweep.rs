@@ -134,6 +134,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
     let _ = writeln!(md, "# Sweep report\n\nSweep folder `{}` ({} variants; grid: types `{}`, seeds `{}`). Each variant's report (tables): `<variant>/report/report.md`; its figures: `gaswalk report <folder>/<variant>`.\n", dir.display(), sweep.variants.len(), sweep.types, sweep.seeds);
     let _ = writeln!(md, "Losses (docs/model.md section 11). L3 = (1/14) sum |ln(P_(i)/P*_(i))| + (1/14) sum |ln(M_(i)/M*_(i))| + |ln(S/2)| + |ln(D/15)|: the sorted Table 2 peaks and Table 3 means against the paper's, S the median steps of the peak genomes near 1 m (n: how many runs), D the mean time up (s) of the best runs of the two types with the highest peaks. Version 2's L = |ln(P_max/2.63)| + |ln(P_med/1.23)| + |ln(M_med/0.91)|. Values below 0.01 m count as 0.01 m. Speed and stride: the study's best peak genome (fitness over the time it was up; mean stride of its gait). Spearman rho against the paper's Table 2 peaks and Table 3 means.\n");
+    let _ = writeln!(md, "{}\n", walking_line(&rows));
     let ceiling = rows.iter().find_map(|r| r.1.as_ref()).map(|s| s.ceiling);
     if let Some((c2, c3)) = ceiling {
         let _ = writeln!(md, "Replication ceiling of the Spearman correlations (an exact replication of the paper, parametric bootstrap of its own tables; see any variant's report for the model): Table 2 {}, Table 3 {}.\n", c2.text(), c3.text());
@@ -273,6 +274,44 @@ fn class_fraction(s: &Summary, class: &str) -> f64 {
     let classes = super::census::class_counts(s.peak_runs.iter().map(|r| r.census.class));
     classes.iter().find(|x| x.0 == class).map_or(0, |x| x.1) as f64
         / s.peak_runs.len().max(1) as f64
+}
+
+/// The sweep's lead, said plainly: does any variant's champion walk? (Without it the
+/// distances and speeds below read as walking; they are mostly lunges, slides and skips.)
+fn walking_line(rows: &[(&Variant, Option<Summary>)]) -> String {
+    let mut champions = 0;
+    let mut walkers = Vec::new();
+    let mut upright = 0;
+    for (v, s) in rows {
+        let Some(s) = s else { continue };
+        champions += s.peak_runs.len();
+        for r in s.peak_runs.iter().filter(|r| r.census.class == "walk") {
+            let c = &r.census;
+            let ending = if c.upright {
+                upright += 1;
+                "upright at the end".to_string()
+            } else {
+                format!("fell at {:.1} s", c.duration)
+            };
+            walkers.push(format!(
+                "{} {} seed {} ({} steps, {ending})",
+                v.name, r.type_id, r.seed, c.steps
+            ));
+        }
+    }
+    if walkers.is_empty() {
+        return format!("**No evolved biped walks** in any variant: none of the {champions} champions (each run's peak genome) is classed `walk` (a sustained alternating gait); the gait census below says what they do instead.");
+    }
+    let (n, verb) = (
+        walkers.len(),
+        if walkers.len() == 1 { "walks" } else { "walk" },
+    );
+    let standing = match upright {
+        0 if n == 1 => "it falls before the trial ends".to_string(),
+        0 => "every one of them falls before the trial ends".to_string(),
+        k => format!("{k} of them stand at the end"),
+    };
+    format!("**{n} of the {champions} champions {verb}** (each run's peak genome; class `walk`: a sustained alternating gait, docs/model.md section 6), and {standing}: {}. The gait census below gives every variant's classes.", walkers.join("; "))
 }
 
 fn holding(s: &Summary) -> usize {
