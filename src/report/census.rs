@@ -47,6 +47,15 @@ pub const CLASSES: [&str; 8] = [
     "shuffle",
 ];
 
+/// What class `walk` means, in the words the reports use (docs/model.md section 6): not a
+/// gait kept to the trial's end, which is why the sweep report says when each walker fell.
+pub fn walk_meaning() -> String {
+    format!(
+        "{GAIT_STEPS} or more steps, most without a flight between them, at least {:.0} % by alternate feet and at least half passing the other foot",
+        100.0 * ALTERNATION
+    )
+}
+
 /// One foot's landing (merged ones excluded).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Touchdown {

@@ -49,12 +49,15 @@ pub(super) fn what_evolved(
         s,
         "- {}",
         if walk == 0 {
-            "**No evolved biped walks**: no champion's gait is classed `walk` (a sustained alternating gait)."
-                .to_string()
+            format!(
+                "**No evolved biped walks**: no champion's gait is classed `walk` ({}).",
+                super::census::walk_meaning()
+            )
         } else {
             format!(
-                "{walk} of {} champions walk (class `walk`: a sustained alternating gait).",
-                censuses.len()
+                "{walk} of {} champions walk (class `walk`: {}).",
+                censuses.len(),
+                super::census::walk_meaning()
             )
         }
     );

@@ -300,7 +300,7 @@ fn walking_line(rows: &[(&Variant, Option<Summary>)]) -> String {
         }
     }
     if walkers.is_empty() {
-        return format!("**No evolved biped walks** in any variant: none of the {champions} champions (each run's peak genome) is classed `walk` (a sustained alternating gait); the gait census below says what they do instead.");
+        return format!("**No evolved biped walks** in any variant: none of the {champions} champions (each run's peak genome) is classed `walk` ({}); the gait census below says what they do instead.", super::census::walk_meaning());
     }
     let (n, verb) = (
         walkers.len(),
@@ -311,7 +311,7 @@ fn walking_line(rows: &[(&Variant, Option<Summary>)]) -> String {
         0 => "every one of them falls before the trial ends".to_string(),
         k => format!("{k} of them stand at the end"),
     };
-    format!("**{n} of the {champions} champions {verb}** (each run's peak genome; class `walk`: a sustained alternating gait, docs/model.md section 6), and {standing}: {}. The gait census below gives every variant's classes.", walkers.join("; "))
+    format!("**{n} of the {champions} champions {verb}** (each run's peak genome; class `walk`: {}, docs/model.md section 6), and {standing}: {}. The gait census below gives every variant's classes.", super::census::walk_meaning(), walkers.join("; "))
 }
 
 fn holding(s: &Summary) -> usize {
