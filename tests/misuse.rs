@@ -43,6 +43,8 @@ fn results(dir: &Path) -> Vec<Vec<u8>> {
         .collect()
 }
 
+/// An exact replica of an interrupted folder, replacing `to` (`cp -r`: empty folders and
+/// symlinks as they are, which `common::copy_tree`, a copy of the files only, would lose).
 fn copy_dir(from: &Path, to: &Path) {
     let _ = std::fs::remove_dir_all(to);
     assert!(Command::new("cp")
