@@ -151,6 +151,11 @@ enum Command {
         /// Write only trajectory.csv and summary.json (no figures, no animation).
         #[arg(long)]
         no_figures: bool,
+        /// The trial shown, for a record made with `evaluation = "varied"` (every trial is
+        /// replayed and its fitness printed): "nominal" (the default), "friction x0.9375",
+        /// "friction x1.0625", "ground x1.4" or "ground /1.4".
+        #[arg(long)]
+        trial: Option<String>,
     },
     /// One study per variant of a sweep file (e.g. docs/calibration/sweep.toml), into
     /// <out>/<variant>/; resumable and shardable like `study`. Then `gaswalk report <out>`.
@@ -506,6 +511,7 @@ struct ReplayOptions {
     frame_times: Option<Vec<f64>>,
     weights_key: Option<String>,
     figures: bool,
+    trial: Option<String>,
 }
 
 /// A genome file opened with what the user gave beside it: the one path by which replay,
@@ -600,6 +606,7 @@ fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
         frame_times,
         weights_key,
         figures,
+        trial,
     } = o;
     let (file, ev) = open_for_evaluation(genome, config.as_deref(), weights_key)?;
     let (g, key, eval) = (&ev.genome, ev.key, &ev.eval);
@@ -607,7 +614,8 @@ fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
     // every argument checked before anything is written (the frames once the trial's end is known)
     let hash = format!("{:016x}", g.hash());
     check_replay_folder(&out, &hash)?;
-    let played = crate::replay::FileReplay::run(&ev, &file.source, seconds, "--seconds")?;
+    let played =
+        crate::replay::FileReplay::run(&ev, &file.source, seconds, "--seconds", trial.as_deref())?;
     let (rep, compared, past_end) = (&played.replay, &played.compared, played.past_end);
     let samples = played.samples();
     let frame_steps = frame_times
@@ -627,10 +635,20 @@ fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
         Some(_) => format!(", fell at {:.2} s", rep.duration(eval)),
         None => ", upright at the end".into(),
     };
-    let title = format!(
-        "{} ({}): fitness {:.3} m{ending}",
-        g.net.id, g.net.name, rep.fitness
-    );
+    let title = match played.trials.each.len() {
+        1 => format!(
+            "{} ({}): fitness {:.3} m{ending}",
+            g.net.id, g.net.name, rep.fitness
+        ),
+        n => format!(
+            "{} ({}), trial {}: {:.3} m{ending} (evaluation: the worst of {n} trials, {:.3} m)",
+            g.net.id,
+            g.net.name,
+            played.trials.each[played.shown].0,
+            rep.fitness,
+            played.fitness()
+        ),
+    };
     // the trial's result in full precision, for scripts (the title rounds it)
     let summary = ReplaySummary {
         format: crate::records::FORMAT,
@@ -639,8 +657,13 @@ fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
         net_type: g.net.id.into(),
         weights_key: key.to_string(),
         settings_from: ev.settings_from.describe(),
-        fitness: rep.fitness,
+        fitness: played.fitness(),
         recorded_fitness: file.record.as_ref().map(|r| r.champion.fitness),
+        trials: crate::records::summary::TrialsSummary::of(
+            &played.trials.each,
+            played.trials.worst,
+            played.shown,
+        ),
         ending: rep.ending(),
         duration_s: rep.duration(eval),
         network_steps: rep.ended_at.unwrap_or(eval.steps),
@@ -649,6 +672,9 @@ fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
     };
     files::write_atomic(&out.join("summary.json"), summary.to_text().as_bytes())?;
     if let Some(line) = &compared {
+        crate::say!("{line}");
+    }
+    if let Some(line) = played.trials_line() {
         crate::say!("{line}");
     }
     if !figures {
@@ -839,6 +865,7 @@ impl Command {
                 frames,
                 weights_key,
                 no_figures,
+                trial,
             } => {
                 let figures = !no_figures;
                 let frame_times = frames;
@@ -849,6 +876,7 @@ impl Command {
                     frame_times,
                     weights_key,
                     figures,
+                    trial,
                 };
                 replay_command(&genome, o)
             }

@@ -231,3 +231,98 @@ impl Readings {
         }
     }
 }
+
+reading!(
+    /// How an evaluation scores a genome (docs/model.md section 13). Not one of the paper's
+    /// readings: the paper's protocol is the default, and a run.json names the reading only
+    /// when it is not the default (so records of the paper's protocol are unchanged).
+    Evaluation {
+        /// One trial in the nominal simulation (the paper's protocol).
+        Paper = "paper",
+        /// Five trials of the same genome in the simulations of [`VARIED_TRIALS`]; the
+        /// fitness is the smallest of their fitnesses.
+        Varied = "varied",
+    }
+);
+
+/// A constant of the biped model that a trial of a varied evaluation changes, and how.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrialVariation {
+    /// The trial's name in records, replays and reports.
+    pub name: &'static str,
+    /// The model constant changed (a name of `gaswalk_kernels::biped::model::PARAMS`), or
+    /// `None` for the nominal trial.
+    pub constant: Option<&'static str>,
+    /// The run's own value is multiplied by this factor (divided, where `divide`).
+    pub factor: f64,
+    pub divide: bool,
+}
+
+/// The training set of `evaluation = "varied"` (docs/model.md section 13): the nominal
+/// simulation and four others, each differing from the run's own model in one constant.
+/// It lies strictly inside the held-out changes of the robustness census (friction x 0.875 /
+/// x 1.125, ground x 2 / x 0.5, and dt halved, which is never trained on).
+pub const VARIED_TRIALS: [TrialVariation; 5] = [
+    TrialVariation {
+        name: "nominal",
+        constant: None,
+        factor: 1.0,
+        divide: false,
+    },
+    TrialVariation {
+        name: "friction x0.9375",
+        constant: Some("friction_mu"),
+        factor: 0.9375,
+        divide: false,
+    },
+    TrialVariation {
+        name: "friction x1.0625",
+        constant: Some("friction_mu"),
+        factor: 1.0625,
+        divide: false,
+    },
+    TrialVariation {
+        name: "ground x1.4",
+        constant: Some("ground_stiffness"),
+        factor: 1.4,
+        divide: false,
+    },
+    TrialVariation {
+        name: "ground /1.4",
+        constant: Some("ground_stiffness"),
+        factor: 1.4,
+        divide: true,
+    },
+];
+
+/// The most trials one evaluation runs (`varied`).
+pub const MAX_TRIALS: usize = VARIED_TRIALS.len();
+
+impl Evaluation {
+    /// The trials of one evaluation: the nominal one alone, or the five of [`VARIED_TRIALS`].
+    pub fn trials(self) -> &'static [TrialVariation] {
+        match self {
+            Evaluation::Paper => &VARIED_TRIALS[..1],
+            Evaluation::Varied => &VARIED_TRIALS,
+        }
+    }
+
+    /// The trial named `name` (a replay's `--trial`), or an error listing the names.
+    pub fn trial_named(self, name: &str) -> Result<usize> {
+        let trials = self.trials();
+        trials.iter().position(|t| t.name == name).map_or_else(
+            || {
+                input(format!(
+                    "no trial named \"{name}\": an evaluation `{}` has the trials {}",
+                    self.name(),
+                    trials
+                        .iter()
+                        .map(|t| format!("\"{}\"", t.name))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ))
+            },
+            Ok,
+        )
+    }
+}

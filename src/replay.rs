@@ -48,28 +48,97 @@ impl Replay {
 /// The longest replay either surface simulates, in seconds.
 pub const MAX_SECONDS: f64 = 3600.0;
 
+/// Every trial of one evaluation replayed (one, or five under `evaluation = "varied"`,
+/// docs/model.md section 13): each trial's fitness and the evaluation's, the worst.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrialFitnesses {
+    /// (trial name, m) in trial order.
+    pub each: Vec<(&'static str, f64)>,
+    /// The trial whose fitness is the evaluation's: the smallest, the earliest of equals.
+    pub worst: usize,
+}
+
+impl TrialFitnesses {
+    /// m: the evaluation's fitness.
+    pub fn fitness(&self) -> f64 {
+        self.each[self.worst].1
+    }
+}
+
+/// The settings of trial `k` of `s`'s evaluation, as a single trial of the paper's protocol.
+pub fn trial_settings(s: &EvalSettings, k: usize) -> Result<EvalSettings> {
+    let model = s.trial_model(k)?;
+    Ok(EvalSettings {
+        model,
+        evaluation: crate::readings::Evaluation::Paper,
+        ..s.clone()
+    })
+}
+
+/// Replay every trial of `g`'s evaluation under `s` and find the worst; with each trial's
+/// replay, in trial order (trial `long.0` simulated for `long.1` network steps, at least its
+/// length; the others for their length).
+pub fn replay_trials(
+    g: &Genome,
+    key: WeightsKey,
+    s: &EvalSettings,
+    long: (usize, usize),
+) -> Result<(TrialFitnesses, Vec<Replay>)> {
+    let mut replays = Vec::new();
+    for k in 0..s.trials_per_evaluation() {
+        let e = trial_settings(s, k)?;
+        let steps = if k == long.0 { long.1 } else { e.steps };
+        replays.push(replay(g, key, &e, steps));
+    }
+    let names = s.evaluation.trials();
+    let mut worst = 0;
+    for (k, r) in replays.iter().enumerate() {
+        if r.fitness < replays[worst].fitness {
+            worst = k;
+        }
+    }
+    let each = replays
+        .iter()
+        .enumerate()
+        .map(|(k, r)| (names[k].name, r.fitness))
+        .collect();
+    Ok((TrialFitnesses { each, worst }, replays))
+}
+
 /// A genome file's replay as `gaswalk replay` and `gaswalk.replay` both give it: the trial
 /// of an [`Evaluation`] re-simulated for `seconds` (default: the trial's length), its
-/// fitness checked against the record's, and the samples every output shows.
+/// fitness checked against the record's, and the samples every output shows. Under
+/// variation every trial is replayed, the smallest fitness is checked, and the samples are
+/// those of the trial asked for (the nominal one by default).
 pub struct FileReplay {
     pub replay: Replay,
     /// The line that compares the fitness with a record made under other settings, if any.
     pub compared: Option<String>,
     /// Whether the biped was simulated on past a fall (seconds asked for beyond it).
     pub past_end: bool,
+    /// Every trial's fitness (one for the paper's protocol).
+    pub trials: TrialFitnesses,
+    /// The trial shown (index into `trials.each`).
+    pub shown: usize,
 }
 
 impl FileReplay {
     /// Replay `ev` (read from `source`) for `seconds`; `seconds_name` is how the surface
-    /// spells the parameter in its refusal (`--seconds`, `seconds`). Under the record's own
-    /// settings a different fitness is refused, naming both numbers.
+    /// spells the parameter in its refusal (`--seconds`, `seconds`); `trial` names the trial
+    /// shown (default: the nominal one). Under the record's own settings a different fitness
+    /// is refused, naming both numbers.
     pub fn run(
         ev: &Evaluation,
         source: &str,
         seconds: Option<f64>,
         seconds_name: &str,
+        trial: Option<&str>,
     ) -> Result<FileReplay> {
         let eval = &ev.eval;
+        let shown = match trial {
+            Some(name) => eval.evaluation.trial_named(name)?,
+            None => 0,
+        };
         let secs = seconds.unwrap_or(eval.steps as f64 * eval.model.network_dt);
         if !(secs > 0.0 && secs <= MAX_SECONDS) {
             return Err(Error::Input(format!(
@@ -77,8 +146,9 @@ impl FileReplay {
             )));
         }
         let steps = (secs / eval.model.network_dt).round() as usize;
-        let replay = self::replay(&ev.genome, ev.key, eval, steps);
-        let compared = ev.check_fitness(source, replay.fitness)?;
+        let (trials, mut replays) = replay_trials(&ev.genome, ev.key, eval, (shown, steps))?;
+        let compared = ev.check_fitness(source, trials.fitness())?;
+        let replay = replays.swap_remove(shown);
         // by default every output stops where the trial ended; with seconds past a fall
         // the biped is simulated on, and every output says where the trial ended
         let past_end = seconds.is_some()
@@ -89,6 +159,33 @@ impl FileReplay {
             replay,
             compared,
             past_end,
+            trials,
+            shown,
+        })
+    }
+
+    /// The evaluation's fitness: the shown trial's under the paper's protocol, the smallest
+    /// of the trials' under variation.
+    pub fn fitness(&self) -> f64 {
+        self.trials.fitness()
+    }
+
+    /// One line naming every trial's fitness and the worst (`None` for a single trial).
+    pub fn trials_line(&self) -> Option<String> {
+        (self.trials.each.len() > 1).then(|| {
+            let each: Vec<String> = self
+                .trials
+                .each
+                .iter()
+                .map(|(n, f)| format!("{n} {f:.3} m"))
+                .collect();
+            format!(
+                "trials: {}; the worst, {}, gives the evaluation's fitness {:.3} m; shown: {}",
+                each.join(", "),
+                self.trials.each[self.trials.worst].0,
+                self.fitness(),
+                self.trials.each[self.shown].0
+            )
         })
     }
 

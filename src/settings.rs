@@ -3,7 +3,7 @@
 
 use crate::error::{input, Error, Result};
 use crate::genome::NetType;
-use crate::readings::{self, Readings};
+use crate::readings::{self, Evaluation, Readings};
 use gaswalk_kernels::biped::BipedModel;
 use gaswalk_kernels::biped::FallHeight;
 use gaswalk_kernels::nets::GasNetInput;
@@ -47,6 +47,8 @@ pub struct EvalSettings {
     pub steps: usize,
     /// SIMD lane width: 1, 8 or 16 (results are identical; only speed differs).
     pub lane_width: usize,
+    /// One trial per evaluation (the paper's protocol) or five under variation.
+    pub evaluation: Evaluation,
 }
 
 impl Default for EvalSettings {
@@ -61,7 +63,44 @@ impl Default for EvalSettings {
             } else {
                 8
             },
+            evaluation: Evaluation::Paper,
         }
+    }
+}
+
+impl EvalSettings {
+    /// The model of trial `k` of an evaluation ([`Evaluation::trials`]): the run's own model
+    /// with the trial's one constant changed; an error names the trial if the body refuses it.
+    pub fn trial_model(&self, k: usize) -> Result<BipedModel> {
+        let t = self.evaluation.trials()[k];
+        let mut m = self.model.clone();
+        if let Some(name) = t.constant {
+            let own = m.get(name).expect("a trial varies a listed constant");
+            let v = if t.divide {
+                own / t.factor
+            } else {
+                own * t.factor
+            };
+            m.set(name, v).and_then(|_| m.validate()).map_err(|e| {
+                Error::Input(format!(
+                    "the trial \"{}\" of evaluation \"varied\": {e}",
+                    t.name
+                ))
+            })?;
+        }
+        Ok(m)
+    }
+
+    /// The models of every trial of one evaluation, in trial order.
+    pub fn trial_models(&self) -> Result<Vec<BipedModel>> {
+        (0..self.evaluation.trials().len())
+            .map(|k| self.trial_model(k))
+            .collect()
+    }
+
+    /// Trials per evaluation.
+    pub fn trials_per_evaluation(&self) -> usize {
+        self.evaluation.trials().len()
     }
 }
 
@@ -105,6 +144,7 @@ macro_rules! define_study_file {
             batching: Option<String>,
             gasnet_input: Option<String>,
             fall: Option<String>,
+            evaluation: Option<String>,
             trial_steps: Option<u64>,
             lane_width: Option<u64>,
             model: Option<toml::Table>,
@@ -211,6 +251,7 @@ pub struct SettingsInput {
     pub batching: Option<String>,
     pub gasnet_input: Option<String>,
     pub fall: Option<String>,
+    pub evaluation: Option<String>,
     pub trial_steps: Option<u64>,
     pub lane_width: Option<u64>,
     pub model: Option<crate::config::ModelInput>,
@@ -258,6 +299,15 @@ impl SettingsInput {
             s.eval.model.fall_height =
                 readings::parse_value(ctx, "fall", fall, &FALLS, parse_fall)?;
         }
+        if let Some(e) = &self.evaluation {
+            s.eval.evaluation =
+                readings::parse_value(ctx, "evaluation", e, Evaluation::VALUES, Evaluation::parse)?;
+        }
+        // every trial's body must be one the model accepts (a varied study of a body at the
+        // edge of a bound would otherwise fail in its first evaluation)
+        s.eval
+            .trial_models()
+            .map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
         Ok(s)
     }
 }
@@ -271,6 +321,7 @@ impl Settings {
             batching: f.batching.clone(),
             gasnet_input: f.gasnet_input.clone(),
             fall: f.fall.clone(),
+            evaluation: f.evaluation.clone(),
             trial_steps: f.trial_steps,
             lane_width: f.lane_width,
             model: f.model.as_ref().map(crate::config::ModelInput::of_table),

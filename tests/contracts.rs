@@ -29,3 +29,4 @@ mod reports;
 mod streams;
 mod study;
 mod trials;
+mod varied;

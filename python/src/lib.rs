@@ -25,9 +25,10 @@ use rayon::prelude::*;
 use std::sync::Arc;
 
 /// The study-config keys an evaluation takes besides the model: the fall height, the GasNet
-/// input reading and the nine readings of `gaswalk::readings`.
+/// input reading, the evaluation protocol ("paper" or "varied") and the nine readings of
+/// `gaswalk::readings`.
 fn is_reading_key(k: &str) -> bool {
-    k == "gasnet_input" || k == "fall" || READING_KEYS.contains(&k)
+    k == "gasnet_input" || k == "fall" || k == "evaluation" || READING_KEYS.contains(&k)
 }
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
@@ -112,7 +113,7 @@ fn eval_settings(
             let k: String = k.extract()?;
             if !is_reading_key(&k) {
                 return Err(PyTypeError::new_err(format!(
-                    "{ctx}: unexpected keyword argument `{k}` (the readings are gasnet_input, fall, {})",
+                    "{ctx}: unexpected keyword argument `{k}` (the readings are gasnet_input, fall, evaluation, {})",
                     READING_KEYS.join(", ")
                 )));
             }
@@ -127,6 +128,7 @@ fn eval_settings(
             match k.as_str() {
                 "gasnet_input" => input.gasnet_input = Some(text),
                 "fall" => input.fall = Some(text),
+                "evaluation" => input.evaluation = Some(text),
                 _ => input.readings.push((k, text)),
             }
         }
@@ -456,7 +458,9 @@ impl PyEvaluator {
     /// Fitness (m) of each genome: a list of Genome or an (n, dim) array of the flat
     /// encoding. `weights_keys` (3R, 4R): one key for all, or one per genome; default: the
     /// key recorded with a genome, else 0:0, as `gaswalk replay`. With `details=True` a
-    /// dict of arrays: fitness, t_end (s), steps (network steps run), ending.
+    /// dict of arrays: fitness, t_end (s), steps (network steps run), ending (of the worst
+    /// trial), trials (an (n, trials) array of every trial's fitness: one column, or five
+    /// under evaluation="varied", in the order of `trial_names`) and worst_trial.
     #[pyo3(signature = (genomes, weights_keys = None, details = false))]
     fn evaluate<'py>(
         &self,
@@ -532,6 +536,21 @@ impl PyEvaluator {
         )?;
         let endings: Vec<&str> = outcomes.iter().map(|o| o.ending.name()).collect();
         d.set_item("ending", endings)?;
+        let per_trial = eval.trials_per_evaluation();
+        let trials: Vec<Vec<f64>> = outcomes
+            .iter()
+            .map(|o| o.trials.fitness[..per_trial].to_vec())
+            .collect();
+        d.set_item(
+            "trials",
+            numpy::PyArray2::from_vec2(py, &trials).map_err(value_error)?,
+        )?;
+        d.set_item(
+            "worst_trial",
+            PyArray1::from_iter(py, outcomes.iter().map(|o| o.trials.worst as i64)),
+        )?;
+        let names: Vec<&str> = eval.evaluation.trials().iter().map(|t| t.name).collect();
+        d.set_item("trial_names", names)?;
         Ok(d.into_any())
     }
 
@@ -764,7 +783,7 @@ fn types_<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
 /// angles, energy, status) and the trial's fitness and ending. Ends where the trial ended
 /// unless `seconds` asks for more (then `trial_end` marks the sample where it ended).
 #[pyfunction]
-#[pyo3(signature = (genome, model = None, trial_steps = None, weights_key = None, seconds = None, **readings))]
+#[pyo3(signature = (genome, model = None, trial_steps = None, weights_key = None, seconds = None, trial = None, **readings))]
 #[allow(clippy::too_many_arguments)]
 fn replay<'py>(
     py: Python<'py>,
@@ -773,6 +792,7 @@ fn replay<'py>(
     trial_steps: Option<u64>,
     weights_key: Option<&Bound<'py, PyAny>>,
     seconds: Option<f64>,
+    trial: Option<String>,
     readings: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     // the record's own settings unless any are given (as `gaswalk replay` without --config)
@@ -802,7 +822,7 @@ fn replay<'py>(
     let (key, eval) = (ev.key, &ev.eval);
     let source = g.file.source.clone();
     let played = py
-        .detach(|| FileReplay::run(&ev, &source, seconds, "seconds"))
+        .detach(|| FileReplay::run(&ev, &source, seconds, "seconds", trial.as_deref()))
         .map_err(value_error)?;
     let (rep, samples) = (&played.replay, played.samples());
     let d = PyDict::new(py);
@@ -831,7 +851,13 @@ fn replay<'py>(
     }
     d.set_item("energy", col(&|s| s.energy))?;
     d.set_item("status", col(&|s| s.status))?;
-    d.set_item("fitness", rep.fitness)?;
+    // the evaluation's fitness (under variation the worst trial's); the samples, ending and
+    // duration are the shown trial's
+    d.set_item("fitness", played.fitness())?;
+    d.set_item("trials", played.trials.each.clone())?;
+    d.set_item("worst_trial", played.trials.each[played.trials.worst].0)?;
+    d.set_item("shown_trial", played.trials.each[played.shown].0)?;
+    d.set_item("trial_fitness", rep.fitness)?;
     d.set_item("ending", rep.ending())?;
     d.set_item("duration_s", rep.duration(eval))?;
     d.set_item("settings_from", ev.settings_from.describe())?;

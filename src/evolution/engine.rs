@@ -7,10 +7,16 @@
 //! Lanes never interact, so each genome's trial is computed exactly as it would be alone:
 //! its result does not depend on its lane, its chunk, when it entered the pool, or what else
 //! is in the pool.
+//!
+//! An evaluation of several trials (`evaluation = "varied"`, docs/model.md section 13) puts
+//! each trial in a lane of its own, with the lane's own simulation constants
+//! (`BipedLanes::sim`), so its five trials fill lanes as five genomes would; its outcome is
+//! returned once the last of them ends ([`Outcome::worst_of`], in trial order).
 
 use super::trial::{EvalSettings, Outcome, Usage};
 use crate::genome::NetType;
 use crate::phenotype::{layout_for, Phenotype};
+use crate::readings::MAX_TRIALS;
 use gaswalk_kernels::biped::{self, BipedLanes, RUNNING};
 use gaswalk_kernels::nets::Layout;
 use gaswalk_kernels::soa;
@@ -51,24 +57,51 @@ pub struct Engine<L: SinCos, T> {
     lay: Layout,
     model: TrialModel<L>,
     steps: usize,
-    fresh_body: Vec<f32>, // [lanes_per_chunk] the start of every trial, as scalars
-    blank: BipedLanes<L>, // a chunk of standing bipeds, for new chunks
-    bodies: Vec<BipedLanes<L>>, // [chunk] biped state
-    nets: Vec<L>,         // [chunk * lay.stride] network parameters and state
-    owner: Vec<Option<T>>, // [lane] whose genome the lane holds
-    steps_done: Vec<usize>, // [lane] network steps of the lane's current trial
+    fresh_bodies: Vec<Vec<f32>>, // [trial][lanes_per_chunk] the start of each trial of an evaluation, as scalars
+    blank: BipedLanes<L>,        // a chunk of standing bipeds, for new chunks
+    bodies: Vec<BipedLanes<L>>,  // [chunk] biped state
+    nets: Vec<L>,                // [chunk * lay.stride] network parameters and state
+    owner: Vec<Option<LaneTrial>>, // [lane] which trial of which open evaluation the lane holds
+    steps_done: Vec<usize>,      // [lane] network steps of the lane's current trial
     queue: VecDeque<(T, Vec<f32>)>, // genomes waiting: tag and lane block [lay.stride]
+    front_trials_started: usize, // trials of the queue's front genome already in lanes
+    front_slot: usize, // the slot of `open` of the queue's front genome, once one of its trials is in a lane
+    open: Vec<OpenEvaluation<T>>, // [slot] evaluations with a trial in a lane
+    free_slots: Vec<usize>, // slots of `open` not in use
     spare: Vec<Vec<f32>>, // lane blocks already loaded into lanes, for reuse (no allocation)
     pub usage: Usage,
     /// Other rayon workers are idle: spread even a small pool's step over them.
     pub others_idle: bool,
 }
 
+/// What a busy lane holds: trial `trial` of the open evaluation in slot `slot`.
+#[derive(Clone, Copy, Debug)]
+struct LaneTrial {
+    slot: usize,
+    trial: usize,
+}
+
+/// An evaluation whose trials are in lanes: its tag, the trials still running, and the
+/// outcomes of those that ended.
+struct OpenEvaluation<T> {
+    tag: T,
+    running: usize,
+    outcomes: [Option<Outcome>; MAX_TRIALS],
+}
+
 impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
     pub fn new(net: &NetType, s: &EvalSettings) -> Self {
-        let c = biped::Consts::<f32>::new(&s.model, true);
-        let mut b = BipedLanes::<f32>::standing(&s.model);
-        b.start_trial(&c);
+        let fresh_bodies = s
+            .trial_models()
+            .expect("every trial's model is checked where settings are built")
+            .iter()
+            .map(|m| {
+                let c = biped::Consts::<f32>::new(m, true);
+                let mut b = BipedLanes::<f32>::standing(m);
+                b.start_trial(&c);
+                b.as_lanes().to_vec()
+            })
+            .collect();
         let model = TrialModel::<L>::new(&s.model, net.output_range());
         let mut blank = BipedLanes::<L>::standing(&s.model);
         blank.start_trial(&model.body);
@@ -78,16 +111,30 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
             lay: layout_for(net, s.gasnet_input, &s.readings),
             model,
             steps: s.steps,
-            fresh_body: b.as_lanes().to_vec(),
+            fresh_bodies,
             bodies: Vec::new(),
             nets: Vec::new(),
             owner: Vec::new(),
             steps_done: Vec::new(),
             queue: VecDeque::new(),
+            front_trials_started: 0,
+            front_slot: usize::MAX,
+            open: Vec::new(),
+            free_slots: Vec::new(),
             spare: Vec::new(),
             usage: Usage::default(),
             others_idle: false,
         }
+    }
+
+    /// Trials per evaluation.
+    fn trials(&self) -> usize {
+        self.fresh_bodies.len()
+    }
+
+    /// Trials waiting for a lane.
+    fn queued_trials(&self) -> usize {
+        self.queue.len() * self.trials() - self.front_trials_started
     }
 
     pub fn submit(&mut self, tag: T, p: &Phenotype) {
@@ -99,44 +146,95 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
         self.queue.push_back((tag, block));
     }
 
-    /// Genomes queued or in a lane.
+    /// Evaluations queued or with a trial in a lane.
     pub fn in_flight(&self) -> usize {
-        self.queue.len() + self.owner.iter().filter(|o| o.is_some()).count()
+        let front_open = usize::from(self.front_trials_started > 0);
+        self.queue.len() - front_open + (self.open.len() - self.free_slots.len())
     }
 
     fn lanes(&self) -> usize {
         self.bodies.len() * L::WIDTH
     }
 
-    /// Put the next queued genome into lane `l`, or mark it idle.
+    /// Put the next queued trial into lane `l`, or mark it idle.
     fn refill(&mut self, l: usize) {
         let w = L::WIDTH;
-        match self.queue.pop_front() {
-            Some((tag, block)) => {
-                soa::write_lane(&mut self.nets, self.lay.stride, l, &block);
-                soa::write_lane(
-                    biped::flat_mut(&mut self.bodies),
-                    biped::lanes_per_chunk::<L>(),
-                    l,
-                    &self.fresh_body,
-                );
-                self.spare.push(block);
-                self.owner[l] = Some(tag);
-                self.steps_done[l] = 0;
-            }
-            None => {
-                self.owner[l] = None;
-                let c = &mut self.bodies[l / w];
-                c.status = c.status.replace(l % w, IDLE);
-            }
+        if self.queue.is_empty() {
+            self.owner[l] = None;
+            let c = &mut self.bodies[l / w];
+            c.status = c.status.replace(l % w, IDLE);
+            return;
         }
+        let trial = self.front_trials_started;
+        let (tag, block) = self.queue.front().expect("checked");
+        if trial == 0 {
+            let opened = OpenEvaluation {
+                tag: *tag,
+                running: self.fresh_bodies.len(),
+                outcomes: [None; MAX_TRIALS],
+            };
+            let slot = match self.free_slots.pop() {
+                Some(slot) => {
+                    self.open[slot] = opened;
+                    slot
+                }
+                None => {
+                    self.open.push(opened);
+                    self.open.len() - 1
+                }
+            };
+            self.owner[l] = Some(LaneTrial { slot, trial });
+        } else {
+            let slot = self.front_slot;
+            self.owner[l] = Some(LaneTrial { slot, trial });
+        }
+        soa::write_lane(&mut self.nets, self.lay.stride, l, block);
+        soa::write_lane(
+            biped::flat_mut(&mut self.bodies),
+            biped::lanes_per_chunk::<L>(),
+            l,
+            &self.fresh_bodies[trial],
+        );
+        self.steps_done[l] = 0;
+        self.front_trials_started += 1;
+        if self.front_trials_started == self.trials() {
+            let (_, block) = self.queue.pop_front().expect("checked");
+            self.spare.push(block);
+            self.front_trials_started = 0;
+            self.front_slot = usize::MAX;
+        } else {
+            self.front_slot = self.owner[l].expect("just set").slot;
+        }
+    }
+
+    /// Record the outcome of the trial in lane `l`; `finished` receives its evaluation's
+    /// outcome when it was the evaluation's last trial still running.
+    fn trial_ended(&mut self, lane: LaneTrial, o: Outcome, finished: &mut Vec<(T, Outcome)>) {
+        let open = &mut self.open[lane.slot];
+        open.outcomes[lane.trial] = Some(o);
+        open.running -= 1;
+        if open.running > 0 {
+            return;
+        }
+        let n = self.fresh_bodies.len();
+        let outcome = if n == 1 {
+            o
+        } else {
+            let mut each = [o; MAX_TRIALS];
+            for (k, slot) in each[..n].iter_mut().enumerate() {
+                *slot = open.outcomes[k].expect("every trial ended");
+            }
+            Outcome::worst_of(&each[..n])
+        };
+        finished.push((open.tag, outcome));
+        self.free_slots.push(lane.slot);
     }
 
     /// Grow the pool while more genomes wait than lanes are idle.
     fn grow(&mut self) {
         let w = L::WIDTH;
         let idle = self.owner.iter().filter(|o| o.is_none()).count();
-        let mut waiting = self.queue.len().saturating_sub(idle);
+        let mut waiting = self.queued_trials().saturating_sub(idle);
         // fill idle lanes first
         for l in 0..self.lanes() {
             if self.owner[l].is_none() && !self.queue.is_empty() {
@@ -158,7 +256,7 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
     }
 
     /// Advance every busy lane by one network step; `finished` (cleared first) receives the
-    /// genomes whose trials ended. Allocates nothing once the pool and its spare blocks have
+    /// genomes whose evaluations ended (their last trial). Allocates nothing once the pool and its spare blocks have
     /// grown to their size (tests/allocations.rs).
     pub fn step(&mut self, finished: &mut Vec<(T, Outcome)>) {
         finished.clear();
@@ -197,13 +295,11 @@ impl<L: SinCos, T: Copy + Send + Sync> Engine<L, T> {
             }
             for i in 0..w {
                 let l = c * w + i;
-                let Some(tag) = self.owner[l] else { continue };
+                let Some(lane) = self.owner[l] else { continue };
                 self.steps_done[l] += 1;
                 if self.bodies[c].status.extract(i) != RUNNING || self.steps_done[l] == self.steps {
-                    finished.push((
-                        tag,
-                        Outcome::of_lane(&self.bodies[c], i, self.steps_done[l]),
-                    ));
+                    let o = Outcome::of_lane(&self.bodies[c], i, self.steps_done[l]);
+                    self.trial_ended(lane, o, finished);
                     self.refill(l);
                 }
             }

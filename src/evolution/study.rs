@@ -40,6 +40,8 @@ pub struct StudySummary {
     pub runs_done: usize,
     pub runs_skipped: usize,
     pub evaluations: u64,
+    /// Trials run: the evaluations, or five times as many under `evaluation = "varied"`.
+    pub trials: u64,
     pub seconds: f64,
     /// s: from the first worker finding no group left to the end (the other workers' pools
     /// spread over it only while they hold two chunks or more).
@@ -51,10 +53,11 @@ pub struct StudySummary {
 impl StudySummary {
     pub fn closing_line(&self) -> String {
         format!(
-            "{} run(s) done, {} already finished; {} evaluations in {:.1} s = {:.0} evaluations/s; {:.1} M trial steps = {:.2} M/s; lane utilisation {:.1} % (useful / computed lane-steps); {:.1} s after the first worker ran out of groups; {} physics warning(s)",
+            "{} run(s) done, {} already finished; {} evaluations ({} trials) in {:.1} s = {:.0} evaluations/s; {:.1} M trial steps = {:.2} M/s; lane utilisation {:.1} % (useful / computed lane-steps); {:.1} s after the first worker ran out of groups; {} physics warning(s)",
             self.runs_done,
             self.runs_skipped,
             self.evaluations,
+            self.trials,
             self.seconds,
             self.evaluations as f64 / self.seconds.max(1e-9),
             self.usage.useful_lane_steps as f64 * 1e-6,
@@ -239,6 +242,7 @@ fn run_checked(checked: Vec<CheckedRun>, verbosity: Verbosity) -> Result<StudySu
         let g = o?;
         summary.runs_done += g.runs_done;
         summary.evaluations += g.evaluations;
+        summary.trials += g.trials;
         summary.warnings += g.warnings;
         summary.usage.add(g.usage);
     }
@@ -371,14 +375,18 @@ impl Progress {
     /// Progress of the evaluations the `active` runs have left: a bar on a terminal at the
     /// summary verbosity, plain lines otherwise.
     fn new(active: &[Active], verbosity: Verbosity, started: Instant) -> Progress {
+        // trials, not evaluations: an evaluation under variation is five trials' work
         let total: u64 = active
             .iter()
-            .map(|a| a.state.total_evaluations() - a.state.evaluations)
+            .map(|a| {
+                (a.state.total_evaluations() - a.state.evaluations)
+                    * a.plan.spec.eval.trials_per_evaluation() as u64
+            })
             .sum();
         let bar = (verbosity == Verbosity::Summary && std::io::stderr().is_terminal()).then(|| {
             let b = ProgressBar::new(total);
             b.set_style(
-                ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {percent}% {human_pos}/{human_len} evals, {per_sec}, ETA {eta} {msg}")
+                ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {percent}% {human_pos}/{human_len} trials, {per_sec}, ETA {eta} {msg}")
                     .expect("valid template")
                     .progress_chars("=> "),
             );
@@ -398,6 +406,7 @@ impl Progress {
 }
 
 impl Progress {
+    /// `n` more trials done.
     fn evaluated(&self, n: u64) {
         let done = self.done.fetch_add(n, Ordering::Relaxed) + n;
         if let Some(b) = &self.bar {
@@ -408,7 +417,7 @@ impl Progress {
                 *last = Instant::now();
                 let rate = done as f64 / self.started.elapsed().as_secs_f64().max(1e-9);
                 crate::say!(
-                    "progress: {done}/{} evaluations ({:.1} %), {rate:.0} evaluations/s, about {:.0} s left, {}/{} runs done",
+                    "progress: {done}/{} trials ({:.1} %), {rate:.0} trials/s, about {:.0} s left, {}/{} runs done",
                     self.total,
                     100.0 * done as f64 / self.total.max(1) as f64,
                     (self.total.saturating_sub(done)) as f64 / rate.max(1e-9),
@@ -431,6 +440,7 @@ impl Progress {
 struct GroupSummary {
     runs_done: usize,
     evaluations: u64,
+    trials: u64,
     warnings: u64,
     usage: Usage,
 }
@@ -489,6 +499,7 @@ fn longest_first(groups: &mut [Vec<Active>]) {
             b.eval.steps,
             b.eval.readings,
         ) && a.eval.gasnet_input == b.eval.gasnet_input
+            && a.eval.evaluation == b.eval.evaluation
     };
     let mut start = 0;
     while start < groups.len() {
@@ -523,6 +534,7 @@ fn run_group_with<L: SinCos>(
         a.generation_started = Instant::now();
     }
     let spec0 = runs[0].plan.spec.clone();
+    let trials_per_evaluation = spec0.eval.trials_per_evaluation() as u64;
     let mut engine = Engine::<L, (usize, u64)>::new(spec0.net, &spec0.eval);
     let mut pipes: Vec<Pipeline> = runs.iter().map(|_| Pipeline::default()).collect();
     let mut summary = GroupSummary::default();
@@ -563,7 +575,8 @@ fn run_group_with<L: SinCos>(
             loop {
                 let (n, generation_closed) = pipes[r].commit(&mut a.state);
                 summary.evaluations += n;
-                progress.evaluated(n);
+                summary.trials += n * trials_per_evaluation;
+                progress.evaluated(n * trials_per_evaluation);
                 if !generation_closed {
                     break;
                 }

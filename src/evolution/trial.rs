@@ -2,6 +2,7 @@
 //! lane accounting. Below both the lane pool ([`super::engine`]) and the evaluation entry
 //! points ([`super::evaluate`]), which both use them.
 
+use crate::readings::MAX_TRIALS;
 use gaswalk_kernels::biped::{BipedLanes, EXPLODED, FELL};
 use gaswalk_kernels::Lane;
 
@@ -38,6 +39,20 @@ pub struct Outcome {
     pub t_end: f64,
     /// Network steps the trial ran (the step in which it ended, or its full length).
     pub steps: usize,
+    /// Every trial of the evaluation (one, or five under `evaluation = "varied"`): their
+    /// fitnesses and which was the worst, whose ending, time and steps the fields above hold.
+    pub trials: Trials,
+}
+
+/// The trials behind one evaluation's outcome (docs/model.md section 13).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trials {
+    /// How many trials the evaluation ran.
+    pub count: usize,
+    /// m: each trial's fitness, in trial order (`readings::VARIED_TRIALS`); 0 past `count`.
+    pub fitness: [f64; MAX_TRIALS],
+    /// The trial whose fitness is the evaluation's: the smallest, the earliest of equals.
+    pub worst: usize,
 }
 
 impl Outcome {
@@ -59,11 +74,41 @@ impl Outcome {
         } else {
             0.0
         };
+        let mut per_trial = [0.0; MAX_TRIALS];
+        per_trial[0] = fitness;
         Outcome {
             fitness,
             ending,
             t_end: b.t_end.extract(i),
             steps,
+            trials: Trials {
+                count: 1,
+                fitness: per_trial,
+                worst: 0,
+            },
+        }
+    }
+
+    /// The outcome of an evaluation of several trials (their single-trial outcomes, in trial
+    /// order): the worst trial's, with every trial's fitness beside it (docs/model.md section
+    /// 13). The earliest of equal fitnesses is the worst, so the choice depends on the
+    /// fitnesses alone, never on which trial finished first.
+    pub fn worst_of(trials: &[Outcome]) -> Outcome {
+        let mut worst = 0;
+        let mut per_trial = [0.0; MAX_TRIALS];
+        for (k, o) in trials.iter().enumerate() {
+            per_trial[k] = o.fitness;
+            if o.fitness < trials[worst].fitness {
+                worst = k;
+            }
+        }
+        Outcome {
+            trials: Trials {
+                count: trials.len(),
+                fitness: per_trial,
+                worst,
+            },
+            ..trials[worst]
         }
     }
 }

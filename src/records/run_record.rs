@@ -8,6 +8,7 @@
 use super::{format_of, MadeBy, FORMAT};
 use crate::error::{Error, Result};
 use crate::genome::{types, NetType};
+use crate::readings::Evaluation;
 use crate::settings::{
     fall_name, gasnet_input_name, parse_fall, parse_gasnet_input, Batching, EvalSettings, RunSpec,
 };
@@ -31,6 +32,9 @@ pub struct RunFile {
     pub batching: String,
     pub gasnet_input: String,
     pub fall: String,
+    /// The evaluation protocol (docs/model.md section 13); absent: the paper's, one trial.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evaluation: Option<String>,
     pub readings: Map<String, Json>,
     pub trial_steps: u64,
     pub population: u64,
@@ -66,6 +70,8 @@ pub fn run_json(spec: &RunSpec) -> Json {
         batching: spec.batching.name().into(),
         gasnet_input: gasnet_input_name(spec.eval.gasnet_input).into(),
         fall: fall_name(spec.eval.model.fall_height).into(),
+        evaluation: (spec.eval.evaluation != Evaluation::Paper)
+            .then(|| spec.eval.evaluation.name().into()),
         readings,
         trial_steps: spec.eval.steps as u64,
         population: crate::settings::POPULATION as u64,
@@ -201,11 +207,19 @@ fn eval_of(file: &RunFile, ctx: &str) -> Result<EvalSettings> {
             .map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
     }
     s.model.fall_height = parse_fall(&file.fall).ok_or_else(|| bad("fall"))?;
+    if let Some(e) = &file.evaluation {
+        // written only when not the paper's: "paper" spelled out is not a record of this build
+        s.evaluation = Evaluation::parse(e)
+            .filter(|e| *e != Evaluation::Paper)
+            .ok_or_else(|| bad("evaluation"))?;
+    }
     for (k, v) in &file.readings {
         let v = v.as_str().ok_or_else(|| bad(k))?;
         if !s.readings.set(k, v, ctx)? {
             return Err(bad(k));
         }
     }
+    s.trial_models()
+        .map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
     Ok(s)
 }

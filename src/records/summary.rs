@@ -20,11 +20,36 @@ pub struct ReplaySummary {
     pub fitness: f64,
     /// The fitness the record holds, when it holds one.
     pub recorded_fitness: Option<f64>,
+    /// Under `evaluation = "varied"`: every trial's fitness, the worst and the one shown
+    /// (`fitness` is then the evaluation's, the worst trial's; the other fields the shown one's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trials: Option<TrialsSummary>,
     pub ending: &'static str,
     pub duration_s: f64,
     pub network_steps: usize,
     pub substeps: usize,
     pub made_by: MadeBy,
+}
+
+/// The trials of a varied replay, as summary.json gives them.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct TrialsSummary {
+    /// (name, m) in trial order.
+    pub fitness: Vec<(&'static str, f64)>,
+    pub worst: &'static str,
+    pub shown: &'static str,
+}
+
+impl TrialsSummary {
+    /// The trials `each` (name, m), the worst and the shown one by index; `None` for a single
+    /// trial (the paper's protocol: summary.json as before).
+    pub fn of(each: &[(&'static str, f64)], worst: usize, shown: usize) -> Option<TrialsSummary> {
+        (each.len() > 1).then(|| TrialsSummary {
+            fitness: each.to_vec(),
+            worst: each[worst].0,
+            shown: each[shown].0,
+        })
+    }
 }
 
 impl ReplaySummary {

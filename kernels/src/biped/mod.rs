@@ -61,16 +61,12 @@ pub struct Consts<L> {
     pub hip_max: L,    // rad
     pub knee_min: L,   // rad
     pub knee_max: L,   // rad
-    pub k_ground: L,   // N/m
     pub b_ground: L,   // N s/m
     pub k_fric: L,     // N/m
     pub b_fric: L,     // N s/m
     pub inv_k_fric: L, // m/N
-    pub mu: L,         // 1
     pub gravity: L,    // m/s^2
     pub dt: L,         // s
-    pub fall_com_z: L, // m, COM height below which the biped has fallen (-inf: not watched)
-    pub fall_hip_z: L, // m, hip height below which the biped has fallen (-inf: not watched)
     pub max_speed: L,  // m/s or rad/s
     /// Constant parts of the leg blocks of M: m1 c1^2 + I1 + I2 + m2 (L1^2 + c2^2), etc.
     pub leg_hh_const: L, // kg m^2
@@ -110,22 +106,12 @@ impl<L: Lane> Consts<L> {
             hip_max: s(m.hip_max),
             knee_min: s(m.knee_min),
             knee_max: s(m.knee_max),
-            k_ground: s(m.ground_stiffness),
             b_ground: s(m.ground_damping),
             k_fric: s(m.friction_stiffness),
             b_fric: s(m.friction_damping),
             inv_k_fric: s(1.0 / m.friction_stiffness),
-            mu: s(m.friction_mu),
             gravity: s(m.gravity),
             dt: s(m.dt),
-            fall_com_z: match m.fall_height {
-                FallHeight::Com => s(m.fall_fraction * m.standing_com_height()),
-                FallHeight::Hip => s(f64::NEG_INFINITY),
-            },
-            fall_hip_z: match m.fall_height {
-                FallHeight::Com => s(f64::NEG_INFINITY),
-                FallHeight::Hip => s(m.fall_fraction * m.standing_hip_height()),
-            },
             max_speed: s(m.max_speed),
             leg_hh_const: s(m.thigh_mass * m.thigh_com * m.thigh_com
                 + m.thigh_inertia
@@ -154,6 +140,39 @@ pub struct BipedLanes<L> {
     pub progress: L, // m, min forward displacement (docs/model.md section 4), frozen once ended
     pub t_end: L,    // s, trial time of the end (or of the last check while running)
     pub clock: L,    // s, trial time of this lane (lanes of a chunk may start at different times)
+    /// The lane's own simulation: the constants that evaluation under variation (docs/model.md
+    /// section 13) changes from lane to lane, so that the five trials of an evaluation share a
+    /// chunk; set by [`BipedLanes::standing`] from the lane's model, never by a step.
+    pub sim: LaneSimulation<L>,
+}
+
+/// The per-lane constants of [`BipedLanes::sim`]: the ground's stiffness and friction and the
+/// fall heights, which follow from the ground's static compression.
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct LaneSimulation<L> {
+    pub k_ground: L,   // N/m, normal contact spring
+    pub mu: L,         // 1, Coulomb friction coefficient
+    pub fall_com_z: L, // m, COM height below which the biped has fallen (-inf: not watched)
+    pub fall_hip_z: L, // m, hip height below which the biped has fallen (-inf: not watched)
+}
+
+impl<L: Lane> LaneSimulation<L> {
+    pub fn new(m: &BipedModel) -> Self {
+        let s = L::splat;
+        LaneSimulation {
+            k_ground: s(m.ground_stiffness),
+            mu: s(m.friction_mu),
+            fall_com_z: match m.fall_height {
+                FallHeight::Com => s(m.fall_fraction * m.standing_com_height()),
+                FallHeight::Hip => s(f64::NEG_INFINITY),
+            },
+            fall_hip_z: match m.fall_height {
+                FallHeight::Com => s(f64::NEG_INFINITY),
+                FallHeight::Hip => s(m.fall_fraction * m.standing_hip_height()),
+            },
+        }
+    }
 }
 
 /// Positions of the points a user or a sensor needs, for one chunk.
@@ -255,7 +274,7 @@ fn check<L: Lane>(c: &Consts<L>, b: &mut BipedLanes<L>, k: &Kinematics<L>) {
     // docs/model.md section 4: below the fall height, or a knee or the hip joint on the ground (only the feet
     // are contact points, so a knee would otherwise sink through the ground)
     let zero = L::zero();
-    let low = L::or(k.com_z.lt(c.fall_com_z), b.q[Z].lt(c.fall_hip_z));
+    let low = L::or(k.com_z.lt(b.sim.fall_com_z), b.q[Z].lt(b.sim.fall_hip_z));
     let grounded = L::or(
         L::not(b.q[Z].gt(zero)),
         L::or(L::not(k.knee_z[0].gt(zero)), L::not(k.knee_z[1].gt(zero))),
@@ -346,9 +365,9 @@ pub fn substep<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>) {
             let was = b.touching[leg].gt(L::splat(0.5));
             // Anchor placed where the foot touched down; reset (re-placed) on a new contact.
             let anchor = L::select(L::and(touching, L::not(was)), fx, b.anchor[leg]);
-            let normal = (c.k_ground * pen - c.b_ground * fvz).max(zero);
+            let normal = (b.sim.k_ground * pen - c.b_ground * fvz).max(zero);
             let trial = -(c.k_fric * (fx - anchor)) - c.b_fric * fvx;
-            let cap = c.mu * normal;
+            let cap = b.sim.mu * normal;
             let tangential = trial.clamp(-cap, cap);
             // When capped, the anchor slides so the spring alone gives the capped force.
             let slid = L::select(trial.abs().gt(cap), fx + tangential * c.inv_k_fric, anchor);
@@ -527,6 +546,7 @@ impl<L: Lane> BipedLanes<L> {
             progress: z,
             t_end: z,
             clock: z,
+            sim: LaneSimulation::new(m),
         }
     }
 
