@@ -335,10 +335,19 @@ impl Settings {
     }
 }
 
+/// The most seeds one range of a seed list holds.
+pub const MAX_SEED_RANGE: u64 = 100_001;
+
 /// Parse a seed list: inclusive ranges and commas, e.g. "0-4,7".
 pub fn parse_seeds(s: &str) -> Result<Vec<u64>> {
     let mut out = Vec::new();
-    for part in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() > 1 && parts.iter().any(|p| p.is_empty()) {
+        return input(format!(
+            "bad seed list `{s}`: an empty item between commas; use numbers, inclusive ranges and commas, e.g. 0-4,7"
+        ));
+    }
+    for part in parts.into_iter().filter(|p| !p.is_empty()) {
         let bad = || {
             Error::Input(format!(
                 "bad seed list `{s}`: use numbers, inclusive ranges and commas, e.g. 0-4,7"
@@ -350,8 +359,16 @@ pub fn parse_seeds(s: &str) -> Result<Vec<u64>> {
                     a.trim().parse().map_err(|_| bad())?,
                     b.trim().parse().map_err(|_| bad())?,
                 );
-                if a > b || b - a > 100_000 {
-                    return Err(bad());
+                if a > b {
+                    return input(format!(
+                        "bad seed list `{s}`: the range {a}-{b} runs backwards; write it {b}-{a}"
+                    ));
+                }
+                if b - a >= MAX_SEED_RANGE {
+                    return input(format!(
+                        "bad seed list `{s}`: the range {a}-{b} holds {} seeds; one range holds at most {MAX_SEED_RANGE}",
+                        (b - a).saturating_add(1)
+                    ));
                 }
                 out.extend(a..=b);
             }
@@ -372,7 +389,13 @@ pub fn parse_types(s: &str) -> Result<Vec<&'static crate::genome::NetType>> {
         return Ok(crate::genome::types::all().iter().collect());
     }
     let mut out = Vec::new();
-    for id in s.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() > 1 && parts.iter().any(|p| p.is_empty()) {
+        return input(format!(
+            "bad type list `{s}`: an empty item between commas; give ids separated by commas, e.g. 1R,6R (`gaswalk types` lists them), or all"
+        ));
+    }
+    for id in parts.into_iter().filter(|p| !p.is_empty()) {
         let t = crate::genome::types::find(id)?;
         if !out.contains(&t) {
             out.push(t);
@@ -404,9 +427,20 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize)> {
 
 /// The shard from Slurm's job-array variables, when present.
 pub fn shard_from_slurm(env: impl Fn(&str) -> Option<String>) -> Result<Option<(usize, usize)>> {
-    let (Some(id), Some(count)) = (env("SLURM_ARRAY_TASK_ID"), env("SLURM_ARRAY_TASK_COUNT"))
-    else {
-        return Ok(None);
+    let (id, count) = match (env("SLURM_ARRAY_TASK_ID"), env("SLURM_ARRAY_TASK_COUNT")) {
+        (Some(id), Some(count)) => (id, count),
+        (None, None) => return Ok(None),
+        // half an array job would otherwise run the whole study in every task
+        (Some(_), None) => {
+            return input(
+                "SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not: set both (a Slurm job array sets both), or pass --shard K/N",
+            )
+        }
+        (None, Some(_)) => {
+            return input(
+                "SLURM_ARRAY_TASK_COUNT is set but SLURM_ARRAY_TASK_ID is not: set both (a Slurm job array sets both), or pass --shard K/N",
+            )
+        }
     };
     let min = env("SLURM_ARRAY_TASK_MIN").unwrap_or_else(|| "0".into());
     let p = |v: &str, name: &str| {

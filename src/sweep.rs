@@ -90,12 +90,48 @@ fn merge(base: &toml::Table, over: &toml::Table) -> toml::Table {
 #[derive(serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SweepFile {
-    types: Option<String>,
-    seeds: Option<String>,
+    types: Option<toml::Value>,
+    seeds: Option<toml::Value>,
     choose: Option<String>,
     reference: Option<String>,
     base: Option<toml::Table>,
     variant: Option<Vec<toml::Table>>,
+}
+
+/// A grid key (`types`, `seeds`) as the list text the study's parsers read: a string as
+/// written, or a list joined by commas (of ids for `types`; of whole numbers or ranges for
+/// `seeds`).
+fn grid_list(
+    v: Option<&toml::Value>,
+    key: &str,
+    example: &str,
+    ctx: &str,
+) -> Result<Option<String>> {
+    let numbers = key == "seeds";
+    let bad = || {
+        Error::Input(format!(
+            "{ctx}: `{key}` must be a string or a list, e.g. {example}"
+        ))
+    };
+    match v {
+        None => Ok(None),
+        Some(toml::Value::String(s)) => Ok(Some(s.clone())),
+        Some(toml::Value::Array(items)) => {
+            let parts: Vec<String> = items
+                .iter()
+                .map(|x| match x {
+                    toml::Value::String(s) if !s.trim().is_empty() => Ok(s.clone()),
+                    toml::Value::Integer(i) if numbers && *i >= 0 => Ok(i.to_string()),
+                    _ => Err(bad()),
+                })
+                .collect::<Result<_>>()?;
+            if parts.is_empty() {
+                return Err(bad());
+            }
+            Ok(Some(parts.join(",")))
+        }
+        Some(_) => Err(bad()),
+    }
 }
 
 impl Sweep {
@@ -112,8 +148,15 @@ impl Sweep {
             }
         };
         let reference = file.reference.filter(|r| !r.is_empty());
-        let types = file.types.unwrap_or_else(|| "all".into());
-        let seeds = file.seeds.unwrap_or_else(|| "0-9".into());
+        let types = grid_list(
+            file.types.as_ref(),
+            "types",
+            "\"1R,6R\" or [\"1R\", \"6R\"]",
+            ctx,
+        )?
+        .unwrap_or_else(|| "all".into());
+        let seeds = grid_list(file.seeds.as_ref(), "seeds", "\"0-9\" or [0, 1, 2]", ctx)?
+            .unwrap_or_else(|| "0-9".into());
         settings::parse_types(&types).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
         settings::parse_seeds(&seeds).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
         let base = file.base.unwrap_or_default();

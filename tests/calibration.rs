@@ -130,3 +130,26 @@ fn the_ablation_sweeps_pin_their_bodies() {
     assert_eq!(committed_run["model"]["hip_damping"], 20.0);
     assert_eq!(committed_run["model"]["hip_torque_limit"], 80.0);
 }
+
+#[test]
+fn a_sweep_grid_may_be_written_as_lists() {
+    let v = "\n[[variant]]\nname = \"a\"\n";
+    let listed = Sweep::parse(
+        &format!("types = [\"6R\", \"1R\"]\nseeds = [0, 1]\n{v}"),
+        "s",
+    )
+    .unwrap();
+    let text = Sweep::parse(&format!("types = \"6R,1R\"\nseeds = \"0,1\"\n{v}"), "s").unwrap();
+    assert_eq!(
+        (listed.types.as_str(), listed.seeds.as_str()),
+        ("6R,1R", "0,1")
+    );
+    assert_eq!((text.types, text.seeds), (listed.types, listed.seeds));
+    for bad in ["types = [1]", "types = []", "seeds = [-1]", "types = 3"] {
+        let m = Sweep::parse(&format!("{bad}\n{v}"), "s")
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(m.contains("must be a string or a list"), "{bad}: {m}");
+    }
+}

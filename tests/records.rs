@@ -320,3 +320,20 @@ fn the_report_tabulates_only_runs_whose_records_it_checked() {
     assert!(o.contains("generations.csv has 1 generations"), "{o}");
     assert_eq!(std::fs::read_to_string(&gens).unwrap(), text);
 }
+
+#[test]
+fn a_record_whose_type_contradicts_its_genome_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let src = crate::common::repo("docs/results/runs/6R/seed0/peak.json");
+    let mut j = json(&src);
+    j["type"] = serde_json::Value::from("1R");
+    let edited = tmp.path().join("edited.json");
+    std::fs::write(&edited, serde_json::to_string_pretty(&j).unwrap()).unwrap();
+    let out = tmp.path().join("rep");
+    let m = crate::common::gw("replay {} --out {} --no-figures", &[&edited, &out]).refused();
+    assert!(
+        m.contains("says type \"1R\"") && m.contains("type 6R"),
+        "{m}"
+    );
+    assert!(!out.exists());
+}

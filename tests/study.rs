@@ -51,6 +51,32 @@ fn shards_partition_the_runs_exactly_once() {
         ("SLURM_ARRAY_TASK_COUNT", "4"),
     ];
     assert!(shard_from_slurm(env(&bad)).is_err());
+    // half an array job's variables: refused, never the whole study in every task
+    for half in [
+        [("SLURM_ARRAY_TASK_ID", "3")],
+        [("SLURM_ARRAY_TASK_COUNT", "4")],
+    ] {
+        let m = shard_from_slurm(env(&half)).unwrap_err().to_string();
+        assert!(m.contains("set both") && m.contains("--shard"), "{m}");
+    }
+}
+
+#[test]
+fn seed_and_type_lists_name_what_is_wrong() {
+    use gaswalk::settings::{parse_seeds, parse_types};
+    let m = parse_seeds("0-4294967295").unwrap_err().to_string();
+    assert!(
+        m.contains("4294967296 seeds") && m.contains("at most 100001"),
+        "{m}"
+    );
+    let m = parse_seeds("5-2").unwrap_err().to_string();
+    assert!(m.contains("backwards"), "{m}");
+    let m = parse_seeds("0,,2").unwrap_err().to_string();
+    assert!(m.contains("empty item"), "{m}");
+    let m = parse_types("6R,,1R").unwrap_err().to_string();
+    assert!(m.contains("empty item"), "{m}");
+    assert_eq!(parse_seeds("0-2,7").unwrap(), vec![0, 1, 2, 7]);
+    assert_eq!(parse_types("6R, 1R").unwrap().len(), 2);
 }
 
 const RESULT_FILES: [&str; 4] = [

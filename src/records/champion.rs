@@ -112,6 +112,16 @@ impl Champion {
                 "{ctx}: `weights_key` disagrees with the record's evaluation or genome type"
             ));
         }
+        // a record's top-level type (format 2) must be its genome's: a record edited to say
+        // another type would otherwise replay silently as the genome's
+        if let Some(t) = j.get("type") {
+            if t.as_str() != Some(genome.net.id) {
+                return input(format!(
+                    "{ctx}: the record says type {t}, its genome is of type {}: an edited or damaged record",
+                    genome.net.id
+                ));
+            }
+        }
         let fitness = j.get("fitness").and_then(Json::as_f64).ok_or_else(bad)?;
         if !fitness.is_finite() {
             return input(format!(
