@@ -1,7 +1,7 @@
 //! Throughput benchmarks (criterion). Units: lane-substeps per second for the biped,
 //! lane-steps (network updates) per second for the networks, lane-steps (a whole network
 //! step of a trial: sensors, network, substeps) for 1R's trials, evaluations per second for a
-//! pseudo-generation. Run: `cargo bench`, or `cargo bench -- biped` for one group.
+//! pseudo-generation, trials per second under both evaluation protocols. Run: `cargo bench`, or `cargo bench -- biped` for one group.
 
 use gaswalk::phenotype::WeightsKey;
 use gaswalk::readings::Readings;
@@ -227,12 +227,41 @@ fn generation_group(cr: &mut Criterion) {
     g.finish();
 }
 
+/// Evaluation under variation (docs/model.md section 13) against the paper's protocol: the
+/// initial population of a type (100 genomes) evaluated on both cores, as trials per second
+/// (one per evaluation, or five under `varied`): the two should run at the same trial rate,
+/// since a varied evaluation's five trials fill lanes as five genomes would.
+fn varied_group(cr: &mut Criterion) {
+    let mut g = cr.benchmark_group("evaluation_trials");
+    g.sample_size(10);
+    for id in ["1R", "6R", "3R"] {
+        let net = types::by_id(id).expect("a type of Table 1");
+        let genomes = gaswalk::ga::initial_population(net, 0, &Readings::default());
+        for evaluation in [
+            gaswalk::readings::Evaluation::Paper,
+            gaswalk::readings::Evaluation::Varied,
+        ] {
+            let settings = EvalSettings {
+                evaluation,
+                ..EvalSettings::default()
+            };
+            let trials = genomes.len() * settings.trials_per_evaluation();
+            g.throughput(Throughput::Elements(trials as u64));
+            g.bench_function(BenchmarkId::new(evaluation.name(), id), |bench| {
+                bench.iter(|| black_box(evaluate_genomes(&genomes, 0, 0, &settings)))
+            });
+        }
+    }
+    g.finish();
+}
+
 criterion_group!(
     benches,
     biped_group,
     network_group,
     trial_group,
-    generation_group
+    generation_group,
+    varied_group
 );
 // criterion's HTML report draws its plots with plotters, whose text needs a registered font.
 fn main() {

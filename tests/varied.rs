@@ -332,3 +332,92 @@ fn bad_evaluation_input_is_refused_with_exit_2_and_nothing_written() {
         "{said}"
     );
 }
+
+#[test]
+fn a_varied_report_has_its_trials_and_puts_the_two_protocols_side_by_side() {
+    let tmp = tempfile::tempdir().unwrap();
+    let varied = study(tmp.path(), "varied", &[], 2);
+    let paper = tmp.path().join("paper");
+    gw(
+        "study --types 6R,1R --seeds 0-1 --generations 5 --out {}",
+        &[&paper],
+    )
+    .ok();
+    let out = tmp.path().join("report");
+    gw(
+        "report {} --out {} --no-figures --compare {}",
+        &[&varied, &out, &paper],
+    )
+    .ok();
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        md.contains("evaluation `varied`"),
+        "the header names the protocol"
+    );
+    assert!(md.contains("## Evaluation under variation"), "{md}");
+    assert!(md.contains("## The two protocols side by side"), "{md}");
+    assert!(md.contains("Spearman rho of the Table 2 peaks"), "{md}");
+    assert!(
+        !md.contains("## Comparison with"),
+        "not the plain comparison"
+    );
+    let trials = std::fs::read_to_string(out.join("varied_trials.csv")).unwrap();
+    assert_eq!(
+        trials.lines().count(),
+        5,
+        "a header and the 4 runs: {trials}"
+    );
+    assert!(trials.lines().next().unwrap().contains("ground_x1.4_m"));
+    // each run's five trials: the worst is the recorded peak
+    for line in trials.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let fitness: f64 = f[2].parse().unwrap();
+        let min = f[3..8]
+            .iter()
+            .map(|x| x.parse::<f64>().unwrap())
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(fitness.to_bits(), min.to_bits(), "{line}");
+    }
+    let protocols = std::fs::read_to_string(out.join("protocols.csv")).unwrap();
+    assert_eq!(protocols.lines().count(), 3, "{protocols}");
+    // the paper study's report is as before: no varied section, and a comparison with a
+    // folder of another experiment is the plain one
+    let out2 = tmp.path().join("report2");
+    let other = tmp.path().join("other");
+    gw(
+        "study --types 6R,1R --seeds 0-1 --generations 4 --out {}",
+        &[&other],
+    )
+    .ok();
+    gw(
+        "report {} --out {} --no-figures --compare {}",
+        &[&paper, &out2, &other],
+    )
+    .ok();
+    let md = std::fs::read_to_string(out2.join("report.md")).unwrap();
+    assert!(!md.contains("Evaluation under variation") && !md.contains("evaluation `"));
+    assert!(md.contains("## Comparison with"), "{md}");
+    assert!(!out2.join("varied_trials.csv").exists());
+}
+
+#[test]
+fn a_sweep_variant_may_be_varied_and_equals_its_study() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sweep = tmp.path().join("s.toml");
+    std::fs::write(
+        &sweep,
+        "types = [\"6R\", \"1R\"]\nseeds = \"0-1\"\n[base]\ngenerations = 5\n[[variant]]\nname = \"paper\"\n[[variant]]\nname = \"varied\"\nevaluation = \"varied\"\n",
+    )
+    .unwrap();
+    let sw = tmp.path().join("sw");
+    gw("sweep {} --out {}", &[&sweep, &sw]).ok();
+    let alone = study(tmp.path(), "alone", &[], 2);
+    let (a, b) = (result_files(&sw.join("varied")), result_files(&alone));
+    for ((f, x), (_, y)) in a.iter().zip(&b) {
+        assert!(
+            x == y,
+            "{f}: the sweep's varied variant against the varied study"
+        );
+    }
+    assert_ne!(result_files(&sw.join("paper"))[1].1, a[1].1);
+}

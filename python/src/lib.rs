@@ -256,6 +256,10 @@ impl PyGenome {
     }
 }
 
+/// The most genomes one call of `random_genomes` draws (the 32-cell types' genomes take a few
+/// kB each: ten million is tens of GB).
+const MAX_RANDOM_GENOMES: usize = 10_000_000;
+
 /// Genomes of `type` as the GA draws its initial population: genome i of run `seed` from
 /// its own random stream, for i = first, first + 1, ... (first = 0, n = 100: the initial
 /// population of GA run `seed`). Readings (e.g. tau_exponents="with_6") as keywords.
@@ -270,6 +274,17 @@ fn random_genomes(
 ) -> PyResult<Vec<PyGenome>> {
     let eval = eval_settings("gaswalk.random_genomes", None, None, None, readings)?;
     let net = types::under(net_type(r#type)?, &eval.readings);
+    // a count that cannot be held raises instead of aborting the interpreter on allocation
+    if n > MAX_RANDOM_GENOMES {
+        return Err(value_error(format!(
+            "gaswalk.random_genomes: n must be at most {MAX_RANDOM_GENOMES}, got {n}"
+        )));
+    }
+    if first.checked_add(n as u64).is_none() {
+        return Err(value_error(format!(
+            "gaswalk.random_genomes: first + n must be below 2^64, got first {first} and n {n}"
+        )));
+    }
     Ok((first..first + n as u64)
         .map(|i| PyGenome::bare(Genome::initial(net, seed, i, &eval.readings)))
         .collect())

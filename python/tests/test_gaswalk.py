@@ -327,3 +327,35 @@ def test_the_example_mann_whitney_p_on_cases_worked_by_hand():
     # 3 vs 3, a = {1, 2, 4}, b = {3, 5, 6}: U = 1; P(U <= 1) = 2/20, two-sided 0.2
     assert abs(ex.mann_whitney_p([1, 2, 4], [3, 5, 6]) - 0.2) < 1e-12
     assert ex.parse_seeds("0-2,5") == [0, 1, 2, 5]
+
+
+@pytest.mark.parametrize("type_id", ["6R", "3R"])
+def test_a_varied_evaluation_is_the_worst_of_its_five_trials(type_id):
+    # docs/model.md section 13: each trial is a paper-protocol evaluation with one constant
+    # changed; the varied fitness is their minimum, bit for bit
+    genomes = [
+        gaswalk.Genome.load(REPO / "docs/results/runs" / type_id / f"seed{s}/peak.json")
+        for s in range(4)
+    ]
+    varied = gaswalk.Evaluator(type_id, evaluation="varied").evaluate(genomes, details=True)
+    assert varied["trial_names"][0] == "nominal" and len(varied["trial_names"]) == 5
+    assert varied["trials"].shape == (4, 5)
+    m = gaswalk.model()
+    changed = [
+        {},
+        {"friction_mu": m["friction_mu"] * 0.9375},
+        {"friction_mu": m["friction_mu"] * 1.0625},
+        {"ground_stiffness": m["ground_stiffness"] * 1.4},
+        {"ground_stiffness": m["ground_stiffness"] / 1.4},
+    ]
+    singles = np.array(
+        [gaswalk.Evaluator(type_id, model=c or None).evaluate(genomes) for c in changed]
+    ).T
+    assert np.array_equal(varied["trials"].astype(np.float32), singles)
+    assert np.array_equal(varied["fitness"], singles.min(axis=1))
+    assert list(varied["worst_trial"]) == [int(np.argmin(r)) for r in singles]
+
+
+def test_evaluation_must_be_paper_or_varied():
+    with pytest.raises(ValueError, match="evaluation"):
+        gaswalk.Evaluator("6R", evaluation="noisy")

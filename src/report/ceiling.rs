@@ -80,7 +80,7 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
     sorted[lo] + (sorted[hi] - sorted[lo]) * (pos - lo as f64)
 }
 
-fn summarise(mut v: Vec<f64>) -> Ceiling {
+pub fn summarise(mut v: Vec<f64>) -> Ceiling {
     v.retain(|x| x.is_finite());
     v.sort_by(f64::total_cmp);
     if v.is_empty() {

@@ -56,10 +56,17 @@ pub(super) fn replay_titled(t: &TypeResult, r: &RunResult) -> (crate::replay::Re
     } else {
         ", upright at the end".to_string()
     };
-    let title = format!(
-        "{} ({}), seed {}: fitness {:.2} m{ending}",
-        t.net.id, t.net.name, r.seed, r.peak.fitness
-    );
+    let title = match &r.trials {
+        None => format!(
+            "{} ({}), seed {}: fitness {:.2} m{ending}",
+            t.net.id, t.net.name, r.seed, r.peak.fitness
+        ),
+        // a varied run: the figures show the nominal trial, the fitness is the worst trial's
+        Some(v) => format!(
+            "{} ({}), seed {}: fitness {:.2} m (worst of five trials); nominal trial {:.2} m{ending}",
+            t.net.id, t.net.name, r.seed, r.peak.fitness, v.peak.each[0].1
+        ),
+    };
     (rep, title)
 }
 

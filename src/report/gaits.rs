@@ -169,7 +169,12 @@ pub(super) fn robustness_section(
     let mut csv = CsvFile::new(&header);
     let _ = writeln!(
         md,
-        "## Robustness census\n\nEvery run's peak genome replayed under small changes of the simulation, one at a time (docs/model.md section 10): the physics step halved (dt 0.5 ms), the friction coefficient 0.7 and 0.9 (0.8 in the run), the ground twice and half as stiff. Kept: the worst of the five ratios changed fitness / fitness, floored at 0; robust: kept >= {ROBUST}. The trial extended to 40 s is reported apart (`robustness.csv` has every number).\n\n| type | runs | median kept | robust | upright at 20 s | of those, at 40 s |\n|---|---|---|---|---|---|"
+        "## Robustness census\n\nEvery run's peak genome replayed under small changes of the simulation, one at a time (docs/model.md section 10): the physics step halved (dt 0.5 ms), the friction coefficient 0.7 and 0.9 (0.8 in the run), the ground twice and half as stiff. Kept: the worst of the five ratios changed fitness / fitness, floored at 0; robust: kept >= {ROBUST}.{} The trial extended to 40 s is reported apart (`robustness.csv` has every number).\n\n| type | runs | median kept | robust | upright at 20 s | of those, at 40 s |\n|---|---|---|---|---|---|",
+        if super::protocols::is_varied(types_res) {
+            " Under evaluation `varied` each change is a single trial of the paper's protocol and the fitness divided by is the nominal trial's (`peak_m` in robustness.csv), so that these numbers compare with a paper-protocol study's."
+        } else {
+            ""
+        }
     );
     let mut all = Vec::new();
     for t in types_res {

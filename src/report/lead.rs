@@ -118,7 +118,7 @@ pub(super) fn header(
     let _ = writeln!(md, "# gaswalk report\n");
     let _ = writeln!(
         md,
-        "Results folder `{}`: {} finished runs of {} types, {}: {} generations, batching `{}`, GasNet input `{}`, {} network steps per trial, {}. Batching mode(s) present: {}.\n",
+        "Results folder `{}`: {} finished runs of {} types, {}: {} generations, batching `{}`, GasNet input `{}`, {} network steps per trial{}, {}. Batching mode(s) present: {}.\n",
         results_dir.display(),
         total_runs,
         types_res.len(),
@@ -131,6 +131,13 @@ pub(super) fn header(
         settings["batching"].as_str().unwrap_or("?"),
         settings["gasnet_input"].as_str().unwrap_or("?"),
         settings["trial_steps"],
+        match settings.get("evaluation").and_then(|e| e.as_str()) {
+            // the paper's protocol is not named (its reports read as before)
+            Some(e) => format!(
+                ", evaluation `{e}` (each evaluation the worst of five trials in slightly different simulations, docs/model.md section 13)"
+            ),
+            None => String::new(),
+        },
         crate::records::made_by_text(settings),
         modes.into_iter().collect::<Vec<_>>().join(", ")
     );

@@ -2,6 +2,8 @@
 //! section 12, what the report checks), grouped by type, and each champion's trial analysed.
 
 use super::*;
+use crate::readings::Evaluation;
+use crate::replay::{replay_trials, Replay, TrialFitnesses};
 
 /// One finished run, as read from its folder.
 pub struct RunResult {
@@ -20,6 +22,19 @@ pub struct RunResult {
     pub final_census: Option<Census>,
     /// The peak genome under small changes of the simulation (docs/model.md section 10).
     pub robustness: Option<robustness::Robustness>,
+    /// Under `evaluation = "varied"` (docs/model.md section 13): every trial of the peak's
+    /// and of the final best's evaluation, and the census of the peak's worst trial. The
+    /// census and gait above are then of the nominal trial.
+    pub trials: Option<VariedTrials>,
+}
+
+/// The trials behind a varied run's champions.
+#[derive(Clone, Debug)]
+pub struct VariedTrials {
+    pub peak: TrialFitnesses,
+    pub final_best: TrialFitnesses,
+    /// The gait census of the peak genome's worst trial.
+    pub worst_census: Census,
 }
 
 /// The runs of one type and what the tables need.
@@ -121,6 +136,7 @@ pub(super) fn read_run(dir: &Path) -> Result<RunResult> {
         census: None,
         final_census: None,
         robustness: None,
+        trials: None,
     })
 }
 
@@ -202,12 +218,20 @@ pub fn load(root: &Path) -> Result<(Vec<TypeResult>, Vec<String>)> {
 pub(super) fn drop_unreproduced(types_res: &mut Vec<TypeResult>, complaints: &mut Vec<String>) {
     for t in types_res.iter_mut() {
         t.runs.retain(|r| {
+            // the evaluation's fitness: the one trial's, or under variation the worst trial's
+            let (peak, final_best) = match &r.trials {
+                Some(t) => (Some(t.peak.fitness()), Some(t.final_best.fitness())),
+                None => (
+                    r.census.as_ref().map(|c| c.fitness),
+                    r.final_census.as_ref().map(|c| c.fitness),
+                ),
+            };
             let checks = [
-                ("peak.json", r.peak.fitness, r.census.as_ref()),
-                ("final_best.json", r.final_best.fitness, r.final_census.as_ref()),
+                ("peak.json", r.peak.fitness, peak),
+                ("final_best.json", r.final_best.fitness, final_best),
             ];
-            for (name, recorded, census) in checks {
-                let replayed = census.map_or(f64::NAN, |c| c.fitness);
+            for (name, recorded, replayed) in checks {
+                let replayed = replayed.unwrap_or(f64::NAN);
                 if replayed.to_bits() != recorded.to_bits() {
                     complaints.push(format!(
                         "{}/{name}: records fitness {recorded} m, but its genome replays to {replayed} m under the run's settings (an edited or damaged record, or a build whose results differ)",
@@ -251,9 +275,15 @@ pub(super) fn check_one_experiment(types_res: &[TypeResult]) -> Result<()> {
     Ok(())
 }
 
-/// The cyclic verdict and the gait census of a champion's trial (docs/model.md section 10).
+/// The cyclic verdict and the gait census of a champion's trial (docs/model.md section 10);
+/// under `evaluation = "varied"` its nominal trial.
 pub fn analyse_trial(c: &Champion, eval: &EvalSettings) -> (Gait, Census) {
     let rep = replay(&c.genome, c.weights_key(), eval, eval.steps);
+    analyse_replay(&rep, eval)
+}
+
+/// The cyclic verdict and the gait census of a replayed trial.
+pub fn analyse_replay(rep: &Replay, eval: &EvalSettings) -> (Gait, Census) {
     let end = rep.end();
     let gait = cyclic::analyse(&rep.samples, end);
     let census = census::classify(
@@ -267,14 +297,40 @@ pub fn analyse_trial(c: &Champion, eval: &EvalSettings) -> (Gait, Census) {
     (gait, census)
 }
 
+/// Every trial of a varied champion's evaluation (the records were checked to hold bodies
+/// that every trial accepts when they were read).
+fn trials_of(c: &Champion, eval: &EvalSettings) -> (TrialFitnesses, Vec<Replay>) {
+    replay_trials(&c.genome, c.weights_key(), eval, (0, eval.steps))
+        .expect("every trial's body checked when the run.json was read")
+}
+
 /// The gait analysis of every run's peak genome and final best (the replay is the
-/// evaluator's trial, scalar), and the peak's robustness census.
+/// evaluator's trial, scalar), and the peak's robustness census; under variation, every
+/// trial of both and the census of the peak's worst trial.
 pub(super) fn analyse_runs(types_res: &mut [TypeResult]) {
     types_res.par_iter_mut().for_each(|t| {
         t.runs.par_iter_mut().for_each(|r| {
-            let (gait, census) = analyse_trial(&r.peak, &r.eval);
+            let same = r.final_best.evaluation == r.peak.evaluation;
+            let (gait, census) = if r.eval.evaluation == Evaluation::Paper {
+                analyse_trial(&r.peak, &r.eval)
+            } else {
+                let (peak, replays) = trials_of(&r.peak, &r.eval);
+                let nominal = analyse_replay(&replays[0], &r.eval);
+                let worst_census = analyse_replay(&replays[peak.worst], &r.eval).1;
+                let final_best = if same {
+                    peak.clone()
+                } else {
+                    trials_of(&r.final_best, &r.eval).0
+                };
+                r.trials = Some(VariedTrials {
+                    peak,
+                    final_best,
+                    worst_census,
+                });
+                nominal
+            };
             // the final best is often the peak's own evaluation: its trial is the same
-            r.final_census = Some(if r.final_best.evaluation == r.peak.evaluation {
+            r.final_census = Some(if same {
                 census.clone()
             } else {
                 analyse_trial(&r.final_best, &r.eval).1

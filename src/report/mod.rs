@@ -17,6 +17,7 @@ pub mod network;
 mod paper;
 pub mod plots;
 pub mod principal;
+mod protocols;
 pub mod robustness;
 pub mod stats;
 pub mod sweep;
@@ -143,24 +144,42 @@ pub fn write_report_summary(
 
     // ---- gaits: the census and the cyclic detector ----
     census_section(&mut md, &out.join("gaits.csv"), &types_res)?;
+    if protocols::is_varied(&types_res) {
+        protocols::varied_section(&mut md, &out.join("varied_trials.csv"), &types_res)?;
+    }
     robustness_section(&mut md, &out.join("robustness.csv"), &types_res)?;
 
     // ---- principal results ----
     let (pr, support) = principal_section(&mut md, out, &types_res)?;
 
     // ---- another results folder (e.g. the other batching mode) ----
-    if let Some((other_dir, (other, other_complaints))) = other {
+    if let Some((other_dir, (mut other, mut other_complaints))) = other {
+        if protocols::protocols_differ_only(&types_res, &other) {
+            // the same experiment under the other protocol: both analysed in full
+            analyse_runs(&mut other);
+            drop_unreproduced(&mut other, &mut other_complaints);
+        }
         for c in &other_complaints {
             crate::say!("warning: {c}");
         }
-        compare_section(
-            &mut md,
-            &out.join("comparison.csv"),
-            results_dir,
-            &types_res,
-            other_dir,
-            &other,
-        )?;
+        if protocols::protocols_differ_only(&types_res, &other) {
+            protocols::protocols_section(
+                &mut md,
+                &out.join("protocols.csv"),
+                &types_res,
+                other_dir,
+                &other,
+            )?;
+        } else {
+            compare_section(
+                &mut md,
+                &out.join("comparison.csv"),
+                results_dir,
+                &types_res,
+                other_dir,
+                &other,
+            )?;
+        }
     }
 
     // ---- figures ----

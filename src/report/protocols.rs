@@ -1,0 +1,453 @@
+//! Evaluation under variation in the report (docs/model.md section 13): the section of a
+//! varied study (every champion's five trials, the census of the nominal and of the worst
+//! trial), and the two protocols side by side when the report of one study is given the
+//! other protocol's study of the same experiment (`--compare`): held-out robustness, ranks,
+//! the rank correlation between the protocols with its bootstrap range, the eleven verdicts
+//! with support, walkers and the continuation statement (docs/varied/README.md's questions).
+
+use super::ceiling::{summarise, Ceiling, OWN_REPLICATES};
+use super::load::{experiment_of, RunResult, TypeResult};
+use super::{census, principal, robustness, stats};
+use crate::error::Result;
+use crate::files::CsvFile;
+use crate::readings::{Evaluation, VARIED_TRIALS};
+use crate::records::run_record::differing_settings;
+use crate::rng::{Purpose, Stream};
+use std::fmt::Write;
+use std::path::Path;
+
+/// Whether the runs were evaluated under variation.
+pub(super) fn is_varied(types_res: &[TypeResult]) -> bool {
+    types_res
+        .iter()
+        .flat_map(|t| &t.runs)
+        .any(|r| r.eval.evaluation == Evaluation::Varied)
+}
+
+/// Class counts as a table cell: "steps 6, no step 4".
+fn classes_text<'a>(classes: impl IntoIterator<Item = &'a str>) -> String {
+    let c = census::class_counts(classes);
+    if c.is_empty() {
+        return "-".into();
+    }
+    c.iter()
+        .map(|(k, n)| format!("{k} {n}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The section of a varied study, and varied_trials.csv (every run's peak: each trial).
+pub(super) fn varied_section(md: &mut String, path: &Path, types_res: &[TypeResult]) -> Result<()> {
+    let names: Vec<&str> = VARIED_TRIALS.iter().map(|t| t.name).collect();
+    let _ = writeln!(
+        md,
+        "## Evaluation under variation\n\nEvery evaluation of this study is five trials of the genome (docs/model.md section 13): in the run's own simulation (nominal) and in four that differ from it in one constant each ({}). The evaluation's fitness, which the GA used and Tables 2 and 3 show, is the worst of the five. Per type, the runs' peak genomes: the median of that fitness and of the nominal trial's, how often each trial was the worst, and the gait census classes of the nominal and of the worst trial (`varied_trials.csv` has every number).\n\n| type | runs | median fitness | median nominal | worst trial ({}) | nominal trial's classes | worst trial's classes |\n|---|---|---|---|---|---|---|",
+        names[1..].join(", "),
+        names.join(" / ")
+    );
+    let mut header = vec!["type", "seed", "fitness_m"];
+    let cols: Vec<String> = names
+        .iter()
+        .map(|n| format!("{}_m", n.replace(' ', "_").replace('/', "div")))
+        .collect();
+    header.extend(cols.iter().map(String::as_str));
+    header.extend([
+        "worst_trial",
+        "nominal_class",
+        "worst_class",
+        "nominal_upright",
+    ]);
+    let mut csv = CsvFile::new(&header);
+    let mut all_nominal = Vec::new();
+    let mut all_worst = Vec::new();
+    for t in types_res {
+        let runs: Vec<(&RunResult, &super::load::VariedTrials)> = t
+            .runs
+            .iter()
+            .filter_map(|r| r.trials.as_ref().map(|v| (r, v)))
+            .collect();
+        if runs.is_empty() {
+            continue;
+        }
+        let mut worst_counts = vec![0usize; names.len()];
+        for (r, v) in &runs {
+            worst_counts[v.peak.worst] += 1;
+            let mut row = vec![
+                t.net.id.to_string(),
+                r.seed.to_string(),
+                v.peak.fitness().to_string(),
+            ];
+            row.extend(v.peak.each.iter().map(|(_, f)| f.to_string()));
+            let nominal = r.census.as_ref().expect("analysed");
+            row.push(v.peak.each[v.peak.worst].0.to_string());
+            row.push(nominal.class.to_string());
+            row.push(v.worst_census.class.to_string());
+            row.push(nominal.upright.to_string());
+            csv.row(row);
+            all_nominal.push(nominal.class);
+            all_worst.push(v.worst_census.class);
+        }
+        let fit: Vec<f64> = runs.iter().map(|(_, v)| v.peak.fitness()).collect();
+        let nom: Vec<f64> = runs.iter().map(|(_, v)| v.peak.each[0].1).collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {:.2} | {:.2} | {} | {} | {} |",
+            t.net.id,
+            runs.len(),
+            stats::median(&fit),
+            stats::median(&nom),
+            worst_counts
+                .iter()
+                .map(|n| n.to_string())
+                .collect::<Vec<_>>()
+                .join(" / "),
+            classes_text(
+                runs.iter()
+                    .map(|(r, _)| r.census.as_ref().expect("analysed").class)
+            ),
+            classes_text(runs.iter().map(|(_, v)| v.worst_census.class)),
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nAll champions, nominal trial: {}; worst trial: {}. The gait census above and the robustness census below are of the nominal trial.\n",
+        classes_text(all_nominal.iter().copied()),
+        classes_text(all_worst.iter().copied())
+    );
+    csv.write(path)
+}
+
+/// Whether two studies are one experiment under the two protocols: they differ in the
+/// evaluation and in nothing else (type and seed aside).
+pub(super) fn protocols_differ_only(a: &[TypeResult], b: &[TypeResult]) -> bool {
+    let (Some(ra), Some(rb)) = (
+        a.first().and_then(|t| t.runs.first()),
+        b.first().and_then(|t| t.runs.first()),
+    ) else {
+        return false;
+    };
+    let diff = differing_settings(
+        &experiment_of(&ra.settings),
+        &experiment_of(&rb.settings),
+        ("this", "other"),
+    );
+    !diff.is_empty() && diff.iter().all(|d| d.starts_with("evaluation"))
+}
+
+/// Kept values of a type's champions, a champion without one counted as 0 (the
+/// pre-registered rule of docs/varied/README.md, question 1).
+fn kept_values(t: &TypeResult) -> Vec<f64> {
+    t.runs
+        .iter()
+        .map(|r| r.robustness.as_ref().and_then(|k| k.kept).unwrap_or(0.0))
+        .collect()
+}
+
+/// Ranks 1 = highest.
+fn descending_ranks(v: &[f64]) -> Vec<f64> {
+    let neg: Vec<f64> = v.iter().map(|x| -x).collect();
+    stats::ranks(&neg)
+}
+
+/// Spearman's rho between two studies' Table 2 peaks and Table 3 means over the types both
+/// have, and its bootstrap range: each replicate redraws every type's runs with replacement
+/// in both studies (2,000 replicates, the fixed stream "protocol-rank-range").
+fn rank_correlation(pairs: &[(&TypeResult, &TypeResult)]) -> ((f64, Ceiling), (f64, Ceiling)) {
+    let peaks_a: Vec<f64> = pairs.iter().map(|(a, _)| a.peak()).collect();
+    let peaks_b: Vec<f64> = pairs.iter().map(|(_, b)| b.peak()).collect();
+    let means_a: Vec<f64> = pairs.iter().map(|(a, _)| a.mean()).collect();
+    let means_b: Vec<f64> = pairs.iter().map(|(_, b)| b.mean()).collect();
+    let (mut rp, mut rm) = (Vec::new(), Vec::new());
+    for k in 0..OWN_REPLICATES {
+        let mut rng = Stream::new("protocol-rank-range", 0, Purpose::Tournament, k as u64);
+        let mut draw = |t: &TypeResult| -> (f64, f64) {
+            let n = t.runs.len();
+            let picks: Vec<&RunResult> = (0..n).map(|_| &t.runs[rng.below(n)]).collect();
+            let peak = picks
+                .iter()
+                .map(|r| r.peak.fitness)
+                .fold(f64::NEG_INFINITY, f64::max);
+            let mean = picks.iter().map(|r| r.final_best.fitness).sum::<f64>() / n as f64;
+            (peak, mean)
+        };
+        let (mut pa, mut pb, mut ma, mut mb) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for (a, b) in pairs {
+            let (p, m) = draw(a);
+            pa.push(p);
+            ma.push(m);
+            let (p, m) = draw(b);
+            pb.push(p);
+            mb.push(m);
+        }
+        rp.push(stats::spearman(&pa, &pb));
+        rm.push(stats::spearman(&ma, &mb));
+    }
+    (
+        (stats::spearman(&peaks_a, &peaks_b), summarise(rp)),
+        (stats::spearman(&means_a, &means_b), summarise(rm)),
+    )
+}
+
+/// The pre-registered words for a rank correlation (docs/varied/README.md, question 2).
+fn order_words(rho: f64) -> &'static str {
+    if !rho.is_finite() {
+        "cannot be judged (too few types)"
+    } else if rho >= 0.8 {
+        "kept"
+    } else if rho < 0.5 {
+        "changed"
+    } else {
+        "partly changed"
+    }
+}
+
+/// Robustness, walkers and the continuation statement of one study.
+struct Held {
+    median_kept: f64,
+    robust: usize,
+    champions: usize,
+    walk: usize,
+    walk_upright: usize,
+    upright: usize,
+    statement: (Option<bool>, String),
+}
+
+fn held(types_res: &[TypeResult]) -> Held {
+    let rb: Vec<(&str, &robustness::Robustness)> = types_res
+        .iter()
+        .flat_map(|t| {
+            t.runs
+                .iter()
+                .filter_map(|r| r.robustness.as_ref().map(|k| (t.net.id, k)))
+        })
+        .collect();
+    let censuses: Vec<&census::Census> = types_res
+        .iter()
+        .flat_map(|t| t.runs.iter().filter_map(|r| r.census.as_ref()))
+        .collect();
+    Held {
+        median_kept: robustness::median(rb.iter().filter_map(|(_, r)| r.kept).collect()),
+        robust: rb.iter().filter(|(_, r)| r.robust()).count(),
+        champions: rb.len(),
+        walk: censuses.iter().filter(|c| c.class == "walk").count(),
+        walk_upright: censuses
+            .iter()
+            .filter(|c| c.class == "walk" && c.upright)
+            .count(),
+        upright: censuses.iter().filter(|c| c.upright).count(),
+        statement: robustness::extended_statement(&rb),
+    }
+}
+
+fn statement_text(s: &(Option<bool>, String)) -> String {
+    format!(
+        "**{}.** {}",
+        match s.0 {
+            Some(true) => "holds",
+            Some(false) => "does not hold",
+            None => "cannot be judged (no GasNet champion is upright at 20 s)",
+        },
+        s.1
+    )
+}
+
+/// The two protocols side by side (`this` is the report's study, `other` the --compare
+/// folder's; both analysed), and protocols.csv, per type.
+pub(super) fn protocols_section(
+    md: &mut String,
+    path: &Path,
+    this: &[TypeResult],
+    other_dir: &Path,
+    other: &[TypeResult],
+) -> Result<()> {
+    let protocol = |t: &[TypeResult]| {
+        if is_varied(t) {
+            "varied"
+        } else {
+            "paper"
+        }
+    };
+    let (pa, pb) = (protocol(this), protocol(other));
+    let pairs: Vec<(&TypeResult, &TypeResult)> = this
+        .iter()
+        .filter_map(|a| other.iter().find(|b| b.net == a.net).map(|b| (a, b)))
+        .collect();
+    let _ = writeln!(
+        md,
+        "## The two protocols side by side\n\nThis study (evaluation `{pa}`) beside `{}` (evaluation `{pb}`), the same experiment in every other setting (docs/varied/README.md states the questions and their criteria, written before the varied study ran). Held-out robustness: the robustness census of each study (single trials of the paper's protocol under changes evolution never saw; kept over the nominal trial's fitness); p: two-sided Mann-Whitney U between the two sets of ten kept values (a champion without one counted as 0). Ranks: 1 = highest.\n\n| type | median kept ({pa}) | median kept ({pb}) | robust ({pa}) | robust ({pb}) | p | Table 2 rank ({pa}) | Table 2 rank ({pb}) | Table 3 rank ({pa}) | Table 3 rank ({pb}) |\n|---|---|---|---|---|---|---|---|---|---|",
+        other_dir.display()
+    );
+    let mut csv = CsvFile::new(&[
+        "type",
+        "median_kept_this",
+        "median_kept_other",
+        "robust_this",
+        "robust_other",
+        "kept_p",
+        "peak_this_m",
+        "peak_other_m",
+        "mean_this_m",
+        "mean_other_m",
+        "table2_rank_this",
+        "table2_rank_other",
+        "table3_rank_this",
+        "table3_rank_other",
+    ]);
+    let col = |f: &dyn Fn(&TypeResult) -> f64, side: usize| -> Vec<f64> {
+        pairs
+            .iter()
+            .map(|(a, b)| f(if side == 0 { a } else { b }))
+            .collect()
+    };
+    let (r2a, r2b) = (
+        descending_ranks(&col(&|t| t.peak(), 0)),
+        descending_ranks(&col(&|t| t.peak(), 1)),
+    );
+    let (r3a, r3b) = (
+        descending_ranks(&col(&|t| t.mean(), 0)),
+        descending_ranks(&col(&|t| t.mean(), 1)),
+    );
+    let mut rising = 0;
+    let mut moved = Vec::new();
+    for (i, (a, b)) in pairs.iter().enumerate() {
+        let (ka, kb) = (kept_values(a), kept_values(b));
+        let med = |t: &TypeResult| {
+            robustness::median(
+                t.runs
+                    .iter()
+                    .filter_map(|r| r.robustness.as_ref()?.kept)
+                    .collect(),
+            )
+        };
+        let (ma, mb) = (med(a), med(b));
+        let robust = |t: &TypeResult| {
+            t.runs
+                .iter()
+                .filter(|r| r.robustness.as_ref().is_some_and(|k| k.robust()))
+                .count()
+        };
+        let p = stats::mann_whitney(&ka, &kb).p;
+        if ma > mb {
+            rising += 1;
+        }
+        for (table, ra, rb) in [("Table 2", &r2a, &r2b), ("Table 3", &r3a, &r3b)] {
+            if (ra[i] - rb[i]).abs() >= 4.0 {
+                moved.push(format!("{} ({table}: {} -> {})", a.net.id, rb[i], ra[i]));
+            }
+        }
+        let f = |x: f64| {
+            if x.is_finite() {
+                format!("{x:.2}")
+            } else {
+                "-".into()
+            }
+        };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            a.net.id,
+            f(ma),
+            f(mb),
+            robust(a),
+            robust(b),
+            stats::p_text(p),
+            r2a[i],
+            r2b[i],
+            r3a[i],
+            r3b[i]
+        );
+        csv.row([
+            a.net.id.to_string(),
+            ma.to_string(),
+            mb.to_string(),
+            robust(a).to_string(),
+            robust(b).to_string(),
+            p.to_string(),
+            a.peak().to_string(),
+            b.peak().to_string(),
+            a.mean().to_string(),
+            b.mean().to_string(),
+            r2a[i].to_string(),
+            r2b[i].to_string(),
+            r3a[i].to_string(),
+            r3b[i].to_string(),
+        ]);
+    }
+    let (ha, hb) = (held(this), held(other));
+    let overall = if ha.median_kept > hb.median_kept && ha.robust > hb.robust {
+        "rises"
+    } else if ha.median_kept < hb.median_kept && ha.robust < hb.robust {
+        "falls"
+    } else {
+        "is mixed"
+    };
+    let ((rho2, range2), (rho3, range3)) = rank_correlation(&pairs);
+    let _ = writeln!(
+        md,
+        "\n**Held-out robustness {overall}** from `{pb}` to `{pa}`: median kept {:.2} against {:.2}, robust {} of {} against {} of {}; the median kept rises in {rising} of {} types.\n\n**Ranks between the protocols**: Spearman rho of the Table 2 peaks {rho2:.3} (bootstrap of both studies' runs: {}), of the Table 3 means {rho3:.3} ({}): the order is {} (Table 2) and {} (Table 3) by the pre-registered rule (kept at rho >= 0.8, changed below 0.5). Types whose rank moves by 4 or more: {}.\n",
+        ha.median_kept,
+        hb.median_kept,
+        ha.robust,
+        ha.champions,
+        hb.robust,
+        hb.champions,
+        pairs.len(),
+        range2.text(),
+        range3.text(),
+        order_words(rho2),
+        order_words(rho3),
+        if moved.is_empty() {
+            "none".to_string()
+        } else {
+            moved.join(", ")
+        }
+    );
+    // the eleven under both
+    let (ja, sa) = (principal::judge(this), principal::support(this));
+    let (jb, sb) = (principal::judge(other), principal::support(other));
+    let count = |j: &[principal::Judgement]| {
+        j.iter()
+            .filter(|r| r.verdict == principal::Verdict::Holds)
+            .count()
+    };
+    let _ = writeln!(
+        md,
+        "**The eleven principal results under both protocols** ({} hold under `{pa}`, {} under `{pb}`; support: the fraction of bootstrap replicates in which a result holds):\n\n| # | result | {pa} | support | {pb} | support |\n|---|---|---|---|---|---|",
+        count(&ja),
+        count(&jb)
+    );
+    let mut differ = Vec::new();
+    for ((a, s), (b, t)) in ja.iter().zip(&sa).zip(jb.iter().zip(&sb)) {
+        if a.verdict != b.verdict {
+            differ.push(a.number.to_string());
+        }
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {:.2} | {} | {:.2} |",
+            a.number,
+            a.statement,
+            a.verdict.text(),
+            s.holds,
+            b.verdict.text(),
+            t.holds
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nResults whose verdict differs between the protocols: {}.\n\n**Walkers**: champions classed `walk` (nominal trial): {} under `{pa}`, {} under `{pb}`; of those upright at the end of the 20 s trial, i.e. walking by the pre-registered rule: {} and {}; champions upright at 20 s: {} and {}.\n\n**The continuation statement** (GasNets' gaits continue when the trial is extended; nominal trials): under `{pa}` {}; under `{pb}` {}.\n",
+        if differ.is_empty() {
+            "none".to_string()
+        } else {
+            differ.join(", ")
+        },
+        ha.walk,
+        hb.walk,
+        ha.walk_upright,
+        hb.walk_upright,
+        ha.upright,
+        hb.upright,
+        statement_text(&ha.statement),
+        statement_text(&hb.statement)
+    );
+    csv.write(path)
+}
