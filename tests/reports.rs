@@ -1,5 +1,6 @@
-//! The committed report is what the code makes of the committed runs: `gaswalk report` on a
-//! copy of docs/results/runs gives every file of docs/results byte for byte (tables, text,
+//! The committed reports are what the code makes of the committed runs: `gaswalk report` on a
+//! copy of docs/results/runs gives every file of docs/results byte for byte, and on a copy of
+//! docs/varied/runs (with docs/results/runs to compare) every file of docs/varied/report (tables, text,
 //! CSVs, SVG and PNG figures). A change to the model, the report or the plots that moves one
 //! number or one pixel fails here until docs/results is made again (`gaswalk report
 //! docs/results/runs --out docs/results`, as docs/results/STUDY.md says): the tables a reader
@@ -30,16 +31,32 @@ fn relative(files: Vec<std::path::PathBuf>, root: &Path) -> Vec<String> {
 
 #[test]
 fn the_committed_report_is_what_the_report_command_makes_of_the_committed_runs() {
-    let committed = repo("docs/results");
-    // the report names its runs folder: keep its path relative to the working folder
-    let tmp = tempfile::tempdir().unwrap();
-    copy_tree(
-        &committed.join("runs"),
-        &tmp.path().join("docs/results/runs"),
+    check_committed_report(
+        "docs/results",
+        &["docs/results/runs"],
+        "report docs/results/runs --out made",
     );
-    gw("report docs/results/runs --out made", &[])
-        .current_dir(tmp.path())
-        .ok();
+}
+
+/// The varied study's report (docs/varied/report), made with the paper study beside it.
+#[test]
+fn the_committed_varied_report_is_what_the_report_command_makes_of_its_runs() {
+    check_committed_report(
+        "docs/varied/report",
+        &["docs/varied/runs", "docs/results/runs"],
+        "report docs/varied/runs --out made --compare docs/results/runs",
+    );
+}
+
+/// `command` run in a copy of the `runs` folders (at their relative paths: the report
+/// names its folders) writes exactly the report files committed under `report`.
+fn check_committed_report(report: &str, runs: &[&str], command: &str) {
+    let committed = repo(report);
+    let tmp = tempfile::tempdir().unwrap();
+    for r in runs {
+        copy_tree(&repo(r), &tmp.path().join(r));
+    }
+    gw(command, &[]).current_dir(tmp.path()).ok();
     let made = tmp.path().join("made");
 
     let expected: Vec<String> = relative(files_under(&committed), &committed)
@@ -49,7 +66,7 @@ fn the_committed_report_is_what_the_report_command_makes_of_the_committed_runs()
     let written = relative(files_under(&made), &made);
     assert_eq!(
         written, expected,
-        "the report writes other files than are committed"
+        "the report writes other files than are committed in {report}"
     );
 
     let differ: Vec<&String> = expected
@@ -60,9 +77,8 @@ fn the_committed_report_is_what_the_report_command_makes_of_the_committed_runs()
         .collect();
     assert!(
         differ.is_empty(),
-        "{} of {} committed report files differ from what `gaswalk report docs/results/runs` \
-         makes today (make them again: gaswalk report docs/results/runs --out docs/results): \
-         {differ:?}",
+        "{} of {} committed report files differ from what `gaswalk {command}` makes today \
+         (make them again, --out {report}): {differ:?}",
         differ.len(),
         expected.len()
     );
