@@ -230,18 +230,104 @@ pub fn unpack(manifest_path: &Path, to: Option<&Path>) -> Result<Unpacked> {
     let mut already = 0;
     for (_, m, equal) in &sources {
         for (entry, path) in selected(m, *equal) {
+            refuse_symlink_below(&folder, &path)?;
             already += check_present(&folder.join(&path), &entry.bytes)? as usize;
         }
     }
-    let mut written = 0;
-    for (path, m, equal) in &sources {
-        written += extract(path, m, &folder, |p| mapped(p, *equal))?;
+    // every archive read and its hash checked before anything is written
+    let data: Vec<Vec<u8>> = sources
+        .iter()
+        .map(|(path, m, _)| read_archive(path, m))
+        .collect::<Result<_>>()?;
+    // all or nothing: every file is extracted and checked into a staging folder first, and
+    // moved into place only when every archive has checked out
+    crate::files::create_dir(&folder)?;
+    remove_stale_staging(&folder);
+    let staging = folder.join(format!(".unpacking{}", std::process::id()));
+    if std::fs::symlink_metadata(&staging).is_ok() {
+        std::fs::remove_dir_all(&staging).map_err(|e| io_err(&staging, e))?;
     }
+    crate::files::create_dir(&staging)?;
+    let staged = (|| -> Result<Vec<String>> {
+        let mut staged = Vec::new();
+        for ((path, m, equal), data) in sources.iter().zip(&data) {
+            staged.extend(extract(path, m, data, &folder, &staging, |p| {
+                mapped(p, *equal)
+            })?);
+        }
+        Ok(staged)
+    })();
+    let moved = staged.and_then(|staged| {
+        for rel in &staged {
+            let to = folder.join(rel);
+            if let Some(parent) = to.parent() {
+                crate::files::create_dir(parent)?;
+            }
+            std::fs::rename(staging.join(rel), &to).map_err(|e| io_err(&to, e))?;
+        }
+        Ok(staged.len())
+    });
+    let _ = std::fs::remove_dir_all(&staging);
     Ok(Unpacked {
         folder,
-        written,
+        written: moved?,
         already,
     })
+}
+
+/// The staging folders of killed unpacks (`.unpacking<pid>` whose process is gone, where the
+/// system says so): nothing of them was moved into place.
+fn remove_stale_staging(folder: &Path) {
+    let Ok(entries) = std::fs::read_dir(folder) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(pid) = name.strip_prefix(".unpacking") else {
+            continue;
+        };
+        let gone = Path::new("/proc").is_dir() && !Path::new("/proc").join(pid).exists();
+        if pid.bytes().all(|b| b.is_ascii_digit()) && gone {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
+}
+
+/// A file to write at `rel` under `folder` must not pass through a symlink below it (a
+/// planted `6R -> elsewhere` would put the files outside the folder asked for).
+fn refuse_symlink_below(folder: &Path, rel: &str) -> Result<()> {
+    let mut p = folder.to_path_buf();
+    for c in rel.split('/') {
+        p.push(c);
+        if std::fs::symlink_metadata(&p).is_ok_and(|m| m.file_type().is_symlink()) {
+            return Err(Error::Input(format!(
+                "{}: a symlink inside the folder to unpack into; nothing was written (unpack into a folder without symlinks)",
+                p.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The archive `m` names beside `manifest_path`, read and its hash checked.
+fn read_archive(manifest_path: &Path, m: &Manifest) -> Result<Vec<u8>> {
+    let archive = beside(manifest_path, &m.archive);
+    let data = std::fs::read(&archive).map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => Error::Input(format!(
+            "{}: the archive {} names is not there",
+            archive.display(),
+            manifest_path.display()
+        )),
+        _ => io_err(&archive, e),
+    })?;
+    if sha256_hex(&data) != m.archive_sha256 {
+        return Err(Error::Input(format!(
+            "{}: its SHA-256 is not the one {} records; the archive is damaged or another one; nothing was written",
+            archive.display(),
+            manifest_path.display()
+        )));
+    }
+    Ok(data)
 }
 
 /// The path under this folder of a path under the manifest's: the same, or for a study
@@ -285,41 +371,36 @@ fn check_present(p: &Path, bytes_sha256: &str) -> Result<bool> {
     }
 }
 
-/// Extract the files of `m`'s archive that `map` places in `folder`, each checked against
-/// `m` as it is written; returns how many were written (the rest were there already).
+/// Extract the files of `m`'s archive (its bytes `data`, already checked) that `map` places
+/// in `folder` and that are not there yet, each checked against `m`, into `staging`; returns
+/// their paths under the folder.
 fn extract(
     manifest_path: &Path,
     m: &Manifest,
+    data: &[u8],
     folder: &Path,
+    staging: &Path,
     map: impl Fn(&str) -> Option<String>,
-) -> Result<usize> {
+) -> Result<Vec<String>> {
     let archive = beside(manifest_path, &m.archive);
-    let data = std::fs::read(&archive).map_err(|e| match e.kind() {
-        std::io::ErrorKind::NotFound => Error::Input(format!(
-            "{}: the archive {} names is not there",
-            archive.display(),
-            manifest_path.display()
-        )),
-        _ => io_err(&archive, e),
-    })?;
-    if sha256_hex(&data) != m.archive_sha256 {
-        return Err(Error::Input(format!(
-            "{}: its SHA-256 is not the one {} records; the archive is damaged or another one",
-            archive.display(),
-            manifest_path.display()
-        )));
-    }
+    // a cut or damaged stream is bad input naming the archive, not an I/O failure
+    let stream_err = |e: std::io::Error| {
+        Error::Input(format!(
+            "{}: the xz stream is cut or damaged ({e}); nothing was written",
+            archive.display()
+        ))
+    };
     let want: HashMap<&str, &Entry> = m.entries.iter().map(|e| (e.path.as_str(), e)).collect();
-    let mut tar = tar::Archive::new(lzma_rust2::XzReader::new(data.as_slice(), false));
+    let mut tar = tar::Archive::new(lzma_rust2::XzReader::new(data, false));
     // archive path -> its bytes when this folder does not take it (a later link may need
     // them), else None (read back from where it was written)
     let mut done: HashMap<String, Option<Vec<u8>>> = HashMap::new();
-    let mut written = 0;
-    for entry in tar.entries().map_err(|e| io_err(&archive, e))? {
-        let mut entry = entry.map_err(|e| io_err(&archive, e))?;
+    let mut written = Vec::new();
+    for entry in tar.entries().map_err(stream_err)? {
+        let mut entry = entry.map_err(stream_err)?;
         let path = entry
             .path()
-            .map_err(|e| io_err(&archive, e))?
+            .map_err(stream_err)?
             .to_string_lossy()
             .into_owned();
         let Some(e) = want.get(path.as_str()) else {
@@ -332,15 +413,13 @@ fn extract(
         let bytes = match entry.header().entry_type() {
             tar::EntryType::Regular => {
                 let mut b = Vec::new();
-                entry
-                    .read_to_end(&mut b)
-                    .map_err(|err| io_err(&archive, err))?;
+                entry.read_to_end(&mut b).map_err(stream_err)?;
                 b
             }
             tar::EntryType::Link => {
                 let target = entry
                     .link_name()
-                    .map_err(|err| io_err(&archive, err))?
+                    .map_err(stream_err)?
                     .map(|t| t.to_string_lossy().into_owned())
                     .filter(|t| done.contains_key(t))
                     .ok_or_else(|| {
@@ -352,7 +431,13 @@ fn extract(
                 match (&done[&target], map(&target)) {
                     (Some(b), _) => b.clone(),
                     (None, Some(p)) => {
-                        let from = folder.join(p);
+                        // staged by this unpack, or there already
+                        let staged = staging.join(&p);
+                        let from = if staged.is_file() {
+                            staged
+                        } else {
+                            folder.join(p)
+                        };
                         std::fs::read(&from).map_err(|err| io_err(&from, err))?
                     }
                     (None, None) => unreachable!("a file not taken keeps its bytes"),
@@ -374,10 +459,13 @@ fn extract(
         }
         match map(&path) {
             Some(p) => {
-                let out = folder.join(p);
-                if !out.is_file() {
+                if !folder.join(&p).is_file() && !staging.join(&p).is_file() {
+                    let out = staging.join(&p);
+                    if let Some(parent) = out.parent() {
+                        crate::files::create_dir(parent)?;
+                    }
                     crate::files::write_atomic(&out, &bytes)?;
-                    written += 1;
+                    written.push(p);
                 }
                 done.insert(path, None);
             }

@@ -326,3 +326,99 @@ fn pack_and_unpack_a_study_and_refuse_what_they_must() {
     let e = refused(&gaswalk_in(t, &["archive", "unpack", "bad.manifest"]));
     assert!(e.contains("bad.manifest:3"), "{e}");
 }
+
+/// A manifest is input from someone else: it never chooses where files go, or what is read,
+/// outside the folder the user named; a symlink inside the target, a damaged second archive
+/// or a cut stream write nothing at all (issue 39's containment and all-or-nothing cases).
+#[test]
+fn unpack_writes_nothing_outside_the_folder_and_nothing_at_all_when_it_refuses() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::write(t.join("short.toml"), "trial_steps = 40\n").unwrap();
+    ok(&gaswalk_in(
+        t,
+        &[
+            "study",
+            "--types",
+            "1R",
+            "--seeds",
+            "0",
+            "--generations",
+            "1",
+            "--config",
+            "short.toml",
+            "--out",
+            "S/runs",
+        ],
+    ));
+    ok(&gaswalk_in(t, &["archive", "pack", "S/runs"]));
+    let text = std::fs::read_to_string(t.join("S/runs.manifest")).unwrap();
+    let edited = |from: &str, to: &str| {
+        let m = t.join("S/edited.manifest");
+        std::fs::write(&m, text.replace(from, to)).unwrap();
+        m
+    };
+    // folder and archive lines that leave the manifest's folder
+    for (from, to) in [
+        ("folder runs", "folder ../../outside"),
+        ("folder runs", "folder /tmp/gaswalk-outside"),
+        ("archive runs.tar.xz", "archive /etc/passwd"),
+        ("archive runs.tar.xz", "archive ../runs.tar.xz"),
+    ] {
+        let m = edited(from, to);
+        let e = refused(&gaswalk_in(t, &["archive", "unpack", m.to_str().unwrap()]));
+        assert!(e.contains("below the manifest's folder"), "{to}: {e}");
+    }
+    assert!(!t.join("outside").exists() && !Path::new("/tmp/gaswalk-outside").exists());
+    // a symlinked subfolder of the target: refused, nothing written through it
+    let elsewhere = t.join("elsewhere");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    std::fs::create_dir_all(t.join("U")).unwrap();
+    std::os::unix::fs::symlink(&elsewhere, t.join("U/1R")).unwrap();
+    let e = refused(&gaswalk_in(
+        t,
+        &["archive", "unpack", "S/runs.manifest", "--to", "U"],
+    ));
+    assert!(e.contains("a symlink inside the folder"), "{e}");
+    assert!(
+        common::files_under(&elsewhere).is_empty(),
+        "nothing written through the link"
+    );
+    // a cut stream whose manifest matches it: exit 2 naming the archive, nothing written
+    let data = std::fs::read(t.join("S/runs.tar.xz")).unwrap();
+    std::fs::write(t.join("S/cut.tar.xz"), &data[..data.len() / 2]).unwrap();
+    use sha2::Digest;
+    let cut_hash: String = sha2::Sha256::digest(&data[..data.len() / 2])
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    let archive_line = text
+        .lines()
+        .find(|l| l.starts_with("archive "))
+        .unwrap()
+        .to_string();
+    let m = edited(&archive_line, &format!("archive cut.tar.xz {cut_hash}"));
+    let e = refused(&gaswalk_in(
+        t,
+        &["archive", "unpack", m.to_str().unwrap(), "--to", "C"],
+    ));
+    assert!(
+        e.contains("cut.tar.xz") && e.contains("cut or damaged"),
+        "{e}"
+    );
+    assert!(
+        common::files_under(&t.join("C")).is_empty(),
+        "all or nothing"
+    );
+    // the same archive whole: every file, and no staging folder left
+    ok(&gaswalk_in(
+        t,
+        &["archive", "unpack", "S/runs.manifest", "--to", "W"],
+    ));
+    assert_eq!(common::files_under(&t.join("W")).len(), 4);
+    assert!(std::fs::read_dir(t.join("W")).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .starts_with(".unpacking")));
+}

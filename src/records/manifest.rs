@@ -184,9 +184,25 @@ impl Manifest {
                 continue;
             }
             let words: Vec<&str> = line.splitn(3, ' ').collect();
+            // a manifest may come from someone else: it never names where files go, or
+            // what is read, outside the manifest's own folder
+            let below = |p: &str| {
+                !p.is_empty()
+                    && !p.starts_with('/')
+                    && !p.contains('\\')
+                    && p.split('/').all(|c| !c.is_empty() && c != "." && c != "..")
+            };
             match words[..] {
-                ["folder", f] => folder = Some(f.to_string()),
-                ["archive", a, h] if hex(h) => archive = Some((a.to_string(), h.to_string())),
+                ["folder", f] if below(f) => folder = Some(f.to_string()),
+                ["folder", f] => {
+                    return Err(bad(k, &format!("the folder `{f}` is not a relative path below the manifest's folder (no `..`, not absolute); nothing was read or written")))
+                }
+                ["archive", a, h] if hex(h) && below(a) => {
+                    archive = Some((a.to_string(), h.to_string()))
+                }
+                ["archive", a, h] if hex(h) => {
+                    return Err(bad(k, &format!("the archive `{a}` is not a relative path below the manifest's folder (no `..`, not absolute); nothing was read or written")))
+                }
                 ["equal", rest, ..] => {
                     let w: Vec<&str> = line.split(' ').collect();
                     let plain =
