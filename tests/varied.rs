@@ -421,3 +421,30 @@ fn a_sweep_variant_may_be_varied_and_equals_its_study() {
     }
     assert_ne!(result_files(&sw.join("paper"))[1].1, a[1].1);
 }
+
+/// The robustness census changes each run relative to its own settings and names the
+/// changes in the run's numbers (issue 38): friction 0.5 is changed to 0.4375 and 0.5625,
+/// a 5 s trial is extended to 10 s, and every sentence and column says so.
+#[test]
+fn the_robustness_census_is_relative_to_the_runs_own_settings() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tmp.path().join("own.toml");
+    std::fs::write(&cfg, "trial_steps = 200\n[model]\nfriction_mu = 0.5\n").unwrap();
+    let runs = tmp.path().join("runs");
+    gw("study --config {} --types 6R,1R --seeds 0-1 --generations 3 --out {}", &[&cfg, &runs]).ok();
+    let out = tmp.path().join("rep");
+    gw("report {} --out {} --no-figures", &[&runs, &out]).ok();
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        md.contains("the friction coefficient 0.4375 and 0.5625 (0.5 in the run)"),
+        "{md}"
+    );
+    assert!(md.contains("upright at 5 s | of those, at 10 s"), "{md}");
+    assert!(!md.contains("20 s") && !md.contains("40 s"), "{md}");
+    let csv = std::fs::read_to_string(out.join("robustness.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert_eq!(
+        header,
+        "type,seed,peak_m,dt_0.5ms_m,friction_0.4375_m,friction_0.5625_m,ground_x2_m,ground_x0.5_m,trial_10s_m,kept,robust,upright_5s,upright_10s"
+    );
+}

@@ -8,7 +8,7 @@ use super::*;
 pub(super) fn census_section(md: &mut String, path: &Path, types_res: &[TypeResult]) -> Result<()> {
     let header = census_header();
     let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
-    let _ = writeln!(md, "## Gait census of the runs' peak genomes\n\nEach run's peak genome replayed and its trial classified (docs/model.md section 6, gait census: `no step`, `steps` = 1-3 steps, `walk`, `step-to`, `shuffle`, `hop/run`, `slide/skip` = travel mostly without steps (sliding feet, hops shorter than a step), `other` = the physics blew up). Time up: until the fall (20 s when upright at the end). Cyclic: the detector of the paper's result 1 (docs/model.md section 6). Foot movements: each foot's forward movements of at least 0.1 m from a liftoff, counted at the next touchdown or, still in the air, at the trial's end (steps count touchdowns only). Per run, peak and final best: `gaits.csv`.\n\n| type | runs | classes | median steps | median foot movements | median time up (s) | upright at the end | cyclic runs |\n|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "## Gait census of the runs' peak genomes\n\nEach run's peak genome replayed and its trial classified (docs/model.md section 6, gait census: `no step`, `steps` = 1-3 steps, `walk`, `step-to`, `shuffle`, `hop/run`, `slide/skip` = travel mostly without steps (sliding feet, hops shorter than a step), `other` = the physics blew up). Time up: until the fall ({} s when upright at the end). Cyclic: the detector of the paper's result 1 (docs/model.md section 6). Foot movements: each foot's forward movements of at least 0.1 m from a liftoff, counted at the next touchdown or, still in the air, at the trial's end (steps count touchdowns only). Per run, peak and final best: `gaits.csv`.\n\n| type | runs | classes | median steps | median foot movements | median time up (s) | upright at the end | cyclic runs |\n|---|---|---|---|---|---|---|---|", robustness::ChangeNames::of(&types_res[0].runs[0].eval).trial_s);
     for t in types_res {
         let cs: Vec<&Census> = t.runs.iter().filter_map(|r| r.census.as_ref()).collect();
         let classes = census::class_counts(cs.iter().map(|c| c.class))
@@ -162,14 +162,23 @@ pub(super) fn robustness_section(
     path: &Path,
     types_res: &[TypeResult],
 ) -> Result<()> {
-    use robustness::{COLUMNS, ROBUST};
+    use robustness::ROBUST;
+    // every number and name from the runs' own settings (a report is one experiment; pooled
+    // with --allow-mixed, the first run's, and each run is changed relative to its own)
+    let names = robustness::ChangeNames::of(&types_res[0].runs[0].eval);
+    let (t, x) = (&names.trial_s, &names.extended_s);
+    let (up_t, up_x) = (format!("upright_{t}s"), format!("upright_{x}s"));
     let mut header = vec!["type", "seed", "peak_m"];
-    header.extend(COLUMNS);
-    header.extend(["kept", "robust", "upright_20s", "upright_40s"]);
+    header.extend(names.columns.iter().map(String::as_str));
+    header.extend(["kept", "robust", up_t.as_str(), up_x.as_str()]);
     let mut csv = CsvFile::new(&header);
     let _ = writeln!(
         md,
-        "## Robustness census\n\nEvery run's peak genome replayed under small changes of the simulation, one at a time (docs/model.md section 10): the physics step halved (dt 0.5 ms), the friction coefficient 0.7 and 0.9 (0.8 in the run), the ground twice and half as stiff. Kept: the worst of the five ratios changed fitness / fitness, floored at 0; robust: kept >= {ROBUST}.{} The trial extended to 40 s is reported apart (`robustness.csv` has every number).\n\n| type | runs | median kept | robust | upright at 20 s | of those, at 40 s |\n|---|---|---|---|---|---|",
+        "## Robustness census\n\nEvery run's peak genome replayed under small changes of the simulation, one at a time (docs/model.md section 10): the physics step halved ({}), the friction coefficient {} and {} ({} in the run), the ground twice and half as stiff. Kept: the worst of the five ratios changed fitness / fitness, floored at 0; robust: kept >= {ROBUST}.{} The trial extended to {x} s is reported apart (`robustness.csv` has every number).\n\n| type | runs | median kept | robust | upright at {t} s | of those, at {x} s |\n|---|---|---|---|---|---|",
+        names.labels[0],
+        names.labels[1].trim_start_matches("friction "),
+        names.labels[2].trim_start_matches("friction "),
+        names.friction,
         if super::protocols::is_varied(types_res) {
             " Under evaluation `varied` each change is a single trial of the paper's protocol and the fitness divided by is the nominal trial's (`peak_m` in robustness.csv), so that these numbers compare with a paper-protocol study's."
         } else {
@@ -221,14 +230,14 @@ pub(super) fn robustness_section(
         "\nAll {} champions: median kept {kept_all:.2}; {robust} robust.\n",
         all.len()
     );
-    let (holds, evidence) = robustness::extended_statement(&all);
+    let (holds, evidence) = robustness::extended_statement(&all, &names);
     let _ = writeln!(
         md,
-        "**An extra statement, not one of the eleven: \"GasNets' gaits continue when the trial is extended\"** (the paper's conclusion: \"the evolved GasNets discovered more stable gaits (that continued if the trial period was extended)\"). Criterion, written before it was computed (docs/model.md section 10): at least one champion of the GasNet types 6R, 7R, 10I, 11I, 12I is upright at the end of its 20 s trial; at least half of those are still upright at 40 s; and that fraction is at least the other types' (over their champions upright at 20 s, if any). **{}.** {evidence}.\n",
+        "**An extra statement, not one of the eleven: \"GasNets' gaits continue when the trial is extended\"** (the paper's conclusion: \"the evolved GasNets discovered more stable gaits (that continued if the trial period was extended)\"). Criterion, written before it was computed (docs/model.md section 10): at least one champion of the GasNet types 6R, 7R, 10I, 11I, 12I is upright at the end of its {t} s trial; at least half of those are still upright at {x} s; and that fraction is at least the other types' (over their champions upright at {t} s, if any). **{}.** {evidence}.\n",
         match holds {
-            Some(true) => "holds",
-            Some(false) => "does not hold",
-            None => "cannot be judged (no GasNet champion is upright at 20 s)",
+            None => format!("cannot be judged (no GasNet champion is upright at {t} s)"),
+            Some(true) => "holds".to_string(),
+            Some(false) => "does not hold".to_string(),
         }
     );
     csv.write(path)

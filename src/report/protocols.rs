@@ -235,17 +235,20 @@ fn held(types_res: &[TypeResult]) -> Held {
             .filter(|c| c.class == "walk" && c.upright)
             .count(),
         upright: censuses.iter().filter(|c| c.upright).count(),
-        statement: robustness::extended_statement(&rb),
+        statement: robustness::extended_statement(
+            &rb,
+            &robustness::ChangeNames::of(&types_res[0].runs[0].eval),
+        ),
     }
 }
 
-fn statement_text(s: &(Option<bool>, String)) -> String {
+fn statement_text(s: &(Option<bool>, String), trial_s: &str) -> String {
     format!(
         "**{}.** {}",
         match s.0 {
-            Some(true) => "holds",
-            Some(false) => "does not hold",
-            None => "cannot be judged (no GasNet champion is upright at 20 s)",
+            Some(true) => "holds".to_string(),
+            Some(false) => "does not hold".to_string(),
+            None => format!("cannot be judged (no GasNet champion is upright at {trial_s} s)"),
         },
         s.1
     )
@@ -374,6 +377,8 @@ pub(super) fn protocols_section(
         ]);
     }
     let (ha, hb) = (held(this), held(other));
+    let names = robustness::ChangeNames::of(&this[0].runs[0].eval);
+    let t = names.trial_s.as_str();
     let overall = if ha.median_kept > hb.median_kept && ha.robust > hb.robust {
         "rises"
     } else if ha.median_kept < hb.median_kept && ha.robust < hb.robust {
@@ -434,7 +439,7 @@ pub(super) fn protocols_section(
     }
     let _ = writeln!(
         md,
-        "\nResults whose verdict differs between the protocols: {}.\n\n**Walkers**: champions classed `walk` (nominal trial): {} under `{pa}`, {} under `{pb}`; of those upright at the end of the 20 s trial, i.e. walking by the pre-registered rule: {} and {}; champions upright at 20 s: {} and {}.\n\n**The continuation statement** (GasNets' gaits continue when the trial is extended; nominal trials): under `{pa}` {}; under `{pb}` {}.\n",
+        "\nResults whose verdict differs between the protocols: {}.\n\n**Walkers**: champions classed `walk` (nominal trial): {} under `{pa}`, {} under `{pb}`; of those upright at the end of the {t} s trial, i.e. walking by the pre-registered rule: {} and {}; champions upright at {t} s: {} and {}.\n\n**The continuation statement** (GasNets' gaits continue when the trial is extended; nominal trials): under `{pa}` {}; under `{pb}` {}.\n",
         if differ.is_empty() {
             "none".to_string()
         } else {
@@ -446,8 +451,8 @@ pub(super) fn protocols_section(
         hb.walk_upright,
         ha.upright,
         hb.upright,
-        statement_text(&ha.statement),
-        statement_text(&hb.statement)
+        statement_text(&ha.statement, t),
+        statement_text(&hb.statement, t)
     );
     csv.write(path)
 }

@@ -7,25 +7,76 @@ use crate::records::champion::Champion;
 use crate::replay::replay;
 use crate::settings::EvalSettings;
 
-/// The changes, in order: the first five are small changes of the physics (the fraction kept
-/// is the worst of them); the last extends the trial to 40 s.
-pub const CHANGES: [&str; 6] = [
-    "dt 0.5 ms",
-    "friction 0.7",
-    "friction 0.9",
-    "ground x2",
-    "ground x0.5",
-    "trial 40 s",
+/// The changes, in order, each relative to the run's own settings (docs/model.md section
+/// 10): the first five are small changes of the physics (the fraction kept is the worst of
+/// them); the last doubles the trial. At the default body: dt 0.5 ms, friction 0.7 and 0.9,
+/// ground x2 and x0.5, a 40 s trial.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Change {
+    /// The physics step times this factor.
+    Dt(f64),
+    /// The friction coefficient times this factor.
+    Friction(f64),
+    /// The ground stiffness times this factor.
+    Ground(f64),
+    /// The trial's length times this factor.
+    Trial(f64),
+}
+
+/// The census's changes (SPEC 10.3, version 3.2): dt x 0.5, friction x 0.875 and x 1.125,
+/// ground x 2 and x 0.5, trial x 2.
+pub const CHANGES: [Change; 6] = [
+    Change::Dt(0.5),
+    Change::Friction(0.875),
+    Change::Friction(1.125),
+    Change::Ground(2.0),
+    Change::Ground(0.5),
+    Change::Trial(2.0),
 ];
-/// Column names of robustness.csv, one per change.
-pub const COLUMNS: [&str; 6] = [
-    "dt_0.5ms_m",
-    "friction_0.7_m",
-    "friction_0.9_m",
-    "ground_x2_m",
-    "ground_x0.5_m",
-    "trial_40s_m",
-];
+
+/// The changes as a report names them, from a run's own settings: the label of each
+/// ("friction 0.7"), its robustness.csv column ("friction_0.7_m"), and the trial's length
+/// before and after (s).
+pub struct ChangeNames {
+    pub labels: [String; 6],
+    pub columns: [String; 6],
+    pub trial_s: String,
+    pub extended_s: String,
+    /// The run's own dt (ms) and friction coefficient, as the sentences quote them.
+    pub dt_ms: String,
+    pub friction: String,
+}
+
+impl ChangeNames {
+    pub fn of(eval: &EvalSettings) -> ChangeNames {
+        let n = crate::report::plain_number;
+        let trial = eval.steps as f64 * eval.model.network_dt;
+        let label = |c: Change| match c {
+            Change::Dt(f) => format!("dt {} ms", n(eval.model.dt * f * 1000.0)),
+            Change::Friction(f) => format!("friction {}", n(eval.model.friction_mu * f)),
+            Change::Ground(f) => format!("ground x{}", n(f)),
+            Change::Trial(f) => format!("trial {} s", n(trial * f)),
+        };
+        let column = |c: Change| match c {
+            Change::Dt(f) => format!("dt_{}ms_m", n(eval.model.dt * f * 1000.0)),
+            Change::Friction(f) => format!("friction_{}_m", n(eval.model.friction_mu * f)),
+            Change::Ground(f) => format!("ground_x{}_m", n(f)),
+            Change::Trial(f) => format!("trial_{}s_m", n(trial * f)),
+        };
+        let extend = match CHANGES[5] {
+            Change::Trial(f) => f,
+            _ => unreachable!("the last change extends the trial"),
+        };
+        ChangeNames {
+            labels: CHANGES.map(label),
+            columns: CHANGES.map(column),
+            trial_s: n(trial),
+            extended_s: n(trial * extend),
+            dt_ms: n(eval.model.dt * 1000.0),
+            friction: n(eval.model.friction_mu),
+        }
+    }
+}
 /// A champion is robust when it keeps at least this fraction of its fitness under every
 /// small change.
 pub const ROBUST: f64 = 0.8;
@@ -43,7 +94,7 @@ pub struct Robustness {
     /// The worst of the first five ratios changed / fitness, floored at 0; `None` when the
     /// fitness is not positive (a fraction of nothing).
     pub kept: Option<f64>,
-    /// Upright at the end of its own trial, and of the 40 s trial.
+    /// Upright at the end of its own trial, and of the trial twice as long.
     pub upright: bool,
     pub upright_extended: bool,
 }
@@ -58,15 +109,15 @@ impl Robustness {
 /// refuses it (a damping above the bound of the new step, say).
 fn changed(eval: &EvalSettings, k: usize) -> Option<EvalSettings> {
     let mut e = eval.clone();
-    let mut set = |name: &str, v: f64| e.model.set(name, v).ok();
-    let ground = eval.model.get("ground_stiffness")?;
-    match k {
-        0 => set("dt", 0.0005)?,
-        1 => set("friction_mu", 0.7)?,
-        2 => set("friction_mu", 0.9)?,
-        3 => set("ground_stiffness", 2.0 * ground)?,
-        4 => set("ground_stiffness", 0.5 * ground)?,
-        _ => e.steps = 2 * eval.steps,
+    let mut scale = |name: &str, f: f64| {
+        let v = eval.model.get(name)? * f;
+        e.model.set(name, v).ok()
+    };
+    match CHANGES[k] {
+        Change::Dt(f) => scale("dt", f)?,
+        Change::Friction(f) => scale("friction_mu", f)?,
+        Change::Ground(f) => scale("ground_stiffness", f)?,
+        Change::Trial(f) => e.steps = (eval.steps as f64 * f).round() as usize,
     }
     e.model.validate().ok()?;
     Some(e)
@@ -107,7 +158,10 @@ pub fn census(c: &Champion, eval: &EvalSettings, fitness: f64, upright: bool) ->
 
 /// The extended-trial statement's verdict and evidence (criterion: docs/model.md section 10):
 /// `runs` gives (type id, robustness) of every run.
-pub fn extended_statement(runs: &[(&str, &Robustness)]) -> (Option<bool>, String) {
+pub fn extended_statement(
+    runs: &[(&str, &Robustness)],
+    names: &ChangeNames,
+) -> (Option<bool>, String) {
     let upright = |gas: bool| -> (usize, usize) {
         let up: Vec<&&Robustness> = runs
             .iter()
@@ -125,8 +179,9 @@ pub fn extended_statement(runs: &[(&str, &Robustness)]) -> (Option<bool>, String
             a as f64 / b as f64
         }
     };
+    let (t, x) = (&names.trial_s, &names.extended_s);
     let evidence = format!(
-        "GasNet champions (6R, 7R, 10I, 11I, 12I) upright at 20 s: {g20}, of which upright at 40 s: {g40}; other types' champions upright at 20 s: {o20}, of which upright at 40 s: {o40}"
+        "GasNet champions (6R, 7R, 10I, 11I, 12I) upright at {t} s: {g20}, of which upright at {x} s: {g40}; other types' champions upright at {t} s: {o20}, of which upright at {x} s: {o40}"
     );
     if g20 == 0 {
         return (None, evidence);
