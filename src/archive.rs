@@ -31,6 +31,13 @@ pub fn run_files(folder: &Path) -> Result<Vec<String>> {
                 format!("{rel}/{name}")
             };
             let kind = e.file_type().map_err(|err| io_err(&e.path(), err))?;
+            // a symlinked folder would be left out silently (its files are not walked)
+            if kind.is_symlink() && e.path().is_dir() {
+                return Err(Error::Input(format!(
+                    "{}: a symlink to a folder; archive the folder itself (copy it in place of the link)",
+                    e.path().display()
+                )));
+            }
             if kind.is_dir() {
                 walk(&e.path(), &path, out)?;
             } else if is_run_file(&path) {

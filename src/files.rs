@@ -190,8 +190,25 @@ fn open_lock_file(path: &Path) -> std::io::Result<std::fs::File> {
     o.read(true).write(true).create(true).truncate(false);
     no_follow(&mut o);
     let f = o.open(path)?;
-    if !f.metadata()?.is_file() {
+    let md = f.metadata()?;
+    if !md.is_file() {
         return Err(not_regular(path));
+    }
+    // a hard link to another file (ln precious.txt run/.lock) would have that file
+    // truncated to the holder's PID: a lock gaswalk made has one name
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if md.nlink() > 1 {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                format!(
+                    "{} has {} names (a hard link to another file where gaswalk keeps its lock); remove it",
+                    path.display(),
+                    md.nlink()
+                ),
+            ));
+        }
     }
     Ok(f)
 }
@@ -363,7 +380,7 @@ fn is_symlink_loop(e: &std::io::Error) -> bool {
 fn lock_err(path: &Path, e: std::io::Error) -> Error {
     if is_symlink_loop(&e) || e.kind() == std::io::ErrorKind::InvalidInput {
         Error::Input(format!(
-            "{}: a symlink or another kind of file where gaswalk keeps its lock file; refused (remove it, and check who made it)",
+            "{}: a symlink, another kind of file or a hard link to another file where gaswalk keeps its lock file; refused (remove it, and check who made it)",
             path.display()
         ))
     } else {

@@ -422,3 +422,58 @@ fn unpack_writes_nothing_outside_the_folder_and_nothing_at_all_when_it_refuses()
         .to_string_lossy()
         .starts_with(".unpacking")));
 }
+
+/// A symlinked run folder is refused by name, never left out of an archive silently; a
+/// hard-linked lock file is refused, never truncated (issue 39).
+#[test]
+fn pack_refuses_a_symlinked_run_folder_and_a_lock_refuses_a_hard_link() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::write(t.join("short.toml"), "trial_steps = 40\n").unwrap();
+    ok(&gaswalk_in(
+        t,
+        &[
+            "study",
+            "--types",
+            "1R",
+            "--seeds",
+            "0",
+            "--generations",
+            "1",
+            "--config",
+            "short.toml",
+            "--out",
+            "S/runs",
+        ],
+    ));
+    std::fs::rename(t.join("S/runs/1R"), t.join("real-1R")).unwrap();
+    std::os::unix::fs::symlink(t.join("real-1R"), t.join("S/runs/1R")).unwrap();
+    let e = refused(&gaswalk_in(t, &["archive", "pack", "S/runs"]));
+    assert!(e.contains("a symlink to a folder"), "{e}");
+    assert!(!t.join("S/runs.tar.xz").exists() && !t.join("S/runs.manifest").exists());
+    // a lock hard-linked to a precious file
+    std::fs::create_dir_all(t.join("R/1R/seed0")).unwrap();
+    std::fs::write(t.join("precious.txt"), "keep me\n").unwrap();
+    std::fs::hard_link(t.join("precious.txt"), t.join("R/1R/seed0/.lock")).unwrap();
+    let e = refused(&gaswalk_in(
+        t,
+        &[
+            "evolve",
+            "--type",
+            "1R",
+            "--seed",
+            "0",
+            "--generations",
+            "1",
+            "--config",
+            "short.toml",
+            "--out",
+            "R/1R/seed0",
+        ],
+    ));
+    assert!(e.contains("hard link"), "{e}");
+    assert_eq!(
+        std::fs::read_to_string(t.join("precious.txt")).unwrap(),
+        "keep me\n"
+    );
+}

@@ -499,6 +499,17 @@ fn reproduce_with_a_reduced_setting_makes_the_whole_report() {
     );
     assert!(md.contains("## Gallery of the census classes"), "{md}");
     assert!(md.contains("Our own sampling range"), "{md}");
+    // a toy design gets no verdicts against the paper (issue 38): it says so, and why
+    assert!(
+        md.contains("**Not the paper's design**: 2 runs per type (the paper: 10), 2 generations (the paper: 200)"),
+        "{md}"
+    );
+    assert!(md.contains("**cannot be judged** on this design"), "{md}");
+    assert!(!md.contains("principal results hold on our data"), "{md}");
+    assert!(
+        !md.contains("so our study and an exact replication of the paper are unlikely"),
+        "{md}"
+    );
     let gaits = std::fs::read_to_string(out.join("report").join("gaits.csv")).unwrap();
     let header = gaits.lines().next().unwrap();
     for col in [

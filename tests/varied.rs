@@ -431,7 +431,11 @@ fn the_robustness_census_is_relative_to_the_runs_own_settings() {
     let cfg = tmp.path().join("own.toml");
     std::fs::write(&cfg, "trial_steps = 200\n[model]\nfriction_mu = 0.5\n").unwrap();
     let runs = tmp.path().join("runs");
-    gw("study --config {} --types 6R,1R --seeds 0-1 --generations 3 --out {}", &[&cfg, &runs]).ok();
+    gw(
+        "study --config {} --types 6R,1R --seeds 0-1 --generations 3 --out {}",
+        &[&cfg, &runs],
+    )
+    .ok();
     let out = tmp.path().join("rep");
     gw("report {} --out {} --no-figures", &[&runs, &out]).ok();
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
@@ -440,7 +444,11 @@ fn the_robustness_census_is_relative_to_the_runs_own_settings() {
         "{md}"
     );
     assert!(md.contains("upright at 5 s | of those, at 10 s"), "{md}");
-    assert!(!md.contains("20 s") && !md.contains("40 s"), "{md}");
+    assert!(!md.contains("at 20 s") && !md.contains("40 s"), "{md}");
+    assert!(
+        md.contains("5 s trials (the paper: 20 s)"),
+        "the design says so: {md}"
+    );
     let csv = std::fs::read_to_string(out.join("robustness.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert_eq!(

@@ -83,17 +83,83 @@ pub(super) fn what_evolved(
         runs.len(),
         100.0 * robustness::ROBUST
     );
-    let _ = writeln!(
-        s,
-        "- {held} of the paper's {} principal results hold on our data, {firm} of them with bootstrap support >= {}.",
-        pr.len(),
-        principal::FIRM
-    );
-    if let Some((p, m)) = rho_words {
-        let _ = writeln!(s, "- Rank correlation with the paper: {p}; {m}.");
+    let gaps = design_gaps(types_res);
+    let cannot = pr
+        .iter()
+        .filter(|j| j.verdict == principal::Verdict::CannotBeJudged)
+        .count();
+    if !gaps.is_empty() {
+        let _ = writeln!(
+            s,
+            "- The paper's {} principal results and the rank correlations against the replication ceiling **cannot be judged** on this design (not the paper's: {}); `principal_results.md` shows what each criterion gives on these runs, to check the pipeline, not as a finding.",
+            pr.len(),
+            gaps.join("; ")
+        );
+    } else {
+        // a result that cannot be judged is counted apart, never as failing
+        let _ = writeln!(
+            s,
+            "- {held} of the paper's {} principal results hold on our data, {firm} of them with bootstrap support >= {}{}.",
+            pr.len(),
+            principal::FIRM,
+            if cannot > 0 {
+                format!("; {cannot} cannot be judged (too few runs of a type they name), counted neither way")
+            } else {
+                String::new()
+            }
+        );
+        if let Some((p, m)) = rho_words {
+            let _ = writeln!(s, "- Rank correlation with the paper: {p}; {m}.");
+        }
     }
     s.push('\n');
     s
+}
+
+/// The ways the runs fall short of the paper's design (14 types, 10 runs each, 200
+/// generations, 20 s trials), in words; empty when they meet it. The comparisons with the
+/// paper's results (the eleven, rho against the ceiling) cannot be judged on a design that
+/// does not meet it (docs/model.md section 10).
+pub(super) fn design_gaps(types_res: &[TypeResult]) -> Vec<String> {
+    let mut gaps = Vec::new();
+    let paper_types: Vec<&TypeResult> = types_res
+        .iter()
+        .filter(|t| t.net.paper_genes.is_some())
+        .collect();
+    if paper_types.len() < 14 {
+        gaps.push(format!("{} of the paper's 14 types", paper_types.len()));
+    }
+    let runs: Vec<usize> = paper_types.iter().map(|t| t.runs.len()).collect();
+    let (lo, hi) = (
+        runs.iter().copied().min().unwrap_or(0),
+        runs.iter().copied().max().unwrap_or(0),
+    );
+    if lo < 10 {
+        gaps.push(if lo == hi {
+            format!("{lo} runs per type (the paper: 10)")
+        } else {
+            format!("{lo} to {hi} runs per type (the paper: 10)")
+        });
+    }
+    let all: Vec<&RunResult> = types_res.iter().flat_map(|t| &t.runs).collect();
+    let generations: std::collections::BTreeSet<u64> = all
+        .iter()
+        .filter_map(|r| r.settings["generations"].as_u64())
+        .collect();
+    if generations.iter().any(|g| *g < 200) {
+        let g: Vec<String> = generations.iter().map(|g| g.to_string()).collect();
+        gaps.push(format!("{} generations (the paper: 200)", g.join(" / ")));
+    }
+    let steps: std::collections::BTreeSet<usize> = all.iter().map(|r| r.eval.steps).collect();
+    if steps.iter().any(|s| *s != 800) {
+        let dt = all[0].eval.model.network_dt;
+        let t: Vec<String> = steps
+            .iter()
+            .map(|s| format!("{} s", super::plain_number(*s as f64 * dt)))
+            .collect();
+        gaps.push(format!("{} trials (the paper: 20 s)", t.join(" / ")));
+    }
+    gaps
 }
 
 /// report.md's opening: the folder, its settings, the settings per type when pooled and the
@@ -141,6 +207,14 @@ pub(super) fn header(
         crate::records::made_by_text(settings),
         modes.into_iter().collect::<Vec<_>>().join(", ")
     );
+    let gaps = design_gaps(types_res);
+    if !gaps.is_empty() {
+        let _ = writeln!(
+            md,
+            "**Not the paper's design**: {}. The comparisons with the paper's results (the eleven principal results, the rank correlations against the replication ceiling) cannot be judged on it; their numbers below check the pipeline, they are not findings.\n",
+            gaps.join(", ")
+        );
+    }
     // "What evolved" goes here once everything it sums up is computed
     let lead_at = md.len();
     if allow_mixed {

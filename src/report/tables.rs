@@ -160,6 +160,26 @@ pub(super) fn tables_1_to_3(
         [&means, &medians],
         [&paper_means, &paper_medians],
     )?;
+    // the GA never loses its best: say when the two tables describe the same champions
+    let runs: Vec<&RunResult> = types_res.iter().flat_map(|t| &t.runs).collect();
+    let same_fitness = runs
+        .iter()
+        .filter(|r| r.final_best.fitness.to_bits() == r.peak.fitness.to_bits())
+        .count();
+    let same_genome = runs
+        .iter()
+        .filter(|r| r.final_best.genome == r.peak.genome)
+        .count();
+    let _ = writeln!(
+        md,
+        "In {same_fitness} of the {} runs the final best has the run's peak fitness, and in {same_genome} it is the peak's genome (the steady-state GA replaces only a tournament's weakest, so it never loses its best; in the other runs a later genome of exactly the same fitness holds the place){}.\n",
+        runs.len(),
+        if same_fitness == runs.len() {
+            ": Tables 2 and 3 are computed from the same fitnesses, not from two samples"
+        } else {
+            ""
+        }
+    );
     let correlation = correlations(md, types_res, &peaks, &means, &paper_peaks, &paper_means);
     Ok(Comparison {
         peaks,
@@ -263,6 +283,18 @@ Not in the paper: {} (no paper values; left out of the paper ranks, the Spearman
     );
     let rho_peak = enough_types.then(|| stats::spearman(&peaks_c, &paper_peaks_c));
     let rho_mean = enough_types.then(|| stats::spearman(&means_c, &paper_means_c));
+    let gaps = super::lead::design_gaps(types_res);
+    let words = if gaps.is_empty() {
+        rho_words.clone()
+    } else {
+        (
+            format!(
+                "Cannot be judged against the ceiling: the design is not the paper's ({})",
+                gaps.join("; ")
+            ),
+            "The numbers above check the pipeline only".to_string(),
+        )
+    };
     match (rho_peak, rho_mean) {
         (Some(rp), Some(rm)) => {
             let _ = writeln!(
@@ -277,8 +309,8 @@ Not in the paper: {} (no paper values; left out of the paper ranks, the Spearman
                 ceiling::OWN_REPLICATES,
                 own_range.0.text(),
                 own_range.1.text(),
-                ceiling::in_words("Table 2 peaks", &own_range.0, &ceiling.0),
-                ceiling::in_words("Table 3 means", &own_range.1, &ceiling.1)
+                words.0,
+                words.1
             );
         }
         _ => {
