@@ -79,7 +79,7 @@ enum Command {
     },
     /// One evolutionary run of one network type and seed.
     #[command(
-        after_help = "Example: gaswalk evolve --type 6R --seed 0 --generations 50 --out runs/6R-0"
+        after_help = "Example: gaswalk evolve --type 6R --seed 0 --generations 50 --out runs/6R/seed0   # runs/<type>/seed<k>: the layout `gaswalk report runs` reads"
     )]
     Evolve {
         /// Network type id (1R ... 14I; `gaswalk types` lists them).

@@ -337,3 +337,44 @@ fn a_record_whose_type_contradicts_its_genome_is_refused() {
     );
     assert!(!out.exists());
 }
+
+#[test]
+fn replaying_a_run_json_says_which_file_to_give() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = crate::common::repo("docs/results/runs/6R/seed0/run.json");
+    let out = tmp.path().join("rep");
+    let m = crate::common::gw("replay {} --out {}", &[&run, &out]).refused();
+    assert!(
+        m.contains("a run.json") && m.contains("peak.json or final_best.json"),
+        "{m}"
+    );
+    assert!(!out.exists());
+}
+
+/// `report` of a single `evolve` folder says what layout it reads; a run folder outside the
+/// layout beside others is named under "Not included", never dropped silently (issue 38).
+#[test]
+fn report_names_runs_outside_its_layout() {
+    let tmp = tempfile::tempdir().unwrap();
+    let one = tmp.path().join("runs/6R-0");
+    crate::common::gw(
+        "evolve --type 6R --seed 0 --generations 1 --out {}",
+        &[&one],
+    )
+    .ok();
+    let m = crate::common::gw("report {}", &[&one]).refused();
+    assert!(
+        m.contains("a single run's folder") && m.contains("<type>/seed<k>"),
+        "{m}"
+    );
+    let runs = tmp.path().join("runs");
+    crate::common::gw(
+        "evolve --type 6R --seed 1 --generations 1 --out {}",
+        &[&runs.join("6R/seed1")],
+    )
+    .ok();
+    let out = tmp.path().join("rep");
+    crate::common::gw("report {} --out {} --no-figures", &[&runs, &out]).ok();
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("6R-0: runs outside the layout"), "{md}");
+}

@@ -397,6 +397,12 @@ fn a_varied_report_has_its_trials_and_puts_the_two_protocols_side_by_side() {
     let md = std::fs::read_to_string(out2.join("report.md")).unwrap();
     assert!(!md.contains("Evaluation under variation") && !md.contains("evaluation `"));
     assert!(md.contains("## Comparison with"), "{md}");
+    // it names the setting in which the two differ, and gives an effect size beside p
+    assert!(
+        md.contains("**The two folders differ in 1 setting(s)**: generations"),
+        "{md}"
+    );
+    assert!(md.contains("| p | r |"), "{md}");
     assert!(!out2.join("varied_trials.csv").exists());
 }
 

@@ -88,6 +88,21 @@ pub fn parse_genome_file(
     run_json_beside: Option<&Path>,
 ) -> Result<GenomeFile> {
     let j = super::parse_json(text, ctx)?;
+    // a run's other files are not genomes: say which file to give instead
+    if j.get("genome").is_none() && j.get("nodes").is_none() {
+        let what = if j.get("trial_steps").is_some() && j.get("model").is_some() {
+            Some("a run.json (a run's settings)")
+        } else if j.get("population").is_some() && j.get("evaluations").is_some() {
+            Some("a checkpoint")
+        } else {
+            None
+        };
+        if let Some(what) = what {
+            return Err(Error::Input(format!(
+                "{ctx}: {what}, not a genome file; give the peak.json or final_best.json beside it"
+            )));
+        }
+    }
     let Some(inner) = j.get("genome") else {
         return Ok(GenomeFile {
             source: ctx.into(),

@@ -150,8 +150,40 @@ pub fn load(root: &Path) -> Result<(Vec<TypeResult>, Vec<String>)> {
             root.display()
         )));
     }
+    if root.join("run.json").is_file() {
+        return Err(Error::Input(format!(
+            "{}: a single run's folder; `gaswalk report` reads a folder of runs laid out as <folder>/<type>/seed<k> (e.g. move it to runs/<type>/seed<seed> and give runs)",
+            root.display()
+        )));
+    }
     let mut out = Vec::new();
     let mut complaints = Vec::new();
+    // run folders outside the layout are named, never dropped silently
+    if let Ok(entries) = std::fs::read_dir(root) {
+        let mut stray: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok())
+            .map(|e| e.path())
+            .filter(|p| p.is_dir())
+            .filter(|p| {
+                let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
+                !name.starts_with('.') && types::find(name).is_err()
+            })
+            .filter(|p| {
+                p.join("run.json").is_file()
+                    || std::fs::read_dir(p).is_ok_and(|mut d| {
+                        d.any(|e| e.is_ok_and(|e| e.path().join("run.json").is_file()))
+                    })
+            })
+            .collect();
+        stray.sort();
+        for p in stray {
+            complaints.push(format!(
+                "{}: runs outside the layout <type>/seed<k> this report reads; move each run to {}/<type>/seed<seed>",
+                p.display(),
+                root.display()
+            ));
+        }
+    }
     let mut seen = std::collections::HashSet::new();
     for net in types::all() {
         let tdir = root.join(net.id);
