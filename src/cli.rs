@@ -548,6 +548,15 @@ fn parse_weights_key(k: &str) -> Result<WeightsKey> {
 
 /// `--out` of a replay: a folder (or nothing yet) that holds no other genome's replay (its
 /// figures would sit beside this one's trajectory).
+/// The figures a replay draws (absent with --no-figures).
+const REPLAY_FIGURES: [&str; 5] = [
+    "figure1_joint_angles.png",
+    "figure1_joint_angles.svg",
+    "figure2_stick_frames.png",
+    "figure2_stick_frames.svg",
+    "animation.svg",
+];
+
 fn check_replay_folder(out: &Path, hash: &str) -> Result<()> {
     if out.is_file() {
         return Err(Error::Input(format!(
@@ -622,6 +631,21 @@ fn replay_command(genome: &std::path::Path, o: ReplayOptions) -> Result<()> {
         .as_deref()
         .map(|times| frame_steps(times, &played, eval))
         .transpose()?;
+    // one replay writes a folder at a time (two into one --out would mix their files); the
+    // folder is checked again under the lock
+    let _lock = files::FolderLock::take(&out, false, "replay")?;
+    check_replay_folder(&out, &hash)?;
+    // an earlier replay's figures that this one does not draw would sit beside the new
+    // trajectory as if they were its own
+    if !figures {
+        for f in REPLAY_FIGURES {
+            let p = out.join(f);
+            if std::fs::symlink_metadata(&p).is_ok_and(|m| m.is_file()) {
+                std::fs::remove_file(&p)
+                    .map_err(|e| Error::Input(format!("{}: cannot remove ({e})", p.display())))?;
+            }
+        }
+    }
     files::write_atomic(
         &out.join("trajectory.csv"),
         simulate::to_csv(&[samples.to_vec()]).as_bytes(),

@@ -378,3 +378,64 @@ fn report_names_runs_outside_its_layout() {
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("6R-0: runs outside the layout"), "{md}");
 }
+
+/// A replay owns its folder: a second replay without figures removes the first one's
+/// figures instead of leaving them beside its own trajectory (issue 39).
+#[test]
+fn a_replay_without_figures_removes_an_earlier_replays_figures() {
+    let tmp = tempfile::tempdir().unwrap();
+    let peak = crate::common::repo("docs/results/runs/1R/seed0/peak.json");
+    let out = tmp.path().join("rep");
+    crate::common::gw("replay {} --out {}", &[&peak, &out]).ok();
+    assert!(out.join("figure1_joint_angles.png").is_file() && out.join("animation.svg").is_file());
+    crate::common::gw(
+        "replay {} --out {} --no-figures --seconds 5",
+        &[&peak, &out],
+    )
+    .ok();
+    for f in [
+        "figure1_joint_angles.png",
+        "figure2_stick_frames.svg",
+        "animation.svg",
+    ] {
+        assert!(!out.join(f).exists(), "{f} of the first replay left behind");
+    }
+    assert!(out.join("trajectory.csv").is_file() && out.join("summary.json").is_file());
+}
+
+/// A report owns its folder: figures and optional tables of an earlier report that this one
+/// does not make (a type no longer present, no --compare) are removed (issue 39).
+#[test]
+fn a_report_removes_what_its_earlier_report_made_and_it_does_not() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (runs, other) = (tmp.path().join("runs"), tmp.path().join("other"));
+    crate::common::gw(
+        "study --types 6R,1R --seeds 0 --generations 1 --out {}",
+        &[&runs],
+    )
+    .ok();
+    crate::common::gw(
+        "study --types 6R --seeds 0 --generations 2 --out {}",
+        &[&other],
+    )
+    .ok();
+    let out = tmp.path().join("rep");
+    crate::common::gw("report {} --out {} --compare {}", &[&runs, &out, &other]).ok();
+    assert!(out.join("figures/1R_figure1.png").is_file() && out.join("comparison.csv").is_file());
+    std::fs::remove_dir_all(runs.join("1R")).unwrap();
+    std::fs::write(out.join("figures/notes.txt"), "mine\n").unwrap();
+    crate::common::gw("report {} --out {}", &[&runs, &out]).ok();
+    assert!(
+        !out.join("figures/1R_figure1.png").exists(),
+        "the gone type's figure"
+    );
+    assert!(
+        !out.join("comparison.csv").exists(),
+        "the earlier --compare's table"
+    );
+    assert!(out.join("figures/6R_figure1.png").is_file());
+    assert!(
+        out.join("figures/notes.txt").is_file(),
+        "a file it does not own stays"
+    );
+}

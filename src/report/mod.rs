@@ -91,6 +91,53 @@ pub struct Summary {
     pub peak_runs: Vec<calibration::PeakRun>,
 }
 
+/// The figure files of an earlier report in `dir` (names the report gives its figures: a
+/// type id, `gallery_` or `best_gasnet_` first; PNG or SVG), each with its file identity.
+fn own_figures(dir: &Path) -> Vec<(PathBuf, (u64, u64))> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let ours = |name: &str| {
+        (name.ends_with(".png") || name.ends_with(".svg"))
+            && (name.starts_with("gallery_")
+                || name.starts_with("best_gasnet_")
+                || name
+                    .split_once('_')
+                    .is_some_and(|(id, _)| types::find(id).is_ok()))
+    };
+    entries
+        .filter_map(|e| e.ok())
+        .filter(|e| ours(&e.file_name().to_string_lossy()))
+        .filter_map(|e| file_identity(&e.path()).map(|id| (e.path(), id)))
+        .collect()
+}
+
+/// (device, inode) of a regular file: a file written again (atomically, a new inode) has
+/// another identity.
+fn file_identity(p: &Path) -> Option<(u64, u64)> {
+    let m = std::fs::symlink_metadata(p).ok().filter(|m| m.is_file())?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        Some((m.dev(), m.ino()))
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = m;
+        None
+    }
+}
+
+/// Remove the earlier report's figures this report did not write again (a type no longer
+/// present, a census class no longer in the gallery), so that the folder holds one report.
+fn remove_unwritten(earlier: Vec<(PathBuf, (u64, u64))>) {
+    for (p, id) in earlier {
+        if file_identity(&p) == Some(id) {
+            let _ = std::fs::remove_file(&p);
+        }
+    }
+}
+
 /// Write the whole report; returns the path of report.md.
 pub fn write_report(
     results_dir: &Path,
@@ -110,6 +157,13 @@ pub fn write_report_summary(
     compare: Option<&Path>,
     allow_mixed: bool,
 ) -> Result<(PathBuf, Summary)> {
+    // the optional tables of an earlier report, removed below unless written again
+    let earlier_tables: Vec<(PathBuf, (u64, u64))> =
+        ["comparison.csv", "protocols.csv", "varied_trials.csv"]
+            .iter()
+            .map(|f| out.join(f))
+            .filter_map(|p| file_identity(&p).map(|id| (p, id)))
+            .collect();
     let (mut types_res, mut complaints) = load(results_dir)?;
     if !allow_mixed {
         check_one_experiment(&types_res)?;
@@ -184,7 +238,9 @@ pub fn write_report_summary(
 
     // ---- figures ----
     if figures {
+        let earlier = own_figures(&out.join("figures"));
         figures_section(&mut md, out, &types_res)?;
+        remove_unwritten(earlier);
     }
     md.insert_str(
         lead_at,
@@ -198,6 +254,7 @@ pub fn write_report_summary(
                 .then_some(&comparison.correlation.rho_words),
         ),
     );
+    remove_unwritten(earlier_tables);
     let path = out.join("report.md");
     write_atomic(&path, md.as_bytes())?;
     let summary = Summary::of(&types_res, comparison, &pr, &support);

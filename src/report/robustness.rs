@@ -23,7 +23,7 @@ pub enum Change {
     Trial(f64),
 }
 
-/// The census's changes (SPEC 10.3, version 3.2): dt x 0.5, friction x 0.875 and x 1.125,
+/// The census's changes (docs/model.md section 10): dt x 0.5, friction x 0.875 and x 1.125,
 /// ground x 2 and x 0.5, trial x 2.
 pub const CHANGES: [Change; 6] = [
     Change::Dt(0.5),
