@@ -1005,6 +1005,7 @@ fn evolve_command(id: &str, seed: u64, common: &CommonArgs, out: Option<PathBuf>
             .join(format!("seed{seed}"))
     });
     let plan = RunPlan {
+        label: None,
         spec: study::run_spec(net, seed, &s),
         dir: dir.clone(),
     };

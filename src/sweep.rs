@@ -222,13 +222,20 @@ impl Sweep {
     pub fn plans(&self, out: &Path, shard: Option<(usize, usize)>) -> Result<Vec<RunPlan>> {
         let mut all = Vec::new();
         for v in &self.variants {
-            all.extend(crate::study::plans(
-                &self.types,
-                &self.seeds,
-                None,
-                &v.settings,
-                &out.join(&v.name),
-            )?);
+            all.extend(
+                crate::study::plans(
+                    &self.types,
+                    &self.seeds,
+                    None,
+                    &v.settings,
+                    &out.join(&v.name),
+                )?
+                .into_iter()
+                .map(|p| RunPlan {
+                    label: Some(format!("variant {}:", v.name)),
+                    ..p
+                }),
+            );
         }
         Ok(settings::shard_select(&all, shard))
     }

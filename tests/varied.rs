@@ -416,7 +416,9 @@ fn a_sweep_variant_may_be_varied_and_equals_its_study() {
     )
     .unwrap();
     let sw = tmp.path().join("sw");
-    gw("sweep {} --out {}", &[&sweep, &sw]).ok();
+    let said = gw("sweep {} --out {}", &[&sweep, &sw]).ok();
+    // progress names the variant of each run it reports
+    assert!(said.contains("finished variant varied: 6R seed"), "{said}");
     let alone = study(tmp.path(), "alone", &[], 2);
     let (a, b) = (result_files(&sw.join("varied")), result_files(&alone));
     for ((f, x), (_, y)) in a.iter().zip(&b) {

@@ -23,6 +23,8 @@ use std::time::{Duration, Instant};
 pub struct RunPlan {
     pub spec: RunSpec,
     pub dir: PathBuf,
+    /// What progress lines name the run by besides type and seed (a sweep's variant).
+    pub label: Option<String>,
 }
 
 /// How to report progress.
@@ -114,7 +116,11 @@ impl Active {
                 b.set_message(format!("{n}/{} runs done", progress.runs_total));
             }
             progress.line(format!(
-                "finished {} seed {} ({n}/{} runs): peak {:.4} m, final best {:.4} m",
+                "finished {}{} seed {} ({n}/{} runs): peak {:.4} m, final best {:.4} m",
+                self.plan
+                    .label
+                    .as_ref()
+                    .map_or(String::new(), |l| format!("{l} ")),
                 spec.net.id,
                 spec.seed,
                 progress.runs_total,
@@ -618,6 +624,7 @@ pub fn plans(
         .iter()
         .flat_map(|net| seeds.iter().map(move |&seed| (*net, seed)))
         .map(|(net, seed)| RunPlan {
+            label: None,
             spec: run_spec(crate::genome::types::under(net, &s.eval.readings), seed, s),
             dir: out.join(net.id).join(format!("seed{seed}")),
         })
