@@ -9,7 +9,9 @@
 //! a tar hard link to it, which `unpack` turns into a copy.
 
 use crate::error::{io_err, Error, Result};
-use crate::records::manifest::{is_run_file, results_digest, sha256_hex, Entry, Equal, Manifest};
+use crate::records::manifest::{
+    is_run_file, results_digest, sha256_hex, Entry, Equal, Manifest, RUN_FILES,
+};
 use std::collections::HashMap;
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -123,7 +125,16 @@ fn leave_out_equal_studies(
 /// Archive the run files of `folder` into `archive` and list them in `manifest`. Both are
 /// written atomically; the folder is only read.
 pub fn pack(folder: &Path, archive: &Path, manifest: &Path, equal: &[Equal]) -> Result<Packed> {
+    if !folder.is_dir() {
+        return Err(Error::Input(format!(
+            "{}: no such folder of runs",
+            folder.display()
+        )));
+    }
+    // no study may be writing the folder while it is read (a study holds it shared)
+    let _hold = crate::files::FolderLock::take_for_reading(folder, "archive pack")?;
     let mut files = run_files(folder)?;
+    refuse_unfinished(folder, &files)?;
     leave_out_equal_studies(folder, manifest, equal, &mut files)?;
     if files.is_empty() {
         return Err(Error::Input(format!(
@@ -335,6 +346,37 @@ fn read_archive(manifest_path: &Path, m: &Manifest) -> Result<Vec<u8>> {
         )));
     }
     Ok(data)
+}
+
+/// Every run folder among `files` must hold all four result files: a run a study is still
+/// writing, or one a killed study left, is refused by name, never packed in part.
+fn refuse_unfinished(folder: &Path, files: &[String]) -> Result<()> {
+    let mut runs: std::collections::BTreeMap<&str, usize> = std::collections::BTreeMap::new();
+    for f in files {
+        let run = f.rsplit_once('/').map_or("", |(d, _)| d);
+        *runs.entry(run).or_default() += 1;
+    }
+    let unfinished: Vec<String> = runs
+        .iter()
+        .filter(|(_, n)| **n < RUN_FILES.len())
+        .map(|(run, _)| {
+            let missing: Vec<&str> = RUN_FILES
+                .iter()
+                .copied()
+                .filter(|f| !folder.join(run).join(f).is_file())
+                .collect();
+            format!("{run} (no {})", missing.join(", "))
+        })
+        .collect();
+    if unfinished.is_empty() {
+        return Ok(());
+    }
+    Err(Error::Input(format!(
+        "{}: {} unfinished run(s): {}; finish them (`gaswalk study` again) or move them out before packing; nothing was written",
+        folder.display(),
+        unfinished.len(),
+        unfinished.join(", ")
+    )))
 }
 
 /// The path under this folder of a path under the manifest's: the same, or for a study

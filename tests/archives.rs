@@ -477,3 +477,36 @@ fn pack_refuses_a_symlinked_run_folder_and_a_lock_refuses_a_hard_link() {
         "keep me\n"
     );
 }
+
+/// pack refuses an unfinished run (a killed study's, with no final_best.json) by name and
+/// writes nothing (issue 39). (pack also takes the folder's lock as a report does, so a
+/// study writing the folder refuses it; that race is not tested here.)
+#[test]
+fn pack_refuses_unfinished_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::write(t.join("short.toml"), "trial_steps = 40\n").unwrap();
+    ok(&gaswalk_in(
+        t,
+        &[
+            "study",
+            "--types",
+            "1R",
+            "--seeds",
+            "0-1",
+            "--generations",
+            "1",
+            "--config",
+            "short.toml",
+            "--out",
+            "S/runs",
+        ],
+    ));
+    std::fs::remove_file(t.join("S/runs/1R/seed1/final_best.json")).unwrap();
+    let e = refused(&gaswalk_in(t, &["archive", "pack", "S/runs"]));
+    assert!(
+        e.contains("1 unfinished run(s): 1R/seed1 (no final_best.json)"),
+        "{e}"
+    );
+    assert!(!t.join("S/runs.tar.xz").exists() && !t.join("S/runs.manifest").exists());
+}
