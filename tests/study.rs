@@ -724,3 +724,23 @@ fn a_report_refuses_to_mix_experiments_unless_asked() {
         "{md}"
     );
 }
+
+/// Numbers in messages are short: 1e308 is printed so, not in 309 digits (issue 39).
+#[test]
+fn a_huge_number_is_quoted_in_short_form() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tmp.path().join("huge.toml");
+    std::fs::write(&cfg, "[model]\ngravity = 1e308\n").unwrap();
+    let out = tmp.path().join("never");
+    let m = crate::common::gw(
+        "study --config {} --types 6R --seeds 0 --generations 1 --out {}",
+        &[&cfg, &out],
+    )
+    .refused();
+    assert!(
+        m.contains("`gravity` = 1e308 is outside its range [0, 100]"),
+        "{m}"
+    );
+    assert!(m.len() < 300, "{m}");
+    assert!(!out.exists());
+}

@@ -229,8 +229,16 @@ impl BipedModel {
         Some(m)
     }
 
-    /// Override one constant by its documented name. The value is in the unit of the table.
+    /// Override one constant by its documented name. The value is in the unit of the table;
+    /// the messages print numbers in short form (1e308, not 309 digits).
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), String> {
+        let short = |v: f64| {
+            if v != 0.0 && (v.abs() >= 1e6 || v.abs() < 1e-4) {
+                format!("{v:e}")
+            } else {
+                format!("{v}")
+            }
+        };
         let p = PARAMS.iter().find(|p| p.name == name).ok_or_else(|| {
             format!("unknown model constant `{name}` (see docs/model.md for the list)")
         })?;
@@ -242,16 +250,25 @@ impl BipedModel {
         let (lo, hi) = p.range;
         if value < lo || value > hi {
             return Err(format!(
-                "model constant `{name}` = {value} is outside its range [{lo}, {hi}] {} (docs/model.md)",
+                "model constant `{name}` = {} is outside its range [{}, {}] {} (docs/model.md)",
+                short(value),
+                short(lo),
+                short(hi),
                 p.unit
             ));
         }
         let stored = match p.kind {
             Positive if value <= 0.0 => {
-                return Err(format!("model constant `{name}` must be > 0, got {value}"))
+                return Err(format!(
+                    "model constant `{name}` must be > 0, got {}",
+                    short(value)
+                ))
             }
             NonNegative if value < 0.0 => {
-                return Err(format!("model constant `{name}` must be >= 0, got {value}"))
+                return Err(format!(
+                    "model constant `{name}` must be >= 0, got {}",
+                    short(value)
+                ))
             }
             Degrees => value.to_radians(),
             _ => value,
