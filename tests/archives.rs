@@ -334,23 +334,7 @@ fn pack_and_unpack_a_study_and_refuse_what_they_must() {
 fn unpack_writes_nothing_outside_the_folder_and_nothing_at_all_when_it_refuses() {
     let tmp = tempfile::tempdir().unwrap();
     let t = tmp.path();
-    std::fs::write(t.join("short.toml"), "trial_steps = 40\n").unwrap();
-    ok(&gaswalk_in(
-        t,
-        &[
-            "study",
-            "--types",
-            "1R",
-            "--seeds",
-            "0",
-            "--generations",
-            "1",
-            "--config",
-            "short.toml",
-            "--out",
-            "S/runs",
-        ],
-    ));
+    short_1r_study(t, "0");
     ok(&gaswalk_in(t, &["archive", "pack", "S/runs"]));
     let text = std::fs::read_to_string(t.join("S/runs.manifest")).unwrap();
     let edited = |from: &str, to: &str| {
@@ -429,23 +413,7 @@ fn unpack_writes_nothing_outside_the_folder_and_nothing_at_all_when_it_refuses()
 fn pack_refuses_a_symlinked_run_folder_and_a_lock_refuses_a_hard_link() {
     let tmp = tempfile::tempdir().unwrap();
     let t = tmp.path();
-    std::fs::write(t.join("short.toml"), "trial_steps = 40\n").unwrap();
-    ok(&gaswalk_in(
-        t,
-        &[
-            "study",
-            "--types",
-            "1R",
-            "--seeds",
-            "0",
-            "--generations",
-            "1",
-            "--config",
-            "short.toml",
-            "--out",
-            "S/runs",
-        ],
-    ));
+    short_1r_study(t, "0");
     std::fs::rename(t.join("S/runs/1R"), t.join("real-1R")).unwrap();
     std::os::unix::fs::symlink(t.join("real-1R"), t.join("S/runs/1R")).unwrap();
     let e = refused(&gaswalk_in(t, &["archive", "pack", "S/runs"]));
@@ -485,6 +453,19 @@ fn pack_refuses_a_symlinked_run_folder_and_a_lock_refuses_a_hard_link() {
 fn pack_refuses_unfinished_runs() {
     let tmp = tempfile::tempdir().unwrap();
     let t = tmp.path();
+    short_1r_study(t, "0-1");
+    std::fs::remove_file(t.join("S/runs/1R/seed1/final_best.json")).unwrap();
+    let e = refused(&gaswalk_in(t, &["archive", "pack", "S/runs"]));
+    assert!(
+        e.contains("1 unfinished run(s): 1R/seed1 (no final_best.json)"),
+        "{e}"
+    );
+    assert!(!t.join("S/runs.tar.xz").exists() && !t.join("S/runs.manifest").exists());
+}
+
+/// A one-generation 1R study of 2 s trials into `t/S/runs` (its config `t/short.toml`), the
+/// folder the archive tests above pack and unpack.
+fn short_1r_study(t: &Path, seeds: &str) {
     std::fs::write(t.join("short.toml"), "trial_steps = 40\n").unwrap();
     ok(&gaswalk_in(
         t,
@@ -493,7 +474,7 @@ fn pack_refuses_unfinished_runs() {
             "--types",
             "1R",
             "--seeds",
-            "0-1",
+            seeds,
             "--generations",
             "1",
             "--config",
@@ -502,11 +483,4 @@ fn pack_refuses_unfinished_runs() {
             "S/runs",
         ],
     ));
-    std::fs::remove_file(t.join("S/runs/1R/seed1/final_best.json")).unwrap();
-    let e = refused(&gaswalk_in(t, &["archive", "pack", "S/runs"]));
-    assert!(
-        e.contains("1 unfinished run(s): 1R/seed1 (no final_best.json)"),
-        "{e}"
-    );
-    assert!(!t.join("S/runs.tar.xz").exists() && !t.join("S/runs.manifest").exists());
 }
