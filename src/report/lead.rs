@@ -31,15 +31,10 @@ pub(super) fn what_evolved(
         .iter()
         .filter(|r| r.robustness.as_ref().is_some_and(|x| x.robust()))
         .count();
-    let held = pr
-        .iter()
-        .filter(|j| j.verdict == principal::Verdict::Holds)
-        .count();
-    let firm = pr
-        .iter()
-        .zip(support)
-        .filter(|(j, s)| j.verdict == principal::Verdict::Holds && s.holds >= principal::FIRM)
-        .count();
+    let (held, firm) = (
+        principal::count_holding(pr),
+        principal::count_firm(pr, support),
+    );
     let mut s = String::from("## What evolved\n\n");
     let walk = classes
         .iter()

@@ -157,6 +157,19 @@ pub fn support_of(base: Vec<TypeOutcomes>) -> Vec<Support> {
         .collect()
 }
 
+/// How many of the judged results hold.
+pub fn count_holding(j: &[Judgement]) -> usize {
+    j.iter().filter(|r| r.verdict == Verdict::Holds).count()
+}
+
+/// How many hold with bootstrap support of at least [`FIRM`].
+pub fn count_firm(j: &[Judgement], support: &[Support]) -> usize {
+    j.iter()
+        .zip(support)
+        .filter(|(r, s)| r.verdict == Verdict::Holds && s.holds >= FIRM)
+        .count()
+}
+
 /// Finished runs a type needs before a statement about it is judged.
 pub const MIN_RUNS: usize = 5;
 

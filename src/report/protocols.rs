@@ -410,16 +410,11 @@ pub(super) fn protocols_section(
     // the eleven under both
     let (ja, sa) = (principal::judge(this), principal::support(this));
     let (jb, sb) = (principal::judge(other), principal::support(other));
-    let count = |j: &[principal::Judgement]| {
-        j.iter()
-            .filter(|r| r.verdict == principal::Verdict::Holds)
-            .count()
-    };
     let _ = writeln!(
         md,
         "**The eleven principal results under both protocols** ({} hold under `{pa}`, {} under `{pb}`; support: the fraction of bootstrap replicates in which a result holds):\n\n| # | result | {pa} | support | {pb} | support |\n|---|---|---|---|---|---|",
-        count(&ja),
-        count(&jb)
+        principal::count_holding(&ja),
+        principal::count_holding(&jb)
     );
     let mut differ = Vec::new();
     for ((a, s), (b, t)) in ja.iter().zip(&sa).zip(jb.iter().zip(&sb)) {

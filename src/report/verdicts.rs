@@ -16,15 +16,10 @@ pub(super) fn principal_section(
         &out.join("principal_results.md"),
         principal::markdown(&pr, &support).as_bytes(),
     )?;
-    let held = pr
-        .iter()
-        .filter(|r| r.verdict == principal::Verdict::Holds)
-        .count();
-    let firm = pr
-        .iter()
-        .zip(&support)
-        .filter(|(r, s)| r.verdict == principal::Verdict::Holds && s.holds >= principal::FIRM)
-        .count();
+    let (held, firm) = (
+        principal::count_holding(&pr),
+        principal::count_firm(&pr, &support),
+    );
     let _ = writeln!(md, "## The paper's principal results on our data\n\n{held} of {} hold, {firm} of them with support >= {} (the fraction of {} bootstrap replicates of the runs in which a result holds). Details: `principal_results.md`.\n\n| # | result | verdict | support | changes without |\n|---|---|---|---|---|", pr.len(), principal::FIRM, principal::SUPPORT_REPLICATES);
     for (r, s) in pr.iter().zip(&support) {
         let _ = writeln!(
