@@ -423,22 +423,12 @@ fn pack_refuses_a_symlinked_run_folder_and_a_lock_refuses_a_hard_link() {
     std::fs::create_dir_all(t.join("R/1R/seed0")).unwrap();
     std::fs::write(t.join("precious.txt"), "keep me\n").unwrap();
     std::fs::hard_link(t.join("precious.txt"), t.join("R/1R/seed0/.lock")).unwrap();
-    let e = refused(&gaswalk_in(
-        t,
-        &[
-            "evolve",
-            "--type",
-            "1R",
-            "--seed",
-            "0",
-            "--generations",
-            "1",
-            "--config",
-            "short.toml",
-            "--out",
-            "R/1R/seed0",
-        ],
-    ));
+    let e = common::gw(
+        "evolve --type 1R --seed 0 --generations 1 --config short.toml --out R/1R/seed0",
+        &[],
+    )
+    .current_dir(t)
+    .refused();
     assert!(e.contains("hard link"), "{e}");
     assert_eq!(
         std::fs::read_to_string(t.join("precious.txt")).unwrap(),
@@ -467,20 +457,10 @@ fn pack_refuses_unfinished_runs() {
 /// folder the archive tests above pack and unpack.
 fn short_1r_study(t: &Path, seeds: &str) {
     std::fs::write(t.join("short.toml"), "trial_steps = 40\n").unwrap();
-    ok(&gaswalk_in(
-        t,
-        &[
-            "study",
-            "--types",
-            "1R",
-            "--seeds",
-            seeds,
-            "--generations",
-            "1",
-            "--config",
-            "short.toml",
-            "--out",
-            "S/runs",
-        ],
-    ));
+    common::gw(
+        "study --types 1R --seeds {} --generations 1 --config short.toml --out S/runs",
+        &[&seeds],
+    )
+    .current_dir(t)
+    .ok();
 }
