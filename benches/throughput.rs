@@ -3,21 +3,24 @@
 //! step of a trial: sensors, network, substeps) for 1R's trials, evaluations per second for a
 //! pseudo-generation, trials per second under both evaluation protocols. Run: `cargo bench`, or `cargo bench -- biped` for one group.
 
-use gaswalk::phenotype::WeightsKey;
 use gaswalk::readings::Readings;
+use gaswalk::rng::WeightsKey;
 const KEY0: WeightsKey = WeightsKey {
     seed: 0,
     evaluation: 0,
 };
 use criterion::{criterion_group, BenchmarkId, Criterion, Throughput};
-use gaswalk::evaluate::{evaluate_genomes, EvalSettings};
+use gaswalk::evaluate::evaluate_genomes;
 use gaswalk::genome::{types, Genome};
-use gaswalk::kernels::biped::{self, BipedLanes, BipedModel, Consts};
-use gaswalk::kernels::nets::{self, GasNetInput};
+use gaswalk::kernels::biped::model::BipedModel;
+use gaswalk::kernels::biped::{self, BipedLanes, Consts};
+use gaswalk::kernels::nets;
+use gaswalk::kernels::nets::layout::GasNetInput;
 use gaswalk::kernels::soa;
 use gaswalk::kernels::SinCos;
 use gaswalk::phenotype::{decode, layout_for};
 use gaswalk::rng::{Purpose, Stream};
+use gaswalk::settings::EvalSettings;
 use rayon::prelude::*;
 use std::hint::black_box;
 use wide::{f32x16, f32x8};
@@ -113,7 +116,7 @@ fn network_group(cr: &mut Criterion) {
 
 fn bench_net<L: SinCos>(
     g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
-    net: &'static gaswalk::genome::NetType,
+    net: &'static gaswalk::genome::types::NetType,
     width: &str,
 ) {
     let lay = layout_for(net, GasNetInput::Paper, &Readings::default());

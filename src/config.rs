@@ -3,8 +3,8 @@
 //! docs/model.md), as one typed [`ModelInput`] whichever surface gave it.
 
 use crate::error::{input, Result};
+use gaswalk_kernels::biped::model::BipedModel;
 use gaswalk_kernels::biped::model::PRESETS;
-use gaswalk_kernels::biped::BipedModel;
 
 /// A value a surface gave for a setting (a TOML value, a Python object), before any check.
 #[derive(Clone, Debug, PartialEq)]

@@ -10,7 +10,9 @@
 //! Decoding accepts any finite point: real coordinates outside their range are clamped to it,
 //! angles wrapped modulo 2 pi, bins clamped to the first or last.
 
-use crate::genome::{Genome, Kind, NetType, Value};
+use crate::genome::gene::{Kind, Value};
+use crate::genome::types::NetType;
+use crate::genome::Genome;
 use std::f64::consts::TAU;
 
 /// The exponent f of a time constant (eq. 1) takes the 21 integers -10..=10 (mutation steps

@@ -445,3 +445,10 @@ impl CsvFile {
         write_atomic(path, &bytes)
     }
 }
+
+/// Write text to standard output (a closed pipe is an error naming `<stdout>`).
+pub fn print_stdout(text: &str) -> Result<()> {
+    std::io::stdout()
+        .write_all(text.as_bytes())
+        .map_err(|e| io_err(Path::new("<stdout>"), e))
+}

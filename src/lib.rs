@@ -1,21 +1,27 @@
-//! gaswalk: evolves GasNets, CTRNNs and plastic networks to make a planar biped walk,
-//! reproducing McHale & Husbands (see docs/model.md).
+//! gaswalk: evolves GasNets, CTRNNs and plastic networks as controllers of a planar biped,
+//! reproducing McHale & Husbands (see docs/model.md). (No evolved biped walks yet.)
 //!
-//! Modules, one concept each:
-//! - [`genome`], [`phenotype`], [`readings`], [`rng`]: genomes, their decoding, the contested
-//!   readings and the random streams; [`encoding`]: genomes as points of a box, for
-//!   continuous optimisers (the Python module's `Encoding`);
-//! - [`evolution`]: trials, lane pools, the GA, runs and studies;
-//! - [`sweep`], [`report`], [`replay`]: many studies, their tables and figures, one genome again;
+//! Modules, one concept each, lowest layer first (ARCHITECTURE.md has the order):
+//! - [`error`], [`environment`], [`files`], [`config`]: errors with exit codes, the only
+//!   reader of environment variables, atomic writes and locks, input parsing;
+//! - [`rng`], [`readings`], [`genome`], [`settings`]: random streams, the contested readings,
+//!   network types and genomes, what decides a result (and a study's grid);
+//! - [`phenotype`], [`encoding`]: a genome decoded for the kernels; genomes as points of a
+//!   box, for continuous optimisers (the Python module's `Encoding`);
+//! - [`records`], [`archive`]: every file format; a folder of runs as a verified archive;
 //! - [`simulate`]: the biped alone under a schedule of rest angles;
-//! - [`config`], [`files`], [`error`]: input parsing, atomic writes, errors with exit codes;
-//! - [`cli`]: raw arguments into one validated plan per command.
+//! - [`evolution`]: trials, lane pools, the GA, a run's state and folder, studies;
+//! - [`replay`], [`sweep`], [`report`]: one genome again, many studies, their tables and
+//!   figures;
+//! - [`commands`]: one plan per command, checked before anything is written;
+//! - [`cli`]: raw arguments into those plans.
 
 // Index loops are kept where they read like the equations' sums over i and j.
 #![allow(clippy::needless_range_loop)]
 
 pub mod archive;
 pub mod cli;
+pub mod commands;
 pub mod config;
 pub mod encoding;
 pub mod environment;

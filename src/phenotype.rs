@@ -3,11 +3,13 @@
 //! is loaded from.
 
 use crate::genome::gene::time_constant;
+use crate::genome::types::NetType;
 use crate::genome::types::{ETAS, GAINS};
-use crate::genome::{Genome, NetType};
+use crate::genome::Genome;
 use crate::readings::{ArcDirection, PnnPresynaptic, PnnSigns, Readings, RecurrentWeights};
+use crate::rng::WeightsKey;
 use crate::rng::{Purpose, Stream};
-use gaswalk_kernels::nets::{Family, GasNetInput, Layout, NONE};
+use gaswalk_kernels::nets::layout::{Family, GasNetInput, Layout, NONE};
 use glam::DVec2;
 use std::f64::consts::TAU;
 
@@ -46,8 +48,6 @@ pub struct Phenotype {
     /// (its [`WeightsKey`]); 5R m_ji = |w0_ji| / 4.
     pub plastic0: Vec<f64>,
 }
-
-pub use crate::rng::WeightsKey;
 
 /// The kernel layout of a network type under the given readings.
 pub fn layout_for(net: &NetType, input: GasNetInput, readings: &Readings) -> Layout {
@@ -398,8 +398,8 @@ impl Phenotype {
                 _ => {}
             }
             match sensors[i] {
-                gaswalk_kernels::nets::Sensor::Left => r.push("sensor: left foot"),
-                gaswalk_kernels::nets::Sensor::Right => r.push("sensor: right foot"),
+                gaswalk_kernels::nets::layout::Sensor::Left => r.push("sensor: left foot"),
+                gaswalk_kernels::nets::layout::Sensor::Right => r.push("sensor: right foot"),
                 _ => {}
             }
             r.join(", ")

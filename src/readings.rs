@@ -4,7 +4,7 @@
 //! (docs/ablation/) changes one at a time.
 //!
 //! Two more readings live where they act: `gasnet_input` (eq. 15's input term, in
-//! [`crate::evolution::trial::EvalSettings`]) and `fall` (the fall height, in the biped model).
+//! [`crate::settings::EvalSettings`]) and `fall` (the fall height, in the biped model).
 
 use crate::error::{input, Result};
 

@@ -2,10 +2,12 @@
 //! evaluator computes (a scalar lane gives identical bits), sampled every network step.
 
 use crate::error::{Error, Result};
-use crate::evolution::trial::{Ending, EvalSettings, Outcome};
+use crate::evolution::trial::{Ending, Outcome};
 use crate::genome::Genome;
-use crate::phenotype::{decode, layout_for, WeightsKey};
+use crate::phenotype::{decode, layout_for};
 use crate::records::genome_file::Evaluation;
+use crate::rng::WeightsKey;
+use crate::settings::EvalSettings;
 use crate::simulate::{sample, Sample};
 use gaswalk_kernels::biped::{self, BipedLanes, EXPLODED, RUNNING};
 use gaswalk_kernels::trial::{network_step, TrialModel};

@@ -2,11 +2,11 @@
 //! command line wins. See README.md "Configuration" for a commented example.
 
 use crate::error::{input, Error, Result};
-use crate::genome::NetType;
+use crate::genome::types::NetType;
 use crate::readings::{self, Evaluation, Readings};
-use gaswalk_kernels::biped::BipedModel;
-use gaswalk_kernels::biped::FallHeight;
-use gaswalk_kernels::nets::GasNetInput;
+use gaswalk_kernels::biped::model::BipedModel;
+use gaswalk_kernels::biped::model::FallHeight;
+use gaswalk_kernels::nets::layout::GasNetInput;
 
 pub const GRID: usize = 10;
 pub const POPULATION: usize = GRID * GRID;
@@ -383,8 +383,27 @@ pub fn parse_seeds(s: &str) -> Result<Vec<u64>> {
     Ok(out)
 }
 
+/// The grid of a study: which network types, which seeds; parsed once, from the list texts
+/// a user writes (`--types 1R,6R`, `--seeds 0-4,7`, a sweep file's `types` and `seeds`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grid {
+    /// Each type once, in the order given ("all": Table 1's order).
+    pub types: Vec<&'static crate::genome::types::NetType>,
+    /// Each seed once, in the order given.
+    pub seeds: Vec<u64>,
+}
+
+impl Grid {
+    pub fn parse(types: &str, seeds: &str) -> Result<Grid> {
+        Ok(Grid {
+            types: parse_types(types)?,
+            seeds: parse_seeds(seeds)?,
+        })
+    }
+}
+
 /// Parse a type list: "all" or comma-separated ids.
-pub fn parse_types(s: &str) -> Result<Vec<&'static crate::genome::NetType>> {
+pub fn parse_types(s: &str) -> Result<Vec<&'static crate::genome::types::NetType>> {
     if s.trim().eq_ignore_ascii_case("all") {
         return Ok(crate::genome::types::all().iter().collect());
     }
@@ -423,6 +442,18 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize)> {
         return Err(bad());
     }
     Ok((k, n))
+}
+
+/// The shard `--shard K/N` asks for, else the one of a Slurm job array (its variables read
+/// by `env`), else none.
+pub fn shard_of(
+    flag: Option<&str>,
+    env: impl Fn(&str) -> Option<String>,
+) -> Result<Option<(usize, usize)>> {
+    match flag {
+        Some(x) => parse_shard(x).map(Some),
+        None => shard_from_slurm(env),
+    }
 }
 
 /// The shard from Slurm's job-array variables, when present.

@@ -3,8 +3,9 @@
 
 use crate::config::{apply_model_table, number, numbers};
 use crate::error::{input, Result};
+use gaswalk_kernels::biped::model::BipedModel;
 use gaswalk_kernels::biped::COORD_NAMES;
-use gaswalk_kernels::biped::{self, BipedLanes, BipedModel, Consts};
+use gaswalk_kernels::biped::{self, BipedLanes, Consts};
 use gaswalk_kernels::SinCos;
 use std::f64::consts::PI;
 

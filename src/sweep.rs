@@ -38,6 +38,8 @@ pub struct Variant {
 
 #[derive(Clone, Debug)]
 pub struct Sweep {
+    /// The grid every variant runs, and its two lists as the file writes them (for sweep.md).
+    pub grid: settings::Grid,
     pub types: String,
     pub seeds: String,
     /// Choose a body by a calibration's loss and rule (`choose = ...`).
@@ -157,8 +159,8 @@ impl Sweep {
         .unwrap_or_else(|| "all".into());
         let seeds = grid_list(file.seeds.as_ref(), "seeds", "\"0-9\" or [0, 1, 2]", ctx)?
             .unwrap_or_else(|| "0-9".into());
-        settings::parse_types(&types).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
-        settings::parse_seeds(&seeds).map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
+        let grid = settings::Grid::parse(&types, &seeds)
+            .map_err(|e| Error::Input(format!("{ctx}: {e}")))?;
         let base = file.base.unwrap_or_default();
         let list = match file.variant {
             Some(a) if !a.is_empty() => a,
@@ -209,6 +211,7 @@ impl Sweep {
             }
         }
         Ok(Sweep {
+            grid,
             types,
             seeds,
             choose,
@@ -219,25 +222,19 @@ impl Sweep {
 
     /// Every run of the sweep, variant-major, then type, then seed; a shard takes run i if
     /// i mod N = K - 1, across variants.
-    pub fn plans(&self, out: &Path, shard: Option<(usize, usize)>) -> Result<Vec<RunPlan>> {
+    pub fn plans(&self, out: &Path, shard: Option<(usize, usize)>) -> Vec<RunPlan> {
         let mut all = Vec::new();
         for v in &self.variants {
             all.extend(
-                crate::study::plans(
-                    &self.types,
-                    &self.seeds,
-                    None,
-                    &v.settings,
-                    &out.join(&v.name),
-                )?
-                .into_iter()
-                .map(|p| RunPlan {
-                    label: Some(format!("variant {}:", v.name)),
-                    ..p
-                }),
+                crate::study::plans(&self.grid, None, &v.settings, &out.join(&v.name))
+                    .into_iter()
+                    .map(|p| RunPlan {
+                        label: Some(format!("variant {}:", v.name)),
+                        ..p
+                    }),
             );
         }
-        Ok(settings::shard_select(&all, shard))
+        settings::shard_select(&all, shard)
     }
 }
 
@@ -265,7 +262,7 @@ pub fn claim_folder(out: &Path, sweep: &Sweep, text: &str, force: bool) -> Resul
                 })
                 .map(|v| v.name.as_str())
                 .collect();
-            let grid_changed = old.types != sweep.types || old.seeds != sweep.seeds;
+            let grid_changed = old.grid != sweep.grid;
             if (!changed.is_empty() || grid_changed) && !force {
                 return input(format!(
                     "{}: this folder holds a sweep whose {} differ from the file given. Use another --out folder, or --force to run them again",

@@ -4,11 +4,13 @@
 //! which is why this file holds a single test: nothing else runs while it counts.
 
 use gaswalk::engine::Engine;
-use gaswalk::evaluate::{EvalSettings, Outcome};
+use gaswalk::evolution::trial::Outcome;
 use gaswalk::genome::{types, Genome};
-use gaswalk::phenotype::{decode_into, Phenotype, WeightsKey};
+use gaswalk::phenotype::{decode_into, Phenotype};
 use gaswalk::readings::Readings;
+use gaswalk::rng::WeightsKey;
 use gaswalk::rng::{Purpose, Stream};
+use gaswalk::settings::EvalSettings;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicU64, Ordering};
 use wide::f32x16;

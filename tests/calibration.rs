@@ -3,7 +3,7 @@
 
 use crate::common;
 use gaswalk::kernels::biped::inertia::inertia_bound;
-use gaswalk::kernels::biped::BipedModel;
+use gaswalk::kernels::biped::model::BipedModel;
 use gaswalk::sweep::{Choice, Sweep};
 
 fn committed(path: &str) -> Sweep {

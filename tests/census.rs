@@ -5,9 +5,10 @@
 //! tests/data/census_cases.md (contacts per 25 ms sample, the feet's x every 0.2 s) and its
 //! Figure 2 (`gaswalk replay <run>/peak.json`).
 
+use gaswalk::records::champion::read_champion;
+use gaswalk::records::run_record::eval_from_run_json;
 use gaswalk::report::census::{classify, touchdowns, Census};
-use gaswalk::report::{analyse_trial, eval_from_run_json};
-use gaswalk::run::read_champion;
+use gaswalk::report::load::analyse_trial;
 use gaswalk::simulate::Sample;
 use std::path::Path;
 

@@ -6,7 +6,8 @@
 
 use crate::common;
 use gaswalk::kernels::biped::inertia::{inertia_bound, inertia_bound_on, inverse, mass_matrix};
-use gaswalk::kernels::biped::{BipedModel, KNEE_R};
+use gaswalk::kernels::biped::model::BipedModel;
+use gaswalk::kernels::biped::KNEE_R;
 use gaswalk::simulate::{run, Scenario};
 
 #[test]

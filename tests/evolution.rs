@@ -3,12 +3,16 @@
 
 use crate::common;
 
-use gaswalk::evaluate::{evaluate_genomes, Ending, EvalSettings};
-use gaswalk::ga::{self, Batching, POPULATION};
+use gaswalk::evaluate::evaluate_genomes;
+use gaswalk::evolution::state::RunState;
+use gaswalk::evolution::trial::Ending;
+use gaswalk::ga;
 use gaswalk::genome::{types, Genome};
 use gaswalk::readings::Readings;
 use gaswalk::rng::{Purpose, Stream};
-use gaswalk::run::{RunSpec, RunState};
+use gaswalk::settings::EvalSettings;
+use gaswalk::settings::RunSpec;
+use gaswalk::settings::{Batching, POPULATION};
 use std::path::Path;
 
 fn short_eval(width: usize) -> EvalSettings {
@@ -130,7 +134,8 @@ fn a_flat_genome_round_trips_and_refuses_a_fractional_index() {
         let discrete = net.genes.iter().position(|s| {
             matches!(
                 s.kind,
-                gaswalk::genome::Kind::Nominal { .. } | gaswalk::genome::Kind::Ordered { .. }
+                gaswalk::genome::gene::Kind::Nominal { .. }
+                    | gaswalk::genome::gene::Kind::Ordered { .. }
             )
         });
         if let Some(k) = discrete {
@@ -189,7 +194,7 @@ fn crossover_cuts_between_nodes() {
 
 /// The paper's algorithm, one child at a time: play a tournament, evaluate, insert.
 fn sequential_reference(
-    net: &'static gaswalk::genome::NetType,
+    net: &'static gaswalk::genome::types::NetType,
     seed: u64,
     generations: u64,
     eval: &EvalSettings,
@@ -208,7 +213,7 @@ fn sequential_reference(
 }
 
 fn run_in_memory(
-    net: &'static gaswalk::genome::NetType,
+    net: &'static gaswalk::genome::types::NetType,
     seed: u64,
     generations: u64,
     batching: Batching,
@@ -257,7 +262,7 @@ fn exact_batching_reproduces_the_sequential_algorithm() {
 /// The out-of-order pipeline of `study`, in memory: outcomes come back in a scrambled order
 /// (a fixed pseudo-random pick among the evaluations in flight).
 fn run_pipelined(
-    net: &'static gaswalk::genome::NetType,
+    net: &'static gaswalk::genome::types::NetType,
     seed: u64,
     generations: u64,
     eval: &EvalSettings,
@@ -647,7 +652,7 @@ fn replay_reproduces_the_evaluators_fitness() {
         let pop = ga::initial_population(types::by_id(id).unwrap(), 11, &Readings::default());
         let (o, _) = evaluate_genomes(&pop[..12], 11, 0, &eval);
         for (i, (g, out)) in pop[..12].iter().zip(&o).enumerate() {
-            let key = gaswalk::phenotype::WeightsKey {
+            let key = gaswalk::rng::WeightsKey {
                 seed: 11,
                 evaluation: i as u64,
             };

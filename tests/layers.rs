@@ -65,6 +65,7 @@ fn after<'a>(code: &'a str, prefix: &str) -> Vec<Vec<&'a str>> {
 fn check(
     order: &[String],
     files: &[PathBuf],
+    skip_tests: bool,
     module_of: impl Fn(&Path) -> Option<String>,
     target: impl Fn(&Path, &str, &[&str]) -> Option<String>,
 ) -> Vec<String> {
@@ -78,7 +79,12 @@ fn check(
                 f.display()
             )
         });
-        let text = code(&std::fs::read_to_string(f).unwrap());
+        let text = std::fs::read_to_string(f).unwrap();
+        // a folder's order holds for its code; a test module may reach anything
+        let text = code(match skip_tests {
+            true => text.split("#[cfg(test)]").next().unwrap_or(""),
+            false => &text,
+        });
         for prefix in ["crate::", "super::"] {
             for path in after(&text, prefix) {
                 let Some(to) = target(f, prefix, &path) else {
@@ -115,6 +121,7 @@ fn the_crate_uses_only_lower_layers() {
     let bad = check(
         &order,
         &rust_files(&src),
+        false,
         |f| {
             let rel = f.strip_prefix(&src).unwrap();
             let top = rel.iter().next()?.to_str()?.trim_end_matches(".rs");
@@ -145,6 +152,7 @@ fn the_kernels_use_only_lower_layers() {
     let bad = check(
         &order,
         &rust_files(&src),
+        false,
         |f| {
             let rel = f.strip_prefix(&src).unwrap();
             let parts: Vec<&str> = rel.iter().filter_map(|p| p.to_str()).collect();
@@ -181,6 +189,92 @@ fn the_kernels_use_only_lower_layers() {
     assert!(
         bad.is_empty(),
         "references against the kernel layer order:\n{}",
+        bad.join("\n")
+    );
+}
+
+/// The order inside one module folder of src (report/, evolution/, records/): the line of
+/// ARCHITECTURE.md that starts with `label`, its file stems lowest first, `mod` for the
+/// folder's mod.rs. `crate::<folder>::x`, `super::x` (and, for evolution, the crate-root
+/// re-exports `crate::x`) name file x; `super::item` names mod.rs.
+fn check_folder(label: &str, folder: &str, root_aliases: &[&str]) {
+    let order = declared(label);
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("src")
+        .join(folder);
+    let files: Vec<PathBuf> = rust_files(&dir)
+        .into_iter()
+        .filter(|f| f.parent() == Some(dir.as_path()))
+        .collect();
+    let known = |m: &str| order.iter().any(|o| o == m);
+    let bad = check(
+        &order,
+        &files,
+        true,
+        |f| Some(f.file_stem()?.to_str()?.to_string()),
+        |_, prefix, path| match (prefix, path) {
+            ("crate::", [top, m, ..]) if *top == folder && known(m) => Some(m.to_string()),
+            ("crate::", [top, ..]) if *top == folder => Some("mod".into()),
+            ("crate::", [m, ..]) if root_aliases.contains(m) => Some(m.to_string()),
+            ("super::", [m, ..]) if known(m) => Some(m.to_string()),
+            ("super::", [_, ..]) => Some("mod".into()),
+            _ => None,
+        },
+    );
+    assert!(
+        bad.is_empty(),
+        "references against the order inside src/{folder}:\n{}",
+        bad.join("\n")
+    );
+}
+
+#[test]
+fn the_report_files_use_only_lower_files() {
+    check_folder("Report layer order:", "report", &[]);
+}
+
+#[test]
+fn the_evolution_files_use_only_lower_files() {
+    let aliases = [
+        "ga", "engine", "evaluate", "pipeline", "run", "study", "trial",
+    ];
+    check_folder("Evolution layer order:", "evolution", &aliases);
+}
+
+#[test]
+fn the_records_files_use_only_lower_files() {
+    check_folder("Records layer order:", "records", &[]);
+}
+
+/// Every name is imported from where it is defined: no glob import of the crate's own
+/// modules (`use super::*` hides which file a name comes from and lets files import each
+/// other in a circle the order above cannot see) and no re-export that keeps an old address,
+/// outside `#[cfg(test)]` modules and the two crate roots.
+#[test]
+fn names_are_imported_from_their_definitions() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut bad = Vec::new();
+    for dir in ["src", "kernels/src"] {
+        for f in rust_files(&root.join(dir)) {
+            let text = std::fs::read_to_string(&f).unwrap();
+            let before_tests = code(text.split("#[cfg(test)]").next().unwrap_or(""));
+            let is_root = f.ends_with("src/lib.rs");
+            for line in before_tests.lines().map(str::trim) {
+                let own_glob = (line.starts_with("use super::") || line.starts_with("use crate::"))
+                    && line.ends_with("::*;");
+                let forwarding = line.starts_with("pub use ") && !is_root;
+                if own_glob || forwarding {
+                    bad.push(format!(
+                        "{}: {line}",
+                        f.strip_prefix(root).unwrap().display()
+                    ));
+                }
+            }
+        }
+    }
+    assert!(
+        bad.is_empty(),
+        "glob imports or forwarding re-exports:\n{}",
         bad.join("\n")
     );
 }

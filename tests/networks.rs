@@ -1,21 +1,24 @@
 //! The network equations of docs/model.md section 3 on cases worked by hand, lane-width parity for every
 //! type, the genome file format and the totality of decoding.
 
-use gaswalk::phenotype::WeightsKey;
 use gaswalk::readings::Readings;
+use gaswalk::rng::WeightsKey;
 const KEY0: WeightsKey = WeightsKey {
     seed: 0,
     evaluation: 0,
 };
-use gaswalk::evaluate::{evaluate, EvalSettings};
+use gaswalk::evaluate::evaluate;
+use gaswalk::genome::gene::{Kind, Value};
 use gaswalk::genome::types::{self, SensorLayout, GAINS};
-use gaswalk::genome::{Genome, Kind, Value};
+use gaswalk::genome::Genome;
+use gaswalk::kernels::nets;
 use gaswalk::kernels::nets::gasnet::{gain_from_index, modulated_index};
+use gaswalk::kernels::nets::layout::{Family, GasNetInput, Layout};
 use gaswalk::kernels::nets::plasticity::{delta, Rule};
 use gaswalk::kernels::nets::pnn::gas_factor;
-use gaswalk::kernels::nets::{self, Family, GasNetInput, Layout};
 use gaswalk::phenotype::{arc_connections, decode};
 use gaswalk::rng::{Purpose, Stream};
+use gaswalk::settings::EvalSettings;
 use glam::DVec2;
 use proptest::prelude::*;
 use std::f64::consts::PI;
@@ -218,7 +221,7 @@ fn pnn_weights_adapt_without_gas_in_3r_but_not_in_4r() {
         for i in 0..16 {
             blk[lay.sign + i] = 1.0;
             blk[lay.eta + i] = 0.9;
-            if lay.inv_s != nets::NONE {
+            if lay.inv_s != nets::layout::NONE {
                 blk[lay.inv_s + i] = 1.0;
             }
         }
@@ -321,7 +324,7 @@ fn every_type_gives_bit_identical_fitness_at_lane_widths_1_8_16() {
         let (scalar, _) = evaluate(net, &ph, &short_settings(1));
         let (w8, _) = evaluate(net, &ph, &short_settings(8));
         let (w16, _) = evaluate(net, &ph, &short_settings(16));
-        let bits = |o: &[gaswalk::evaluate::Outcome]| {
+        let bits = |o: &[gaswalk::evolution::trial::Outcome]| {
             o.iter()
                 .map(|x| (x.fitness.to_bits(), x.t_end.to_bits()))
                 .collect::<Vec<_>>()
@@ -426,7 +429,7 @@ fn pnn_initial_weights_are_drawn_per_evaluation_not_per_genome() {
     assert_ne!(decode(&g4, &r, key(1, 7)).plastic0, w(&a, key(1, 7)));
 }
 
-fn extreme_genome(net: &'static gaswalk::genome::NetType, high: bool) -> Genome {
+fn extreme_genome(net: &'static gaswalk::genome::types::NetType, high: bool) -> Genome {
     let nodes: Vec<Vec<Value>> = (0..net.cells)
         .map(|_| {
             net.genes
@@ -501,8 +504,8 @@ proptest! {
 /// (`delta` then `adapt`) at every lane width, for every rule mix and node count.
 #[allow(clippy::needless_range_loop)] // lanes and nodes index several arrays at once
 fn adapt_all_matches<L: gaswalk::kernels::Lane>(seed: u64) {
+    use gaswalk::kernels::nets::layout::MAX_NODES;
     use gaswalk::kernels::nets::plasticity::{adapt, adapt_all};
-    use gaswalk::kernels::nets::MAX_NODES;
     let mut rng = Stream::new("3R", seed, Purpose::InitialPopulation, 99);
     let mut u = || rng.uniform();
     for n in [13usize, 16, 21, 32] {

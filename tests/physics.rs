@@ -1,7 +1,8 @@
 //! Physics invariants of the biped integrator, as docs/model.md section 1 defines its validation.
 
 use faer::prelude::Solve;
-use gaswalk::kernels::biped::{self, BipedLanes, BipedModel, Consts, FELL, RUNNING};
+use gaswalk::kernels::biped::model::BipedModel;
+use gaswalk::kernels::biped::{self, BipedLanes, Consts, FELL, RUNNING};
 use gaswalk::kernels::{Lane, SinCos};
 use gaswalk::simulate::{run, Sample, Scenario};
 use wide::{f32x16, f32x8};

@@ -5,10 +5,13 @@
 use crate::common;
 
 use gaswalk::ga;
-use gaswalk::genome::{types, Genome, Kind, Value};
-use gaswalk::kernels::nets::{self, Family, GasNetInput, Layout};
-use gaswalk::phenotype::{decode, WeightsKey};
+use gaswalk::genome::gene::{Kind, Value};
+use gaswalk::genome::{types, Genome};
+use gaswalk::kernels::nets;
+use gaswalk::kernels::nets::layout::{Family, GasNetInput, Layout};
+use gaswalk::phenotype::decode;
 use gaswalk::readings::*;
+use gaswalk::rng::WeightsKey;
 use gaswalk::rng::{Purpose, Stream};
 
 const KEY: WeightsKey = WeightsKey {

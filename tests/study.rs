@@ -18,13 +18,13 @@ fn gaswalk(args: &[&str]) -> std::process::Output {
 #[test]
 fn shards_partition_the_runs_exactly_once() {
     let s = Settings::default();
-    let all = gaswalk::study::plans("all", "0-9", None, &s, Path::new("r")).unwrap();
+    let grid = gaswalk::settings::Grid::parse("all", "0-9").unwrap();
+    let all = gaswalk::study::plans(&grid, None, &s, Path::new("r"));
     assert_eq!(all.len(), 140);
     for n in [1, 2, 3, 7, 140, 200] {
         let mut seen = std::collections::HashMap::new();
         for k in 1..=n {
-            for p in gaswalk::study::plans("all", "0-9", Some((k, n)), &s, Path::new("r")).unwrap()
-            {
+            for p in gaswalk::study::plans(&grid, Some((k, n)), &s, Path::new("r")) {
                 *seen.entry(p.dir.clone()).or_insert(0) += 1;
             }
         }

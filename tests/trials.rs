@@ -4,13 +4,17 @@
 
 use crate::common;
 
-use gaswalk::evaluate::{evaluate, EvalSettings};
+use gaswalk::evaluate::evaluate;
 use gaswalk::ga;
-use gaswalk::genome::{types, Genome, Kind, Value};
-use gaswalk::kernels::biped::{self, BipedLanes, BipedModel, Consts, FELL, RUNNING};
-use gaswalk::phenotype::{decode, WeightsKey};
+use gaswalk::genome::gene::{Kind, Value};
+use gaswalk::genome::{types, Genome};
+use gaswalk::kernels::biped::model::BipedModel;
+use gaswalk::kernels::biped::{self, BipedLanes, Consts, FELL, RUNNING};
+use gaswalk::phenotype::decode;
 use gaswalk::readings::Readings;
+use gaswalk::rng::WeightsKey;
 use gaswalk::rng::{Purpose, Stream};
+use gaswalk::settings::EvalSettings;
 use std::path::Path;
 
 fn gaswalk(args: &[&str]) -> std::process::Output {
@@ -189,7 +193,7 @@ fn a_knee_on_the_ground_ends_the_trial_as_a_fall_at_that_substep() {
 #[test]
 fn the_hip_fall_reading_watches_the_hip_height() {
     let model = BipedModel {
-        fall_height: biped::FallHeight::Hip,
+        fall_height: biped::model::FallHeight::Hip,
         ..BipedModel::default()
     };
     let c = Consts::<f64>::new(&model, true);

@@ -5,12 +5,14 @@
 //! refused with exit 2 and nothing written.
 
 use crate::common::{self, gw};
-use gaswalk::evaluate::{evaluate, EvalSettings};
+use gaswalk::evaluate::evaluate;
 use gaswalk::genome::{types, Genome};
-use gaswalk::phenotype::{decode, Phenotype, WeightsKey};
+use gaswalk::phenotype::{decode, Phenotype};
 use gaswalk::readings::{Evaluation, VARIED_TRIALS};
 use gaswalk::records::genome_file::{open_genome, Given};
+use gaswalk::rng::WeightsKey;
 use gaswalk::rng::{Purpose, Stream};
+use gaswalk::settings::EvalSettings;
 use std::path::Path;
 
 const VARIED: &str = "evaluation = \"varied\"\n";

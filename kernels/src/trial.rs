@@ -1,10 +1,12 @@
 //! One network step of a trial (docs/model.md section 4): read the foot contact sensors, update the network,
 //! map the motor outputs to rest angles, run the physics substeps.
 
-use crate::biped::{self, BipedLanes, BipedModel, Consts};
+use crate::biped::model::BipedModel;
+use crate::biped::{self, BipedLanes, Consts};
 use crate::lane::Lane;
 use crate::math::SinCos;
-use crate::nets::{self, Layout};
+use crate::nets;
+use crate::nets::layout::Layout;
 
 /// Everything constant during a trial, splatted into lanes.
 #[derive(Clone, Copy, Debug)]

@@ -16,7 +16,11 @@ Functions and classes (see each one's docstring):
 - Encoding(type): dim, lower, upper, names, discrete, expressed, encode, decode, decode_many;
 - Evaluator(type, model=None, trial_steps=800, lane_width=None, threads=None, **readings):
   evaluate(genomes or array, weights_keys=None, details=False);
-- replay(genome, model=None, trial_steps=800, weights_key=None, seconds=None, **readings).
+- replay(genome, model=None, trial_steps=800, weights_key=None, seconds=None, **readings);
+- study(out, types="all", seeds="0-9", config=None, generations=None, batching=None,
+  lane_width=None, force=False, shard=None), evolve(net_type, seed=0, out=None, ...),
+  report(results, out=None, figures=True, compare=None, allow_mixed=False): the commands
+  `gaswalk study`, `evolve` and `report`, the same plans and the same files byte for byte.
 """
 
 from ._gaswalk import (
@@ -28,6 +32,9 @@ from ._gaswalk import (
     model_constants,
     presets,
     random_genomes,
+    evolve,
+    report,
+    study,
     replay,
 )
 from ._gaswalk import types_ as types
@@ -43,4 +50,7 @@ __all__ = [
     "random_genomes",
     "replay",
     "types",
+    "study",
+    "evolve",
+    "report",
 ]

@@ -6,22 +6,29 @@
 //! of the same genome and PNN weights key. Every error is a Python exception; the work runs
 //! with the GIL released.
 
+use gaswalk::commands::report::ReportPlan;
+use gaswalk::commands::study::{SettingsGiven, StudyPlan};
 use gaswalk::config::{ModelInput, SettingValue};
 use gaswalk::encoding::Encoding;
-use gaswalk::evaluate::{evaluate, Ending, EvalSettings};
-use gaswalk::genome::{types, Genome, Kind, NetType};
+use gaswalk::evaluate::evaluate;
+use gaswalk::evolution::trial::Ending;
+use gaswalk::genome::gene::Kind;
+use gaswalk::genome::types::NetType;
+use gaswalk::genome::{types, Genome};
 use gaswalk::kernels::biped::model::{PARAMS, PRESETS};
 use gaswalk::phenotype::{decode, Phenotype};
 use gaswalk::readings::{Readings, KEYS as READING_KEYS};
 use gaswalk::records::genome_file::{open_genome, parse_genome_file, GenomeFile, Given};
 use gaswalk::replay::FileReplay;
 use gaswalk::rng::WeightsKey;
-use gaswalk::settings::SettingsInput;
+use gaswalk::settings::EvalSettings;
+use gaswalk::settings::{Grid, SettingsInput};
 use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyRuntimeWarning, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use rayon::prelude::*;
+use std::path::PathBuf;
 use std::sync::Arc;
 
 /// The study-config keys an evaluation takes besides the model: the fall height, the GasNet
@@ -211,7 +218,7 @@ impl PyGenome {
 
     /// The genome as the CLI writes it (`gaswalk random-genome`), JSON text.
     fn to_json(&self) -> String {
-        gaswalk::run::pretty(&self.genome.to_json())
+        gaswalk::records::pretty(&self.genome.to_json())
     }
 
     /// Write the genome file atomically (a temporary file renamed into place).
@@ -494,7 +501,7 @@ impl PyEvaluator {
             Batch::Genomes(list) => (list.iter().map(|g| &g.get().genome).collect(), &[]),
             Batch::Rows(r) => (Vec::new(), r),
         };
-        let run = || -> Result<Vec<gaswalk::evaluate::Outcome>, String> {
+        let run = || -> Result<Vec<gaswalk::evolution::trial::Outcome>, String> {
             let phenotypes: Vec<Phenotype> = if rows.is_empty() {
                 genomes
                     .par_iter()
@@ -675,7 +682,7 @@ impl Batch<'_> {
 
 fn model_dict<'py>(
     py: Python<'py>,
-    m: &gaswalk::kernels::biped::BipedModel,
+    m: &gaswalk::kernels::biped::model::BipedModel,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for p in PARAMS {
@@ -885,6 +892,93 @@ fn replay<'py>(
     Ok(d)
 }
 
+/// The settings a study, a run or a sweep is given from Python: a config file and the
+/// command line's overrides, checked as `gaswalk study` checks them.
+fn settings_given(
+    config: Option<PathBuf>,
+    generations: Option<u64>,
+    batching: Option<String>,
+    lane_width: Option<usize>,
+) -> SettingsGiven {
+    SettingsGiven {
+        config,
+        generations,
+        batching,
+        lane_width,
+    }
+}
+
+/// Run a study (types x seeds) into `out`, as `gaswalk study` does: the same plan, the same
+/// files byte for byte; finished runs are kept, interrupted ones resume. Returns the
+/// closing line. `shard=(k, n)` takes shard k of n.
+#[pyfunction]
+#[pyo3(signature = (out, types = "all".to_string(), seeds = "0-9".to_string(), config = None, generations = None, batching = None, lane_width = None, force = false, shard = None))]
+#[allow(clippy::too_many_arguments)]
+fn study(
+    py: Python<'_>,
+    out: PathBuf,
+    types: String,
+    seeds: String,
+    config: Option<PathBuf>,
+    generations: Option<u64>,
+    batching: Option<String>,
+    lane_width: Option<usize>,
+    force: bool,
+    shard: Option<(usize, usize)>,
+) -> PyResult<String> {
+    let s = settings_given(config, generations, batching, lane_width)
+        .settings()
+        .map_err(value_error)?;
+    if let Some((k, n)) = shard {
+        gaswalk::settings::parse_shard(&format!("{k}/{n}")).map_err(value_error)?;
+    }
+    let grid = Grid::parse(&types, &seeds).map_err(value_error)?;
+    let plan = StudyPlan::new(&grid, shard, &s, &out, force);
+    let summary = py.detach(|| plan.run()).map_err(value_error)?;
+    Ok(plan.closing(&summary))
+}
+
+/// One evolutionary run, as `gaswalk evolve` does (default folder runs/<type>/seed<seed>).
+#[pyfunction]
+#[pyo3(signature = (net_type, seed = 0, out = None, config = None, generations = None, batching = None, lane_width = None, force = false))]
+#[allow(clippy::too_many_arguments)]
+fn evolve(
+    py: Python<'_>,
+    net_type: &str,
+    seed: u64,
+    out: Option<PathBuf>,
+    config: Option<PathBuf>,
+    generations: Option<u64>,
+    batching: Option<String>,
+    lane_width: Option<usize>,
+    force: bool,
+) -> PyResult<String> {
+    let net = crate::net_type(net_type)?;
+    let s = settings_given(config, generations, batching, lane_width)
+        .settings()
+        .map_err(value_error)?;
+    let plan = StudyPlan::single(net, seed, &s, out, force);
+    let summary = py.detach(|| plan.run()).map_err(value_error)?;
+    Ok(plan.closing(&summary))
+}
+
+/// The report of a results folder (a study's, or a sweep's), as `gaswalk report` does;
+/// returns the path of report.md (sweep.md for a sweep).
+#[pyfunction]
+#[pyo3(signature = (results, out = None, figures = true, compare = None, allow_mixed = false))]
+fn report(
+    py: Python<'_>,
+    results: PathBuf,
+    out: Option<PathBuf>,
+    figures: bool,
+    compare: Option<PathBuf>,
+    allow_mixed: bool,
+) -> PyResult<PathBuf> {
+    let plan =
+        ReportPlan::new(&results, out, figures, compare, allow_mixed).map_err(value_error)?;
+    py.detach(|| plan.run()).map_err(value_error)
+}
+
 #[pymodule]
 fn _gaswalk(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyGenome>()?;
@@ -896,6 +990,9 @@ fn _gaswalk(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(model_constants, m)?)?;
     m.add_function(wrap_pyfunction!(random_genomes, m)?)?;
     m.add_function(wrap_pyfunction!(replay, m)?)?;
+    m.add_function(wrap_pyfunction!(study, m)?)?;
+    m.add_function(wrap_pyfunction!(evolve, m)?)?;
+    m.add_function(wrap_pyfunction!(report, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -359,3 +359,51 @@ def test_a_varied_evaluation_is_the_worst_of_its_five_trials(type_id):
 def test_evaluation_must_be_paper_or_varied():
     with pytest.raises(ValueError, match="evaluation"):
         gaswalk.Evaluator("6R", evaluation="noisy")
+
+
+def _files(root):
+    """Every file under a folder by relative path, without what depends on the machine or
+    the clock (timing.csv, machine.json) and the lock files."""
+    skip = {"timing.csv", "machine.json", ".lock"}
+    return {
+        p.relative_to(root).as_posix(): p.read_bytes()
+        for p in sorted(root.rglob("*"))
+        if p.is_file() and p.name not in skip
+    }
+
+
+@pytest.mark.skipif(not BIN.exists(), reason="needs `cargo build --release` first")
+def test_study_evolve_and_report_from_python_write_the_cli_files_byte_for_byte(
+    tmp_path, monkeypatch
+):
+    py, cli = tmp_path / "py", tmp_path / "cli"
+    py.mkdir()
+    cli.mkdir()
+    # the same relative folders, so that any path a file names is the same text
+    monkeypatch.chdir(py)
+    line = gaswalk.study("results", types="6R,3R", seeds="0-1", generations=2)
+    assert "results in results" in line
+    gaswalk.evolve("1R", seed=4, out="one/1R/seed4", generations=1)
+    assert gaswalk.report("results", figures=False).name == "report.md"
+    run = lambda *a: subprocess.run([str(BIN), *a], cwd=cli, check=True, capture_output=True)
+    run("study", "--types", "6R,3R", "--seeds", "0-1", "--generations", "2", "--out", "results")
+    run("evolve", "--type", "1R", "--seed", "4", "--out", "one/1R/seed4", "--generations", "1")
+    run("report", "results", "--no-figures")
+    ours, theirs = _files(py), _files(cli)
+    assert "results/report/report.md" in ours and "one/1R/seed4/final_best.json" in ours
+    assert "results/6R/seed1/checkpoint.json" in ours
+    assert sorted(ours) == sorted(theirs)
+    differ = [f for f in ours if ours[f] != theirs[f]]
+    assert not differ, f"files that differ from the CLI's: {differ}"
+
+
+def test_study_from_python_refuses_bad_input_writing_nothing(tmp_path):
+    with pytest.raises(ValueError, match="unknown network type|15R"):
+        gaswalk.study(tmp_path / "r", types="15R", seeds="0")
+    with pytest.raises(ValueError, match="--batching"):
+        gaswalk.study(tmp_path / "r", types="6R", seeds="0", batching="fast")
+    with pytest.raises(ValueError, match="shard"):
+        gaswalk.study(tmp_path / "r", types="6R", seeds="0", shard=(3, 2))
+    with pytest.raises(ValueError, match="no such results folder"):
+        gaswalk.report(tmp_path / "nothing")
+    assert list(tmp_path.iterdir()) == []

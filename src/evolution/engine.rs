@@ -13,12 +13,13 @@
 //! (`BipedLanes::sim`), so its five trials fill lanes as five genomes would; its outcome is
 //! returned once the last of them ends ([`Outcome::worst_of`], in trial order).
 
-use super::trial::{EvalSettings, Outcome, Usage};
-use crate::genome::NetType;
+use super::trial::{Outcome, Usage};
+use crate::genome::types::NetType;
 use crate::phenotype::{layout_for, Phenotype};
 use crate::readings::MAX_TRIALS;
+use crate::settings::EvalSettings;
 use gaswalk_kernels::biped::{self, BipedLanes, RUNNING};
-use gaswalk_kernels::nets::Layout;
+use gaswalk_kernels::nets::layout::Layout;
 use gaswalk_kernels::soa;
 use gaswalk_kernels::trial::{network_step, TrialModel};
 use gaswalk_kernels::SinCos;

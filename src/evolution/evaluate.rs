@@ -2,9 +2,13 @@
 //! work is [`super::engine`]; what a trial takes and gives is [`super::trial`].
 
 use super::engine::Engine;
-pub use super::trial::{Ending, EvalSettings, Outcome, Usage};
-use crate::genome::{Genome, NetType};
-use crate::phenotype::{decode, Phenotype, WeightsKey};
+use crate::evolution::trial::Outcome;
+use crate::evolution::trial::Usage;
+use crate::genome::types::NetType;
+use crate::genome::Genome;
+use crate::phenotype::{decode, Phenotype};
+use crate::rng::WeightsKey;
+use crate::settings::EvalSettings;
 use gaswalk_kernels::SinCos;
 use rayon::prelude::*;
 

@@ -2,14 +2,16 @@
 //! found by short random walks, the principal-fittest rule, single-point crossover between
 //! nodes and mutation by gene kind. Pure logic: no I/O, no evaluation.
 
-use crate::genome::{Genome, Kind, NetType};
+use crate::genome::gene::Kind;
+use crate::genome::types::NetType;
+use crate::genome::Genome;
 use crate::readings::{Readings, RealMutation, WeightMutation};
+use crate::records::generations::Stats;
 use crate::rng::{Purpose, Stream};
+use crate::settings::Batching;
+use crate::settings::GRID;
+use crate::settings::POPULATION;
 use std::f64::consts::TAU;
-
-pub use crate::settings::{GRID, POPULATION};
-
-pub use crate::settings::Batching;
 
 /// The three cells of a tournament, in draw order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -308,8 +310,6 @@ pub fn next_batch(
     }
     batch
 }
-
-pub use crate::records::generations::Stats;
 
 pub fn stats(fitness: &[f64]) -> Stats {
     let mut s = fitness.to_vec();

@@ -3,7 +3,8 @@
 //! - [`engine`]: the lockstep lane pool that runs trials of one type;
 //! - [`evaluate`]: one batch of genomes through a pool;
 //! - [`ga`]: the distributed steady-state GA (population, tournaments, mutation);
-//! - [`run`]: one run's state, checkpoints and result files;
+//! - [`state`]: one run's state between batches and when it is written;
+//! - [`run`]: one run's folder (result files, checkpoint, locks, --force) as a transaction;
 //! - [`pipeline`]: out-of-order exact scheduling of a run's evaluations;
 //! - [`study`]: many runs sharing pools, resumable and shardable.
 
@@ -12,5 +13,6 @@ pub mod evaluate;
 pub mod ga;
 pub mod pipeline;
 pub mod run;
+pub mod state;
 pub mod study;
 pub mod trial;

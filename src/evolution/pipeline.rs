@@ -20,9 +20,10 @@
 //! `generation` batching keeps its own shape: a whole pseudo-generation at a time.
 
 use super::trial::Outcome;
-use crate::ga::{self, Batching, Members, POPULATION};
+use crate::evolution::state::{Pending, RunState};
+use crate::ga::{self, Members};
 use crate::genome::Genome;
-use crate::run::{Pending, RunState};
+use crate::settings::{Batching, POPULATION};
 use std::collections::{BTreeMap, VecDeque};
 
 /// How many tournaments past the oldest uncommitted one may be looked at.

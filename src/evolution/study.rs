@@ -7,9 +7,12 @@
 use super::trial::Usage;
 use crate::engine::Engine;
 use crate::error::Result;
-use crate::phenotype::{decode_into, Phenotype, WeightsKey};
+use crate::evolution::state::RunState;
+use crate::phenotype::{decode_into, Phenotype};
 use crate::pipeline::Pipeline;
-use crate::run::{Decision, Journal, RunDir, RunSpec, RunState, Verdict};
+use crate::rng::WeightsKey;
+use crate::run::{Decision, Journal, RunDir, Verdict};
+use crate::settings::RunSpec;
 use gaswalk_kernels::SinCos;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -89,7 +92,7 @@ impl Active {
         self.timing
             .push((g, self.generation_started.elapsed().as_secs_f64()));
         self.generation_started = Instant::now();
-        if crate::run::checkpoint_due(&self.state, self.last_written) {
+        if crate::evolution::state::checkpoint_due(&self.state, self.last_written) {
             self.dir.write_generation(&self.state, &self.timing)?;
             self.last_written = Some(Instant::now());
         }
@@ -596,7 +599,7 @@ fn run_group_with<L: SinCos>(
 
 /// The spec of one run of a study.
 pub fn run_spec(
-    net: &'static crate::genome::NetType,
+    net: &'static crate::genome::types::NetType,
     seed: u64,
     s: &crate::settings::Settings,
 ) -> RunSpec {
@@ -612,14 +615,12 @@ pub fn run_spec(
 /// The validated plan of a study: every run and its folder.
 /// `shard`: (k, n), run i going to shard k when i mod n = k - 1; None: every run.
 pub fn plans(
-    types_arg: &str,
-    seeds_arg: &str,
+    grid: &crate::settings::Grid,
     shard: Option<(usize, usize)>,
     s: &crate::settings::Settings,
     out: &std::path::Path,
-) -> Result<Vec<RunPlan>> {
-    let nets = crate::settings::parse_types(types_arg)?;
-    let seeds = crate::settings::parse_seeds(seeds_arg)?;
+) -> Vec<RunPlan> {
+    let (nets, seeds) = (&grid.types, &grid.seeds);
     let all: Vec<RunPlan> = nets
         .iter()
         .flat_map(|net| seeds.iter().map(move |&seed| (*net, seed)))
@@ -629,5 +630,5 @@ pub fn plans(
             dir: out.join(net.id).join(format!("seed{seed}")),
         })
         .collect();
-    Ok(crate::settings::shard_select(&all, shard))
+    crate::settings::shard_select(&all, shard)
 }

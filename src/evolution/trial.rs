@@ -6,8 +6,6 @@ use crate::readings::MAX_TRIALS;
 use gaswalk_kernels::biped::{BipedLanes, EXPLODED, FELL};
 use gaswalk_kernels::Lane;
 
-pub use crate::settings::EvalSettings;
-
 /// How a trial ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Ending {

@@ -40,8 +40,6 @@ pub struct GeneSpec {
     pub doc: &'static str,
 }
 
-pub use crate::readings::{TAU_EXPONENTS, TAU_EXPONENTS_WITH_6};
-
 impl Value {
     /// The value's numbers in a flat genome (docs/model.md section 3, "Flat genomes"),
     /// appended to `out`; [`Kind::check`] it first.

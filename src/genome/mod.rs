@@ -4,10 +4,10 @@
 pub mod gene;
 pub mod types;
 
-pub use gene::{GeneSpec, Kind, Value};
-pub use types::{NetType, SensorLayout};
-
 use crate::error::{input, Error, Result};
+use crate::genome::gene::Kind;
+use crate::genome::gene::Value;
+use crate::genome::types::NetType;
 use crate::readings::{CenterCrossing, Readings};
 use crate::rng::Stream;
 use serde_json::{json, Map, Value as Json};

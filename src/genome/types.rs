@@ -4,7 +4,7 @@
 
 use super::gene::{GeneSpec, Kind};
 use crate::readings::{HybridGenes, Readings};
-use gaswalk_kernels::nets::{Family, Sensor, MAX_NODES};
+use gaswalk_kernels::nets::layout::{Family, Sensor, MAX_NODES};
 use std::f64::consts::TAU;
 use std::sync::OnceLock;
 

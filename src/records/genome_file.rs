@@ -216,7 +216,7 @@ impl GenomeFile {
     pub fn weights_key(&self, given: Option<WeightsKey>) -> Result<WeightsKey> {
         let fresh_weights = matches!(
             self.genome.net.family,
-            gaswalk_kernels::nets::Family::Pnn { .. }
+            gaswalk_kernels::nets::layout::Family::Pnn { .. }
         );
         if self.keyless_record && fresh_weights && given.is_none() {
             return Err(Error::Input(format!(

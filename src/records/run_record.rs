@@ -7,7 +7,8 @@
 
 use super::{format_of, MadeBy, FORMAT};
 use crate::error::{Error, Result};
-use crate::genome::{types, NetType};
+use crate::genome::types;
+use crate::genome::types::NetType;
 use crate::readings::Evaluation;
 use crate::settings::{
     fall_name, gasnet_input_name, parse_fall, parse_gasnet_input, Batching, EvalSettings, RunSpec,

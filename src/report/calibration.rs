@@ -4,7 +4,7 @@
 //! runs stayed up). Fixed before any study of the calibration they judge was run.
 
 use super::census::Census;
-use super::Summary;
+use super::summary::{PeakRun, Summary};
 use crate::sweep::Variant;
 
 /// Values below this count as this in both losses (m).
@@ -78,19 +78,6 @@ pub const S_WIDE_BAND: (f64, f64) = (0.5, 1.5);
 pub const S_MIN_RUNS: usize = 10;
 /// S below this counts as this (and S is this when no run lies in the wider band).
 pub const S_FLOOR: f64 = 0.5;
-
-/// One run's peak genome as L3 reads it.
-#[derive(Clone, Debug)]
-pub struct PeakRun {
-    /// Position of the run's type in Table 1 (0 = 1R).
-    pub type_order: usize,
-    pub type_id: &'static str,
-    pub seed: u64,
-    /// m: the run's peak fitness.
-    pub peak: f64,
-    /// The census of the peak genome's trial.
-    pub census: Census,
-}
 
 /// L3 and its terms.
 #[derive(Clone, Copy, Debug, PartialEq)]

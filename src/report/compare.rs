@@ -1,6 +1,13 @@
 //! The report's comparison with another results folder (`--compare`).
-
-use super::*;
+use crate::error::Result;
+use crate::files::CsvFile;
+use crate::records::run_record::differing_settings;
+use crate::report::load::experiment_of;
+use crate::report::load::TypeResult;
+use crate::report::stats;
+use crate::report::tables::f2;
+use std::fmt::Write;
+use std::path::Path;
 
 /// Per type, peak and mean of two results folders side by side (typically the `exact` and
 /// `generation` batching modes), with a Mann-Whitney U test between their final bests.

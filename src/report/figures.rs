@@ -1,7 +1,17 @@
 //! The report's figures: fitness curves, Figures 1 and 2 and the network of each type's
 //! best run, and the gallery of the census classes.
-
-use super::*;
+use crate::error::Result;
+use crate::files::write_atomic;
+use crate::replay::replay;
+use crate::report::load::RunResult;
+use crate::report::load::TypeResult;
+use crate::report::network;
+use crate::report::paper::paper_rows;
+use crate::report::plots;
+use crate::report::stats;
+use rayon::prelude::*;
+use std::fmt::Write;
+use std::path::Path;
 
 /// Mean, min and max over runs of the best-so-far, per generation.
 pub(super) fn curve_of(t: &TypeResult) -> plots::Curve {
@@ -103,7 +113,7 @@ pub(super) fn gallery(out: &Path, types_res: &[TypeResult]) -> Result<String> {
             }
         }
     }
-    best.sort_by_key(|b| census::CLASSES.iter().position(|c| *c == b.0));
+    best.sort_by_key(|b| super::census::CLASSES.iter().position(|c| *c == b.0));
     let rows = best
         .par_iter()
         .map(|(class, t, r)| {

@@ -1,7 +1,17 @@
 //! The report's gait sections: the census of the runs' peak genomes and their robustness
 //! (docs/model.md section 10).
-
-use super::*;
+use crate::error::Result;
+use crate::files::CsvFile;
+use crate::report::calibration;
+use crate::report::census::Census;
+use crate::report::load::TypeResult;
+use crate::report::numbers::plain_number;
+use crate::report::robustness;
+use crate::report::stats;
+use crate::report::summary::peak_runs;
+use crate::report::tables::f2;
+use std::fmt::Write;
+use std::path::Path;
 
 /// The gait census per type (classes, median steps, median time up) and `gaits.csv`: every
 /// run's peak genome and final best, with the cyclic detector's figures of the peak.
@@ -11,7 +21,7 @@ pub(super) fn census_section(md: &mut String, path: &Path, types_res: &[TypeResu
     let _ = writeln!(md, "## Gait census of the runs' peak genomes\n\nEach run's peak genome replayed and its trial classified (docs/model.md section 6, gait census: `no step`, `steps` = 1-3 steps, `walk`, `step-to`, `shuffle`, `hop/run`, `slide/skip` = travel mostly without steps (sliding feet, hops shorter than a step), `other` = the physics blew up). Time up: until the fall ({} s when upright at the end). Cyclic: the detector of the paper's result 1 (docs/model.md section 6). Foot movements: each foot's forward movements of at least 0.1 m from a liftoff, counted at the next touchdown or, still in the air, at the trial's end (steps count touchdowns only). Per run, peak and final best: `gaits.csv`.\n\n| type | runs | classes | median steps | median foot movements | median time up (s) | upright at the end | cyclic runs |\n|---|---|---|---|---|---|---|---|", robustness::ChangeNames::of(&types_res[0].runs[0].eval).trial_s);
     for t in types_res {
         let cs: Vec<&Census> = t.runs.iter().filter_map(|r| r.census.as_ref()).collect();
-        let classes = census::class_counts(cs.iter().map(|c| c.class))
+        let classes = super::census::class_counts(cs.iter().map(|c| c.class))
             .iter()
             .map(|(c, n)| format!("{c} {n}"))
             .collect::<Vec<_>>()
@@ -43,7 +53,7 @@ pub(super) fn census_section(md: &mut String, path: &Path, types_res: &[TypeResu
                 .filter_map(|r| r.census.as_ref().map(|c| c.class))
         })
         .collect();
-    let totals = census::class_counts(all.iter().copied())
+    let totals = super::census::class_counts(all.iter().copied())
         .iter()
         .map(|(c, n)| format!("{c} {n}"))
         .collect::<Vec<_>>()
@@ -104,7 +114,7 @@ fn census_header() -> Vec<String> {
 }
 
 /// One run's row of gaits.csv, in [`census_header`]'s order.
-fn census_csv_row(t: &TypeResult, r: &super::RunResult) -> Vec<String> {
+fn census_csv_row(t: &TypeResult, r: &super::load::RunResult) -> Vec<String> {
     let g = r.gait.as_ref().expect("analysed");
     let mut row = vec![
         t.net.id.to_string(),
@@ -162,7 +172,7 @@ pub(super) fn robustness_section(
     path: &Path,
     types_res: &[TypeResult],
 ) -> Result<()> {
-    use robustness::ROBUST;
+    use super::robustness::ROBUST;
     // every number and name from the runs' own settings (a report is one experiment; pooled
     // with --allow-mixed, the first run's, and each run is changed relative to its own)
     let names = robustness::ChangeNames::of(&types_res[0].runs[0].eval);

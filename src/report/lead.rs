@@ -1,6 +1,14 @@
 //! "What evolved", the lead of report.md: what the runs' champions do, in words.
-
-use super::*;
+use crate::records::run_record::differing_settings;
+use crate::report::census::Census;
+use crate::report::load::experiment_of;
+use crate::report::load::RunResult;
+use crate::report::load::TypeResult;
+use crate::report::principal;
+use crate::report::robustness;
+use crate::report::stats;
+use std::fmt::Write;
+use std::path::Path;
 
 /// The report's first section: what evolved, in a few lines (the census classes, how many
 /// champions stand at the end, when the others fell, how robust they are, how firmly the
@@ -150,7 +158,7 @@ pub(super) fn design_gaps(types_res: &[TypeResult]) -> Vec<String> {
         let dt = all[0].eval.model.network_dt;
         let t: Vec<String> = steps
             .iter()
-            .map(|s| format!("{} s", super::plain_number(*s as f64 * dt)))
+            .map(|s| format!("{} s", super::numbers::plain_number(*s as f64 * dt)))
             .collect();
         gaps.push(format!("{} trials (the paper: 20 s)", t.join(" / ")));
     }

@@ -1,9 +1,30 @@
 //! A results folder read for the report: every run's records, checked (docs/model.md
 //! section 12, what the report checks), grouped by type, and each champion's trial analysed.
 
-use super::*;
+use crate::error::Error;
+use crate::error::Result;
+use crate::files::read_to_string;
+use crate::genome::types;
+use crate::genome::types::NetType;
 use crate::readings::Evaluation;
+use crate::records::champion::read_champion;
+use crate::records::champion::Champion;
+use crate::records::generations::check_complete;
+use crate::records::generations::parse_csv;
+use crate::records::run_record::differing_settings;
+use crate::records::run_record::read_run_record;
+use crate::replay::replay;
 use crate::replay::{replay_trials, Replay, TrialFitnesses};
+use crate::report::census::Census;
+use crate::report::cyclic;
+use crate::report::cyclic::Gait;
+use crate::report::robustness;
+use crate::report::stats;
+use crate::settings::EvalSettings;
+use rayon::prelude::*;
+use serde_json::Value as Json;
+use std::path::Path;
+use std::path::PathBuf;
 
 /// One finished run, as read from its folder.
 pub struct RunResult {
@@ -318,7 +339,7 @@ pub fn analyse_trial(c: &Champion, eval: &EvalSettings) -> (Gait, Census) {
 pub fn analyse_replay(rep: &Replay, eval: &EvalSettings) -> (Gait, Census) {
     let end = rep.end();
     let gait = cyclic::analyse(&rep.samples, end);
-    let census = census::classify(
+    let census = super::census::classify(
         &rep.samples,
         end,
         rep.exploded,

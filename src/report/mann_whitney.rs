@@ -1,7 +1,11 @@
 //! The report's Mann-Whitney U tests of the final bests, every pair of types, with Holm's
 //! correction over the family (docs/model.md section 10).
-
-use super::*;
+use crate::error::Result;
+use crate::files::CsvFile;
+use crate::report::load::TypeResult;
+use crate::report::stats;
+use std::fmt::Write;
+use std::path::Path;
 
 /// The table of p values into `md`, every test into mann_whitney.csv.
 pub(super) fn mann_whitney_section(

@@ -12,7 +12,7 @@
 use super::plots::{both, Figure, FONT};
 use crate::error::Result;
 use crate::genome::types::{GAINS, RULES};
-use crate::kernels::nets::{Family, Sensor};
+use crate::kernels::nets::layout::{Family, Sensor};
 use crate::phenotype::Phenotype;
 use crate::readings::{PnnSigns, Readings};
 use plotters::coord::Shift;

@@ -5,7 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::simulate::Sample;
-use gaswalk_kernels::biped::BipedModel;
+use gaswalk_kernels::biped::model::BipedModel;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;

@@ -2,9 +2,9 @@
 //! judged by the criteria of docs/model.md section 10. "Holds" needs every part true; a statement about a type
 //! with no finished runs "cannot be judged".
 
+use super::load::TypeResult;
 use super::stats::mann_whitney;
-use super::TypeResult;
-use crate::genome::NetType;
+use crate::genome::types::NetType;
 use crate::rng::{Purpose, Stream};
 use rayon::prelude::*;
 use std::fmt::Write;

@@ -49,7 +49,7 @@ pub struct ChangeNames {
 
 impl ChangeNames {
     pub fn of(eval: &EvalSettings) -> ChangeNames {
-        let n = crate::report::plain_number;
+        let n = crate::report::numbers::plain_number;
         let trial = eval.steps as f64 * eval.model.network_dt;
         let label = |c: Change| match c {
             Change::Dt(f) => format!("dt {} ms", n(eval.model.dt * f * 1000.0)),

@@ -75,7 +75,7 @@ fn choice_v3(md: &mut String, losses: &[(&Variant, L3)], sweep: &Sweep) {
         let b = gaswalk_kernels::biped::inertia::inertia_bound(&v.settings.eval.model);
         let text = format!(
             "c_max = {} N m s/rad (I_min = {:.4} kg m^2)",
-            super::plain_number(b.c_max),
+            super::numbers::plain_number(b.c_max),
             b.i_min
         );
         if !bounds.contains(&text) {
@@ -127,8 +127,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     let sweep = Sweep::parse(&read_to_string(&file)?, &file.display().to_string())?;
     let rows = variant_reports(dir, out, &sweep)?;
     crate::files::create_dir(out)?;
-    let expected_runs = crate::settings::parse_types(&sweep.types)?.len()
-        * crate::settings::parse_seeds(&sweep.seeds)?.len();
+    let expected_runs = sweep.grid.types.len() * sweep.grid.seeds.len();
     let mut md = String::new();
     let header = csv_header();
     let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
@@ -150,8 +149,8 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
                 md,
                 "| {} | {} | {} | 0 | not run yet | | | | | | | | | |",
                 display_name(v),
-                super::plain_number(tau),
-                super::plain_number(c)
+                super::numbers::plain_number(tau),
+                super::numbers::plain_number(c)
             );
             let mut row = vec![
                 v.name.clone(),
@@ -225,7 +224,7 @@ fn variant_reports<'a>(
     let mut rows = Vec::new();
     for v in &sweep.variants {
         let vdir = dir.join(&v.name);
-        let has_runs = vdir.is_dir() && super::load(&vdir).is_ok();
+        let has_runs = vdir.is_dir() && super::load::load(&vdir).is_ok();
         if !has_runs {
             crate::say!("{}: no finished runs yet", vdir.display());
             rows.push((v, None));
@@ -335,15 +334,15 @@ fn loss_row(md: &mut String, v: &Variant, s: &Summary, l3: Option<L3>, complete:
         md,
         "| {} | {} | {} | {}{} | {l3_text} | {} | {} | {} | {} | {} | {:.0} % | {} | {} | {} of {} |",
         display_name(v),
-        super::plain_number(tau),
-        super::plain_number(c),
+        super::numbers::plain_number(tau),
+        super::numbers::plain_number(c),
         s.runs,
         if complete { "" } else { " (incomplete)" },
         l3.map_or("-".into(), |x| format!(
             "{} ({}); by foot movements {} ({})",
-            super::plain_number(x.s),
+            super::numbers::plain_number(x.s),
             x.s_runs,
-            super::plain_number(x.s_moves),
+            super::numbers::plain_number(x.s_moves),
             x.s_moves_runs
         )),
         l3.map_or("-".into(), |x| f(x.d, 2)),
@@ -385,7 +384,7 @@ fn census_row(md: &mut String, v: &Variant, s: &Summary) {
         if near.1 == 0 {
             "-".into()
         } else {
-            super::plain_number(near.0)
+            super::numbers::plain_number(near.0)
         },
         near.1
     );

@@ -1,6 +1,16 @@
 //! Tables 1-3 of the report beside the paper's, and the rank correlations with it.
-
-use super::*;
+use crate::error::Result;
+use crate::files::CsvFile;
+use crate::genome::types;
+use crate::report::ceiling;
+use crate::report::load::RunResult;
+use crate::report::load::TypeResult;
+use crate::report::paper::paper_rows;
+use crate::report::paper::paper_triples;
+use crate::report::paper::PaperRow;
+use crate::report::stats;
+use std::fmt::Write;
+use std::path::Path;
 
 /// Ranks, 1 = highest, ties sharing their average (fractional) rank.
 pub(super) fn rank_desc(values: &[f64]) -> Vec<f64> {

@@ -1,7 +1,11 @@
 //! The report's section on the paper's principal results: each verdict with its support
 //! (docs/model.md section 10), into report.md and principal_results.md.
-
-use super::*;
+use crate::error::Result;
+use crate::files::write_atomic;
+use crate::report::load::TypeResult;
+use crate::report::principal;
+use std::fmt::Write;
+use std::path::Path;
 
 /// Judge the eleven results and their support; the section into `md`, the details into
 /// principal_results.md.

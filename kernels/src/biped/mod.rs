@@ -17,7 +17,7 @@ pub mod validate;
 
 use crate::lane::Lane;
 use crate::math::{sin_cos, SinCos};
-pub use model::{BipedModel, FallHeight};
+use model::{BipedModel, FallHeight};
 
 /// Index of each generalised coordinate in `q` / `qd`.
 pub const X: usize = 0;

@@ -9,9 +9,8 @@ pub mod layout;
 pub mod plasticity;
 pub mod pnn;
 
-pub use layout::{Family, GasNetInput, Layout, Sensor, MAX_NODES, NONE};
-
 use crate::lane::Lane;
+use layout::{Family, Layout, Sensor, MAX_NODES};
 
 /// One network step (docs/model.md section 4): sensor inputs from the two contact sensors [left, right]
 /// (1.0 touching, 0.0 not), update, and return the four motor outputs [hip l, hip r,

@@ -1,0 +1,126 @@
+//! What a report found, in the few numbers a sweep compares across its variants
+//! (`sweep.md`, the calibration's losses).
+
+use crate::genome::types;
+use crate::report::ceiling;
+use crate::report::census::Census;
+use crate::report::load::TypeResult;
+use crate::report::principal;
+use crate::report::robustness;
+use crate::report::stats;
+use crate::report::tables::Comparison;
+
+/// What a report found, for the sweep table (`sweep.md`).
+pub struct Summary {
+    pub runs: usize,
+    pub types: usize,
+    /// The highest Table 2 peak, the median of the Table 2 peaks and of the Table 3 means (m).
+    pub peak_max: f64,
+    pub peak_median: f64,
+    pub mean_median: f64,
+    /// Per type (Table 1 order of the types present): id, Table 2 peak, Table 3 mean, final bests.
+    pub per_type: Vec<(&'static str, f64, f64, Vec<f64>)>,
+    /// Spearman with the paper's Table 2 peaks and Table 3 means (None below 5 types).
+    pub rho_peak: Option<f64>,
+    pub rho_mean: Option<f64>,
+    pub ceiling: (ceiling::Ceiling, ceiling::Ceiling),
+    /// Our own sampling range of the two correlations (a bootstrap of our runs).
+    pub own_range: (ceiling::Ceiling, ceiling::Ceiling),
+    pub verdicts: Vec<principal::Verdict>,
+    /// Each result's bootstrap support (docs/model.md section 10).
+    pub support: Vec<f64>,
+    /// Champions robust under every small change, and the median fraction kept.
+    pub robust: usize,
+    pub median_kept: f64,
+    /// The best peak genome of the study: its mean speed (m/s) and mean stride (m).
+    pub best_speed: f64,
+    pub best_stride: f64,
+    /// Fraction of runs whose peak gait is cyclic.
+    pub cyclic_fraction: f64,
+    /// Every run's peak genome with its census (for L3 and the census fractions).
+    pub peak_runs: Vec<PeakRun>,
+}
+
+/// One run's peak genome as L3 reads it.
+#[derive(Clone, Debug)]
+pub struct PeakRun {
+    /// Position of the run's type in Table 1 (0 = 1R).
+    pub type_order: usize,
+    pub type_id: &'static str,
+    pub seed: u64,
+    /// m: the run's peak fitness.
+    pub peak: f64,
+    /// The census of the peak genome's trial.
+    pub census: Census,
+}
+
+impl Summary {
+    /// What a report found, from its parts.
+    pub(super) fn of(
+        types_res: &[TypeResult],
+        c: Comparison,
+        pr: &[principal::Judgement],
+        support: &[principal::Support],
+    ) -> Summary {
+        let total_runs: usize = types_res.iter().map(|t| t.runs.len()).sum();
+        let best = types_res
+            .iter()
+            .map(|t| t.best_run())
+            .max_by(|a, b| a.peak.fitness.total_cmp(&b.peak.fitness))
+            .expect("a run");
+        let cyclic: usize = types_res.iter().map(|t| t.cyclic_runs()).sum();
+        Summary {
+            runs: total_runs,
+            types: types_res.len(),
+            peak_max: c.peaks.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            peak_median: stats::median(&c.peaks),
+            mean_median: stats::median(&c.means),
+            per_type: types_res
+                .iter()
+                .map(|t| (t.net.id, t.peak(), t.mean(), t.finals()))
+                .collect(),
+            rho_peak: c.correlation.rho_peak,
+            rho_mean: c.correlation.rho_mean,
+            ceiling: c.correlation.ceiling,
+            own_range: c.correlation.own_range,
+            verdicts: pr.iter().map(|r| r.verdict).collect(),
+            support: support.iter().map(|s| s.holds).collect(),
+            robust: types_res
+                .iter()
+                .flat_map(|t| &t.runs)
+                .filter(|r| r.robustness.as_ref().is_some_and(|x| x.robust()))
+                .count(),
+            median_kept: robustness::median(
+                types_res
+                    .iter()
+                    .flat_map(|t| &t.runs)
+                    .filter_map(|r| r.robustness.as_ref().and_then(|x| x.kept))
+                    .collect(),
+            ),
+            best_speed: best.census.as_ref().map_or(f64::NAN, |c| c.speed),
+            best_stride: best.gait.as_ref().map_or(f64::NAN, |g| g.mean_stride_m),
+            cyclic_fraction: cyclic as f64 / total_runs as f64,
+            peak_runs: peak_runs(types_res),
+        }
+    }
+}
+
+/// Every run's peak genome with its census, as the calibration's terms read them.
+pub(super) fn peak_runs(types_res: &[TypeResult]) -> Vec<PeakRun> {
+    types_res
+        .iter()
+        .flat_map(|t| {
+            let order = types::all()
+                .iter()
+                .position(|n| n.id == t.net.id)
+                .unwrap_or(0);
+            t.runs.iter().map(move |r| PeakRun {
+                type_order: order,
+                type_id: t.net.id,
+                seed: r.seed,
+                peak: r.peak.fitness,
+                census: r.census.clone().expect("analysed"),
+            })
+        })
+        .collect()
+}
