@@ -1045,3 +1045,59 @@ fn a_refused_report_leaves_no_lock_file_behind() {
         "the folder as it was"
     );
 }
+
+/// A `.replaced/` that no force of gaswalk wrote (a person's backup, notes) is neither
+/// restored over the run nor deleted, with or without --force (exit 2, nothing changed);
+/// a person's file put into a real journal outlives the journal, named in a warning.
+#[test]
+fn a_replaced_folder_without_a_journal_is_refused_and_a_persons_file_in_one_is_kept() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = fast_config(tmp.path());
+    let dir = tmp.path().join("r");
+    let args = evolve_args(&dir, &cfg, 2);
+    Gw::new(&args).ok();
+    let results = || -> Vec<Vec<u8>> {
+        RESULTS
+            .iter()
+            .map(|f| std::fs::read(dir.join(f)).unwrap())
+            .collect()
+    };
+    let before = results();
+    let aside = dir.join(".replaced");
+    std::fs::create_dir(&aside).unwrap();
+    std::fs::write(aside.join("notes.txt"), "mine\n").unwrap();
+    std::fs::write(aside.join("peak.json"), "an older peak, kept by hand\n").unwrap();
+    for force in [false, true] {
+        let mut a = args.clone();
+        if force {
+            a.push("--force".into());
+        }
+        let err = Gw::new(&a).exits(2);
+        assert!(
+            err.contains(".replaced") && err.contains("not a journal"),
+            "{err}"
+        );
+        assert!(results() == before, "the run is unchanged (force {force})");
+        assert_eq!(std::fs::read_to_string(aside.join("notes.txt")).unwrap(), "mine\n");
+        assert!(aside.join("peak.json").is_file());
+    }
+    // a real journal: a force killed before its second rename (the intent written), with a
+    // person's file put into it; the forced command finishes, the journal goes, the file stays
+    std::fs::remove_dir_all(&aside).unwrap();
+    let mut forced = args.clone();
+    forced.push("--force".into());
+    let o = Gw::new(&forced).env("GASWALK_ABORT_AT_RENAME", "2").output();
+    assert!(!o.status.success());
+    assert!(aside.join("FORCE_TO.json").is_file(), "the intent is written first");
+    std::fs::write(aside.join("notes.txt"), "mine\n").unwrap();
+    let o = Gw::new(&forced).output();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains(".replaced kept"), "{err}");
+    assert!(results() == before, "the same settings give the same run");
+    let left: Vec<_> = std::fs::read_dir(&aside)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, ["notes.txt"], "only the person's file is left");
+}

@@ -394,6 +394,7 @@ def test_study_evolve_and_report_from_python_write_the_cli_files_byte_for_byte(
     assert "results/6R/seed1/checkpoint.json" in ours
     assert sorted(ours) == sorted(theirs)
     differ = [f for f in ours if ours[f] != theirs[f]]
+    # (a run.json names its build: the module and the binary must be built from one commit)
     assert not differ, f"files that differ from the CLI's: {differ}"
 
 

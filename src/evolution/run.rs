@@ -141,6 +141,7 @@ impl RunDir {
     /// the forced command finishes the force, any other is refused.
     pub fn decide(&self, spec: &RunSpec, force: bool) -> Result<Verdict> {
         self.check_obstacles()?;
+        self.check_journal()?;
         let keep = |decision| Verdict {
             journal: Journal::Keep,
             decision,
@@ -293,6 +294,64 @@ impl RunDir {
         crate::files::check_own_file(&aside.join(SET_ASIDE_DONE))
     }
 
+    /// A `.replaced/` is acted on only as the journal a force of gaswalk wrote: it holds the
+    /// intent (written before anything is moved) or the set-aside mark, or nothing but a
+    /// killed write of the intent. Anything else (a folder a person made, a backup) would be
+    /// restored over the run or deleted with the journal: refused, naming it, nothing changed.
+    fn check_journal(&self) -> Result<()> {
+        let aside = self.path.join(REPLACED);
+        if !aside.is_dir()
+            || aside.join(FORCE_INTENT).exists()
+            || aside.join(SET_ASIDE_DONE).exists()
+        {
+            return Ok(());
+        }
+        let intent_temp = format!(".{FORCE_INTENT}.tmp");
+        let foreign: Vec<String> = std::fs::read_dir(&aside)
+            .map_err(|e| io_err(&aside, e))?
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| !n.starts_with(&intent_temp))
+            .collect();
+        if foreign.is_empty() {
+            return Ok(());
+        }
+        input(format!(
+            "{}: not a journal of gaswalk's --force (no {FORCE_INTENT} or {SET_ASIDE_DONE} in it; it holds {}), so it is neither restored nor deleted. Move it out of the run folder, then rerun",
+            aside.display(),
+            foreign.join(", ")
+        ))
+    }
+
+    /// Remove the journal: the files a force wrote or set aside (and killed writes of
+    /// them), then the folder if nothing else is in it. Anything a person put there stays,
+    /// and is named.
+    fn remove_journal(&self) -> Result<()> {
+        let aside = self.path.join(REPLACED);
+        let own = SET_ASIDE_FILES
+            .iter()
+            .chain(&["machine.json", SET_ASIDE_DONE, FORCE_INTENT]);
+        for name in own {
+            remove_if_there(&aside.join(name))?;
+            let temp = format!(".{name}.tmp");
+            for e in std::fs::read_dir(&aside)
+                .map_err(|e| io_err(&aside, e))?
+                .flatten()
+            {
+                if e.file_name().to_string_lossy().starts_with(&temp) {
+                    remove_if_there(&e.path())?;
+                }
+            }
+        }
+        if std::fs::remove_dir(&aside).is_err() && aside.is_dir() {
+            crate::say!(
+                "warning: {} kept: it holds files gaswalk did not write",
+                aside.display()
+            );
+        }
+        Ok(())
+    }
+
     /// --force: move the old results and checkpoint into `.replaced/` (removed when the new
     /// run finishes), so a forced run killed midway is never taken for a finished one, and
     /// the old run can be restored until then. A force after an interrupted one keeps the
@@ -348,7 +407,7 @@ impl RunDir {
             }
         }
         // what is left is the journal's own: the mark, or a killed write of it
-        std::fs::remove_dir_all(&aside).map_err(|e| io_err(&aside, e))
+        self.remove_journal()
     }
 
     /// Why a finished run's generations.csv is not its complete history, if it is not.
@@ -370,7 +429,9 @@ impl RunDir {
     /// After every run of a command finished: what --force set aside is no longer needed
     /// (kept until then, so that the old command can restore the whole study).
     pub fn clear_replaced(&self) {
-        let _ = std::fs::remove_dir_all(self.path.join(REPLACED));
+        if self.path.join(REPLACED).is_dir() {
+            let _ = self.remove_journal();
+        }
     }
 
     /// Resume from the checkpoint if there is one (refusing other settings; a checkpoint of
