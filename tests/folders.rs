@@ -1078,7 +1078,10 @@ fn a_replaced_folder_without_a_journal_is_refused_and_a_persons_file_in_one_is_k
             "{err}"
         );
         assert!(results() == before, "the run is unchanged (force {force})");
-        assert_eq!(std::fs::read_to_string(aside.join("notes.txt")).unwrap(), "mine\n");
+        assert_eq!(
+            std::fs::read_to_string(aside.join("notes.txt")).unwrap(),
+            "mine\n"
+        );
         assert!(aside.join("peak.json").is_file());
     }
     // a real journal: a force killed before its second rename (the intent written), with a
@@ -1086,9 +1089,14 @@ fn a_replaced_folder_without_a_journal_is_refused_and_a_persons_file_in_one_is_k
     std::fs::remove_dir_all(&aside).unwrap();
     let mut forced = args.clone();
     forced.push("--force".into());
-    let o = Gw::new(&forced).env("GASWALK_ABORT_AT_RENAME", "2").output();
+    let o = Gw::new(&forced)
+        .env("GASWALK_ABORT_AT_RENAME", "2")
+        .output();
     assert!(!o.status.success());
-    assert!(aside.join("FORCE_TO.json").is_file(), "the intent is written first");
+    assert!(
+        aside.join("FORCE_TO.json").is_file(),
+        "the intent is written first"
+    );
     std::fs::write(aside.join("notes.txt"), "mine\n").unwrap();
     let o = Gw::new(&forced).output();
     let err = String::from_utf8_lossy(&o.stderr);
