@@ -15,6 +15,14 @@ const RESULTS: [&str; 4] = [
     "final_best.json",
 ];
 
+/// The bytes of a run folder's result files, in [`RESULTS`] order.
+fn result_bytes(dir: &Path) -> Vec<Vec<u8>> {
+    RESULTS
+        .iter()
+        .map(|f| std::fs::read(dir.join(f)).unwrap())
+        .collect()
+}
+
 fn fast_config(dir: &Path) -> String {
     let p = dir.join("fast.toml");
     std::fs::write(&p, "trial_steps = 120\n").unwrap();
@@ -838,12 +846,7 @@ fn an_interrupted_force_leaves_the_old_run_restorable() {
     let dir = tmp.path().join("r");
     let original = evolve_args(&dir, &cfg, 6);
     Gw::new(&original).ok();
-    let read_results = || -> Vec<Vec<u8>> {
-        RESULTS
-            .iter()
-            .map(|f| std::fs::read(dir.join(f)).unwrap())
-            .collect()
-    };
+    let read_results = || result_bytes(&dir);
     let old = read_results();
     let mut forced = evolve_args(&dir, other.to_str().unwrap(), 400);
     forced.push("--force".into());
@@ -1056,12 +1059,7 @@ fn a_replaced_folder_without_a_journal_is_refused_and_a_persons_file_in_one_is_k
     let dir = tmp.path().join("r");
     let args = evolve_args(&dir, &cfg, 2);
     Gw::new(&args).ok();
-    let results = || -> Vec<Vec<u8>> {
-        RESULTS
-            .iter()
-            .map(|f| std::fs::read(dir.join(f)).unwrap())
-            .collect()
-    };
+    let results = || result_bytes(&dir);
     let before = results();
     let aside = dir.join(".replaced");
     std::fs::create_dir(&aside).unwrap();
