@@ -10,7 +10,7 @@
 
 use crate::error::{io_err, Error, Result};
 use crate::records::manifest::{
-    is_run_file, results_digest, sha256_hex, Entry, Equal, Manifest, RUN_FILES,
+    is_archived_file, results_digest, sha256_hex, Entry, Equal, Manifest, RUN_FILES,
 };
 use std::collections::HashMap;
 use std::io::Read;
@@ -42,7 +42,7 @@ pub fn run_files(folder: &Path) -> Result<Vec<String>> {
             }
             if kind.is_dir() {
                 walk(&e.path(), &path, out)?;
-            } else if is_run_file(&path) {
+            } else if is_archived_file(&path) {
                 if !kind.is_file() {
                     return Err(Error::Input(format!(
                         "{}: a run file that is not a regular file (a symlink?); archive the file itself",
@@ -136,7 +136,10 @@ pub fn pack(folder: &Path, archive: &Path, manifest: &Path, equal: &[Equal]) -> 
     let mut files = run_files(folder)?;
     refuse_unfinished(folder, &files)?;
     leave_out_equal_studies(folder, manifest, equal, &mut files)?;
-    if files.is_empty() {
+    if files
+        .iter()
+        .all(|f| !crate::records::manifest::is_run_file(f))
+    {
         return Err(Error::Input(format!(
             "{}: no run files (run.json, peak.json, final_best.json, generations.csv in seed<k> folders)",
             folder.display()
@@ -352,7 +355,8 @@ fn read_archive(manifest_path: &Path, m: &Manifest) -> Result<Vec<u8>> {
 /// writing, or one a killed study left, is refused by name, never packed in part.
 fn refuse_unfinished(folder: &Path, files: &[String]) -> Result<()> {
     let mut runs: std::collections::BTreeMap<&str, usize> = std::collections::BTreeMap::new();
-    for f in files {
+    // (the sweep file at the top is no run's)
+    for f in files.iter().filter(|f| f.contains('/')) {
         let run = f.rsplit_once('/').map_or("", |(d, _)| d);
         *runs.entry(run).or_default() += 1;
     }

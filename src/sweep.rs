@@ -59,9 +59,6 @@ pub enum Choice {
     V3,
 }
 
-/// The name of the copy of the sweep file kept in a sweep folder (marks it as one).
-pub const SWEEP_FILE: &str = "sweep.toml";
-
 fn valid_name(n: &str) -> bool {
     !n.is_empty()
         && n.len() <= 64
@@ -249,7 +246,7 @@ fn same_results(a: &Settings, b: &Settings) -> bool {
 /// same sweep, or one with variants added or removed; a variant whose settings changed is
 /// refused (its finished runs would not be what the file says), unless `force`.
 pub fn claim_folder(out: &Path, sweep: &Sweep, text: &str, force: bool) -> Result<()> {
-    let copy = out.join(SWEEP_FILE);
+    let copy = out.join(crate::records::manifest::SWEEP_FILE);
     if let Ok(old_text) = std::fs::read_to_string(&copy) {
         if let Ok(old) = Sweep::parse(&old_text, &copy.display().to_string()) {
             let changed: Vec<&str> = sweep

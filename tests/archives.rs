@@ -464,3 +464,55 @@ fn short_1r_study(t: &Path, seeds: &str) {
     .current_dir(t)
     .ok();
 }
+
+/// A researcher's own sweep (friction 0.5 and 1.0 over two types, two seeds, a short trial),
+/// packed, unpacked elsewhere and reported: the archive carries sweep.toml, so the unpacked
+/// folder is a sweep; sweep.md names friction as its column, leaves out the calibration's
+/// losses, says the paper's comparisons cannot be judged and why, and draws no empty
+/// sweep.png; each variant's robustness census perturbs its own friction.
+#[test]
+fn an_own_sweep_archived_and_unpacked_is_reported_in_its_own_terms() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::write(
+        t.join("friction.toml"),
+        "types = \"6R,1R\"\nseeds = \"0-1\"\n\n[base]\ngenerations = 1\ntrial_steps = 200\n\n[[variant]]\nname = \"mu05\"\n[variant.model]\nfriction_mu = 0.5\n\n[[variant]]\nname = \"mu10\"\n[variant.model]\nfriction_mu = 1.0\n",
+    )
+    .unwrap();
+    ok(&gaswalk_in(t, &["sweep", "friction.toml", "--out", "sw"]));
+    ok(&gaswalk_in(t, &["archive", "pack", "sw"]));
+    let manifest = std::fs::read_to_string(t.join("sw.manifest")).unwrap();
+    assert!(
+        manifest.lines().any(|l| l.ends_with(" sweep.toml")),
+        "{manifest}"
+    );
+    ok(&gaswalk_in(
+        t,
+        &["archive", "unpack", "sw.manifest", "--to", "x"],
+    ));
+    assert_eq!(
+        std::fs::read(t.join("x/sweep.toml")).unwrap(),
+        std::fs::read(t.join("sw/sweep.toml")).unwrap()
+    );
+    ok(&gaswalk_in(t, &["report", "x"]));
+    let md = std::fs::read_to_string(t.join("x/sweep.md")).unwrap();
+    for want in [
+        "| variant | friction_mu | runs | P_max |",
+        "| mu05 | 0.5 | 4 |",
+        "| mu10 | 1.0 | 4 |",
+        "**Not the paper's design** (2 of the paper's 14 types, 2 runs per type (the paper: 10), 1 generation (the paper: 200), 5 s trials (the paper: 20 s))",
+        "| cannot be judged |",
+        "No sweep.png",
+    ] {
+        assert!(md.contains(want), "sweep.md lacks `{want}`:\n{md}");
+    }
+    for unwanted in ["L3", "tau_max", "Replication ceiling", "of 11 |"] {
+        assert!(!md.contains(unwanted), "sweep.md has `{unwanted}`:\n{md}");
+    }
+    assert!(!t.join("x/sweep.png").exists());
+    let variant = std::fs::read_to_string(t.join("x/mu05/report/report.md")).unwrap();
+    assert!(
+        variant.contains("the friction coefficient 0.4375 and 0.5625 (0.5 in the run)"),
+        "{variant}"
+    );
+}

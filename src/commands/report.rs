@@ -3,8 +3,8 @@
 
 use crate::error::{Error, Result};
 use crate::files::FolderLock;
+use crate::records::manifest::SWEEP_FILE;
 use crate::report::{sweep::write_sweep_report, write_report};
-use crate::sweep::SWEEP_FILE;
 use std::path::{Path, PathBuf};
 
 /// Which report a folder gets.

@@ -76,6 +76,16 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
         })
 }
 
+/// A sweep's copy of its sweep file, at the top of its folder (`gaswalk sweep` writes it,
+/// `gaswalk report` reads it): archived beside the runs, so that an unpacked archive is a
+/// sweep folder a report can read.
+pub const SWEEP_FILE: &str = "sweep.toml";
+
+/// Is `path` a file an archive holds: a run file, or a sweep folder's [`SWEEP_FILE`]?
+pub fn is_archived_file(path: &str) -> bool {
+    path == SWEEP_FILE || is_run_file(path)
+}
+
 /// Is `path` (relative, `/`-separated) a run file: one of [`RUN_FILES`] in a `seed<k>` folder?
 pub fn is_run_file(path: &str) -> bool {
     let mut parts = path.rsplit('/');
@@ -217,7 +227,7 @@ impl Manifest {
                     }
                 }
                 [b, r, p] if hex(b) && hex(r) => {
-                    if !is_run_file(p)
+                    if !is_archived_file(p)
                         || p.split('/').any(|c| c.is_empty() || c == "." || c == "..")
                     {
                         return Err(bad(k, &format!("`{p}` is not a run file under the folder")));

@@ -151,7 +151,12 @@ pub(super) fn design_gaps(types_res: &[TypeResult]) -> Vec<String> {
         .collect();
     if generations.iter().any(|g| *g < 200) {
         let g: Vec<String> = generations.iter().map(|g| g.to_string()).collect();
-        gaps.push(format!("{} generations (the paper: 200)", g.join(" / ")));
+        let unit = if g == ["1"] {
+            "generation"
+        } else {
+            "generations"
+        };
+        gaps.push(format!("{} {unit} (the paper: 200)", g.join(" / ")));
     }
     let steps: std::collections::BTreeSet<usize> = all.iter().map(|r| r.eval.steps).collect();
     if steps.iter().any(|s| *s != 800) {

@@ -544,6 +544,8 @@ pub fn sweep_bars(stem: &Path, bars: &[(String, f64, usize)], loss: &SweepLoss) 
             loss.name
         ),
     };
+    // and wide enough for the caption (about 8 px per character at its size)
+    let width = width.max(8 * caption.chars().count() as u32 + 60);
     both(stem, (width, 760), &SweepBars(bars, caption, loss.chosen))
 }
 

@@ -39,6 +39,9 @@ pub struct Summary {
     pub cyclic_fraction: f64,
     /// Every run's peak genome with its census (for L3 and the census fractions).
     pub peak_runs: Vec<PeakRun>,
+    /// How the study is not the paper's design (empty: it is); then the comparisons with the
+    /// paper cannot be judged on it.
+    pub design_gaps: Vec<String>,
 }
 
 /// One run's peak genome as L3 reads it.
@@ -101,6 +104,7 @@ impl Summary {
             best_stride: best.gait.as_ref().map_or(f64::NAN, |g| g.mean_stride_m),
             cyclic_fraction: cyclic as f64 / total_runs as f64,
             peak_runs: peak_runs(types_res),
+            design_gaps: super::lead::design_gaps(types_res),
         }
     }
 }

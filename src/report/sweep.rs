@@ -13,7 +13,8 @@ use super::stats::mann_whitney;
 use super::{write_report_summary, Summary};
 use crate::error::{Error, Result};
 use crate::files::{read_to_string, write_atomic, CsvFile};
-use crate::sweep::{Choice, Sweep, Variant, SWEEP_FILE};
+use crate::records::manifest::SWEEP_FILE;
+use crate::sweep::{Choice, Sweep, Variant};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
@@ -100,6 +101,96 @@ fn settings_text(v: &Variant) -> String {
     }
 }
 
+/// A variant's own settings as dotted keys and values (`model.` left off), in file order.
+fn own_settings(v: &Variant) -> Vec<(String, String)> {
+    fn walk(t: &toml::Table, prefix: &str, out: &mut Vec<(String, String)>) {
+        for (k, value) in t {
+            let key = if prefix.is_empty() {
+                k.clone()
+            } else {
+                format!("{prefix}.{k}")
+            };
+            match value {
+                toml::Value::Table(inner) => walk(inner, &key, out),
+                toml::Value::String(x) => out.push((key, x.clone())),
+                other => out.push((key, other.to_string())),
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(&v.own, "", &mut out);
+    out.into_iter()
+        .map(|(k, x)| {
+            (
+                k.strip_prefix("model.").map_or(k.clone(), str::to_string),
+                x,
+            )
+        })
+        .collect()
+}
+
+/// The columns that say what each variant is: the calibration's actuator (tau_max, c) for
+/// a sweep that chooses a body; otherwise one column per setting the variants set (a
+/// variant that leaves one to `[base]` shows "base"), or a single column of each variant's
+/// own settings when they set more than four between them.
+enum SettingColumns {
+    Actuator,
+    Keys(Vec<String>),
+    Text,
+}
+
+impl SettingColumns {
+    fn of(sweep: &Sweep) -> SettingColumns {
+        if sweep.choose.is_some() {
+            return SettingColumns::Actuator;
+        }
+        let mut keys: Vec<String> = Vec::new();
+        for v in &sweep.variants {
+            for (k, _) in own_settings(v) {
+                if !keys.contains(&k) {
+                    keys.push(k);
+                }
+            }
+        }
+        match keys.len() {
+            0 => SettingColumns::Text,
+            n if n <= 4 => SettingColumns::Keys(keys),
+            _ => SettingColumns::Text,
+        }
+    }
+
+    fn header(&self) -> Vec<String> {
+        match self {
+            SettingColumns::Actuator => vec!["tau_max".into(), "c".into()],
+            SettingColumns::Keys(keys) => keys.clone(),
+            SettingColumns::Text => vec!["settings".into()],
+        }
+    }
+
+    fn cells(&self, v: &Variant) -> Vec<String> {
+        match self {
+            SettingColumns::Actuator => {
+                let (tau, _, c) = calibration::actuator(v);
+                vec![
+                    super::numbers::plain_number(tau),
+                    super::numbers::plain_number(c),
+                ]
+            }
+            SettingColumns::Keys(keys) => {
+                let own = own_settings(v);
+                keys.iter()
+                    .map(|k| {
+                        own.iter()
+                            .find(|(key, _)| key == k)
+                            .map_or("base".into(), |(_, x)| x.clone())
+                    })
+                    .collect()
+            }
+            SettingColumns::Text => vec![settings_text(v)],
+        }
+    }
+}
+
 fn f(v: f64, d: usize) -> String {
     if v.is_finite() {
         format!("{v:.d$}")
@@ -114,7 +205,8 @@ fn opt(v: Option<f64>) -> String {
 
 /// A correlation with our own 5-95 % range beside it.
 fn with_range(v: Option<f64>, r: &super::ceiling::Ceiling) -> String {
-    if r.median.is_finite() {
+    // no correlation (below 5 types): no range of it either
+    if v.is_some() && r.median.is_finite() {
         format!("{} ({:.2} to {:.2})", opt(v), r.p05, r.p95)
     } else {
         opt(v)
@@ -132,26 +224,69 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     let header = csv_header();
     let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
     let _ = writeln!(md, "# Sweep report\n\nSweep folder `{}` ({} variants; grid: types `{}`, seeds `{}`). Each variant's report (tables): `<variant>/report/report.md`; its figures: `gaswalk report <folder>/<variant>`.\n", dir.display(), sweep.variants.len(), sweep.types, sweep.seeds);
-    let _ = writeln!(md, "Losses (docs/model.md section 11). L3 = (1/14) sum |ln(P_(i)/P*_(i))| + (1/14) sum |ln(M_(i)/M*_(i))| + |ln(S/2)| + |ln(D/15)|: the sorted Table 2 peaks and Table 3 means against the paper's, S the median steps of the peak genomes near 1 m (n: how many runs), D the mean time up (s) of the best runs of the two types with the highest peaks. Version 2's L = |ln(P_max/2.63)| + |ln(P_med/1.23)| + |ln(M_med/0.91)|. Values below 0.01 m count as 0.01 m. Speed and stride: the study's best peak genome (fitness over the time it was up; mean stride of its gait). Spearman rho against the paper's Table 2 peaks and Table 3 means.\n");
+    if sweep.choose.is_some() {
+        let _ = writeln!(md, "Losses (docs/model.md section 11). L3 = (1/14) sum |ln(P_(i)/P*_(i))| + (1/14) sum |ln(M_(i)/M*_(i))| + |ln(S/2)| + |ln(D/15)|: the sorted Table 2 peaks and Table 3 means against the paper's, S the median steps of the peak genomes near 1 m (n: how many runs), D the mean time up (s) of the best runs of the two types with the highest peaks. Version 2's L = |ln(P_max/2.63)| + |ln(P_med/1.23)| + |ln(M_med/0.91)|. Values below 0.01 m count as 0.01 m. Speed and stride: the study's best peak genome (fitness over the time it was up; mean stride of its gait). Spearman rho against the paper's Table 2 peaks and Table 3 means.\n");
+    }
     let _ = writeln!(md, "{}\n", walking_line(&rows));
     let ceiling = rows.iter().find_map(|r| r.1.as_ref()).map(|s| s.ceiling);
-    if let Some((c2, c3)) = ceiling {
+    // the comparisons with the paper need its design (every type, 10 runs, 200 generations,
+    // 20 s trials): a sweep whose studies all miss it says so instead of giving numbers
+    let gaps = rows
+        .iter()
+        .filter_map(|r| r.1.as_ref())
+        .map(|s| &s.design_gaps)
+        .find(|g| !g.is_empty());
+    let none_judged = rows
+        .iter()
+        .filter_map(|r| r.1.as_ref())
+        .all(|s| !s.design_gaps.is_empty());
+    if let (true, Some(g)) = (none_judged, gaps) {
+        let _ = writeln!(md, "**Not the paper's design** ({}): the replication ceiling, the rank correlations against it and the paper's eleven principal results cannot be judged on this sweep; the numbers below compare the variants with each other.\n", g.join(", "));
+    } else if let Some((c2, c3)) = ceiling {
         let _ = writeln!(md, "Replication ceiling of the Spearman correlations (an exact replication of the paper, parametric bootstrap of its own tables; see any variant's report for the model): Table 2 {}, Table 3 {}.\n", c2.text(), c3.text());
     }
-    let _ = writeln!(md, "| variant | tau_max | c | runs | L3 = peaks + means + steps + duration | S (n) | D (s) | L (v2) | P_max | speed (m/s) | cyclic | rho T2 (ours 5-95 %) | rho T3 (ours 5-95 %) | results hold |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
-    let mut census_md = census_header();
+    let columns = SettingColumns::of(&sweep);
+    let mut head = vec!["variant".to_string()];
+    head.extend(columns.header());
+    head.push("runs".into());
+    if sweep.choose.is_some() {
+        head.extend(
+            [
+                "L3 = peaks + means + steps + duration",
+                "S (n)",
+                "D (s)",
+                "L (v2)",
+            ]
+            .map(String::from),
+        );
+    }
+    head.extend(
+        [
+            "P_max",
+            "speed (m/s)",
+            "cyclic",
+            "rho T2 (ours 5-95 %)",
+            "rho T3 (ours 5-95 %)",
+            "results hold",
+        ]
+        .map(String::from),
+    );
+    let _ = writeln!(
+        md,
+        "| {} |\n|{}",
+        head.join(" | "),
+        "---|".repeat(head.len())
+    );
+    let mut census_md = census_header(sweep.choose.is_some());
     let mut losses: Vec<(&Variant, f64)> = Vec::new();
     let mut losses_v3: Vec<(&Variant, L3)> = Vec::new();
     for (v, s) in &rows {
         let Some(s) = s else {
-            let (tau, _, c) = calibration::actuator(v);
-            let _ = writeln!(
-                md,
-                "| {} | {} | {} | 0 | not run yet | | | | | | | | | |",
-                display_name(v),
-                super::numbers::plain_number(tau),
-                super::numbers::plain_number(c)
-            );
+            let mut cells = vec![display_name(v)];
+            cells.extend(columns.cells(v));
+            cells.extend(["0".into(), "not run yet".into()]);
+            cells.resize(head.len(), String::new());
+            let _ = writeln!(md, "| {} |", cells.join(" | "));
             let mut row = vec![
                 v.name.clone(),
                 v.candidate.to_string(),
@@ -172,7 +307,15 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
                 losses_v3.push((v, x));
             }
         }
-        loss_row(&mut md, v, s, l3, complete);
+        loss_row(
+            &mut md,
+            &columns.cells(v),
+            sweep.choose.is_some(),
+            v,
+            s,
+            l3,
+            complete,
+        );
         census_row(&mut census_md, v, s);
         let mut row = csv_row(v, s, l3);
         row.resize(header.len(), String::new());
@@ -197,7 +340,9 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     if let Some(reference) = &sweep.reference {
         reference_moves(&mut md, reference, &rows);
     }
-    if figures {
+    if figures && none_judged {
+        let _ = writeln!(md, "\nNo sweep.png: its two panels (the calibration loss against the paper's tables, the paper's principal results that hold) cannot be judged on a design that is not the paper's.");
+    } else if figures {
         sweep_plot(
             &mut md,
             out,
@@ -318,48 +463,70 @@ fn holding(s: &Summary) -> usize {
 }
 
 /// A variant's row of the losses table.
-fn loss_row(md: &mut String, v: &Variant, s: &Summary, l3: Option<L3>, complete: bool) {
-    let (tau, _, c) = calibration::actuator(v);
-    let l3_text = l3.map_or("-".into(), |x| {
-        format!(
-            "{:.3} + {:.3} + {:.3} + {:.3} = **{:.3}**",
-            x.peaks,
-            x.means,
-            x.steps,
-            x.duration,
-            x.total()
-        )
-    });
-    let _ = writeln!(
-        md,
-        "| {} | {} | {} | {}{} | {l3_text} | {} | {} | {} | {} | {} | {:.0} % | {} | {} | {} of {} |",
-        display_name(v),
-        super::numbers::plain_number(tau),
-        super::numbers::plain_number(c),
+/// A variant's row of the main table: what it is (`setting_cells`), its runs, the
+/// calibration's losses when the sweep chooses a body, its numbers.
+fn loss_row(
+    md: &mut String,
+    setting_cells: &[String],
+    calibration_columns: bool,
+    v: &Variant,
+    s: &Summary,
+    l3: Option<L3>,
+    complete: bool,
+) {
+    let mut cells = vec![display_name(v)];
+    cells.extend(setting_cells.iter().cloned());
+    cells.push(format!(
+        "{}{}",
         s.runs,
-        if complete { "" } else { " (incomplete)" },
-        l3.map_or("-".into(), |x| format!(
-            "{} ({}); by foot movements {} ({})",
-            super::numbers::plain_number(x.s),
-            x.s_runs,
-            super::numbers::plain_number(x.s_moves),
-            x.s_moves_runs
-        )),
-        l3.map_or("-".into(), |x| f(x.d, 2)),
-        f(loss(s), 3),
+        if complete { "" } else { " (incomplete)" }
+    ));
+    if calibration_columns {
+        cells.push(l3.map_or("-".into(), |x| {
+            format!(
+                "{:.3} + {:.3} + {:.3} + {:.3} = **{:.3}**",
+                x.peaks,
+                x.means,
+                x.steps,
+                x.duration,
+                x.total()
+            )
+        }));
+        cells.push(l3.map_or("-".into(), |x| {
+            format!(
+                "{} ({}); by foot movements {} ({})",
+                super::numbers::plain_number(x.s),
+                x.s_runs,
+                super::numbers::plain_number(x.s_moves),
+                x.s_moves_runs
+            )
+        }));
+        cells.push(l3.map_or("-".into(), |x| f(x.d, 2)));
+        cells.push(f(loss(s), 3));
+    }
+    cells.extend([
         f(s.peak_max, 2),
         f(s.best_speed, 2),
-        100.0 * s.cyclic_fraction,
+        format!("{:.0} %", 100.0 * s.cyclic_fraction),
         with_range(s.rho_peak, &s.own_range.0),
         with_range(s.rho_mean, &s.own_range.1),
-        holding(s),
-        s.verdicts.len()
-    );
+        if s.design_gaps.is_empty() {
+            format!("{} of {}", holding(s), s.verdicts.len())
+        } else {
+            "cannot be judged".into()
+        },
+    ]);
+    let _ = writeln!(md, "| {} |", cells.join(" | "));
 }
 
 /// The census table's header.
-fn census_header() -> String {
-    let mut md = String::from("\n## Gait census by variant\n\nFraction of the runs' peak genomes in each class (docs/model.md section 6, gait census), and the median steps of the runs whose peak lies near 1 m (S of L3 before its floor; n runs).\n\n| variant |");
+fn census_header(calibration: bool) -> String {
+    let near = if calibration {
+        "S of L3 before its floor; n runs"
+    } else {
+        "n runs"
+    };
+    let mut md = format!("\n## Gait census by variant\n\nFraction of the runs' peak genomes in each class (docs/model.md section 6, gait census), and the median steps of the runs whose peak lies near 1 m ({near}).\n\n| variant |");
     for c in CLASSES {
         let _ = write!(md, " {c} |");
     }
