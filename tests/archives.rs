@@ -30,7 +30,6 @@ fn sha256(path: &Path) -> String {
 #[test]
 fn the_calibration_archive_gives_back_every_file_of_its_manifest() {
     let tmp = tempfile::tempdir().unwrap();
-    let to = tmp.path().join("cal");
     let manifest = repo("docs/calibration/runs.manifest");
     ok(&gaswalk_in(
         tmp.path(),
@@ -39,16 +38,17 @@ fn the_calibration_archive_gives_back_every_file_of_its_manifest() {
             "unpack",
             manifest.to_str().unwrap(),
             "--to",
-            "cal",
+            "docs/calibration/runs",
         ],
     ));
+    let to = tmp.path().join("docs/calibration/runs");
     let listed = entries(&manifest);
     let files = common::files_under(&to);
     assert_eq!(files.len(), listed.len(), "one file per manifest line");
     assert_eq!(
         listed.len(),
-        20 * 14 * 10 * 4,
-        "20 variants x 14 types x 10 seeds x 4 files"
+        20 * 14 * 10 * 4 + 1,
+        "20 variants x 14 types x 10 seeds x 4 files, and the sweep file"
     );
     for f in &files {
         let rel = f.strip_prefix(&to).unwrap().to_string_lossy().into_owned();
@@ -57,10 +57,15 @@ fn the_calibration_archive_gives_back_every_file_of_its_manifest() {
     // verify agrees, and a second unpack keeps every file
     let said = ok(&gaswalk_in(
         tmp.path(),
-        &["archive", "verify", manifest.to_str().unwrap(), "cal"],
+        &[
+            "archive",
+            "verify",
+            manifest.to_str().unwrap(),
+            "docs/calibration/runs",
+        ],
     ));
     assert!(
-        said.contains("11200 identical, 0 with the same results"),
+        said.contains("11201 identical, 0 with the same results"),
         "{said}"
     );
     let again = ok(&gaswalk_in(
@@ -70,12 +75,45 @@ fn the_calibration_archive_gives_back_every_file_of_its_manifest() {
             "unpack",
             manifest.to_str().unwrap(),
             "--to",
-            "cal",
+            "docs/calibration/runs",
         ],
     ));
     assert!(
-        again.contains("0 run files written, 11200 already there"),
+        again.contains("0 run files written, 11201 already there"),
         "{again}"
+    );
+    report_is_the_committed_one(
+        tmp.path(),
+        "docs/calibration/runs",
+        "docs/calibration/report",
+    );
+}
+
+/// `gaswalk report FOLDER --out OUT`, run where the archive was unpacked (so that every path
+/// a report names reads as in the committed one), gives the committed report's text files
+/// (every .md and .csv) byte for byte: a committed sweep report cannot go stale silently.
+fn report_is_the_committed_one(dir: &Path, folder: &str, out: &str) {
+    ok(&gaswalk_in(dir, &["report", folder, "--out", out]));
+    let text = |root: &Path| -> std::collections::BTreeMap<String, Vec<u8>> {
+        common::files_under(root)
+            .into_iter()
+            .filter(|f| f.extension().is_some_and(|x| x == "md" || x == "csv"))
+            .map(|f| {
+                let rel = f.strip_prefix(root).unwrap().to_string_lossy().into_owned();
+                (rel, std::fs::read(&f).unwrap())
+            })
+            .collect()
+    };
+    let (made, committed) = (text(&dir.join(out)), text(&repo(out)));
+    assert_eq!(
+        made.keys().collect::<Vec<_>>(),
+        committed.keys().collect::<Vec<_>>(),
+        "{out}: the same text files"
+    );
+    let differ: Vec<&String> = made.keys().filter(|k| made[*k] != committed[*k]).collect();
+    assert!(
+        differ.is_empty(),
+        "{out}: differ from what `gaswalk report {folder} --out {out}` makes now: {differ:?}"
     );
 }
 
@@ -106,7 +144,7 @@ fn the_fixtures_are_copies_of_archived_runs() {
 
 /// An ablation archive gives back its 12 variants from itself and its `default` variant (a
 /// calibration body, recorded as equal, stored once) from the calibration's archive.
-fn check_ablation_archive(manifest: &str, calibration_body: &str) {
+fn check_ablation_archive(manifest: &str, calibration_body: &str, folder: &str, report: &str) {
     let tmp = tempfile::tempdir().unwrap();
     let manifest = repo(manifest);
     let m = manifest.to_str().unwrap();
@@ -114,37 +152,48 @@ fn check_ablation_archive(manifest: &str, calibration_body: &str) {
     assert!(std::fs::read_to_string(&manifest).unwrap().contains(&equal));
     let said = ok(&gaswalk_in(
         tmp.path(),
-        &["archive", "unpack", m, "--to", "abl"],
+        &["archive", "unpack", m, "--to", folder],
     ));
-    assert!(said.contains("7280 run files written"), "{said}");
+    assert!(said.contains("7281 run files written"), "{said}");
     let calibration = entries(&repo("docs/calibration/runs.manifest"));
     for file in ["1R/seed0/peak.json", "14I/seed9/generations.csv"] {
-        let default = tmp.path().join("abl/default").join(file);
+        let default = tmp.path().join(folder).join("default").join(file);
         assert_eq!(
             sha256(&default),
             calibration[&format!("{calibration_body}/{file}")].0,
             "{file}"
         );
     }
-    let said = ok(&gaswalk_in(tmp.path(), &["archive", "verify", m, "abl"]));
+    let said = ok(&gaswalk_in(tmp.path(), &["archive", "verify", m, folder]));
     assert!(
         said.contains(
-            "7280 identical, 0 with the same results in other bytes, 0 differ, 0 missing"
+            "7281 identical, 0 with the same results in other bytes, 0 differ, 0 missing"
         ),
         "{said}"
     );
+    report_is_the_committed_one(tmp.path(), folder, report);
 }
 
 /// Version 2's ablation: its default is the calibration's t80-c20.
 #[test]
 fn the_version_2_ablation_archive_gives_back_its_variants_and_its_default() {
-    check_ablation_archive("docs/ablation/runs.manifest", "t80-c20");
+    check_ablation_archive(
+        "docs/ablation/runs.manifest",
+        "t80-c20",
+        "abl",
+        "docs/ablation/report-v2",
+    );
 }
 
 /// Version 3's ablation: its default is the calibration's t120-c45 (the default body).
 #[test]
 fn the_version_3_ablation_archive_gives_back_its_variants_and_its_default() {
-    check_ablation_archive("docs/ablation/runs-v3.manifest", "t120-c45");
+    check_ablation_archive(
+        "docs/ablation/runs-v3.manifest",
+        "t120-c45",
+        "docs/ablation/runs-v3",
+        "docs/ablation/report-v3",
+    );
 }
 
 /// docs/results/runs is the default study made again by 0.3.0 (record format 2, made_by):
@@ -162,10 +211,11 @@ fn a_rerun_by_a_later_build_verifies_by_its_results() {
         tmp.path(),
         &["archive", "verify", m, "rerun", "--partial"],
     ));
-    // generations.csv is byte-identical; the three JSON records are format 2
+    // generations.csv is byte-identical; the three JSON records are format 2; the other 19
+    // variants and the sweep file are missing
     assert!(
         said.contains(
-            "140 identical, 420 with the same results in other bytes, 0 differ, 10640 missing"
+            "140 identical, 420 with the same results in other bytes, 0 differ, 10641 missing"
         ),
         "{said}"
     );
@@ -515,4 +565,34 @@ fn an_own_sweep_archived_and_unpacked_is_reported_in_its_own_terms() {
         variant.contains("the friction coefficient 0.4375 and 0.5625 (0.5 in the run)"),
         "{variant}"
     );
+    // the packed folder gone (as a clean clone holds only the archive and the sweep file):
+    // a replay of one of its records, and its report, say which manifest to unpack
+    std::fs::remove_dir_all(t.join("sw")).unwrap();
+    std::fs::create_dir(t.join("sw")).unwrap();
+    std::fs::copy(t.join("x/sweep.toml"), t.join("sw/sweep.toml")).unwrap();
+    for args in [
+        &["replay", "sw/mu05/6R/seed0/peak.json"][..],
+        &["report", "sw"][..],
+    ] {
+        let e = refused(&gaswalk_in(t, args));
+        assert!(e.contains("`gaswalk archive unpack sw.manifest`"), "{e}");
+    }
+    // the archive in place of its manifest, the arguments of verify swapped, no manifest
+    for (args, says) in [
+        (
+            &["archive", "unpack", "sw.tar.xz"][..],
+            "not a manifest (not text",
+        ),
+        (
+            &["archive", "verify", "x", "sw.manifest"][..],
+            "x: a folder, not a manifest",
+        ),
+        (
+            &["archive", "unpack", "none.manifest"][..],
+            "no such manifest",
+        ),
+    ] {
+        let e = refused(&gaswalk_in(t, args));
+        assert!(e.contains(says), "{e}");
+    }
 }

@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::files::FolderLock;
-use crate::records::manifest::SWEEP_FILE;
+use crate::records::manifest::{unpacked_runs_missing, SWEEP_FILE};
 use crate::report::{sweep::write_sweep_report, write_report};
 use std::path::{Path, PathBuf};
 
@@ -37,6 +37,13 @@ impl ReportPlan {
         compare: Option<PathBuf>,
         allow_mixed: bool,
     ) -> Result<ReportPlan> {
+        if let Some(m) = unpacked_runs_missing(results) {
+            return Err(Error::Input(format!(
+                "{}: no such results folder; its runs are kept in an archive: `gaswalk archive unpack {}` writes them",
+                results.display(),
+                m.display()
+            )));
+        }
         if !results.is_dir() {
             return Err(Error::Input(format!(
                 "{}: no such results folder (run `gaswalk study` or `gaswalk sweep` first)",

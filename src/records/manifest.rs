@@ -81,6 +81,44 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 /// sweep folder a report can read.
 pub const SWEEP_FILE: &str = "sweep.toml";
 
+/// The manifest of an archive that holds `path` or a folder on its way: the first folder,
+/// `path` itself included, with a `<folder>.manifest` beside it (as docs/calibration/runs
+/// and docs/calibration/runs.manifest).
+fn manifest_on_the_way(path: &Path) -> Option<std::path::PathBuf> {
+    path.ancestors().find_map(|folder| {
+        let mut manifest = folder.file_name()?.to_owned();
+        manifest.push(".manifest");
+        let m = folder.with_file_name(manifest);
+        m.is_file().then_some(m)
+    })
+}
+
+/// The manifest to unpack when `path` is missing because its archive is not unpacked.
+pub fn archived_in(path: &Path) -> Option<std::path::PathBuf> {
+    match path.exists() {
+        true => None,
+        false => manifest_on_the_way(path),
+    }
+}
+
+/// The manifest to unpack when a results folder holds no run (missing, or only the sweep
+/// file that stays in the tree) and an archive of it lies on its way.
+pub fn unpacked_runs_missing(folder: &Path) -> Option<std::path::PathBuf> {
+    fn has_run(dir: &Path, depth: usize) -> bool {
+        dir.join("run.json").is_file()
+            || (depth > 0
+                && std::fs::read_dir(dir).is_ok_and(|entries| {
+                    entries
+                        .flatten()
+                        .any(|e| e.path().is_dir() && has_run(&e.path(), depth - 1))
+                }))
+    }
+    match has_run(folder, 3) {
+        true => None,
+        false => manifest_on_the_way(folder),
+    }
+}
+
 /// Is `path` a file an archive holds: a run file, or a sweep folder's [`SWEEP_FILE`]?
 pub fn is_archived_file(path: &str) -> bool {
     path == SWEEP_FILE || is_run_file(path)
@@ -256,7 +294,28 @@ impl Manifest {
     }
 
     pub fn read(path: &Path) -> Result<Manifest> {
-        Manifest::parse(&crate::files::read_to_string(path)?, path)
+        let what =
+            "give the manifest (<folder>.manifest, a text file written by `gaswalk archive pack`)";
+        if !path.exists() {
+            return Err(Error::Input(format!(
+                "{}: no such manifest; {what}",
+                path.display()
+            )));
+        }
+        if path.is_dir() {
+            return Err(Error::Input(format!(
+                "{}: a folder, not a manifest; {what}",
+                path.display()
+            )));
+        }
+        let bytes = std::fs::read(path).map_err(|e| crate::error::io_err(path, e))?;
+        let text = String::from_utf8(bytes).map_err(|_| {
+            Error::Input(format!(
+                "{}: not a manifest (not text: the archive itself?); {what}",
+                path.display()
+            ))
+        })?;
+        Manifest::parse(&text, path)
     }
 }
 

@@ -182,7 +182,7 @@ pub(super) fn tables_1_to_3(
         .count();
     let _ = writeln!(
         md,
-        "In {same_fitness} of the {} runs the final best has the run's peak fitness, and in {same_genome} it is the peak's genome (the steady-state GA replaces only a tournament's weakest, so it never loses its best; in the other runs a later genome of exactly the same fitness holds the place){}.\n",
+        "\nIn {same_fitness} of the {} runs the final best has the run's peak fitness, and in {same_genome} it is the peak's genome (the steady-state GA replaces only a tournament's weakest, so it never loses its best; in the other runs a later genome of exactly the same fitness holds the place){}.",
         runs.len(),
         if same_fitness == runs.len() {
             ": Tables 2 and 3 are computed from the same fitnesses, not from two samples"
