@@ -52,8 +52,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         o.write(true).create_new(true);
         no_follow(&mut o);
         let mut f = o.open(&tmp).map_err(|e| path_err(dir, e))?;
-        f.write_all(bytes).map_err(|e| io_err(&tmp, e))?;
-        f.sync_all().map_err(|e| io_err(&tmp, e))?;
+        // a failure here (a full disk) names the file meant, not its temporary (removed below)
+        f.write_all(bytes).map_err(|e| io_err(path, e))?;
+        f.sync_all().map_err(|e| io_err(path, e))?;
         drop(f);
         rename(&tmp, path).map_err(|e| io_err(path, e))
     })();
@@ -68,6 +69,38 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 /// permission) is an input error (exit 2) saying so; other failures stay run errors.
 pub fn create_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| path_err(dir, e))
+}
+
+fn dangling_err(link: &Path) -> Error {
+    Error::Input(format!(
+        "{}: a symlink to nothing (its target is gone); remove it or point it at a folder",
+        link.display()
+    ))
+}
+
+/// Whether files can be made in `dir` (a run folder a command is about to change): a
+/// probe file is made exclusively and removed again. Checked for every folder before the
+/// first is changed, so that one read-only folder refuses the command while none is touched.
+pub fn check_writable(dir: &Path) -> Result<()> {
+    let probe = dir.join(format!(".write-probe.tmp{}", std::process::id()));
+    let mut o = std::fs::OpenOptions::new();
+    o.write(true).create_new(true);
+    no_follow(&mut o);
+    match o.open(&probe) {
+        Ok(_) => std::fs::remove_file(&probe).map_err(|e| io_err(&probe, e)),
+        Err(e) => Err(Error::Input(format!(
+            "{}: cannot write there ({e}); nothing was changed in any folder: make it writable, or use another --out",
+            dir.display()
+        ))),
+    }
+}
+
+/// The first component of `path` that is a symlink to nothing (a dangling link), where a
+/// folder is to be made: creating through it fails with a bare "File exists".
+fn dangling_link_on(path: &Path) -> Option<&Path> {
+    path.ancestors().find(|p| {
+        std::fs::symlink_metadata(p).is_ok_and(|m| m.file_type().is_symlink()) && !p.exists()
+    })
 }
 
 /// Create (truncate) a file the command writes: a path that cannot be written is an input
@@ -92,6 +125,9 @@ pub fn create_file(path: &Path) -> Result<std::fs::File> {
 /// running (a full disk) stay run errors.
 fn path_err(dir: &Path, e: std::io::Error) -> Error {
     use std::io::ErrorKind::*;
+    if let Some(link) = dangling_link_on(dir) {
+        return dangling_err(link);
+    }
     match e.kind() {
         // NotFound: a folder that cannot be made where it was asked (/proc/x, a vanished mount)
         PermissionDenied | NotADirectory | AlreadyExists | ReadOnlyFilesystem | NotFound => {
@@ -282,11 +318,12 @@ impl FolderLock {
     /// study's hold on its results folder, which other studies may share). A lock held by
     /// another process is an input error naming the folder and that process.
     pub fn take(folder: &Path, shared: bool, what: &str) -> Result<FolderLock> {
-        std::fs::create_dir_all(folder).map_err(|e| {
-            Error::Input(format!(
+        std::fs::create_dir_all(folder).map_err(|e| match dangling_link_on(folder) {
+            Some(link) => dangling_err(link),
+            None => Error::Input(format!(
                 "{}: cannot create the folder ({e}); give a writable folder path",
                 folder.display()
-            ))
+            )),
         })?;
         let path = folder.join(".lock");
         let file = open_lock_file(&path).map_err(|e| lock_err(&path, e))?;

@@ -155,11 +155,40 @@ fn an_extension_killed_at_any_rename_completes_to_the_longer_run() {
     let long = results(&fresh_long);
     let work = s.root.join("work");
     let cfg = s.cfg_old.clone();
+    let old = results(&pristine);
+    let aside = s.root.join("aside");
+    let mut refused = 0;
     let renames = at_every_rename(
         &|w: &Path| evolve(w, &cfg, 11, false),
         &pristine,
         &work,
         &mut |n, w| {
+            // the old 6-generation command on a copy: the old run byte for byte (run.json
+            // included), or a refusal that says where the extension got to and changes nothing
+            copy_dir(w, &aside);
+            // every file but the lock, which holds the PID of its last holder
+            let files = |d: &Path| {
+                common::files_under(d)
+                    .into_iter()
+                    .filter(|f| !f.ends_with(".lock"))
+                    .map(|f| (f.clone(), std::fs::read(&f).unwrap()))
+                    .collect::<Vec<_>>()
+            };
+            let before = files(&aside);
+            let o = Gw::new(evolve(&aside, &cfg, 6, false)).output();
+            let err = String::from_utf8_lossy(&o.stderr);
+            match o.status.code() {
+                Some(0) => assert!(results(&aside) == old, "abort {n}: the old run, {err}"),
+                Some(2) => {
+                    refused += 1;
+                    assert!(err.contains("past generation"), "abort {n}: {err}");
+                    assert!(
+                        before == files(&aside),
+                        "abort {n}: a refusal changes nothing"
+                    );
+                }
+                other => panic!("abort {n}: exit {other:?}: {err}"),
+            }
             let o = Gw::new(evolve(w, &cfg, 11, false)).output();
             assert!(
                 o.status.success(),
@@ -174,6 +203,10 @@ fn an_extension_killed_at_any_rename_completes_to_the_longer_run() {
         },
     );
     assert!(renames >= 4, "{renames} renames");
+    assert!(
+        refused < renames as usize,
+        "the old command restores at some kill points"
+    );
 }
 
 #[test]

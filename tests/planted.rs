@@ -387,3 +387,23 @@ fn a_refusal_after_an_interrupted_force_names_every_difference() {
         "{e}"
     );
 }
+
+/// A run folder (or a folder on its way) that is a symlink to nothing: exit 2 naming the
+/// link, not a bare "File exists", and nothing made at the link's missing target.
+#[test]
+fn a_dangling_symlink_where_a_folder_belongs_is_named() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    std::fs::create_dir_all(t.join("runs/6R")).unwrap();
+    std::os::unix::fs::symlink(t.join("gone"), t.join("runs/6R/seed0")).unwrap();
+    std::os::unix::fs::symlink(t.join("gone-too"), t.join("study")).unwrap();
+    for line in [
+        "evolve --type 6R --generations 1 --out runs/6R/seed0",
+        "study --types 6R --seeds 0 --generations 1 --out study",
+    ] {
+        let e = common::gw(line, &[]).current_dir(t).refused();
+        assert!(e.contains("a symlink to nothing"), "{e}");
+        assert!(!e.contains("File exists"), "{e}");
+    }
+    assert!(!t.join("gone").exists() && !t.join("gone-too").exists());
+}

@@ -467,12 +467,17 @@ impl RunDir {
         Ok(state)
     }
 
-    /// Write run.json and machine.json at the start (or restart) of a run.
-    pub fn write_start(&self, state: &RunState, threads: usize) -> Result<()> {
+    /// run.json: the settings of the run the folder now holds.
+    pub fn write_run_json(&self, state: &RunState) -> Result<()> {
         write_atomic(
             &self.file("run.json"),
             pretty(&state.spec.to_json()).as_bytes(),
-        )?;
+        )
+    }
+
+    /// Write run.json and machine.json at the start (or restart) of a run.
+    pub fn write_start(&self, state: &RunState, threads: usize) -> Result<()> {
+        self.write_run_json(state)?;
         write_atomic(
             &self.file("machine.json"),
             pretty(&machine_json(threads, state.spec.eval.lane_width)).as_bytes(),
@@ -480,9 +485,10 @@ impl RunDir {
     }
 
     /// The results so far and the checkpoint, each atomically (when: [`checkpoint_due`]). The
-    /// checkpoint goes last, so a run killed in between redoes at most the generations since
-    /// it, with the same results; the files on disk never list a generation the checkpoint
-    /// does not hold.
+    /// checkpoint follows the history and the peak, so a run killed in between redoes at most
+    /// the generations since it, with the same results; the files on disk never list a
+    /// generation the checkpoint does not hold. final_best.json, the mark of a finished run,
+    /// comes last.
     pub fn write_generation(&self, state: &RunState, timing: &[(u64, f64)]) -> Result<()> {
         let csv = crate::records::generations::to_csv(&state.history);
         write_atomic(&self.file("generations.csv"), csv.as_bytes())?;
@@ -495,6 +501,14 @@ impl RunDir {
             let record = p.to_record(Which::Peak, &state.spec.settings_json());
             write_atomic(&self.file("peak.json"), pretty(&record).as_bytes())?;
         }
+        // The checkpoint (the whole population, ~370 kB of JSON): writing it every generation
+        // cost about a tenth of a study's time. It goes before final_best.json, which makes
+        // the run finished: a run killed between the two is not finished and resumes from
+        // the current checkpoint, never counted finished beside a stale one.
+        write_atomic(
+            &self.checkpoint_path(),
+            state.checkpoint().to_text().as_bytes(),
+        )?;
         if state.finished() {
             write_atomic(
                 &self.file("final_best.json"),
@@ -506,12 +520,6 @@ impl RunDir {
                 .as_bytes(),
             )?;
         }
-        // The checkpoint (the whole population, ~370 kB of JSON): writing it every generation
-        // cost about a tenth of a study's time.
-        write_atomic(
-            &self.checkpoint_path(),
-            state.checkpoint().to_text().as_bytes(),
-        )?;
         Ok(())
     }
 

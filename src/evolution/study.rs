@@ -205,6 +205,14 @@ pub fn prepare(plans: &[RunPlan], force: bool) -> Result<Prepared> {
                     }
                 }
             };
+            // a folder this command will change must take new files (an extension met a
+            // read-only folder after rewriting others): checked before any is changed
+            if state.is_some() || verdict.journal == Journal::Restore {
+                if let Err(e) = crate::files::check_writable(&plan.dir) {
+                    held.push(lock);
+                    return Err(e);
+                }
+            }
             checked.push((plan.clone(), dir, lock, verdict, state));
         }
         Ok(())
@@ -299,7 +307,9 @@ fn open_runs(
             _ => {}
         }
         if state.finished() {
-            // checkpoint complete but final files missing: rewrite them
+            // checkpoint complete but final files missing: rewrite them, run.json first (an
+            // extension killed early left its own length there; this run is the checkpoint's)
+            dir.write_run_json(&state)?;
             dir.write_generation(&state, &dir.read_timing(state.generations_done()))?;
             summary.runs_done += 1;
             continue;
