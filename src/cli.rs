@@ -339,7 +339,7 @@ struct CommonArgs {
     /// a different GA).
     #[arg(long, value_parser = ["exact", "generation"])]
     batching: Option<String>,
-    /// TOML config file (see README "Configuration").
+    /// TOML config file (see README "Your own settings").
     #[arg(long)]
     config: Option<PathBuf>,
     /// SIMD lane width 1, 8 or 16 (results do not depend on it).

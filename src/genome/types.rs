@@ -429,7 +429,7 @@ fn build() -> Vec<NetType> {
         t("14I", "CTRNN/GasNet Hybrid with Gas", I, 16, gas_leaky, false, gasnet_genes(4.0, false, true, true), 18,
             "16 genes, as 9R"),
     ];
-    // README "Adding a network type", followed by tests/extension.rs: one entry, built with
+    // ARCHITECTURE.md "Adding a network type", followed by tests/extension.rs: one entry, built with
     // `--features example-type`
     #[cfg(feature = "example-type")]
     v.push(NetType {
