@@ -3,7 +3,7 @@
 
 use std::fmt;
 
-#[derive(Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Error {
     /// The user's input is wrong: message says what and how to fix it. Exit code 2.
     Input(String),

@@ -667,3 +667,230 @@ fn replay_reproduces_the_evaluators_fitness() {
         }
     }
 }
+
+/// `decision::decide` over every state a run folder and its force journal can be in, on
+/// snapshots written by hand (no filesystem): the decision, the files it reads, what it says,
+/// or the refusal. One row per state.
+#[test]
+fn the_decision_of_every_folder_state_is_the_table_s() {
+    use gaswalk::error::Error;
+    use gaswalk::evolution::decision::{
+        decide, Asked, Decided, Decision::*, FilesSeen, Journal::*, JournalSeen, Snapshot, View::*,
+    };
+    use serde_json::{json, Value as Json};
+    let settings =
+        |generations: u64, steps: u64| json!({"generations": generations, "trial_steps": steps});
+    let asked_json = settings(6, 800);
+    let asked = Asked {
+        settings: &asked_json,
+        generations: 6,
+    };
+    let unfinished = || FilesSeen {
+        finished: false,
+        final_best_broken: None,
+        run_json: None,
+        history_broken: None,
+    };
+    let finished = |generations: u64, steps: u64| FilesSeen {
+        finished: true,
+        final_best_broken: None,
+        run_json: Some(Ok(settings(generations, steps))),
+        history_broken: None,
+    };
+    let journal = |old: FilesSeen, intent: Option<Json>, done: bool| {
+        let old_settings = old.run_json.as_ref().and_then(|r| r.as_ref().ok().cloned());
+        Some(JournalSeen {
+            old,
+            old_settings,
+            done,
+            intent,
+            checkpoint_settings: None,
+            has_checkpoint: false,
+        })
+    };
+    let folder = |here: FilesSeen, journal: Option<JournalSeen>| Snapshot {
+        path: "r".into(),
+        here,
+        journal,
+    };
+    let ok = |journal, decision, view| {
+        Ok::<Decided, String>(Decided {
+            journal,
+            decision,
+            view,
+        })
+    };
+    let refused = |words: &str| Err::<Decided, String>(words.to_string());
+    // (state, force, what it gives, a word of what it says); a journal of 0.1.0 killed while
+    // setting aside is restored: here the old run it restores has other settings
+    let other = settings(6, 400);
+    type Row<'a> = (
+        &'a str,
+        Snapshot,
+        bool,
+        std::result::Result<Decided, String>,
+        &'a str,
+    );
+    let rows: Vec<Row> = vec![
+        (
+            "empty folder",
+            folder(unfinished(), None),
+            false,
+            ok(Keep, StartOrResume, Here),
+            "",
+        ),
+        (
+            "finished, same settings",
+            folder(finished(6, 800), None),
+            false,
+            ok(Keep, Finished, Here),
+            "",
+        ),
+        (
+            "finished, fewer generations",
+            folder(finished(4, 800), None),
+            false,
+            ok(Keep, Extend, Here),
+            "",
+        ),
+        (
+            "finished, more generations",
+            folder(finished(9, 800), None),
+            false,
+            refused("finished with 9 generations"),
+            "",
+        ),
+        (
+            "finished, other settings",
+            folder(finished(6, 400), None),
+            false,
+            refused("other settings: trial_steps"),
+            "",
+        ),
+        (
+            "finished, other settings, --force",
+            folder(finished(6, 400), None),
+            true,
+            ok(Keep, Replace, Here),
+            "",
+        ),
+        (
+            "final_best.json not a result",
+            folder(
+                FilesSeen {
+                    final_best_broken: Some("final_best.json: cut".into()),
+                    run_json: None,
+                    ..finished(6, 800)
+                },
+                None,
+            ),
+            false,
+            ok(Keep, StartOrResume, Here),
+            "not a finished result",
+        ),
+        (
+            "history damaged",
+            folder(
+                FilesSeen {
+                    history_broken: Some("generations.csv: 3 rows".into()),
+                    ..finished(6, 800)
+                },
+                None,
+            ),
+            false,
+            ok(Keep, StartOrResume, Here),
+            "rewrites it",
+        ),
+        (
+            "run.json not JSON",
+            folder(
+                FilesSeen {
+                    run_json: Some(Err(Error::Input("r/run.json: not valid JSON".into()))),
+                    ..finished(6, 800)
+                },
+                None,
+            ),
+            false,
+            refused("not valid JSON"),
+            "",
+        ),
+        (
+            "force journal, the old command",
+            folder(
+                unfinished(),
+                journal(finished(6, 800), Some(other.clone()), true),
+            ),
+            false,
+            ok(Restore, Finished, OldRun),
+            "restoring it",
+        ),
+        (
+            "force journal killed before set-aside was done, the forced command",
+            folder(
+                unfinished(),
+                journal(finished(6, 400), Some(asked_json.clone()), false),
+            ),
+            false,
+            ok(Keep, Replace, Here),
+            "finishing an interrupted --force",
+        ),
+        (
+            "force journal after set-aside, the forced command",
+            folder(
+                unfinished(),
+                journal(finished(6, 400), Some(asked_json.clone()), true),
+            ),
+            false,
+            ok(Keep, StartOrResume, Here),
+            "",
+        ),
+        (
+            "force journal, a third command",
+            folder(
+                unfinished(),
+                journal(finished(6, 400), Some(settings(6, 300)), true),
+            ),
+            false,
+            refused("a --force of this run was interrupted"),
+            "",
+        ),
+        (
+            "force journal, a third generation count before the forced run's checkpoint",
+            folder(
+                unfinished(),
+                journal(finished(6, 400), Some(settings(8, 800)), true),
+            ),
+            false,
+            refused("a --force of this run was interrupted"),
+            "",
+        ),
+        (
+            "force journal, --force again",
+            folder(
+                unfinished(),
+                journal(finished(6, 400), Some(settings(6, 300)), true),
+            ),
+            true,
+            ok(Keep, Replace, Here),
+            "",
+        ),
+        (
+            "journal of 0.1.0 killed while setting aside (no intent, no mark)",
+            folder(unfinished(), journal(finished(6, 400), None, false)),
+            false,
+            refused("this finished run was made with other settings"),
+            "",
+        ),
+    ];
+    for (state, snapshot, force, want, says) in rows {
+        let mut notes = Vec::new();
+        let got = decide(&snapshot, &asked, force, &mut notes);
+        match (&got, &want) {
+            (Ok(g), Ok(w)) => assert_eq!(g, w, "{state}"),
+            (Err(e), Err(words)) => assert!(e.to_string().contains(words.as_str()), "{state}: {e}"),
+            _ => panic!("{state}: got {got:?}, want {want:?}"),
+        }
+        assert!(notes.join("\n").contains(says), "{state}: says {notes:?}");
+        assert!(says.is_empty() || !notes.is_empty(), "{state}");
+    }
+}

@@ -9,11 +9,12 @@ use crate::records::champion::read_champion;
 use crate::records::champion::Which;
 use crate::records::checkpoint::Checkpoint;
 use crate::records::pretty;
-use crate::records::run_record::{self, differing_settings_but_generations};
+use crate::records::run_record::differing_settings_but_generations;
 use crate::settings::RunSpec;
 use serde_json::{json, Value as Json};
 use std::path::{Path, PathBuf};
 
+use super::decision::{self, Asked, Decision, FilesSeen, Journal, JournalSeen, Snapshot, View};
 use super::state::RunState;
 
 /// The result files of a run (the rest of its folder is bookkeeping).
@@ -43,19 +44,6 @@ const SET_ASIDE_FILES: [&str; 6] = [
     "checkpoint.json",
 ];
 
-/// What a command does with a run folder (decided before anything is written).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Decision {
-    /// Finished with these settings: nothing to do.
-    Finished,
-    /// Finished with fewer generations: continue from its last checkpoint.
-    Extend,
-    /// Not finished: resume from the checkpoint, or start.
-    StartOrResume,
-    /// --force: set the old files aside and start over.
-    Replace,
-}
-
 /// A run's folder and its files.
 #[derive(Clone, Debug)]
 pub struct RunDir {
@@ -64,15 +52,6 @@ pub struct RunDir {
     /// folder will hold them once restored: `complete` when every old file is there
     /// (`SET_ASIDE_DONE`), else each file from `.replaced/` if moved, from the folder if not.
     old_run: Option<(PathBuf, bool)>,
-}
-
-/// What an interrupted `--force` (a journal in `.replaced/`) needs before a decision holds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Journal {
-    /// No journal, or nothing to do with it.
-    Keep,
-    /// The old command: bring the old run back from `.replaced/` first.
-    Restore,
 }
 
 /// A run folder's decision and where its state is read from.
@@ -133,151 +112,86 @@ impl RunDir {
         crate::files::remove_temporaries(&self.path);
     }
 
-    /// Decide what to do with this folder for `spec`, before anything is written (nothing
-    /// here writes: a restore or a set-aside is carried out by the caller once every run of
-    /// the command is decided). A finished run with other settings (the generations aside)
-    /// is refused, naming each; with fewer generations it is extended, with more refused. A
-    /// journal of an interrupted force is settled: the old run's own command restores it,
-    /// the forced command finishes the force, any other is refused.
+    /// What to do with this folder (its files and any force journal, read once into a
+    /// [`Snapshot`] and decided by [`decision::decide`]), printing what the decision says.
     pub fn decide(&self, spec: &RunSpec, force: bool) -> Result<Verdict> {
         self.check_obstacles()?;
         self.check_journal()?;
-        let keep = |decision| Verdict {
-            journal: Journal::Keep,
-            decision,
-            view: self.clone(),
+        let settings = spec.to_json();
+        let asked = Asked {
+            settings: &settings,
+            generations: spec.generations,
         };
-        if force {
-            return Ok(keep(Decision::Replace));
+        let mut notes = Vec::new();
+        let decided = decision::decide(&self.snapshot(), &asked, force, &mut notes);
+        for n in &notes {
+            crate::say!("{n}");
         }
+        let d = decided?;
+        Ok(Verdict {
+            journal: d.journal,
+            decision: d.decision,
+            view: match d.view {
+                View::Here => self.clone(),
+                View::OldRun => self.old_run_view(),
+            },
+        })
+    }
+
+    /// The folder read once, as [`decision::decide`] needs it.
+    pub fn snapshot(&self) -> Snapshot {
         let aside = self.path.join(REPLACED);
-        if !aside.is_dir() {
-            return Ok(keep(self.decide_plain(spec)?));
-        }
-        let asked = spec.to_json();
         let read = |p: &Path| -> Option<Json> {
             serde_json::from_str(&std::fs::read_to_string(p).ok()?).ok()
         };
-        let old_view = self.old_run_view();
-        let old = read(&old_view.file("run.json"));
-        let done = aside.join(SET_ASIDE_DONE).exists();
-        // the settings the force was to: its intent, else (a journal of gaswalk 0.1.0) the
-        // checkpoint it had made
-        let intent = read(&aside.join(FORCE_INTENT));
-        let legacy = intent.is_none();
-        let forced = intent.or_else(|| {
-            done.then(|| read(&self.path.join("checkpoint.json")))
-                .flatten()
-                .and_then(|cp| cp.get("settings").cloned())
+        let journal = aside.is_dir().then(|| {
+            let old_view = self.old_run_view();
+            JournalSeen {
+                old: old_view.files_seen(),
+                old_settings: read(&old_view.file("run.json")),
+                done: aside.join(SET_ASIDE_DONE).exists(),
+                intent: read(&aside.join(FORCE_INTENT)),
+                checkpoint_settings: read(&self.path.join("checkpoint.json"))
+                    .and_then(|cp| cp.get("settings").cloned()),
+                has_checkpoint: self.path.join("checkpoint.json").is_file(),
+            }
         });
-        // the forced command: exactly its settings, or its settings with another generation
-        // count once the forced run has a checkpoint to resume or extend (before that, a
-        // third generation count is neither command: refused)
-        let has_checkpoint = done && self.path.join("checkpoint.json").is_file();
-        let is_forced = |f: &Json| {
-            run_record::differing_settings(f, &asked, ("forced", "asked")).is_empty()
-                || ((legacy || has_checkpoint)
-                    && differing_settings_but_generations(f, &asked, ("forced", "asked"))
-                        .is_empty())
-        };
-        let restore = || -> Result<Verdict> {
-            Ok(Verdict {
-                journal: Journal::Restore,
-                decision: old_view.decide_plain(spec)?,
-                view: old_view.clone(),
-            })
-        };
-        if let Some(old) = &old {
-            if run_record::differing_settings(old, &asked, ("saved", "asked")).is_empty() {
-                crate::say!(
-                    "{}: an interrupted --force left the old run in .replaced/; restoring it",
-                    self.path.display()
-                );
-                return restore();
-            }
-        }
-        match &forced {
-            Some(f) if is_forced(f) => {
-                if done {
-                    // the forced run's own files: resume it, or it is finished
-                    Ok(keep(self.decide_plain(spec)?))
-                } else {
-                    // killed before every old file was set aside: finish the set-aside
-                    crate::say!(
-                        "{}: finishing an interrupted --force (the old run stays in .replaced/ until the study finishes)",
-                        self.path.display()
-                    );
-                    Ok(keep(Decision::Replace))
-                }
-            }
-            // a journal of 0.1.0 killed while setting aside: nothing of the forced run exists
-            None if !done => restore(),
-            _ => {
-                let words = |other: &Option<Json>, what: &str| match other {
-                    Some(o) => format!(
-                        "{what} differs from what was asked in: {}",
-                        run_record::differing_settings(o, &asked, (what, "asked")).join("; ")
-                    ),
-                    None => format!("{what}: unknown"),
-                };
-                input(format!(
-                    "{}: a --force of this run was interrupted; the old run is kept in {}/ ({}), the forced run is in the folder ({}). Rerun the old command to restore the old run, the forced command without --force to finish the force, or add --force to start over",
-                    self.path.display(),
-                    aside.display(),
-                    words(&old, "the old run"),
-                    words(&forced, "the forced run"),
-                ))
-            }
+        Snapshot {
+            path: self.path.clone(),
+            here: self.files_seen(),
+            journal,
         }
     }
 
-    /// [`RunDir::decide`] on a folder without a journal (or on the old run's view).
-    fn decide_plain(&self, spec: &RunSpec) -> Result<Decision> {
-        if !self.is_finished() {
-            return Ok(Decision::StartOrResume);
-        }
-        // a final_best.json that is not a result (empty, truncated) does not make the run
-        // finished: it resumes from its checkpoint, which rewrites the final files
-        if let Err(e) = read_champion(&self.file("final_best.json")) {
-            crate::say!("{e}: not a finished result; the run resumes from its checkpoint");
-            return Ok(Decision::StartOrResume);
-        }
-        let path = self.file("run.json");
-        let saved: Json = serde_json::from_str(&read_to_string(&path)?).map_err(|e| {
-            Error::Input(format!(
-                "{}: not valid JSON ({e}); a finished run needs its settings: use --force to run it again",
-                path.display()
-            ))
-        })?;
-        let now = spec.to_json();
-        let diff = differing_settings_but_generations(&saved, &now, ("saved", "asked"));
-        if !diff.is_empty() {
-            return input(format!(
-                "{}: this finished run was made with other settings: {}. Use the same settings, another --out folder, or --force to replace it",
-                self.path.display(),
-                diff.join("; ")
-            ));
-        }
-        let had = saved.get("generations").and_then(Json::as_u64).unwrap_or(0);
-        // a damaged history (cut, emptied, edited) is not a finished result either: the
-        // checkpoint rewrites it
-        if had == spec.generations {
-            if let Err(why) = self.check_history(had) {
-                crate::say!(
-                    "{}: {why}; the run resumes from its checkpoint, which rewrites it",
-                    self.path.display()
-                );
-                return Ok(Decision::StartOrResume);
+    /// This view's files as a decision needs them (run.json and the history read only for
+    /// a finished run whose final_best.json is a result).
+    fn files_seen(&self) -> FilesSeen {
+        let finished = self.is_finished();
+        let final_best_broken = finished
+            .then(|| read_champion(&self.file("final_best.json")).err())
+            .flatten()
+            .map(|e| e.to_string());
+        let run_json = (finished && final_best_broken.is_none()).then(|| {
+            let path = self.file("run.json");
+            serde_json::from_str::<Json>(&read_to_string(&path)?).map_err(|e| {
+                Error::Input(format!(
+                    "{}: not valid JSON ({e}); a finished run needs its settings: use --force to run it again",
+                    path.display()
+                ))
+            })
+        });
+        let history_broken = match &run_json {
+            Some(Ok(saved)) => {
+                let had = saved.get("generations").and_then(Json::as_u64).unwrap_or(0);
+                self.check_history(had).err()
             }
-        }
-        match had.cmp(&spec.generations) {
-            std::cmp::Ordering::Equal => Ok(Decision::Finished),
-            std::cmp::Ordering::Less => Ok(Decision::Extend),
-            std::cmp::Ordering::Greater => input(format!(
-                "{}: this run is finished with {had} generations; asking for {} would discard results. Ask for --generations {had} (or more, to extend it), or use another --out folder",
-                self.path.display(),
-                spec.generations
-            )),
+            _ => None,
+        };
+        FilesSeen {
+            finished,
+            final_best_broken,
+            run_json,
+            history_broken,
         }
     }
 

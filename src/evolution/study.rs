@@ -7,11 +7,12 @@
 use super::trial::Usage;
 use crate::engine::Engine;
 use crate::error::Result;
+use crate::evolution::decision::{Decision, Journal};
 use crate::evolution::state::RunState;
 use crate::phenotype::{decode_into, Phenotype};
 use crate::pipeline::Pipeline;
 use crate::rng::WeightsKey;
-use crate::run::{Decision, Journal, RunDir, Verdict};
+use crate::run::{RunDir, Verdict};
 use crate::settings::RunSpec;
 use gaswalk_kernels::SinCos;
 use indicatif::{ProgressBar, ProgressStyle};
