@@ -41,3 +41,64 @@ fn the_help_leads_with_the_main_job() {
     assert_eq!(evolve.matches("possible values").count(), 1, "{evolve}");
     assert!(run(&["types", "--help"]).contains("Example: gaswalk types"));
 }
+
+/// docs/outputs.md documents every column of every CSV the tool writes: the trajectory's
+/// and generations.csv's headers from the code, the report's and the sweep's from the
+/// committed reports (a new column fails this test until the page names it).
+#[test]
+fn every_csv_column_the_tool_writes_is_documented() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let doc = std::fs::read_to_string(root.join("docs/outputs.md")).unwrap();
+    let mut headers: Vec<(String, String)> = vec![
+        (
+            "trajectory.csv".into(),
+            gaswalk::simulate::CSV_HEADER.into(),
+        ),
+        (
+            "generations.csv".into(),
+            gaswalk::records::generations::HEADER.into(),
+        ),
+        ("timing.csv".into(), "generation,seconds".into()),
+    ];
+    for dir in [
+        "docs/results",
+        "docs/varied/report",
+        "docs/calibration/report",
+    ] {
+        for f in std::fs::read_dir(root.join(dir)).unwrap().flatten() {
+            let path = f.path();
+            if path.extension().is_some_and(|x| x == "csv") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                let header = text.lines().next().unwrap_or("").to_string();
+                headers.push((path.display().to_string(), header));
+            }
+        }
+    }
+    assert!(headers.len() >= 12, "{headers:?}");
+    let documented = |col: &str| {
+        let named = |c: &str| doc.contains(&format!("`{c}`"));
+        named(col)
+            // gaits.csv: the census of the peak genome and of the final best, as `_steps` ...
+            || ["peak_", "final_"]
+                .iter()
+                .any(|p| col.strip_prefix(p).is_some_and(|rest| named(&format!("_{rest}"))))
+            // sweep.csv: `result_1` ... `result_11`
+            || col
+                .strip_prefix("result_")
+                .is_some_and(|k| k.parse::<u32>().is_ok() && named("result_1") && named("result_11"))
+    };
+    let missing: Vec<String> = headers
+        .iter()
+        .flat_map(|(file, header)| {
+            header
+                .split(',')
+                .filter(|c| !documented(c))
+                .map(move |c| format!("{file}: {c}"))
+        })
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "columns docs/outputs.md does not name:\n{}",
+        missing.join("\n")
+    );
+}
