@@ -556,6 +556,24 @@ pub struct Verified {
 
 /// Compare the run files under `folder` with the manifest, file by file (a study it records
 /// as equal to another manifest's, with that manifest's entries).
+/// Why a champion record's embedded settings are not its run's (the run.json beside it),
+/// if they are not: a record edited so, or moved beside another run, replays otherwise.
+fn settings_not_its_runs(record: &Path, bytes: &[u8]) -> Option<String> {
+    let j: serde_json::Value = serde_json::from_slice(bytes).ok()?;
+    let settings = j.get("settings")?;
+    let run_json = record.with_file_name("run.json");
+    let run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&run_json).ok()?).ok()?;
+    let diff =
+        crate::records::run_record::differing_settings(settings, &run, ("record", "run.json"));
+    (!diff.is_empty()).then(|| {
+        format!(
+            "its settings differ from its run.json's: {}",
+            diff.join("; ")
+        )
+    })
+}
+
 pub fn verify(manifest_path: &Path, folder: &Path) -> Result<Verified> {
     let m = Manifest::read(manifest_path)?;
     let files = run_files(folder)?;
@@ -581,7 +599,12 @@ pub fn verify(manifest_path: &Path, folder: &Path) -> Result<Verified> {
         if sha256_hex(&bytes) == e.bytes {
             v.identical += 1;
         } else if results_digest(path, &bytes).is_ok_and(|r| r == e.results) {
-            v.same_results += 1;
+            // the results digest leaves out a champion record's embedded settings (a record
+            // of format 1 has none): they must still be its run's, or it no longer replays
+            match settings_not_its_runs(&full, &bytes) {
+                Some(why) => v.differ.push(format!("{path} ({why})")),
+                None => v.same_results += 1,
+            }
         } else {
             v.differ.push(path.clone());
         }

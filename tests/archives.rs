@@ -235,6 +235,20 @@ fn a_rerun_by_a_later_build_verifies_by_its_results() {
         err.contains("differs: t120-c45/6R/seed0/peak.json"),
         "{err}"
     );
+    // a record whose embedded friction was edited has the same results digest (the digest
+    // leaves settings out) but would replay otherwise: it differs, and says why
+    let best = tmp.path().join("rerun/t120-c45/1R/seed0/final_best.json");
+    let mut j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&best).unwrap()).unwrap();
+    j["settings"]["model"]["friction_mu"] = serde_json::json!(0.9);
+    std::fs::write(&best, serde_json::to_string_pretty(&j).unwrap()).unwrap();
+    let o = gaswalk_in(tmp.path(), &["archive", "verify", m, "rerun", "--partial"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("differs: t120-c45/1R/seed0/final_best.json (its settings differ from its run.json's: model.friction_mu (record: 0.9, run.json: 0.8))"),
+        "{err}"
+    );
 }
 
 /// A small study packed, unpacked and checked: duplicate files stored once, a damaged
