@@ -206,6 +206,11 @@ struct ReplayArgs {
     /// "friction x1.0625", "ground x1.4" or "ground /1.4".
     #[arg(long)]
     trial: Option<String>,
+    /// Also write trace.csv: after every network step each node's output, and where the
+    /// type has them the gas at each node, its emission and modulated gain, and the
+    /// adaptive weights' mean and range (docs/outputs.md); with figures, figure3_network.
+    #[arg(long)]
+    trace: bool,
 }
 
 /// The arguments of `sweep`.
@@ -413,6 +418,7 @@ impl Command {
                     frame_times: a.frames,
                     figures: !a.no_figures,
                     trial: a.trial,
+                    trace: a.trace,
                 })?
                 .run()?;
                 done.lines().iter().for_each(|l| crate::say!("{l}"));

@@ -474,12 +474,12 @@ impl CsvFile {
     {
         self.0.write_record(fields).expect("writing to memory");
     }
+    /// The table as CSV text.
+    pub fn into_bytes(self) -> Vec<u8> {
+        self.0.into_inner().expect("writing to memory")
+    }
     pub fn write(self, path: &Path) -> Result<()> {
-        let bytes = self
-            .0
-            .into_inner()
-            .map_err(|e| Error::Run(format!("{}: {e}", path.display())))?;
-        write_atomic(path, &bytes)
+        write_atomic(path, &self.into_bytes())
     }
 }
 

@@ -11,8 +11,8 @@
 //! - [`records`], [`archive`]: every file format; a folder of runs as a verified archive;
 //! - [`simulate`]: the biped alone under a schedule of rest angles;
 //! - [`evolution`]: trials, lane pools, the GA, a run's state and folder, studies;
-//! - [`replay`], [`sweep`], [`report`]: one genome again, many studies, their tables and
-//!   figures;
+//! - [`replay`], [`trace`], [`sweep`], [`report`]: one genome again and what its network
+//!   did, many studies, their tables and figures;
 //! - [`commands`]: one plan per command, checked before anything is written;
 //! - [`cli`]: raw arguments into those plans.
 
@@ -38,6 +38,7 @@ pub mod rng;
 pub mod settings;
 pub mod simulate;
 pub mod sweep;
+pub mod trace;
 
 pub use gaswalk_kernels as kernels;
 // The evolution modules at the crate root as well, so `gaswalk::ga`, `gaswalk::study`, ...

@@ -10,7 +10,8 @@ use crate::rng::WeightsKey;
 use crate::settings::EvalSettings;
 use crate::simulate::{sample, Sample};
 use gaswalk_kernels::biped::{self, BipedLanes, EXPLODED, RUNNING};
-use gaswalk_kernels::trial::{network_step, TrialModel};
+use gaswalk_kernels::nets::layout::Layout;
+use gaswalk_kernels::trial::{contact_sensors, network_step, TrialModel};
 
 /// A recorded trial.
 pub struct Replay {
@@ -204,6 +205,28 @@ impl FileReplay {
 
 /// Replay `g` as the evaluation `key` (which draws the PNN weights; other types ignore it).
 pub fn replay(g: &Genome, key: WeightsKey, s: &EvalSettings, steps: usize) -> Replay {
+    replay_observed(g, key, s, steps, &mut |_| {})
+}
+
+/// What an observer of a replay sees after each network step: the step (1-based), the
+/// network's layout and block (one scalar lane) after it, and the contact sensors it read.
+pub struct AfterStep<'a> {
+    pub step: usize,
+    pub layout: &'a Layout,
+    pub block: &'a [f32],
+    /// 0 or 1: the left and right foot's contact sensor as the network read it this step.
+    pub contact: [f32; 2],
+}
+
+/// [`replay`], calling `observe` after every network step; the observer only reads, so the
+/// trial is bit for bit the same.
+pub fn replay_observed(
+    g: &Genome,
+    key: WeightsKey,
+    s: &EvalSettings,
+    steps: usize,
+    observe: &mut dyn FnMut(AfterStep),
+) -> Replay {
     let lay = layout_for(g.net, s.gasnet_input, &s.readings);
     let m = TrialModel::<f32>::new(&s.model, g.net.output_range());
     let mut body = BipedLanes::<f32>::standing(&s.model);
@@ -217,7 +240,14 @@ pub fn replay(g: &Genome, key: WeightsKey, s: &EvalSettings, steps: usize) -> Re
     let mut exploded = false;
     for step in 1..=steps.max(s.steps) {
         let clock = body.clock;
+        let contact = contact_sensors(&m, &body);
         network_step(&m, &lay, &mut body, &mut blk);
+        observe(AfterStep {
+            step,
+            layout: &lay,
+            block: &blk,
+            contact,
+        });
         if step == s.steps {
             biped::observe(&m.body, &mut body);
         }

@@ -28,5 +28,6 @@ mod records;
 mod reports;
 mod streams;
 mod study;
+mod trace;
 mod trials;
 mod varied;

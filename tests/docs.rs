@@ -60,6 +60,18 @@ fn every_csv_column_the_tool_writes_is_documented() {
         ),
         ("timing.csv".into(), "generation,seconds".into()),
     ];
+    // replay --trace: the columns of every network type
+    for net in gaswalk::genome::types::all() {
+        let trace = gaswalk::trace::Trace {
+            nodes: net.cells,
+            traced: gaswalk::trace::Traced::of(net.family),
+            steps: Vec::new(),
+        };
+        headers.push((
+            format!("trace.csv of {}", net.id),
+            trace.columns().join(","),
+        ));
+    }
     for dir in [
         "docs/results",
         "docs/varied/report",
@@ -82,6 +94,10 @@ fn every_csv_column_the_tool_writes_is_documented() {
             || ["peak_", "final_"]
                 .iter()
                 .any(|p| col.strip_prefix(p).is_some_and(|rest| named(&format!("_{rest}"))))
+            // trace.csv: `out_<i>` ... for node i
+            || col
+                .rsplit_once('_')
+                .is_some_and(|(name, i)| i.parse::<u32>().is_ok() && named(&format!("{name}_<i>")))
             // sweep.csv: `result_1` ... `result_11`
             || col
                 .strip_prefix("result_")

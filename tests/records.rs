@@ -420,8 +420,27 @@ fn a_report_removes_what_its_earlier_report_made_and_it_does_not() {
     )
     .ok();
     let out = tmp.path().join("rep");
-    crate::common::gw("report {} --out {} --compare {}", &[&runs, &out, &other]).ok();
+    // two experiments (1 and 2 generations): refused without --allow-mixed, nothing written
+    let refused =
+        crate::common::gw("report {} --out {} --compare {}", &[&runs, &out, &other]).refused();
+    assert!(
+        refused.contains("two experiments")
+            && refused.contains("generations")
+            && refused.contains("--allow-mixed"),
+        "{refused}"
+    );
+    assert!(!out.exists(), "a refused comparison writes nothing");
+    crate::common::gw(
+        "report {} --out {} --compare {} --allow-mixed",
+        &[&runs, &out, &other],
+    )
+    .ok();
     assert!(out.join("figures/1R_figure1.png").is_file() && out.join("comparison.csv").is_file());
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        md.contains("**The two folders differ in 1 setting(s)**: generations"),
+        "{md}"
+    );
     std::fs::remove_dir_all(runs.join("1R")).unwrap();
     std::fs::write(out.join("figures/notes.txt"), "mine\n").unwrap();
     crate::common::gw("report {} --out {}", &[&runs, &out]).ok();

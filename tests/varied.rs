@@ -391,8 +391,18 @@ fn a_varied_report_has_its_trials_and_puts_the_two_protocols_side_by_side() {
         &[&other],
     )
     .ok();
-    gw(
+    // two experiments: refused unless --allow-mixed says they are compared knowingly
+    let e = gw(
         "report {} --out {} --no-figures --compare {}",
+        &[&paper, &out2, &other],
+    )
+    .refused();
+    assert!(
+        e.contains("two experiments") && e.contains("generations (paper: 5, other: 4)"),
+        "{e}"
+    );
+    gw(
+        "report {} --out {} --no-figures --compare {} --allow-mixed",
         &[&paper, &out2, &other],
     )
     .ok();

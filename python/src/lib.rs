@@ -804,8 +804,10 @@ fn types_<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
 /// a dict of numpy arrays (t, the 7 coordinates and their rates, feet, contacts, rest
 /// angles, energy, status) and the trial's fitness and ending. Ends where the trial ended
 /// unless `seconds` asks for more (then `trial_end` marks the sample where it ended).
+/// `trace=True` adds `trace`: after every network step each node's output, gas, gain and
+/// adaptive weights where the type has them (trace.csv's columns, docs/outputs.md).
 #[pyfunction]
-#[pyo3(signature = (genome, model = None, trial_steps = None, weights_key = None, seconds = None, trial = None, **readings))]
+#[pyo3(signature = (genome, model = None, trial_steps = None, weights_key = None, seconds = None, trial = None, trace = false, **readings))]
 #[allow(clippy::too_many_arguments)]
 fn replay<'py>(
     py: Python<'py>,
@@ -815,6 +817,7 @@ fn replay<'py>(
     weights_key: Option<&Bound<'py, PyAny>>,
     seconds: Option<f64>,
     trial: Option<String>,
+    trace: bool,
     readings: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     // the record's own settings unless any are given (as `gaswalk replay` without --config)
@@ -889,6 +892,17 @@ fn replay<'py>(
     )?;
     d.set_item("trial_end", rep.end())?;
     d.set_item("weights_key", (key.seed, key.evaluation))?;
+    if trace {
+        // what the network did, column by column as `gaswalk replay --trace` writes trace.csv
+        let traced = py
+            .detach(|| gaswalk::trace::trace_of(&ev, &played))
+            .map_err(value_error)?;
+        let t = PyDict::new(py);
+        for (name, values) in traced.column_values() {
+            t.set_item(name, PyArray1::from_vec(py, values))?;
+        }
+        d.set_item("trace", t)?;
+    }
     Ok(d)
 }
 

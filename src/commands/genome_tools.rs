@@ -9,6 +9,7 @@ use crate::phenotype::decode;
 use crate::readings::Readings;
 use crate::records::genome_file::{open_genome, Evaluation, GenomeFile, Given};
 use crate::report::network::{network_diagram, NetDiagram};
+use crate::report::output::Output;
 use crate::rng::WeightsKey;
 use crate::settings::Settings;
 use std::path::{Path, PathBuf};
@@ -109,13 +110,17 @@ impl DrawPlan {
 
     pub fn run(&self) -> Result<()> {
         let p = decode(&self.ev.genome, &self.ev.eval.readings, self.ev.key);
+        let mut drawn = Output::new();
         network_diagram(
+            &mut drawn,
             &self.stem,
             &NetDiagram {
                 title: self.title.clone(),
                 p: &p,
                 readings: &self.ev.eval.readings,
             },
-        )
+        )?;
+        // the stem as given (relative to the working folder, or absolute)
+        drawn.write_into(Path::new(""))
     }
 }

@@ -7,9 +7,11 @@ use crate::files;
 use crate::records::genome_file::{Evaluation, GenomeFile};
 use crate::records::summary::{ReplaySummary, TrialsSummary};
 use crate::replay::FileReplay;
+use crate::report::output::Output;
 use crate::report::{figures, plots};
 use crate::settings::EvalSettings;
 use crate::simulate;
+use crate::trace::{trace_of, Trace};
 use std::path::{Path, PathBuf};
 
 /// The options of `replay`, as given.
@@ -23,15 +25,22 @@ pub struct ReplayInput {
     pub figures: bool,
     /// The trial shown, of a varied record.
     pub trial: Option<String>,
+    /// Write trace.csv (and with figures figure3_network.png/.svg).
+    pub trace: bool,
 }
 
-/// The figures a replay draws (absent with --no-figures).
-pub const REPLAY_FIGURES: [&str; 5] = [
+/// The files a replay writes only when asked (figures unless --no-figures, the trace with
+/// --trace): an earlier replay's that this one does not write are removed, so that nothing
+/// beside the new trajectory belongs to another replay.
+pub const OPTIONAL_FILES: [&str; 8] = [
     "figure1_joint_angles.png",
     "figure1_joint_angles.svg",
     "figure2_stick_frames.png",
     "figure2_stick_frames.svg",
     "animation.svg",
+    "trace.csv",
+    "figure3_network.png",
+    "figure3_network.svg",
 ];
 
 /// A replay simulated and checked, nothing written yet.
@@ -43,6 +52,7 @@ pub struct ReplayPlan {
     hash: String,
     frames: Option<Vec<usize>>,
     figures: bool,
+    trace: Option<Trace>,
 }
 
 /// What a replay wrote and found, for the caller to print.
@@ -94,6 +104,19 @@ fn check_replay_folder(out: &Path, hash: &str) -> Result<()> {
     Ok(())
 }
 
+/// Write a replay's files; the optional files of an earlier replay that this one did not
+/// make are removed first.
+fn write_replay(out: &Path, made: &Output) -> Result<()> {
+    for f in OPTIONAL_FILES.iter().filter(|f| !made.has(Path::new(f))) {
+        let p = out.join(f);
+        if std::fs::symlink_metadata(&p).is_ok_and(|m| m.is_file()) {
+            std::fs::remove_file(&p)
+                .map_err(|e| Error::Input(format!("{}: cannot remove ({e})", p.display())))?;
+        }
+    }
+    made.write_into(out)
+}
+
 /// `--frames`: the network steps of the times asked for, each within what is drawn (the
 /// trial up to its end, or all that was simulated with --seconds past a fall).
 fn frame_steps(times: &[f64], played: &FileReplay, eval: &EvalSettings) -> Result<Vec<usize>> {
@@ -142,6 +165,7 @@ impl ReplayPlan {
             .as_deref()
             .map(|times| frame_steps(times, &played, &ev.eval))
             .transpose()?;
+        let trace = input.trace.then(|| trace_of(&ev, &played)).transpose()?;
         Ok(ReplayPlan {
             file,
             ev,
@@ -150,6 +174,7 @@ impl ReplayPlan {
             hash,
             frames,
             figures: input.figures,
+            trace,
         })
     }
 
@@ -191,22 +216,11 @@ impl ReplayPlan {
         // folder is checked again under the lock
         let _lock = files::FolderLock::take(out, false, "replay")?;
         check_replay_folder(out, &self.hash)?;
-        // an earlier replay's figures that this one does not draw would sit beside the new
-        // trajectory as if they were its own
-        if !self.figures {
-            for f in REPLAY_FIGURES {
-                let p = out.join(f);
-                if std::fs::symlink_metadata(&p).is_ok_and(|m| m.is_file()) {
-                    std::fs::remove_file(&p).map_err(|e| {
-                        Error::Input(format!("{}: cannot remove ({e})", p.display()))
-                    })?;
-                }
-            }
-        }
-        files::write_atomic(
-            &out.join("trajectory.csv"),
-            simulate::to_csv(&[samples.to_vec()]).as_bytes(),
-        )?;
+        let mut made = Output::new();
+        made.add(
+            "trajectory.csv",
+            simulate::to_csv(&[samples.to_vec()]).into_bytes(),
+        );
         let title = self.title();
         // the trial's result in full precision, for scripts (the title rounds it)
         let summary = ReplaySummary {
@@ -225,7 +239,7 @@ impl ReplayPlan {
             substeps: rep.substeps,
             made_by: crate::records::MadeBy::this_build(),
         };
-        files::write_atomic(&out.join("summary.json"), summary.to_text().as_bytes())?;
+        made.add("summary.json", summary.to_text().into_bytes());
         let done = |files| ReplayDone {
             compared: played.compared.clone(),
             trials_line: played.trials_line(),
@@ -233,30 +247,51 @@ impl ReplayPlan {
             out: out.clone(),
             files,
         };
+        if let Some(trace) = &self.trace {
+            made.add("trace.csv", trace.to_csv().into_bytes());
+        }
         if !self.figures {
-            return Ok(done("trajectory.csv, summary.json"));
+            write_replay(out, &made)?;
+            return Ok(done(if self.trace.is_some() {
+                "trajectory.csv, summary.json, trace.csv"
+            } else {
+                "trajectory.csv, summary.json"
+            }));
         }
         let frames = self
             .frames
             .clone()
             .unwrap_or_else(|| figures::frame_indices(samples.len(), 8));
         plots::joint_angles(
-            &out.join("figure1_joint_angles"),
+            &mut made,
+            Path::new("figure1_joint_angles"),
             samples,
             &format!("Joint angles, {title}"),
             figures::figure_window(&frames, eval.model.network_dt),
         )?;
         plots::stick_frames(
-            &out.join("figure2_stick_frames"),
+            &mut made,
+            Path::new("figure2_stick_frames"),
             samples,
             &frames,
             &eval.model,
             &format!("Stick figures, {title}"),
         )?;
-        files::write_atomic(
-            &out.join("animation.svg"),
-            plots::animation_svg(samples, &eval.model, 2, &title).as_bytes(),
-        )?;
+        made.add(
+            "animation.svg",
+            plots::animation_svg(samples, &eval.model, 2, &title).into_bytes(),
+        );
+        if let Some(trace) = &self.trace {
+            plots::network_trace(
+                &mut made,
+                Path::new("figure3_network"),
+                trace,
+                &format!("What the network did, {title}"),
+            )?;
+            write_replay(out, &made)?;
+            return Ok(done("trajectory.csv, summary.json, trace.csv, figure1_joint_angles.png/.svg, figure2_stick_frames.png/.svg, animation.svg, figure3_network.png/.svg"));
+        }
+        write_replay(out, &made)?;
         Ok(done("trajectory.csv, summary.json, figure1_joint_angles.png/.svg, figure2_stick_frames.png/.svg, animation.svg"))
     }
 }

@@ -1,17 +1,17 @@
 //! The report's figures: fitness curves, Figures 1 and 2 and the network of each type's
 //! best run, and the gallery of the census classes.
 use crate::error::Result;
-use crate::files::write_atomic;
 use crate::replay::replay;
 use crate::report::load::RunResult;
 use crate::report::load::TypeResult;
 use crate::report::network;
+use crate::report::output::Output;
 use crate::report::paper::paper_rows;
 use crate::report::plots;
 use crate::report::stats;
 use rayon::prelude::*;
 use std::fmt::Write;
-use std::path::Path;
+use std::path::PathBuf;
 
 /// Mean, min and max over runs of the best-so-far, per generation.
 pub(super) fn curve_of(t: &TypeResult) -> plots::Curve {
@@ -35,14 +35,16 @@ pub(super) fn curve_of(t: &TypeResult) -> plots::Curve {
 }
 
 /// Figure 1 and Figure 2 of a type's best run (its highest-peak genome), and its network.
-pub(super) fn figures_for(out: &Path, name: &str, t: &TypeResult) -> Result<()> {
+pub(super) fn figures_for(name: &str, t: &TypeResult) -> Result<Output> {
+    let mut out = Output::new();
     let r = t.best_run();
     let (rep, title) = replay_titled(t, r);
     let samples = &rep.samples[..=rep.end()];
     let frames = frame_indices(samples.len(), 8);
     let p = crate::phenotype::decode(&r.peak.genome, &r.eval.readings, r.peak.weights_key());
     network::network_diagram(
-        &out.join("figures").join(format!("{name}_network")),
+        &mut out,
+        &figure(&format!("{name}_network")),
         &network::NetDiagram {
             title: format!("Network of {title}"),
             p: &p,
@@ -50,12 +52,19 @@ pub(super) fn figures_for(out: &Path, name: &str, t: &TypeResult) -> Result<()> 
         },
     )?;
     plots::joint_angles(
-        &out.join("figures").join(format!("{name}_figure1")),
+        &mut out,
+        &figure(&format!("{name}_figure1")),
         samples,
         &format!("Joint angles, {title}"),
         figure_window(&frames, r.eval.model.network_dt),
     )?;
-    stick_figure(out, &format!("{name}_figure2"), &rep, r, &title)
+    stick_figure(&mut out, &format!("{name}_figure2"), &rep, r, &title)?;
+    Ok(out)
+}
+
+/// A figure's stem below the report's folder.
+fn figure(stem: &str) -> PathBuf {
+    PathBuf::from("figures").join(stem)
 }
 
 /// The peak genome's trial replayed, and the title its figures carry.
@@ -82,7 +91,7 @@ pub(super) fn replay_titled(t: &TypeResult, r: &RunResult) -> (crate::replay::Re
 
 /// Figure 2 of a replayed trial: 8 stick frames spread over the trial to its end or fall.
 pub(super) fn stick_figure(
-    out: &Path,
+    out: &mut Output,
     file: &str,
     rep: &crate::replay::Replay,
     r: &RunResult,
@@ -91,7 +100,8 @@ pub(super) fn stick_figure(
     let samples = &rep.samples[..=rep.end()];
     let frames = frame_indices(samples.len(), 8);
     plots::stick_frames(
-        &out.join("figures").join(file),
+        out,
+        &figure(file),
         samples,
         &frames,
         &r.eval.model,
@@ -101,7 +111,7 @@ pub(super) fn stick_figure(
 
 /// The gallery: Figure 2 of the best run (highest peak) of each census class that occurs,
 /// as `figures/gallery_<class>_figure2`; returns its Markdown.
-pub(super) fn gallery(out: &Path, types_res: &[TypeResult]) -> Result<String> {
+pub(super) fn gallery(out: &mut Output, types_res: &[TypeResult]) -> Result<String> {
     let mut best: Vec<(&'static str, &TypeResult, &RunResult)> = Vec::new();
     for t in types_res {
         for r in &t.runs {
@@ -119,25 +129,34 @@ pub(super) fn gallery(out: &Path, types_res: &[TypeResult]) -> Result<String> {
         .map(|(class, t, r)| {
             let file = format!("gallery_{}_figure2", class.replace([' ', '/'], "_"));
             let (rep, title) = replay_titled(t, r);
-            stick_figure(out, &file, &rep, r, &format!("{class}: {title}"))?;
+            let mut out = Output::new();
+            stick_figure(&mut out, &file, &rep, r, &format!("{class}: {title}"))?;
             // the whole trial as an animated SVG (every 4th network step: 10 frames per s)
             let animation = format!("{}_animation.svg", file.trim_end_matches("_figure2"));
             let samples = &rep.samples[..=rep.end()];
-            write_atomic(
-                &out.join("figures").join(&animation),
-                plots::animation_svg(samples, &r.eval.model, 4, &format!("{class}: {title}")).as_bytes(),
-            )?;
+            out.add(
+                figure(&animation),
+                plots::animation_svg(samples, &r.eval.model, 4, &format!("{class}: {title}")).into_bytes(),
+            );
             let c = r.census.as_ref().expect("classified");
-            Ok(format!(
+            let text = format!(
                 "### `{class}`: {} seed {}, {:.2} m, {} steps, {}\n\n![{class}](figures/{file}.png)\n\n![{class}, animated](figures/{animation})\n",
                 t.net.id,
                 r.seed,
                 r.peak.fitness,
                 c.steps,
                 c.ending_text()
-            ))
+            );
+            Ok((text, out))
         })
-        .collect::<Result<Vec<String>>>()?;
+        .collect::<Result<Vec<(String, Output)>>>()?;
+    let rows: Vec<String> = rows
+        .into_iter()
+        .map(|(text, files)| {
+            out.extend(files);
+            text
+        })
+        .collect();
     Ok(format!(
         "## Gallery of the census classes\n\nFigure 2 of the best run (highest peak) of each class that occurs among the runs' peak genomes, and its whole trial animated.\n\n{}",
         rows.join("\n")
@@ -160,9 +179,13 @@ pub fn frame_indices(len: usize, n: usize) -> Vec<usize> {
 }
 
 /// The figures section: fitness curves, Figures 1-2 and the networks, the gallery.
-pub(super) fn figures_section(md: &mut String, out: &Path, types_res: &[TypeResult]) -> Result<()> {
+pub(super) fn figures_section(
+    md: &mut String,
+    out: &mut Output,
+    types_res: &[TypeResult],
+) -> Result<()> {
     let curves: Vec<plots::Curve> = types_res.iter().map(curve_of).collect();
-    plots::fitness_curves(&out.join("fitness_curves"), &curves)?;
+    plots::fitness_curves(out, std::path::Path::new("fitness_curves"), &curves)?;
     let _ = writeln!(md, "\n## Figures\n\n![fitness curves](fitness_curves.png)\n\nFitness curves: mean over runs of the best fitness so far (line) and its range over runs (band). The dashed line is the paper's Table 2 peak of the type, a maximum over its runs: compare it with the top of the band, not with the mean.\n");
     let gasnets: Vec<&TypeResult> = types_res
         .iter()
@@ -175,10 +198,13 @@ pub(super) fn figures_section(md: &mut String, out: &Path, types_res: &[TypeResu
     for t in types_res {
         figure_runs.push((t.net.id.to_string(), t));
     }
-    figure_runs
+    for files in figure_runs
         .par_iter()
-        .map(|(name, t)| figures_for(out, name, t))
-        .collect::<Result<Vec<()>>>()?;
+        .map(|(name, t)| figures_for(name, t))
+        .collect::<Result<Vec<Output>>>()?
+    {
+        out.extend(files);
+    }
     let gallery_md = gallery(out, types_res)?;
     if figure_runs.first().is_some_and(|f| f.0 == "best_gasnet") {
         let _ = writeln!(md, "Figure 1 (joint angles) and Figure 2 (stick figures) of the best conventional GasNet:\n\n![Figure 1](figures/best_gasnet_figure1.png)\n\n![Figure 2](figures/best_gasnet_figure2.png)\n\nIts network, with every gene that evolved (the plane and its connections; each node's bias, gain, self-connection and emission in the table):\n\n![network](figures/best_gasnet_network.png)\n\nThe same for the best run of every type: `figures/<type>_figure1.png`, `figures/<type>_figure2.png`, `figures/<type>_network.png` (and SVG).\n");

@@ -1,21 +1,20 @@
 //! The report's gait sections: the census of the runs' peak genomes and their robustness
 //! (docs/model.md section 10).
-use crate::error::Result;
 use crate::files::CsvFile;
 use crate::report::calibration;
 use crate::report::census::Census;
 use crate::report::load::TypeResult;
 use crate::report::numbers::plain_number;
+use crate::report::output::Output;
 use crate::report::robustness;
 use crate::report::stats;
 use crate::report::summary::peak_runs;
 use crate::report::tables::f2;
 use std::fmt::Write;
-use std::path::Path;
 
 /// The gait census per type (classes, median steps, median time up) and `gaits.csv`: every
 /// run's peak genome and final best, with the cyclic detector's figures of the peak.
-pub(super) fn census_section(md: &mut String, path: &Path, types_res: &[TypeResult]) -> Result<()> {
+pub(super) fn census_section(md: &mut String, out: &mut Output, types_res: &[TypeResult]) {
     let header = census_header();
     let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
     let _ = writeln!(md, "## Gait census of the runs' peak genomes\n\nEach run's peak genome replayed and its trial classified (docs/model.md section 6, gait census: `no step`, `steps` = 1-3 steps, `walk`, `step-to`, `shuffle`, `hop/run`, `slide/skip` = travel mostly without steps (sliding feet, hops shorter than a step), `other` = the physics blew up). Time up: until the fall ({} s when upright at the end). Cyclic: the detector of the paper's result 1 (docs/model.md section 6). Foot movements: each foot's forward movements of at least 0.1 m from a liftoff, counted at the next touchdown or, still in the air, at the trial's end (steps count touchdowns only). Per run, peak and final best: `gaits.csv`.\n\n| type | runs | classes | median steps | median foot movements | median time up (s) | upright at the end | cyclic runs |\n|---|---|---|---|---|---|---|---|", robustness::ChangeNames::of(&types_res[0].runs[0].eval).trial_s);
@@ -70,7 +69,7 @@ pub(super) fn census_section(md: &mut String, path: &Path, types_res: &[TypeResu
         plain_number(s),
         plain_number(sm)
     );
-    csv.write(path)
+    out.csv("gaits.csv", csv);
 }
 
 /// The columns of gaits.csv: the run, each champion's census (peak and final best), the
@@ -167,11 +166,7 @@ fn census_csv_row(t: &TypeResult, r: &super::load::RunResult) -> Vec<String> {
 
 /// The robustness census: robustness.csv (every run's peak genome under each change) and a
 /// section of report.md (per type the median fraction kept; the extended-trial statement).
-pub(super) fn robustness_section(
-    md: &mut String,
-    path: &Path,
-    types_res: &[TypeResult],
-) -> Result<()> {
+pub(super) fn robustness_section(md: &mut String, out: &mut Output, types_res: &[TypeResult]) {
     use super::robustness::ROBUST;
     // every number and name from the runs' own settings (a report is one experiment; pooled
     // with --allow-mixed, the first run's, and each run is changed relative to its own)
@@ -250,5 +245,5 @@ pub(super) fn robustness_section(
             Some(false) => "does not hold".to_string(),
         }
     );
-    csv.write(path)
+    out.csv("robustness.csv", csv);
 }

@@ -3,31 +3,20 @@
 //! correlations with the paper, gait analysis, Figures 1-2 and the judgement of the paper's
 //! eleven principal results (docs/model.md sections 6, 10).
 
-use crate::report::compare::compare_section;
-use crate::report::figures::figures_section;
-use crate::report::gaits::census_section;
-use crate::report::gaits::robustness_section;
-use crate::report::lead::header;
-use crate::report::lead::what_evolved;
-use crate::report::load::analyse_runs;
-use crate::report::load::check_one_experiment;
-use crate::report::load::drop_unreproduced;
-use crate::report::mann_whitney::mann_whitney_section;
-use crate::report::summary::Summary;
-use crate::report::tables::tables_1_to_3;
-use crate::report::verdicts::principal_section;
 pub mod calibration;
 pub mod ceiling;
 pub mod census;
 mod compare;
 pub mod cyclic;
 pub mod figures;
+pub mod findings;
 mod gaits;
 mod lead;
 pub mod load;
 mod mann_whitney;
 pub mod network;
 pub mod numbers;
+pub mod output;
 pub mod paper;
 pub mod plots;
 pub mod principal;
@@ -39,56 +28,123 @@ pub mod sweep;
 mod tables;
 mod verdicts;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::files::write_atomic;
 use crate::genome::types;
+use crate::report::findings::{analyse, Findings, Other};
+use crate::report::output::Output;
+use crate::report::summary::Summary;
 use std::path::{Path, PathBuf};
 
-/// The figure files of an earlier report in `dir` (names the report gives its figures: a
-/// type id, `gallery_` or `best_gasnet_` first; PNG or SVG), each with its file identity.
-fn own_figures(dir: &Path) -> Vec<(PathBuf, (u64, u64))> {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return Vec::new();
-    };
-    let ours = |name: &str| {
-        (name.ends_with(".png") || name.ends_with(".svg"))
-            && (name.starts_with("gallery_")
-                || name.starts_with("best_gasnet_")
-                || name
+/// A section of report.md: renders its part of the findings into the text and its files.
+type Section = fn(&Findings, &mut String, &mut Output);
+
+/// report.md, section by section, in the order it reads (a new section: one function in its
+/// own file and one line here).
+const SECTIONS: &[Section] = &[
+    |f, md, _| {
+        lead::header(md, &f.results_dir, &f.runs, &f.complaints, f.pooled);
+        let rho_words =
+            (f.tables.correlation.enough_types).then_some(&f.tables.correlation.rho_words);
+        md.push_str(&lead::what_evolved(
+            &f.runs,
+            &f.principal,
+            &f.support,
+            rho_words,
+        ));
+    },
+    |f, md, out| tables::render(md, out, &f.runs, &f.tables),
+    |f, md, out| mann_whitney::render(md, out, &f.runs, &f.mann_whitney),
+    |f, md, out| gaits::census_section(md, out, &f.runs),
+    |f, md, out| {
+        if protocols::is_varied(&f.runs) {
+            protocols::varied_section(md, out, &f.runs);
+        }
+    },
+    |f, md, out| gaits::robustness_section(md, out, &f.runs),
+    |f, md, out| verdicts::render(md, out, &f.principal, &f.support),
+    |f, md, out| match &f.other {
+        Some(Other::Protocols { dir, runs }) => {
+            protocols::protocols_section(md, out, &f.runs, dir, runs)
+        }
+        Some(Other::Folders(c)) => compare::render(md, out, c),
+        None => {}
+    },
+];
+
+/// The figures section, last (drawn only when asked).
+fn figures(f: &Findings, md: &mut String, out: &mut Output) -> Result<()> {
+    figures::figures_section(md, out, &f.runs)
+}
+
+/// The whole report in memory: report.md's text and every other file it makes.
+pub fn render(f: &Findings, with_figures: bool) -> Result<(String, Output)> {
+    let (mut md, mut out) = (String::new(), Output::new());
+    for section in SECTIONS {
+        section(f, &mut md, &mut out);
+    }
+    if with_figures {
+        figures(f, &mut md, &mut out)?;
+    }
+    Ok((md, out))
+}
+
+/// Whether `name` (below a report's folder) is a file a report makes and may remove when a
+/// later report does not make it again: its figures (a type id, `gallery_` or
+/// `best_gasnet_` first; PNG or SVG) and its optional tables.
+fn owned_by_a_report(name: &Path) -> bool {
+    let text = name.to_string_lossy();
+    if let Some(figure) = text.strip_prefix("figures/") {
+        return !figure.contains('/')
+            && (figure.ends_with(".png") || figure.ends_with(".svg"))
+            && (figure.starts_with("gallery_")
+                || figure.starts_with("best_gasnet_")
+                || figure
                     .split_once('_')
-                    .is_some_and(|(id, _)| types::find(id).is_ok()))
-    };
-    entries
+                    .is_some_and(|(id, _)| types::find(id).is_ok()));
+    }
+    ["comparison.csv", "protocols.csv", "varied_trials.csv"].contains(&text.as_ref())
+}
+
+/// The files of an earlier report in `dir` that a report owns.
+fn earlier_report_files(dir: &Path) -> Vec<PathBuf> {
+    let figures = std::fs::read_dir(dir.join("figures"))
+        .into_iter()
+        .flatten()
         .filter_map(|e| e.ok())
-        .filter(|e| ours(&e.file_name().to_string_lossy()))
-        .filter_map(|e| file_identity(&e.path()).map(|id| (e.path(), id)))
+        .map(|e| Path::new("figures").join(e.file_name()));
+    let top = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .filter_map(|e| e.ok())
+        .map(|e| PathBuf::from(e.file_name()));
+    figures
+        .chain(top)
+        .filter(|name| owned_by_a_report(name))
+        .filter(|name| std::fs::symlink_metadata(dir.join(name)).is_ok_and(|m| m.is_file()))
         .collect()
 }
 
-/// (device, inode) of a regular file: a file written again (atomically, a new inode) has
-/// another identity.
-fn file_identity(p: &Path) -> Option<(u64, u64)> {
-    let m = std::fs::symlink_metadata(p).ok().filter(|m| m.is_file())?;
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::MetadataExt;
-        Some((m.dev(), m.ino()))
+/// Write a rendered report into `out`: every file, then report.md last (its presence says
+/// the report is whole), then the earlier report's own files this one did not make again
+/// (a type no longer present, no --compare), so that the folder holds one report.
+fn write(out: &Path, md: &str, files: &Output, with_figures: bool) -> Result<PathBuf> {
+    crate::files::create_dir(out)?;
+    // what a killed report left half-written (every file is renamed into place when complete)
+    crate::files::remove_temporaries(out);
+    crate::files::remove_temporaries(&out.join("figures"));
+    // a report without figures leaves an earlier report's figures alone
+    let earlier: Vec<PathBuf> = earlier_report_files(out)
+        .into_iter()
+        .filter(|n| with_figures || !n.starts_with("figures"))
+        .collect();
+    files.write_into(out)?;
+    let path = out.join("report.md");
+    write_atomic(&path, md.as_bytes())?;
+    for name in earlier.iter().filter(|n| !files.has(n)) {
+        let _ = std::fs::remove_file(out.join(name));
     }
-    #[cfg(not(unix))]
-    {
-        let _ = m;
-        None
-    }
-}
-
-/// Remove the earlier report's figures this report did not write again (a type no longer
-/// present, a census class no longer in the gallery), so that the folder holds one report.
-fn remove_unwritten(earlier: Vec<(PathBuf, (u64, u64))>) {
-    for (p, id) in earlier {
-        if file_identity(&p) == Some(id) {
-            let _ = std::fs::remove_file(&p);
-        }
-    }
+    Ok(path)
 }
 
 /// Write the whole report; returns the path of report.md.
@@ -110,106 +166,8 @@ pub fn write_report_summary(
     compare: Option<&Path>,
     allow_mixed: bool,
 ) -> Result<(PathBuf, Summary)> {
-    // the optional tables of an earlier report, removed below unless written again
-    let earlier_tables: Vec<(PathBuf, (u64, u64))> =
-        ["comparison.csv", "protocols.csv", "varied_trials.csv"]
-            .iter()
-            .map(|f| out.join(f))
-            .filter_map(|p| file_identity(&p).map(|id| (p, id)))
-            .collect();
-    let (mut types_res, mut complaints) = load::load(results_dir)?;
-    if !allow_mixed {
-        check_one_experiment(&types_res)?;
-    }
-    // the folder to compare with is read before anything is written: a bad --compare
-    // leaves no report behind
-    let other = compare.map(|d| load::load(d).map(|r| (d, r))).transpose()?;
-    analyse_runs(&mut types_res);
-    drop_unreproduced(&mut types_res, &mut complaints);
-    if types_res.is_empty() {
-        return Err(Error::Input(format!(
-            "{}: no run passed the checks ({})",
-            results_dir.display(),
-            complaints.join("; ")
-        )));
-    }
-    for c in &complaints {
-        crate::say!("warning: {c}");
-    }
-    crate::files::create_dir(out)?;
-    // what a killed report left half-written (figures are renamed into place when complete)
-    crate::files::remove_temporaries(out);
-    crate::files::remove_temporaries(&out.join("figures"));
-    let mut md = String::new();
-    // "What evolved" goes at lead_at once everything it sums up is computed
-    let lead_at = header(&mut md, results_dir, &types_res, &complaints, allow_mixed);
-    // ---- Tables 1-3 and the rank correlations with the paper ----
-    let comparison = tables_1_to_3(&mut md, out, &types_res)?;
-
-    // ---- Mann-Whitney U ----
-    mann_whitney_section(&mut md, out, &types_res)?;
-
-    // ---- gaits: the census and the cyclic detector ----
-    census_section(&mut md, &out.join("gaits.csv"), &types_res)?;
-    if protocols::is_varied(&types_res) {
-        protocols::varied_section(&mut md, &out.join("varied_trials.csv"), &types_res)?;
-    }
-    robustness_section(&mut md, &out.join("robustness.csv"), &types_res)?;
-
-    // ---- principal results ----
-    let (pr, support) = principal_section(&mut md, out, &types_res)?;
-
-    // ---- another results folder (e.g. the other batching mode) ----
-    if let Some((other_dir, (mut other, mut other_complaints))) = other {
-        if protocols::protocols_differ_only(&types_res, &other) {
-            // the same experiment under the other protocol: both analysed in full
-            analyse_runs(&mut other);
-            drop_unreproduced(&mut other, &mut other_complaints);
-        }
-        for c in &other_complaints {
-            crate::say!("warning: {c}");
-        }
-        if protocols::protocols_differ_only(&types_res, &other) {
-            protocols::protocols_section(
-                &mut md,
-                &out.join("protocols.csv"),
-                &types_res,
-                other_dir,
-                &other,
-            )?;
-        } else {
-            compare_section(
-                &mut md,
-                &out.join("comparison.csv"),
-                results_dir,
-                &types_res,
-                other_dir,
-                &other,
-            )?;
-        }
-    }
-
-    // ---- figures ----
-    if figures {
-        let earlier = own_figures(&out.join("figures"));
-        figures_section(&mut md, out, &types_res)?;
-        remove_unwritten(earlier);
-    }
-    md.insert_str(
-        lead_at,
-        &what_evolved(
-            &types_res,
-            &pr,
-            &support,
-            comparison
-                .correlation
-                .enough_types
-                .then_some(&comparison.correlation.rho_words),
-        ),
-    );
-    remove_unwritten(earlier_tables);
-    let path = out.join("report.md");
-    write_atomic(&path, md.as_bytes())?;
-    let summary = Summary::of(&types_res, comparison, &pr, &support);
-    Ok((path, summary))
+    let findings = analyse(results_dir, compare, allow_mixed)?;
+    let (md, files) = render(&findings, figures)?;
+    let path = write(out, &md, &files, figures)?;
+    Ok((path, Summary::of(&findings)))
 }

@@ -15,6 +15,7 @@ use crate::genome::types::{GAINS, RULES};
 use crate::kernels::nets::layout::{Family, Sensor};
 use crate::phenotype::Phenotype;
 use crate::readings::{PnnSigns, Readings};
+use crate::report::output::Output;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -34,8 +35,8 @@ const SIZE: (u32, u32) = (1320, 960);
 const DIAGRAM_WIDTH: u32 = 900;
 
 /// Draw `<stem>.png` and `<stem>.svg`.
-pub fn network_diagram(stem: &Path, d: &NetDiagram) -> Result<()> {
-    both(stem, SIZE, d)
+pub fn network_diagram(out: &mut Output, stem: &Path, d: &NetDiagram) -> Result<()> {
+    both(out, stem, SIZE, d)
 }
 
 impl Figure for NetDiagram<'_> {

@@ -4,6 +4,7 @@
 //! animate).
 
 use crate::error::{Error, Result};
+use crate::report::output::Output;
 use crate::simulate::Sample;
 use gaswalk_kernels::biped::model::BipedModel;
 use plotters::coord::Shift;
@@ -54,12 +55,14 @@ pub(super) trait Figure {
     ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>>;
 }
 
-/// Draw the same figure as `<stem>.png` and `<stem>.svg`.
-pub(super) fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<()> {
+/// Draw the same figure as `<stem>.png` and `<stem>.svg` into `out`.
+pub(super) fn both<F: Figure>(
+    out: &mut Output,
+    stem: &Path,
+    size: (u32, u32),
+    fig: &F,
+) -> Result<()> {
     register_font();
-    if let Some(d) = stem.parent() {
-        crate::files::create_dir(d)?;
-    }
     // the stem is a name, dots and all: `net.1` gives net.1.png, not net.png
     let with = |ext: &str| {
         let mut name = stem.as_os_str().to_owned();
@@ -67,8 +70,6 @@ pub(super) fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<
         std::path::PathBuf::from(name)
     };
     let (png, svg) = (with("png"), with("svg"));
-    // Both files are drawn into memory and written atomically (write_atomic: a temporary
-    // beside the file, fsynced and renamed; the next write removes a killed one's leftover).
     let (width, height) = size;
     let mut pixels = vec![0u8; width as usize * height as usize * 3];
     {
@@ -77,7 +78,7 @@ pub(super) fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<
         fig.draw(&root).map_err(err(&png))?;
         root.present().map_err(err(&png))?;
     }
-    write_figure(&png, &encode_png(&pixels, size).map_err(err(&png))?)?;
+    let png_bytes = encode_png(&pixels, size).map_err(err(&png))?;
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
@@ -85,7 +86,9 @@ pub(super) fn both<F: Figure>(stem: &Path, size: (u32, u32), fig: &F) -> Result<
         fig.draw(&root).map_err(err(&svg))?;
         root.present().map_err(err(&svg))?;
     }
-    write_figure(&svg, text.as_bytes())
+    out.add(png, png_bytes);
+    out.add(svg, text.into_bytes());
+    Ok(())
 }
 
 /// An RGB image as PNG bytes, losslessly and as small as the png crate makes it: no row
@@ -110,20 +113,6 @@ fn encode_png(
     Ok(bytes)
 }
 
-/// Write a finished figure atomically; a failure names the figure and the system's reason.
-fn write_figure(path: &Path, bytes: &[u8]) -> Result<()> {
-    crate::files::write_atomic(path, bytes).map_err(|e| match e {
-        Error::Run(m) => {
-            let reason = m.rsplit_once(": ").map_or(m.as_str(), |(_, r)| r);
-            Error::Run(format!(
-                "{}: could not write the figure ({reason})",
-                path.display()
-            ))
-        }
-        other => other,
-    })
-}
-
 /// One type's curve: generation -> (mean, min, max) over its runs of the best-so-far.
 pub struct Curve {
     pub label: String,
@@ -136,9 +125,9 @@ struct Curves<'a>(&'a [Curve]);
 
 /// Fitness curves: one panel per type (each with its own scale), mean best-so-far over runs
 /// with the min-max band, and the paper's Table 2 peak as a dashed line.
-pub fn fitness_curves(stem: &Path, curves: &[Curve]) -> Result<()> {
+pub fn fitness_curves(out: &mut Output, stem: &Path, curves: &[Curve]) -> Result<()> {
     let rows = curves.len().div_ceil(4) as u32;
-    both(stem, (1600, 330 * rows.max(1) + 40), &Curves(curves))
+    both(out, stem, (1600, 330 * rows.max(1) + 40), &Curves(curves))
 }
 
 impl Figure for Curves<'_> {
@@ -207,12 +196,13 @@ struct Angles<'a>(&'a [Sample], &'a str, (f64, f64));
 /// Figure 1: hip and knee angles (degrees) over time (s): the window `window` (s) on top,
 /// where the gait can be read, the whole trace below; the legend beside the panels.
 pub fn joint_angles(
+    out: &mut Output,
     stem: &Path,
     samples: &[Sample],
     title: &str,
     window: (f64, f64),
 ) -> Result<()> {
-    both(stem, (1300, 760), &Angles(samples, title, window))
+    both(out, stem, (1300, 760), &Angles(samples, title, window))
 }
 
 const ANGLE_SERIES: [(&str, usize, RGBColor); 4] = [
@@ -322,6 +312,7 @@ struct Frames<'a>(&'a [Sample], &'a [usize], &'a BipedModel, &'a str);
 /// Figure 2: stick-figure frames at the chosen sample indices, one panel each, with the
 /// ground line and the feet marked (filled: in contact).
 pub fn stick_frames(
+    out: &mut Output,
     stem: &Path,
     samples: &[Sample],
     frames: &[usize],
@@ -331,6 +322,7 @@ pub fn stick_frames(
     // two rows from five frames on, so that a page 800 px wide still shows readable ticks
     let (rows, cols) = frame_grid(frames.len());
     both(
+        out,
         stem,
         (400 * cols as u32, 60 + 430 * rows as u32),
         &Frames(samples, frames, m, title),
@@ -528,7 +520,12 @@ struct SweepBars<'a>(
 /// The sweep at a glance: the calibration loss per variant (top; the chosen variant in orange
 /// and the tie band it was chosen in shaded) and how many principal results hold (bottom),
 /// one bar per variant in sweep order. Per variant: (name, loss, results holding).
-pub fn sweep_bars(stem: &Path, bars: &[(String, f64, usize)], loss: &SweepLoss) -> Result<()> {
+pub fn sweep_bars(
+    out: &mut Output,
+    stem: &Path,
+    bars: &[(String, f64, usize)],
+    loss: &SweepLoss,
+) -> Result<()> {
     // each bar's slot wide enough for its label (about 7 px per character at size 12)
     let longest = bars.iter().map(|b| b.0.chars().count()).max().unwrap_or(0) as u32;
     let slot = (7 * longest + 16).max(70);
@@ -546,7 +543,12 @@ pub fn sweep_bars(stem: &Path, bars: &[(String, f64, usize)], loss: &SweepLoss) 
     };
     // and wide enough for the caption (about 8 px per character at its size)
     let width = width.max(8 * caption.chars().count() as u32 + 60);
-    both(stem, (width, 760), &SweepBars(bars, caption, loss.chosen))
+    both(
+        out,
+        stem,
+        (width, 760),
+        &SweepBars(bars, caption, loss.chosen),
+    )
 }
 
 impl Figure for SweepBars<'_> {
@@ -620,6 +622,126 @@ impl Figure for SweepBars<'_> {
                 };
                 Rectangle::new([(k as f64 - 0.35, 0.0), (k as f64 + 0.35, v)], c.filled())
             }))?;
+        }
+        Ok(())
+    }
+}
+
+struct NetworkTrace<'a>(&'a crate::trace::Trace, &'a str);
+
+/// What the network did over the trial (`replay --trace`): every node's output (top), the
+/// gas concentrations at the nodes (gas 1 red, gas 2 blue; types with gas) and the plastic
+/// weights' mean and range (plastic types), against time.
+pub fn network_trace(
+    out: &mut Output,
+    stem: &Path,
+    trace: &crate::trace::Trace,
+    title: &str,
+) -> Result<()> {
+    let t = trace.traced;
+    let panels = 1 + t.gas as u32 + t.plastic as u32;
+    both(
+        out,
+        stem,
+        (1300, 60 + 320 * panels),
+        &NetworkTrace(trace, title),
+    )
+}
+
+impl Figure for NetworkTrace<'_> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        let (trace, title) = (self.0, self.1);
+        let root = root.titled(title, (FONT, 20))?;
+        let t = trace.traced;
+        let n_panels = 1 + t.gas as usize + t.plastic as usize;
+        let panels = root.split_evenly((n_panels, 1));
+        let tmax = trace.steps.last().map_or(1.0, |s| s.t.max(0.1));
+        let series = |f: &dyn Fn(&crate::trace::TraceStep) -> f32| {
+            trace
+                .steps
+                .iter()
+                .map(|s| (s.t, f(s) as f64))
+                .collect::<Vec<(f64, f64)>>()
+        };
+        let range = |lines: &[Vec<(f64, f64)>]| {
+            let (lo, hi) = lines
+                .iter()
+                .flatten()
+                .map(|p| p.1)
+                .filter(|v| v.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(v), b.max(v))
+                });
+            if lo.is_finite() && hi > lo {
+                (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
+            } else {
+                (lo.min(0.0) - 0.5, hi.max(0.0) + 0.5)
+            }
+        };
+        let mut k = 0;
+        let mut panel = |caption: &str,
+                         y_desc: &str,
+                         lines: Vec<(Vec<(f64, f64)>, RGBColor)>|
+         -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+            let ys: Vec<Vec<(f64, f64)>> = lines.iter().map(|l| l.0.clone()).collect();
+            let (lo, hi) = range(&ys);
+            let mut chart = ChartBuilder::on(&panels[k])
+                .caption(caption, (FONT, 15))
+                .margin(10)
+                .x_label_area_size(40)
+                .y_label_area_size(60)
+                .build_cartesian_2d(0.0..tmax, lo..hi)?;
+            chart
+                .configure_mesh()
+                .x_desc("time (s)")
+                .y_desc(y_desc)
+                .label_style((FONT, 13))
+                .draw()?;
+            for (points, color) in lines {
+                chart.draw_series(LineSeries::new(points, color.mix(0.7).stroke_width(1)))?;
+            }
+            k += 1;
+            Ok(())
+        };
+        let palette = |i: usize| Palette99::pick(i).to_rgba().rgb();
+        let nodes = trace.nodes;
+        panel(
+            &format!("output of each of the {nodes} nodes"),
+            "node output",
+            (0..nodes)
+                .map(|i| {
+                    let (r, g, b) = palette(i);
+                    (series(&|s| s.output[i]), RGBColor(r, g, b))
+                })
+                .collect(),
+        )?;
+        if t.gas {
+            let mut lines: Vec<(Vec<(f64, f64)>, RGBColor)> = Vec::new();
+            for i in 0..nodes {
+                lines.push((series(&|s| s.gas1[i]), RED));
+                lines.push((series(&|s| s.gas2[i]), BLUE));
+            }
+            panel(
+                "gas concentration at each node (gas 1 red, gas 2 blue)",
+                "concentration",
+                lines,
+            )?;
+        }
+        if t.plastic {
+            let at =
+                |k: usize| move |s: &crate::trace::TraceStep| s.plastic.map_or(f32::NAN, |p| p[k]);
+            panel(
+                "adaptive weights: mean (black), minimum and maximum (grey)",
+                "weight",
+                vec![
+                    (series(&at(1)), RGBColor(150, 150, 150)),
+                    (series(&at(2)), RGBColor(150, 150, 150)),
+                    (series(&at(0)), BLACK),
+                ],
+            )?;
         }
         Ok(())
     }

@@ -8,10 +8,10 @@
 use super::ceiling::{summarise, Ceiling, OWN_REPLICATES};
 use super::load::{experiment_of, RunResult, TypeResult};
 use super::{census, principal, robustness, stats};
-use crate::error::Result;
 use crate::files::CsvFile;
 use crate::readings::{Evaluation, VARIED_TRIALS};
 use crate::records::run_record::differing_settings;
+use crate::report::output::Output;
 use crate::rng::{Purpose, Stream};
 use std::fmt::Write;
 use std::path::Path;
@@ -37,7 +37,7 @@ fn classes_text<'a>(classes: impl IntoIterator<Item = &'a str>) -> String {
 }
 
 /// The section of a varied study, and varied_trials.csv (every run's peak: each trial).
-pub(super) fn varied_section(md: &mut String, path: &Path, types_res: &[TypeResult]) -> Result<()> {
+pub(super) fn varied_section(md: &mut String, out: &mut Output, types_res: &[TypeResult]) {
     let names: Vec<&str> = VARIED_TRIALS.iter().map(|t| t.name).collect();
     let _ = writeln!(
         md,
@@ -114,7 +114,7 @@ pub(super) fn varied_section(md: &mut String, path: &Path, types_res: &[TypeResu
         classes_text(all_nominal.iter().copied()),
         classes_text(all_worst.iter().copied())
     );
-    csv.write(path)
+    out.csv("varied_trials.csv", csv);
 }
 
 /// Whether two studies are one experiment under the two protocols: they differ in the
@@ -258,11 +258,11 @@ fn statement_text(s: &(Option<bool>, String), trial_s: &str) -> String {
 /// folder's; both analysed), and protocols.csv, per type.
 pub(super) fn protocols_section(
     md: &mut String,
-    path: &Path,
+    out: &mut Output,
     this: &[TypeResult],
     other_dir: &Path,
     other: &[TypeResult],
-) -> Result<()> {
+) {
     let protocol = |t: &[TypeResult]| {
         if is_varied(t) {
             "varied"
@@ -449,5 +449,5 @@ pub(super) fn protocols_section(
         statement_text(&ha.statement, t),
         statement_text(&hb.statement, t)
     );
-    csv.write(path)
+    out.csv("protocols.csv", csv);
 }

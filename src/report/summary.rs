@@ -4,11 +4,11 @@
 use crate::genome::types;
 use crate::report::ceiling;
 use crate::report::census::Census;
+use crate::report::findings::Findings;
 use crate::report::load::TypeResult;
 use crate::report::principal;
 use crate::report::robustness;
 use crate::report::stats;
-use crate::report::tables::Comparison;
 
 /// What a report found, for the sweep table (`sweep.md`).
 pub struct Summary {
@@ -59,12 +59,9 @@ pub struct PeakRun {
 
 impl Summary {
     /// What a report found, from its parts.
-    pub(super) fn of(
-        types_res: &[TypeResult],
-        c: Comparison,
-        pr: &[principal::Judgement],
-        support: &[principal::Support],
-    ) -> Summary {
+    pub(super) fn of(f: &Findings) -> Summary {
+        let (types_res, c) = (&f.runs, &f.tables);
+        let (pr, support) = (&f.principal, &f.support);
         let total_runs: usize = types_res.iter().map(|t| t.runs.len()).sum();
         let best = types_res
             .iter()

@@ -14,6 +14,7 @@ use super::{write_report_summary, Summary};
 use crate::error::{Error, Result};
 use crate::files::{read_to_string, write_atomic, CsvFile};
 use crate::records::manifest::SWEEP_FILE;
+use crate::report::output::Output;
 use crate::sweep::{Choice, Sweep, Variant};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -219,6 +220,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     let sweep = Sweep::parse(&read_to_string(&file)?, &file.display().to_string())?;
     let rows = variant_reports(dir, out, &sweep)?;
     crate::files::create_dir(out)?;
+    let mut made = Output::new();
     let expected_runs = sweep.grid.types.len() * sweep.grid.seeds.len();
     let mut md = String::new();
     let header = csv_header();
@@ -345,7 +347,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     } else if figures {
         sweep_plot(
             &mut md,
-            out,
+            &mut made,
             &sweep,
             &rows,
             &losses,
@@ -353,7 +355,8 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
             &incomplete,
         )?;
     }
-    csv.write(&out.join("sweep.csv"))?;
+    made.csv("sweep.csv", csv);
+    made.write_into(out)?;
     let path = out.join("sweep.md");
     write_atomic(&path, md.as_bytes())?;
     Ok(path)
@@ -701,7 +704,7 @@ fn reference_moves(md: &mut String, reference: &str, rows: &[(&Variant, Option<S
 /// chooses) and the results that hold.
 fn sweep_plot(
     md: &mut String,
-    out: &Path,
+    out: &mut Output,
     sweep: &Sweep,
     rows: &[(&Variant, Option<Summary>)],
     losses: &[(&Variant, f64)],
@@ -742,7 +745,7 @@ fn sweep_plot(
         chooses: sweep.choose.is_some(),
         chosen: chosen.map(|c| (c.name.as_str(), best, best + LOSS_TIE)),
     };
-    super::plots::sweep_bars(&out.join("sweep"), &bars, &plot)?;
+    super::plots::sweep_bars(out, Path::new("sweep"), &bars, &plot)?;
     let top = match (sweep.choose, chosen) {
         (Some(_), Some(c)) => format!("the calibration loss {} per variant, the chosen body ({}) in orange and the band within {LOSS_TIE} of the lowest loss shaded", plot.name, c.name),
         (Some(_), None) => format!("the calibration loss {} per variant", plot.name),
