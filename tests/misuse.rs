@@ -395,6 +395,51 @@ fn a_study_force_killed_anywhere_is_finished_by_its_command_or_undone_by_the_old
     );
 }
 
+/// A study force killed in its first renames, before its journal is in every run folder:
+/// the forced command without --force is refused naming the interrupted force and what
+/// finishes it (not as a plain "other settings"); with --force it finishes to the forced
+/// study byte for byte, and the old command gives the old study back (issue 39).
+#[test]
+fn a_study_force_killed_in_its_first_renames_is_named_by_the_forced_command() {
+    let s = setup();
+    let pristine = s.root.join("pristine");
+    Gw::new(study(&pristine, &s.cfg_old, 2, false)).ok();
+    let old = study_results(&pristine);
+    let fresh_new = s.root.join("fresh-new");
+    Gw::new(study(&fresh_new, &s.cfg_new, 2, false)).ok();
+    let new = study_results(&fresh_new);
+    let (work, back) = (s.root.join("work"), s.root.join("back"));
+    for n in 1..=4u64 {
+        copy_dir(&pristine, &work);
+        let o = aborted_at(&study(&work, &s.cfg_new, 2, true), n);
+        assert!(o.status.code().is_none(), "abort {n}: killed");
+        assert!(!no_journal(&work), "abort {n}: some run holds the journal");
+        copy_dir(&work, &back);
+        let before = snapshot_bytes(&work);
+        let e = Gw::new(study(&work, &s.cfg_new, 2, false)).refused();
+        assert!(
+            e.contains("a --force to exactly these settings was interrupted")
+                && e.contains("with --force to finish it"),
+            "abort {n}: {e}"
+        );
+        assert!(
+            snapshot_bytes(&work) == before,
+            "abort {n}: the refusal changes nothing"
+        );
+        Gw::new(study(&work, &s.cfg_new, 2, true)).ok();
+        assert!(
+            study_results(&work) == new,
+            "abort {n}: the force is finished"
+        );
+        Gw::new(study(&back, &s.cfg_old, 2, false)).ok();
+        assert!(
+            study_results(&back) == old,
+            "abort {n}: the old study is back"
+        );
+        assert!(no_journal(&back), "abort {n}");
+    }
+}
+
 /// Every file under `dir` but lock files, with its bytes.
 fn snapshot_bytes(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
     common::files_under(dir)

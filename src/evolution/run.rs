@@ -138,6 +138,22 @@ impl RunDir {
         })
     }
 
+    /// Whether a `--force` to `spec`'s settings was interrupted here: its journal in
+    /// `.replaced/` names exactly these settings, or was cut before it named any.
+    pub fn holds_interrupted_force_to(&self, spec: &RunSpec) -> bool {
+        let aside = self.path.join(REPLACED);
+        if !aside.is_dir() {
+            return false;
+        }
+        match std::fs::read_to_string(aside.join(FORCE_INTENT)) {
+            Ok(text) => serde_json::from_str::<Json>(&text).is_ok_and(|intent| {
+                crate::records::run_record::differing_settings(&intent, &spec.to_json(), ("", ""))
+                    .is_empty()
+            }),
+            Err(_) => !aside.join(SET_ASIDE_DONE).exists(),
+        }
+    }
+
     /// The folder read once, as [`decision::decide`] needs it.
     pub fn snapshot(&self) -> Snapshot {
         let aside = self.path.join(REPLACED);

@@ -160,6 +160,25 @@ type CheckedRun = (
     Option<RunState>,
 );
 
+/// A refusal while runs of the same command hold an interrupted `--force` to these very
+/// settings (a force killed before it had written its journal in every run folder): the
+/// refusal names the force and what finishes it, instead of reading as a plain mismatch.
+fn naming_an_interrupted_force(e: crate::error::Error, plans: &[RunPlan]) -> crate::error::Error {
+    let forced: Vec<String> = plans
+        .iter()
+        .filter(|p| RunDir::new(&p.dir).holds_interrupted_force_to(&p.spec))
+        .map(|p| p.dir.display().to_string())
+        .collect();
+    match e {
+        crate::error::Error::Input(m) if !forced.is_empty() => crate::error::Error::Input(format!(
+            "{m}. Note: a --force to exactly these settings was interrupted before it had reached every run ({} of this command's runs hold its journal: {}); rerun this command with --force to finish it (old runs it already set aside stay in .replaced/), or the old command to restore them",
+            forced.len(),
+            forced.join(", ")
+        )),
+        other => other,
+    }
+}
+
 /// Lock and check every run folder of `plans` (see [`run_all`]).
 pub fn prepare(plans: &[RunPlan], force: bool) -> Result<Prepared> {
     // First every folder is locked and checked, and every checkpoint that a resumption or
@@ -182,7 +201,7 @@ pub fn prepare(plans: &[RunPlan], force: bool) -> Result<Prepared> {
                 Ok(v) => v,
                 Err(e) => {
                     held.push(lock);
-                    return Err(e);
+                    return Err(naming_an_interrupted_force(e, plans));
                 }
             };
             let decision = verdict.decision;
