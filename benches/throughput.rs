@@ -207,7 +207,12 @@ fn generation_group(cr: &mut Criterion) {
     g.sample_size(10);
     let settings = EvalSettings::default();
     for net in types::all() {
-        let genomes = gaswalk::ga::initial_population(net, 0, &Readings::default());
+        let genomes = gaswalk::ga::initial_population(
+            net,
+            0,
+            &Readings::default(),
+            &gaswalk::settings::GaParams::default(),
+        );
         g.throughput(Throughput::Elements(genomes.len() as u64));
         g.bench_function(BenchmarkId::new("initial_population", net.id), |bench| {
             bench.iter(|| black_box(evaluate_genomes(&genomes, 0, 0, &settings)))
@@ -239,7 +244,12 @@ fn varied_group(cr: &mut Criterion) {
     g.sample_size(10);
     for id in ["1R", "6R", "3R"] {
         let net = types::by_id(id).expect("a type of Table 1");
-        let genomes = gaswalk::ga::initial_population(net, 0, &Readings::default());
+        let genomes = gaswalk::ga::initial_population(
+            net,
+            0,
+            &Readings::default(),
+            &gaswalk::settings::GaParams::default(),
+        );
         for evaluation in [
             gaswalk::readings::Evaluation::Paper,
             gaswalk::readings::Evaluation::Varied,

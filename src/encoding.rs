@@ -10,14 +10,17 @@
 //! Decoding accepts any finite point: real coordinates outside their range are clamped to it,
 //! angles wrapped modulo 2 pi, bins clamped to the first or last.
 
+use crate::genome::gene::TAU_EXPONENT_RANGE;
 use crate::genome::gene::{Kind, Value};
 use crate::genome::types::NetType;
 use crate::genome::Genome;
 use std::f64::consts::TAU;
 
-/// The exponent f of a time constant (eq. 1) takes the 21 integers -10..=10 (mutation steps
-/// it by one; the initial draw takes only the paper's list).
-const TAU_EXPONENT_BINS: usize = 21;
+/// The exponent f of a time constant (eq. 1) takes the integers of
+/// [`TAU_EXPONENT_RANGE`] (mutation steps it by one; the initial draw
+/// takes only the paper's list): 21 bins.
+const TAU_EXPONENT_BINS: usize =
+    (*TAU_EXPONENT_RANGE.end() - *TAU_EXPONENT_RANGE.start() + 1) as usize;
 
 /// What one coordinate of the flat vector holds.
 #[derive(Clone, Debug, PartialEq)]
@@ -100,7 +103,7 @@ impl Encoding {
                     Value::Real(r) => x.push(*r),
                     Value::Index(k) => x.push(bin(*k)),
                     Value::Tau { f, r } => {
-                        x.push(bin((f + 10) as usize));
+                        x.push(bin((f - *TAU_EXPONENT_RANGE.start()) as usize));
                         x.push(*r);
                     }
                     Value::Weights(w) => x.extend_from_slice(w),
@@ -143,7 +146,7 @@ impl Encoding {
                     Kind::Ordered { values } => Value::Index(bin(i, values.len())),
                     Kind::Nominal { labels } => Value::Index(bin(i, labels.len())),
                     Kind::TimeConstant => {
-                        let f = bin(i, TAU_EXPONENT_BINS) as i32 - 10;
+                        let f = bin(i, TAU_EXPONENT_BINS) as i32 + *TAU_EXPONENT_RANGE.start();
                         i += 1;
                         Value::Tau { f, r: clamp(i) }
                     }

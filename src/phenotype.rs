@@ -404,7 +404,7 @@ impl Phenotype {
             }
             r.join(", ")
         };
-        let gasnet = matches!(net.family, Family::GasNet { .. });
+        let gasnet = net.family.is_gasnet_family();
         for i in 0..n {
             let _ = write!(s, "\nnode {:>2}  {}\n", i + 1, role(i));
             if net.family.has_tau() {
@@ -433,7 +433,7 @@ impl Phenotype {
                     RULES[self.rule[i]], self.eta[i]
                 );
             }
-            if matches!(net.family, Family::Pnn { .. }) {
+            if net.family.is_pnn() {
                 let _ = match readings.pnn_signs {
                     PnnSigns::Outgoing => {
                         writeln!(s, "  outgoing sign {:+} (pnn_signs = outgoing)", self.sign[i])
@@ -459,7 +459,7 @@ impl Phenotype {
                     }
                 })
                 .collect();
-            if !matches!(net.family, Family::Pnn { .. }) {
+            if !net.family.is_pnn() {
                 let _ = writeln!(
                     s,
                     "  inputs from {}: {}",

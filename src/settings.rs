@@ -8,8 +8,150 @@ use gaswalk_kernels::biped::model::BipedModel;
 use gaswalk_kernels::biped::model::FallHeight;
 use gaswalk_kernels::nets::layout::GasNetInput;
 
+/// The paper's grid side and population (the defaults of [`GaParams`]).
 pub const GRID: usize = 10;
 pub const POPULATION: usize = GRID * GRID;
+
+/// The GA's own parameters (docs/model.md section 5; a config's `[ga]` table). The paper's
+/// values are the default, and a run.json names them (as `"ga"`) only when one differs, so
+/// every record of the paper's GA is unchanged. The tournament of three (a principal and two
+/// co-competitors) is the algorithm itself and not a parameter.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GaParams {
+    /// Cells per side of the toroidal grid; the population is grid x grid. Paper: 10.
+    pub grid: usize,
+    /// A co-competitor is reached by a random walk of uniform length 1..=walk_max king
+    /// moves from the principal. Paper: 4.
+    pub walk_max: usize,
+    /// round(mutated_fraction x N) distinct nodes are mutated in every child. Paper: 0.2.
+    pub mutated_fraction: f64,
+    /// A real gene moves by large_step x its range with probability large_step_chance,
+    /// else by small_step x its range. Paper: 0.04, 0.2, 0.01.
+    pub large_step: f64,
+    pub large_step_chance: f64,
+    pub small_step: f64,
+    /// An ordered or nominal gene moves to a neighbouring value with this probability, else
+    /// it is redrawn among the others. Paper: 0.8.
+    pub neighbour_chance: f64,
+    /// A time constant's exponent moves by one with this probability, else its fraction is
+    /// redrawn. Paper: 0.2.
+    pub tau_exponent_chance: f64,
+    /// When the principal is not the fittest member: the two fittest are crossed with this
+    /// probability, else the fitter is copied (then mutated). Paper: 1 (always crossed).
+    pub crossover_chance: f64,
+}
+
+impl Default for GaParams {
+    fn default() -> Self {
+        GaParams {
+            grid: GRID,
+            walk_max: 4,
+            mutated_fraction: 0.2,
+            large_step: 0.04,
+            large_step_chance: 0.2,
+            small_step: 0.01,
+            neighbour_chance: 0.8,
+            tau_exponent_chance: 0.2,
+            crossover_chance: 1.0,
+        }
+    }
+}
+
+/// The keys of `[ga]`, in record order, with what each allows.
+const GA_KEYS: [(&str, &str); 9] = [
+    ("grid", "an integer in 3..=100"),
+    ("walk_max", "an integer in 1..=20"),
+    ("mutated_fraction", "a number in [0, 1]"),
+    ("large_step", "a number in (0, 1]"),
+    ("large_step_chance", "a number in [0, 1]"),
+    ("small_step", "a number in (0, 1]"),
+    ("neighbour_chance", "a number in [0, 1]"),
+    ("tau_exponent_chance", "a number in [0, 1]"),
+    ("crossover_chance", "a number in [0, 1]"),
+];
+
+impl GaParams {
+    /// grid x grid.
+    pub fn population(&self) -> usize {
+        self.grid * self.grid
+    }
+
+    /// Nodes mutated per child of an N-node network: round(mutated_fraction x N).
+    pub fn mutated_nodes(&self, cells: usize) -> usize {
+        (self.mutated_fraction * cells as f64).round() as usize
+    }
+
+    /// The parameters as run.json's `"ga"` object (every key), or `None` for the paper's.
+    pub fn to_json(&self) -> Option<serde_json::Value> {
+        (*self != GaParams::default()).then(|| {
+            let mut o = serde_json::Map::new();
+            for (k, _) in GA_KEYS {
+                o.insert(k.into(), self.value(k));
+            }
+            serde_json::Value::Object(o)
+        })
+    }
+
+    fn value(&self, key: &str) -> serde_json::Value {
+        match key {
+            "grid" => self.grid.into(),
+            "walk_max" => self.walk_max.into(),
+            "mutated_fraction" => self.mutated_fraction.into(),
+            "large_step" => self.large_step.into(),
+            "large_step_chance" => self.large_step_chance.into(),
+            "small_step" => self.small_step.into(),
+            "neighbour_chance" => self.neighbour_chance.into(),
+            "tau_exponent_chance" => self.tau_exponent_chance.into(),
+            "crossover_chance" => self.crossover_chance.into(),
+            _ => unreachable!("a key of GA_KEYS"),
+        }
+    }
+
+    /// Set `key` to `v` (a config's or a run.json's number; `None`: the value given is not
+    /// a number); errors say what the key allows.
+    pub fn set(&mut self, key: &str, v: Option<f64>, ctx: &str) -> Result<()> {
+        let Some((_, allows)) = GA_KEYS.iter().find(|(k, _)| *k == key) else {
+            let keys: Vec<&str> = GA_KEYS.iter().map(|(k, _)| *k).collect();
+            return input(format!(
+                "{ctx}: unknown key `ga.{key}` (the keys of [ga]: {})",
+                keys.join(", ")
+            ));
+        };
+        let Some(v) = v.filter(|v| v.is_finite()) else {
+            return input(format!(
+                "{ctx}: ga.{key} must be {allows}, got a value that is not a number"
+            ));
+        };
+        let bad = || input(format!("{ctx}: ga.{key} must be {allows}, got {v}"));
+        let whole = |lo: f64, hi: f64| v.fract() == 0.0 && (lo..=hi).contains(&v);
+        let unit = (0.0..=1.0).contains(&v);
+        match key {
+            "grid" if whole(3.0, 100.0) => self.grid = v as usize,
+            "walk_max" if whole(1.0, 20.0) => self.walk_max = v as usize,
+            "mutated_fraction" if unit => self.mutated_fraction = v,
+            "large_step" if unit && v > 0.0 => self.large_step = v,
+            "large_step_chance" if unit => self.large_step_chance = v,
+            "small_step" if unit && v > 0.0 => self.small_step = v,
+            "neighbour_chance" if unit => self.neighbour_chance = v,
+            "tau_exponent_chance" if unit => self.tau_exponent_chance = v,
+            "crossover_chance" if unit => self.crossover_chance = v,
+            _ => return bad(),
+        }
+        Ok(())
+    }
+
+    /// A `[ga]` table (or a run.json's `"ga"` object) applied over the paper's values.
+    pub fn from_pairs<'a>(
+        pairs: impl IntoIterator<Item = (&'a str, Option<f64>)>,
+        ctx: &str,
+    ) -> Result<GaParams> {
+        let mut g = GaParams::default();
+        for (k, v) in pairs {
+            g.set(k, v, ctx)?;
+        }
+        Ok(g)
+    }
+}
 
 /// How tournaments are grouped into evaluation batches (docs/model.md section 5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -112,6 +254,8 @@ pub struct RunSpec {
     pub generations: u64,
     pub batching: Batching,
     pub eval: EvalSettings,
+    /// The GA's parameters (the paper's by default).
+    pub ga: GaParams,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -119,6 +263,7 @@ pub struct Settings {
     pub generations: u64,
     pub batching: Batching,
     pub eval: EvalSettings,
+    pub ga: GaParams,
 }
 
 impl Default for Settings {
@@ -127,6 +272,7 @@ impl Default for Settings {
             generations: 200,
             batching: Batching::Exact,
             eval: EvalSettings::default(),
+            ga: GaParams::default(),
         }
     }
 }
@@ -148,6 +294,7 @@ macro_rules! define_study_file {
             trial_steps: Option<u64>,
             lane_width: Option<u64>,
             model: Option<toml::Table>,
+            ga: Option<toml::Table>,
             $($key: Option<String>,)+
         }
 
@@ -257,6 +404,8 @@ pub struct SettingsInput {
     pub model: Option<crate::config::ModelInput>,
     /// The readings of docs/model.md section 8 (not gasnet_input or fall), by key.
     pub readings: Vec<(String, String)>,
+    /// `[ga]`: (key, number; `None` for a value that is not a number).
+    pub ga: Vec<(String, Option<f64>)>,
 }
 
 impl SettingsInput {
@@ -303,6 +452,7 @@ impl SettingsInput {
             s.eval.evaluation =
                 readings::parse_value(ctx, "evaluation", e, Evaluation::VALUES, Evaluation::parse)?;
         }
+        s.ga = GaParams::from_pairs(self.ga.iter().map(|(k, v)| (k.as_str(), *v)), ctx)?;
         // every trial's body must be one the model accepts (a varied study of a body at the
         // edge of a bound would otherwise fail in its first evaluation)
         s.eval
@@ -325,6 +475,15 @@ impl Settings {
             trial_steps: f.trial_steps,
             lane_width: f.lane_width,
             model: f.model.as_ref().map(crate::config::ModelInput::of_table),
+            ga: f
+                .ga
+                .iter()
+                .flatten()
+                .map(|(k, v)| {
+                    let number = v.as_integer().map(|i| i as f64).or_else(|| v.as_float());
+                    (k.clone(), number)
+                })
+                .collect(),
             readings: f
                 .readings()
                 .into_iter()

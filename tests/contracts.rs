@@ -16,6 +16,7 @@ mod damping;
 mod docs;
 mod evolution;
 mod folders;
+mod ga_settings;
 mod golden;
 mod layers;
 mod misuse;

@@ -27,37 +27,48 @@ fn short_eval(width: usize) -> EvalSettings {
 fn tournament_members_are_distinct_and_within_four_moves() {
     let mut far = 0;
     for n in 0..20_000 {
-        let m = ga::draw_members(&mut ga::tournament_stream(
-            types::by_id("1R").unwrap(),
-            5,
-            n,
-        ));
+        let m = ga::draw_members(
+            &gaswalk::settings::GaParams::default(),
+            &mut ga::tournament_stream(types::by_id("1R").unwrap(), 5, n),
+        );
         let [a, b] = m.others;
         assert!(
             a != m.principal && b != m.principal && a != b,
             "tournament {n}: {m:?}"
         );
         for c in [a, b] {
-            let d = ga::torus_moves(m.principal, c);
+            let d = ga::torus_moves(m.principal, c, 10);
             assert!((1..=4).contains(&d), "tournament {n}: {d} moves");
             far = far.max(d);
         }
     }
     assert_eq!(far, 4, "walks of length 4 do reach 4 moves away");
     // the torus wraps: cell 0's neighbours include 9, 90 and 99
-    assert_eq!(ga::torus_moves(0, 99), 1);
-    assert_eq!(ga::torus_moves(0, 55), 5);
+    assert_eq!(ga::torus_moves(0, 99, 10), 1);
+    assert_eq!(ga::torus_moves(0, 55, 10), 5);
 }
 
 #[test]
 fn principal_fittest_rule_and_weakest_replacement() {
     let net = types::by_id("6R").unwrap();
-    let pop = ga::initial_population(net, 1, &Readings::default());
+    let pop = ga::initial_population(
+        net,
+        1,
+        &Readings::default(),
+        &gaswalk::settings::GaParams::default(),
+    );
     // fitness with many ties, so both branches and the tie rules are exercised
     let fitness: Vec<f64> = (0..POPULATION).map(|i| ((i * 37) % 7) as f64).collect();
     let (mut copies, mut crosses) = (0, 0);
     for n in 0..2000 {
-        let o = ga::tournament(1, n, &Readings::default(), &pop, &fitness);
+        let o = ga::tournament(
+            1,
+            n,
+            &Readings::default(),
+            &gaswalk::settings::GaParams::default(),
+            &pop,
+            &fitness,
+        );
         let order = [
             o.members.principal,
             o.members.others[0],
@@ -76,7 +87,7 @@ fn principal_fittest_rule_and_weakest_replacement() {
             let diff = (0..16)
                 .filter(|&i| o.child.node(i) != pop[o.members.principal].node(i))
                 .count();
-            assert!(diff <= net.mutated_nodes());
+            assert!(diff <= gaswalk::settings::GaParams::default().mutated_nodes(net.cells));
         } else {
             crosses += 1;
         }
@@ -96,7 +107,13 @@ fn mutation_touches_exactly_round_of_a_fifth_of_the_nodes_and_stays_in_range() {
         assert_eq!(k, if net.cells == 32 { 6 } else { 3 });
         for _ in 0..200 {
             let before = g.clone();
-            let touched = ga::mutate(&mut g, net, &Readings::default(), &mut rng);
+            let touched = ga::mutate(
+                &mut g,
+                net,
+                &Readings::default(),
+                &gaswalk::settings::GaParams::default(),
+                &mut rng,
+            );
             assert_eq!(touched.len(), k, "{}", net.id);
             let mut sorted = touched.clone();
             sorted.sort();
@@ -199,11 +216,23 @@ fn sequential_reference(
     generations: u64,
     eval: &EvalSettings,
 ) -> (Vec<f64>, Vec<Genome>) {
-    let mut pop = ga::initial_population(net, seed, &Readings::default());
+    let mut pop = ga::initial_population(
+        net,
+        seed,
+        &Readings::default(),
+        &gaswalk::settings::GaParams::default(),
+    );
     let (o, _) = evaluate_genomes(&pop, seed, 0, eval);
     let mut fitness: Vec<f64> = o.iter().map(|x| x.fitness).collect();
     for n in 0..generations * POPULATION as u64 {
-        let off = ga::tournament(seed, n, &Readings::default(), &pop, &fitness);
+        let off = ga::tournament(
+            seed,
+            n,
+            &Readings::default(),
+            &gaswalk::settings::GaParams::default(),
+            &pop,
+            &fitness,
+        );
         let evaluation = POPULATION as u64 + n;
         let (o, _) = evaluate_genomes(std::slice::from_ref(&off.child), seed, evaluation, eval);
         pop[off.target] = off.child;
@@ -225,6 +254,7 @@ fn run_in_memory(
         generations,
         batching,
         eval: eval.clone(),
+        ga: gaswalk::settings::GaParams::default(),
     });
     let mut batch_sizes = Vec::new();
     while !st.finished() {
@@ -274,6 +304,7 @@ fn run_pipelined(
         generations,
         batching: Batching::Exact,
         eval: eval.clone(),
+        ga: gaswalk::settings::GaParams::default(),
     });
     let mut pipe = Pipeline::default();
     let mut flying: Vec<(u64, Genome)> = Vec::new();
@@ -325,7 +356,12 @@ fn out_of_order_pipeline_reproduces_the_sequential_algorithm() {
 #[test]
 fn initial_population_fitness_is_identical_at_lane_widths_1_8_16() {
     for id in ["2R", "4R", "9R", "11I"] {
-        let pop = ga::initial_population(types::by_id(id).unwrap(), 3, &Readings::default());
+        let pop = ga::initial_population(
+            types::by_id(id).unwrap(),
+            3,
+            &Readings::default(),
+            &gaswalk::settings::GaParams::default(),
+        );
         let f = |w| {
             evaluate_genomes(&pop, 3, 0, &short_eval(w))
                 .0
@@ -344,7 +380,12 @@ fn an_exploding_genome_gets_a_finite_fitness_and_a_warning() {
     // A contact spring far too stiff for the 1 ms step: the explicit integrator blows up.
     let mut eval = short_eval(16);
     eval.model.set("ground_stiffness", 5e8).unwrap();
-    let pop = ga::initial_population(types::by_id("1R").unwrap(), 0, &Readings::default());
+    let pop = ga::initial_population(
+        types::by_id("1R").unwrap(),
+        0,
+        &Readings::default(),
+        &gaswalk::settings::GaParams::default(),
+    );
     let (o, _) = evaluate_genomes(&pop[..20], 0, 0, &eval);
     assert!(o.iter().any(|x| x.ending == Ending::Exploded), "{o:?}");
     assert!(o.iter().all(|x| x.fitness.is_finite()));
@@ -358,6 +399,7 @@ fn an_exploding_genome_gets_a_finite_fitness_and_a_warning() {
         generations: 1,
         batching: Batching::Exact,
         eval: eval.clone(),
+        ga: gaswalk::settings::GaParams::default(),
     });
     let p = st.pending();
     let genomes: Vec<Genome> = p.genomes().into_iter().cloned().collect();
@@ -649,7 +691,12 @@ fn bad_input_is_rejected_with_exit_code_2() {
 fn replay_reproduces_the_evaluators_fitness() {
     let eval = short_eval(16);
     for id in ["1R", "4R", "6R", "13I"] {
-        let pop = ga::initial_population(types::by_id(id).unwrap(), 11, &Readings::default());
+        let pop = ga::initial_population(
+            types::by_id(id).unwrap(),
+            11,
+            &Readings::default(),
+            &gaswalk::settings::GaParams::default(),
+        );
         let (o, _) = evaluate_genomes(&pop[..12], 11, 0, &eval);
         for (i, (g, out)) in pop[..12].iter().zip(&o).enumerate() {
             let key = gaswalk::rng::WeightsKey {

@@ -488,7 +488,7 @@ proptest! {
         let mut rng = Stream::new(net.id, seed, Purpose::InitialPopulation, 0);
         let mut g = Genome::random(net, &Readings::default(), &mut rng);
         for _ in 0..mutations {
-            gaswalk::ga::mutate(&mut g, net, &Readings::default(), &mut rng);
+            gaswalk::ga::mutate(&mut g, net, &Readings::default(), &gaswalk::settings::GaParams::default(), &mut rng);
         }
         prop_assert!(g.validate().is_ok());
         let p = decode(&g, &Readings::default(), KEY0);
@@ -579,4 +579,24 @@ fn one_pass_plasticity_gives_the_equations_bits_at_every_width() {
         adapt_all_matches::<wide::f32x8>(seed);
         adapt_all_matches::<wide::f32x16>(seed);
     }
+}
+
+/// The GasNet lists the report uses are derived from the families (`NetType::is_gasnet`,
+/// `is_conventional_gasnet`) and are the sets Table 1 and the paper's results name.
+#[test]
+fn the_gasnet_sets_follow_from_the_families() {
+    let ids = |f: fn(&gaswalk::genome::types::NetType) -> bool| -> Vec<&str> {
+        gaswalk::genome::types::all()
+            .iter()
+            .filter(|t| t.paper_genes.is_some() && f(t))
+            .map(|t| t.id)
+            .collect()
+    };
+    assert_eq!(ids(|t| t.is_gasnet()), ["6R", "7R", "10I", "11I", "12I"]);
+    assert_eq!(ids(|t| t.is_conventional_gasnet()), ["6R", "10I", "11I"]);
+    assert_eq!(ids(|t| t.family.draws_fresh_weights()), ["3R", "4R"]);
+    assert_eq!(
+        ids(|t| t.family.has_gas()),
+        ["4R", "6R", "7R", "9R", "10I", "11I", "12I", "14I"]
+    );
 }

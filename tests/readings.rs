@@ -271,7 +271,13 @@ fn mutation_shape(readings: &Readings) -> (usize, usize, usize) {
         );
         let mut h = g.clone();
         let mut rng = Stream::new("1R", 2, Purpose::Tournament, k);
-        let nodes = ga::mutate(&mut h, net, readings, &mut rng);
+        let nodes = ga::mutate(
+            &mut h,
+            net,
+            readings,
+            &gaswalk::settings::GaParams::default(),
+            &mut rng,
+        );
         for i in nodes {
             let w = g.value(i, wi) != h.value(i, wi);
             let other = (0..net.genes.len()).any(|x| x != wi && g.value(i, x) != h.value(i, x));
@@ -323,7 +329,13 @@ fn real_mutation_fixed_steps_or_gaussian() {
         let mut s = Vec::new();
         for _ in 0..20_000 {
             let mut v = [0.0];
-            ga::mutate_gene(&kind, &mut v, how, &mut rng);
+            ga::mutate_gene(
+                &kind,
+                &mut v,
+                how,
+                &gaswalk::settings::GaParams::default(),
+                &mut rng,
+            );
             s.push(v[0]);
         }
         steps.push(s);

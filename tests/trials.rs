@@ -139,8 +139,18 @@ fn pnn_sign_genes_act_only_under_the_signed_reading() {
 #[test]
 fn streams_are_keyed_by_type_so_6r_and_7r_start_apart() {
     let r = Readings::default();
-    let a = ga::initial_population(types::by_id("6R").unwrap(), 0, &r);
-    let b = ga::initial_population(types::by_id("7R").unwrap(), 0, &r);
+    let a = ga::initial_population(
+        types::by_id("6R").unwrap(),
+        0,
+        &r,
+        &gaswalk::settings::GaParams::default(),
+    );
+    let b = ga::initial_population(
+        types::by_id("7R").unwrap(),
+        0,
+        &r,
+        &gaswalk::settings::GaParams::default(),
+    );
     // the two types have the same genes; only the stream key tells them apart
     assert_eq!(a[0].net.genes.len(), b[0].net.genes.len());
     let x = a[0].real(0, 0);
@@ -149,7 +159,12 @@ fn streams_are_keyed_by_type_so_6r_and_7r_start_apart() {
     // and the same type and seed always gives the same population
     assert_eq!(
         a,
-        ga::initial_population(types::by_id("6R").unwrap(), 0, &r)
+        ga::initial_population(
+            types::by_id("6R").unwrap(),
+            0,
+            &r,
+            &gaswalk::settings::GaParams::default()
+        )
     );
 }
 

@@ -166,7 +166,7 @@ pub fn decide(
         let d = decide_plain(&s.path, &s.here, asked, notes)?;
         return Ok(done(Journal::Keep, d, View::Here));
     };
-    let aside = s.path.join(".replaced");
+    let aside = s.path.join(crate::records::force_journal::FOLDER);
     // the settings the force was to: its intent, else (a journal of gaswalk 0.1.0) the
     // checkpoint it had made
     let legacy = j.intent.is_none();

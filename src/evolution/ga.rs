@@ -9,8 +9,7 @@ use crate::readings::{Readings, RealMutation, WeightMutation};
 use crate::records::generations::Stats;
 use crate::rng::{Purpose, Stream};
 use crate::settings::Batching;
-use crate::settings::GRID;
-use crate::settings::POPULATION;
+use crate::settings::{GaParams, RunSpec};
 use std::f64::consts::TAU;
 
 /// The three cells of a tournament, in draw order.
@@ -20,8 +19,8 @@ pub struct Members {
     pub others: [usize; 2],
 }
 
-/// One of the 8 neighbours of `cell` on the torus, chosen uniformly.
-fn neighbour(cell: usize, rng: &mut Stream) -> usize {
+/// One of the 8 neighbours of `cell` on the torus of side `grid`, chosen uniformly.
+fn neighbour(cell: usize, grid: usize, rng: &mut Stream) -> usize {
     const STEPS: [(isize, isize); 8] = [
         (-1, -1),
         (-1, 0),
@@ -33,29 +32,29 @@ fn neighbour(cell: usize, rng: &mut Stream) -> usize {
         (1, 1),
     ];
     let (dr, dc) = STEPS[rng.below(8)];
-    let g = GRID as isize;
-    let (r, c) = ((cell / GRID) as isize, (cell % GRID) as isize);
+    let g = grid as isize;
+    let (r, c) = ((cell / grid) as isize, (cell % grid) as isize);
     (((r + dr).rem_euclid(g)) * g + (c + dc).rem_euclid(g)) as usize
 }
 
-/// A random walk of uniform length 1..=4 from `start`.
-fn walk(start: usize, rng: &mut Stream) -> usize {
-    let len = 1 + rng.below(4);
-    (0..len).fold(start, |cell, _| neighbour(cell, rng))
+/// A random walk of uniform length 1..=walk_max (paper: 4) from `start`.
+fn walk(start: usize, ga: &GaParams, rng: &mut Stream) -> usize {
+    let len = 1 + rng.below(ga.walk_max);
+    (0..len).fold(start, |cell, _| neighbour(cell, ga.grid, rng))
 }
 
 /// The principal (uniform) and two co-competitors by random walks, distinct from the
 /// principal and from each other (a walk is redrawn otherwise).
-pub fn draw_members(rng: &mut Stream) -> Members {
-    let principal = rng.below(POPULATION);
+pub fn draw_members(ga: &GaParams, rng: &mut Stream) -> Members {
+    let principal = rng.below(ga.population());
     let a = loop {
-        let c = walk(principal, rng);
+        let c = walk(principal, ga, rng);
         if c != principal {
             break c;
         }
     };
     let b = loop {
-        let c = walk(principal, rng);
+        let c = walk(principal, ga, rng);
         if c != principal && c != a {
             break c;
         }
@@ -66,13 +65,13 @@ pub fn draw_members(rng: &mut Stream) -> Members {
     }
 }
 
-/// Torus distance in moves (king moves) between two cells.
-pub fn torus_moves(a: usize, b: usize) -> usize {
+/// Torus distance in moves (king moves) between two cells of a grid of side `grid`.
+pub fn torus_moves(a: usize, b: usize, grid: usize) -> usize {
     let d = |x: usize, y: usize| {
         let d = x.abs_diff(y);
-        d.min(GRID - d)
+        d.min(grid - d)
     };
-    d(a / GRID, b / GRID).max(d(a % GRID, b % GRID))
+    d(a / grid, b / grid).max(d(a % grid, b % grid))
 }
 
 /// What a tournament decided, before its child is evaluated.
@@ -98,10 +97,11 @@ pub fn tournament(
     seed: u64,
     n: u64,
     readings: &Readings,
+    ga: &GaParams,
     population: &[Genome],
     fitness: &[f64],
 ) -> Offspring {
-    tournament_on(seed, n, readings, |c| &population[c], fitness)
+    tournament_on(seed, n, readings, ga, |c| &population[c], fitness)
 }
 
 /// [`tournament`] against a population given cell by cell.
@@ -109,12 +109,13 @@ pub fn tournament_on<'a>(
     seed: u64,
     n: u64,
     readings: &Readings,
+    ga: &GaParams,
     population: impl Fn(usize) -> &'a Genome,
     fitness: &[f64],
 ) -> Offspring {
     let net = population(0).net;
     let mut rng = tournament_stream(net, seed, n);
-    let members = draw_members(&mut rng);
+    let members = draw_members(ga, &mut rng);
     let order = [members.principal, members.others[0], members.others[1]];
     let target = weakest(order, fitness).expect("three members");
     let fp = fitness[members.principal];
@@ -124,12 +125,22 @@ pub fn tournament_on<'a>(
     } else {
         // the two others, in draw order (the members are distinct cells)
         let fittest: Vec<usize> = order.into_iter().filter(|&c| c != target).collect();
-        (
-            false,
-            crossover(population(fittest[0]), population(fittest[1]), &mut rng),
-        )
+        // the paper always crosses them: no draw then, so its streams are unchanged
+        let crossed = ga.crossover_chance >= 1.0 || rng.chance(ga.crossover_chance);
+        let child = if crossed {
+            crossover(population(fittest[0]), population(fittest[1]), &mut rng)
+        } else {
+            // the fitter of the two (the earlier drawn among equals)
+            let fitter = if fitness[fittest[1]] > fitness[fittest[0]] {
+                fittest[1]
+            } else {
+                fittest[0]
+            };
+            population(fitter).clone()
+        };
+        (false, child)
     };
-    mutate(&mut child, net, readings, &mut rng);
+    mutate(&mut child, net, readings, ga, &mut rng);
     Offspring {
         tournament: n,
         members,
@@ -160,10 +171,15 @@ pub fn crossover(a: &Genome, b: &Genome, rng: &mut Stream) -> Genome {
     Genome::spliced(first, second, cut)
 }
 
-/// +/- 4 % of `range` with probability 0.2, else +/- 1 %; sign uniform. The Gaussian
-/// reading draws a normal step with that standard deviation instead.
-fn real_step(range: f64, how: RealMutation, rng: &mut Stream) -> f64 {
-    let size = if rng.chance(0.2) { 0.04 } else { 0.01 };
+/// +/- 4 % of `range` with probability 0.2, else +/- 1 % (the paper's; `[ga]` sets the
+/// three); sign uniform. The Gaussian reading draws a normal step with that standard
+/// deviation instead.
+fn real_step(range: f64, how: RealMutation, ga: &GaParams, rng: &mut Stream) -> f64 {
+    let size = if rng.chance(ga.large_step_chance) {
+        ga.large_step
+    } else {
+        ga.small_step
+    };
     match how {
         RealMutation::Fixed => {
             let sign = if rng.chance(0.5) { 1.0 } else { -1.0 };
@@ -173,12 +189,19 @@ fn real_step(range: f64, how: RealMutation, rng: &mut Stream) -> f64 {
     }
 }
 
-/// Mutation (docs/model.md section 5, the paper's 3.4): round(0.2 N) distinct nodes; in each, one non-weight
-/// gene chosen uniformly is mutated by its kind, and the node's weight vector (if any) has
-/// every weight moved. Returns the mutated nodes.
-pub fn mutate(g: &mut Genome, net: &NetType, readings: &Readings, rng: &mut Stream) -> Vec<usize> {
+/// Mutation (docs/model.md section 5, the paper's 3.4): round(0.2 N) distinct nodes (the
+/// fraction from `[ga]`); in each, one non-weight gene chosen uniformly is mutated by its
+/// kind, and the node's weight vector (if any) has every weight moved. Returns the mutated
+/// nodes.
+pub fn mutate(
+    g: &mut Genome,
+    net: &NetType,
+    readings: &Readings,
+    ga: &GaParams,
+    rng: &mut Stream,
+) -> Vec<usize> {
     let n = net.cells;
-    let k = net.mutated_nodes();
+    let k = ga.mutated_nodes(n);
     // k distinct nodes: a partial Fisher-Yates shuffle
     let mut idx: Vec<usize> = (0..n).collect();
     for i in 0..k {
@@ -201,9 +224,9 @@ pub fn mutate(g: &mut Genome, net: &NetType, readings: &Readings, rng: &mut Stre
             Some(w) if r >= w => r + 1,
             _ => r,
         };
-        mutate_gene(&net.genes[gi].kind, g.gene_mut(node, gi), how, rng);
+        mutate_gene(&net.genes[gi].kind, g.gene_mut(node, gi), how, ga, rng);
         if let Some(wi) = weight_gene {
-            mutate_gene(&net.genes[wi].kind, g.gene_mut(node, wi), how, rng);
+            mutate_gene(&net.genes[wi].kind, g.gene_mut(node, wi), how, ga, rng);
         }
     }
     idx.truncate(k);
@@ -212,24 +235,30 @@ pub fn mutate(g: &mut Genome, net: &NetType, readings: &Readings, rng: &mut Stre
 
 /// Mutate one gene by its kind, given as its numbers in a flat genome (a weight vector:
 /// every weight moves; an index or a time constant's exponent is a whole number).
-pub fn mutate_gene(kind: &Kind, numbers: &mut [f64], how: RealMutation, rng: &mut Stream) {
+pub fn mutate_gene(
+    kind: &Kind,
+    numbers: &mut [f64],
+    how: RealMutation,
+    ga: &GaParams,
+    rng: &mut Stream,
+) {
     match kind {
         Kind::Real { lo, hi, step_range } => {
             let x = &mut numbers[0];
-            *x = (*x + real_step(*step_range, how, rng)).clamp(*lo, *hi)
+            *x = (*x + real_step(*step_range, how, ga, rng)).clamp(*lo, *hi)
         }
         Kind::Angle => {
             let x = &mut numbers[0];
-            *x = (*x + real_step(TAU, how, rng)).rem_euclid(TAU)
+            *x = (*x + real_step(TAU, how, ga, rng)).rem_euclid(TAU)
         }
         Kind::Weights { lo, hi } => {
             for x in numbers.iter_mut() {
-                *x = (*x + real_step(hi - lo, how, rng)).clamp(*lo, *hi);
+                *x = (*x + real_step(hi - lo, how, ga, rng)).clamp(*lo, *hi);
             }
         }
         Kind::Ordered { values } => {
             let (i, count) = (numbers[0] as usize, values.len());
-            let moved = if rng.chance(0.8) {
+            let moved = if rng.chance(ga.neighbour_chance) {
                 if rng.chance(0.5) {
                     (i + 1).min(count - 1)
                 } else {
@@ -242,7 +271,7 @@ pub fn mutate_gene(kind: &Kind, numbers: &mut [f64], how: RealMutation, rng: &mu
         }
         Kind::Nominal { labels } => {
             let (i, count) = (numbers[0] as usize, labels.len());
-            let moved = if rng.chance(0.8) {
+            let moved = if rng.chance(ga.neighbour_chance) {
                 if rng.chance(0.5) {
                     (i + 1) % count
                 } else {
@@ -254,9 +283,11 @@ pub fn mutate_gene(kind: &Kind, numbers: &mut [f64], how: RealMutation, rng: &mu
             numbers[0] = moved as f64;
         }
         Kind::TimeConstant => {
-            if rng.chance(0.2) {
+            if rng.chance(ga.tau_exponent_chance) {
                 let f = numbers[0] as i32;
-                numbers[0] = (f + if rng.chance(0.5) { 1 } else { -1 }).clamp(-10, 10) as f64;
+                let range = crate::genome::gene::TAU_EXPONENT_RANGE;
+                let moved = f + if rng.chance(0.5) { 1 } else { -1 };
+                numbers[0] = moved.clamp(*range.start(), *range.end()) as f64;
             } else {
                 numbers[1] = rng.uniform();
             }
@@ -275,8 +306,13 @@ fn redraw_other(current: usize, count: usize, rng: &mut Stream) -> usize {
 }
 
 /// The initial population: genome i from its own stream (type, seed, initial population, i).
-pub fn initial_population(net: &'static NetType, seed: u64, readings: &Readings) -> Vec<Genome> {
-    (0..POPULATION as u64)
+pub fn initial_population(
+    net: &'static NetType,
+    seed: u64,
+    readings: &Readings,
+    ga: &GaParams,
+) -> Vec<Genome> {
+    (0..ga.population() as u64)
         .map(|i| Genome::initial(net, seed, i, readings))
         .collect()
 }
@@ -285,26 +321,25 @@ pub fn initial_population(net: &'static NetType, seed: u64, readings: &Readings)
 /// `limit` of them (the rest of the generation). Exact: stop before the first tournament
 /// that reads a cell an earlier tournament of the batch replaces.
 pub fn next_batch(
-    seed: u64,
+    spec: &RunSpec,
     first: u64,
     limit: u64,
-    batching: Batching,
-    readings: &Readings,
     population: &[Genome],
     fitness: &[f64],
 ) -> Vec<Offspring> {
+    let (seed, readings, ga) = (spec.seed, &spec.eval.readings, &spec.ga);
     let net = population[0].net;
     let mut batch: Vec<Offspring> = Vec::new();
-    let mut written = [false; POPULATION];
+    let mut written = vec![false; population.len()];
     for n in first..first + limit {
-        if batching == Batching::Exact {
+        if spec.batching == Batching::Exact {
             // The members depend only on the stream, so they can be checked before playing.
-            let m = draw_members(&mut tournament_stream(net, seed, n));
+            let m = draw_members(ga, &mut tournament_stream(net, seed, n));
             if written[m.principal] || m.others.iter().any(|&c| written[c]) {
                 break;
             }
         }
-        let o = tournament(seed, n, readings, population, fitness);
+        let o = tournament(seed, n, readings, ga, population, fitness);
         written[o.target] = true;
         batch.push(o);
     }

@@ -23,11 +23,8 @@ use super::trial::Outcome;
 use crate::evolution::state::{Pending, RunState};
 use crate::ga::{self, Members};
 use crate::genome::Genome;
-use crate::settings::{Batching, POPULATION};
+use crate::settings::Batching;
 use std::collections::{BTreeMap, VecDeque};
-
-/// How many tournaments past the oldest uncommitted one may be looked at.
-const WINDOW: u64 = POPULATION as u64;
 
 /// An issued evaluation, until it is committed.
 struct Open {
@@ -65,9 +62,11 @@ impl Pipeline {
         if state.finished() {
             return;
         }
-        let p = POPULATION as u64;
+        // evaluations per generation; also how many tournaments past the oldest uncommitted
+        // one may be looked at
+        let p = state.per_generation();
         // generation 0: the whole initial population at once (runs resume only at
-        // generation boundaries, so a count below 100 means a fresh run)
+        // generation boundaries, so a count below one population means a fresh run)
         if state.evaluations < p && !self.initial_issued {
             self.initial_issued = true;
             for (i, g) in state.population.iter().enumerate() {
@@ -87,17 +86,15 @@ impl Pipeline {
         let total = state.spec.generations * p;
         // the oldest tournament not committed
         let first_open = state.evaluations.saturating_sub(p);
-        let limit = (first_open + WINDOW).min(total);
+        let limit = (first_open + p).min(total);
         // The population as the candidate being looked at will find it: the committed
         // cells, overwritten in order by every earlier evaluation already back; a cell is
         // unsettled while an earlier writer is still out (issued and not back, or waiting
         // and possibly writing it). Issued evaluations count only for the later candidates:
         // one issued out of order may replace a cell an earlier waiting tournament reads.
-        // (on the stack: this runs after every network step that brought an outcome back)
-        let mut fitness = [0.0; POPULATION];
-        fitness.copy_from_slice(&state.fitness);
-        let mut genome: [&Genome; POPULATION] = std::array::from_fn(|c| &state.population[c]);
-        let mut unsettled = [false; POPULATION];
+        let mut fitness = state.fitness.clone();
+        let mut genome: Vec<&Genome> = state.population.iter().collect();
+        let mut unsettled = vec![false; state.population.len()];
         let mut issued_before = self.open.iter().peekable();
         let reads = |m: &Members| [m.principal, m.others[0], m.others[1]];
         let net = state.spec.net;
@@ -109,7 +106,7 @@ impl Pipeline {
         let fresh = (self.next_tournament.max(first_open)..limit).map(|n| {
             (
                 n,
-                ga::draw_members(&mut ga::tournament_stream(net, seed, n)),
+                ga::draw_members(&state.spec.ga, &mut ga::tournament_stream(net, seed, n)),
             )
         });
         for (n, m) in candidates.drain(..).chain(fresh) {
@@ -135,7 +132,14 @@ impl Pipeline {
                 self.waiting.push_back((n, m));
                 continue;
             }
-            let o = ga::tournament_on(seed, n, &state.spec.eval.readings, |c| genome[c], &fitness);
+            let o = ga::tournament_on(
+                seed,
+                n,
+                &state.spec.eval.readings,
+                &state.spec.ga,
+                |c| genome[c],
+                &fitness,
+            );
             unsettled[o.target] = true;
             issued_now.push((n, o));
         }

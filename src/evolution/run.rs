@@ -11,7 +11,7 @@ use crate::records::checkpoint::Checkpoint;
 use crate::records::pretty;
 use crate::records::run_record::differing_settings_but_generations;
 use crate::settings::RunSpec;
-use serde_json::{json, Value as Json};
+use serde_json::Value as Json;
 use std::path::{Path, PathBuf};
 
 use super::decision::{self, Asked, Decision, FilesSeen, Journal, JournalSeen, Snapshot, View};
@@ -24,23 +24,14 @@ pub const RESULT_FILES: [&str; 4] = [
     "peak.json",
     "final_best.json",
 ];
-/// Where --force keeps the files it replaces until the new run finishes.
-const REPLACED: &str = ".replaced";
-/// Written into `.replaced/` once every old file is in it: from then on `.replaced/` holds
-/// the finished run and the folder itself the forced run's partial files (the journal of a
-/// force, docs: ARCHITECTURE.md "File safety").
-const SET_ASIDE_DONE: &str = "SET_ASIDE_DONE";
-/// Written into `.replaced/` before anything is moved: the settings the force is to (its
-/// run.json's settings object), so that an interrupted force is finished by its own command
-/// and undone by the old one, whatever the kill point (ARCHITECTURE.md "File safety").
-const FORCE_INTENT: &str = "FORCE_TO.json";
+use crate::records::force_journal::{FOLDER as REPLACED, FORCE_INTENT, SET_ASIDE_DONE};
 /// Files a force moves aside (and a restore brings back), the checkpoint last.
 const SET_ASIDE_FILES: [&str; 6] = [
     "run.json",
     "generations.csv",
     "peak.json",
     "final_best.json",
-    "timing.csv",
+    crate::records::timing::FILE,
     "checkpoint.json",
 ];
 
@@ -146,7 +137,7 @@ impl RunDir {
             return false;
         }
         match std::fs::read_to_string(aside.join(FORCE_INTENT)) {
-            Ok(text) => serde_json::from_str::<Json>(&text).is_ok_and(|intent| {
+            Ok(text) => crate::records::force_journal::read_intent(&text).is_some_and(|intent| {
                 crate::records::run_record::differing_settings(&intent, &spec.to_json(), ("", ""))
                     .is_empty()
             }),
@@ -199,7 +190,11 @@ impl RunDir {
         let history_broken = match &run_json {
             Some(Ok(saved)) => {
                 let had = saved.get("generations").and_then(Json::as_u64).unwrap_or(0);
-                self.check_history(had).err()
+                let population = saved
+                    .get("population")
+                    .and_then(Json::as_u64)
+                    .unwrap_or(crate::settings::POPULATION as u64);
+                self.check_history(had, population).err()
             }
             _ => None,
         };
@@ -217,7 +212,10 @@ impl RunDir {
     fn check_obstacles(&self) -> Result<()> {
         let aside = self.path.join(REPLACED);
         crate::files::check_own_folder(&aside)?;
-        for name in SET_ASIDE_FILES.iter().chain(&["machine.json"]) {
+        for name in SET_ASIDE_FILES
+            .iter()
+            .chain(&[crate::records::machine::FILE])
+        {
             crate::files::check_own_file(&self.file(name))?;
             crate::files::check_own_file(&aside.join(name))?;
         }
@@ -258,9 +256,11 @@ impl RunDir {
     /// and is named.
     fn remove_journal(&self) -> Result<()> {
         let aside = self.path.join(REPLACED);
-        let own = SET_ASIDE_FILES
-            .iter()
-            .chain(&["machine.json", SET_ASIDE_DONE, FORCE_INTENT]);
+        let own = SET_ASIDE_FILES.iter().chain(&[
+            crate::records::machine::FILE,
+            SET_ASIDE_DONE,
+            FORCE_INTENT,
+        ]);
         for name in own {
             remove_if_there(&aside.join(name))?;
             let temp = format!(".{name}.tmp");
@@ -303,7 +303,7 @@ impl RunDir {
         }
         write_atomic(
             &aside.join(SET_ASIDE_DONE),
-            b"the finished run a --force replaces\n",
+            crate::records::force_journal::SET_ASIDE_DONE_TEXT,
         )
     }
 
@@ -314,7 +314,7 @@ impl RunDir {
         crate::files::create_dir(&aside)?;
         write_atomic(
             &aside.join(FORCE_INTENT),
-            pretty(&spec.settings_json()).as_bytes(),
+            crate::records::force_journal::intent_text(spec).as_bytes(),
         )
     }
 
@@ -341,13 +341,13 @@ impl RunDir {
     }
 
     /// Why a finished run's generations.csv is not its complete history, if it is not.
-    fn check_history(&self, generations: u64) -> std::result::Result<(), String> {
+    fn check_history(&self, generations: u64, population: u64) -> std::result::Result<(), String> {
         let path = self.file("generations.csv");
         let text = std::fs::read_to_string(&path).map_err(|e| format!("generations.csv: {e}"))?;
         let history = crate::records::generations::parse_csv(&text, "generations.csv")
             .map_err(|e| e.to_string())?;
         let peak = read_champion(&self.file("peak.json")).map_err(|e| e.to_string())?;
-        crate::records::generations::check_complete(&history, generations, peak.fitness)
+        crate::records::generations::check_complete(&history, generations, population, peak.fitness)
     }
 
     /// Extension: the run is no longer finished until its new last generation.
@@ -409,8 +409,12 @@ impl RunDir {
     pub fn write_start(&self, state: &RunState, threads: usize) -> Result<()> {
         self.write_run_json(state)?;
         write_atomic(
-            &self.file("machine.json"),
-            pretty(&machine_json(threads, state.spec.eval.lane_width)).as_bytes(),
+            &self.file(crate::records::machine::FILE),
+            pretty(&crate::records::machine::machine_json(
+                threads,
+                state.spec.eval.lane_width,
+            ))
+            .as_bytes(),
         )
     }
 
@@ -422,11 +426,10 @@ impl RunDir {
     pub fn write_generation(&self, state: &RunState, timing: &[(u64, f64)]) -> Result<()> {
         let csv = crate::records::generations::to_csv(&state.history);
         write_atomic(&self.file("generations.csv"), csv.as_bytes())?;
-        let mut t = String::from("generation,seconds\n");
-        for (g, s) in timing {
-            t.push_str(&format!("{g},{s:.4}\n"));
-        }
-        write_atomic(&self.file("timing.csv"), t.as_bytes())?;
+        write_atomic(
+            &self.file(crate::records::timing::FILE),
+            crate::records::timing::to_csv(timing).as_bytes(),
+        )?;
         if let Some(p) = &state.peak {
             let record = p.to_record(Which::Peak, &state.spec.settings_json());
             write_atomic(&self.file("peak.json"), pretty(&record).as_bytes())?;
@@ -455,50 +458,9 @@ impl RunDir {
 
     /// timing.csv lines of generations up to `done` (kept on resume).
     pub fn read_timing(&self, done: u64) -> Vec<(u64, f64)> {
-        let Ok(text) = std::fs::read_to_string(self.file("timing.csv")) else {
+        let Ok(text) = std::fs::read_to_string(self.file(crate::records::timing::FILE)) else {
             return Vec::new();
         };
-        text.lines()
-            .skip(1)
-            .filter_map(|l| {
-                let (g, s) = l.split_once(',')?;
-                Some((g.parse().ok()?, s.parse().ok()?))
-            })
-            .filter(|(g, _)| *g < done)
-            .collect()
+        crate::records::timing::parse(&text, done)
     }
-}
-
-/// machine.json: what ran it (not a result).
-pub fn machine_json(threads: usize, lane_width: usize) -> Json {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|c| {
-            c.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown".into());
-    let mut features = Vec::new();
-    if cfg!(target_feature = "sse4.2") {
-        features.push("sse4.2");
-    }
-    if cfg!(target_feature = "avx2") {
-        features.push("avx2");
-    }
-    if cfg!(target_feature = "fma") {
-        features.push("fma");
-    }
-    if cfg!(target_feature = "avx512f") {
-        features.push("avx512f");
-    }
-    json!({
-        "made_by": crate::records::MadeBy::this_build(),
-        "cpu": cpu,
-        "threads": threads,
-        "lane_width": lane_width,
-        "target_features": features,
-        "arch": std::env::consts::ARCH,
-        "os": std::env::consts::OS,
-    })
 }

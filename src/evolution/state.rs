@@ -12,7 +12,6 @@ use crate::records::generations::GenerationRecord;
 use crate::records::run_record::{self};
 use crate::rng::WeightsKey;
 use crate::settings::RunSpec;
-use crate::settings::POPULATION;
 use serde_json::Value as Json;
 
 /// Generations between checkpoints, at least.
@@ -73,12 +72,13 @@ impl Pending {
 
 impl RunState {
     pub fn new(spec: RunSpec) -> RunState {
-        let population = ga::initial_population(spec.net, spec.seed, &spec.eval.readings);
+        let population = ga::initial_population(spec.net, spec.seed, &spec.eval.readings, &spec.ga);
+        let size = population.len();
         RunState {
             spec,
             population,
-            fitness: vec![f64::NEG_INFINITY; POPULATION],
-            born: (0..POPULATION as u64).collect(),
+            fitness: vec![f64::NEG_INFINITY; size],
+            born: (0..size as u64).collect(),
             evaluations: 0,
             history: Vec::new(),
             peak: None,
@@ -86,32 +86,37 @@ impl RunState {
         }
     }
 
+    /// Evaluations per generation: the population (paper: 100).
+    pub fn per_generation(&self) -> u64 {
+        self.spec.ga.population() as u64
+    }
+
     /// Generations completed (generation 0 = the initial population evaluated).
     pub fn generations_done(&self) -> u64 {
-        self.evaluations / POPULATION as u64
+        self.evaluations / self.per_generation()
     }
 
     pub fn finished(&self) -> bool {
         self.generations_done() > self.spec.generations
     }
 
-    /// Total evaluations of the run: the initial population plus 100 per generation.
+    /// Total evaluations of the run: the initial population plus one population per
+    /// generation.
     pub fn total_evaluations(&self) -> u64 {
-        (self.spec.generations + 1) * POPULATION as u64
+        (self.spec.generations + 1) * self.per_generation()
     }
 
     pub fn pending(&self) -> Pending {
         if self.evaluations == 0 {
             return Pending::Initial(self.population.clone());
         }
-        let n = self.evaluations - POPULATION as u64; // next tournament
-        let left_in_generation = POPULATION as u64 - n % POPULATION as u64;
+        let per = self.per_generation();
+        let n = self.evaluations - per; // next tournament
+        let left_in_generation = per - n % per;
         Pending::Offspring(ga::next_batch(
-            self.spec.seed,
+            &self.spec,
             n,
             left_in_generation,
-            self.spec.batching,
-            &self.spec.eval.readings,
             &self.population,
             &self.fitness,
         ))
@@ -140,13 +145,14 @@ impl RunState {
                 genome: genome.clone(),
                 seed: self.spec.seed,
                 evaluation: e,
+                generation: e / self.per_generation(),
             });
         }
         self.evaluations += 1;
         self.population[cell] = genome;
         self.fitness[cell] = o.fitness;
         self.born[cell] = e;
-        if !self.evaluations.is_multiple_of(POPULATION as u64) {
+        if !self.evaluations.is_multiple_of(self.per_generation()) {
             return false;
         }
         self.history.push(GenerationRecord {
@@ -180,7 +186,7 @@ impl RunState {
     /// The fittest genome of the current population (lowest cell on ties).
     pub fn final_best(&self) -> Champion {
         let mut best = 0;
-        for i in 1..POPULATION {
+        for i in 1..self.population.len() {
             if self.fitness[i] > self.fitness[best] {
                 best = i;
             }
@@ -190,6 +196,7 @@ impl RunState {
             genome: self.population[best].clone(),
             seed: self.spec.seed,
             evaluation: self.born[best],
+            generation: self.born[best] / self.per_generation(),
         }
     }
 
@@ -219,10 +226,8 @@ impl RunState {
                 Genome::from_flat(spec.net, flat).map_err(|e| bad(&format!("population: {e}")))
             })
             .collect::<Result<Vec<_>>>()?;
-        if population.len() != POPULATION
-            || cp.fitness.len() != POPULATION
-            || cp.born.len() != POPULATION
-        {
+        let size = spec.ga.population();
+        if population.len() != size || cp.fitness.len() != size || cp.born.len() != size {
             return Err(bad("population size"));
         }
         Ok(RunState {

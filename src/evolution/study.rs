@@ -639,6 +639,7 @@ pub fn run_spec(
         generations: s.generations,
         batching: s.batching,
         eval: s.eval.clone(),
+        ga: s.ga.clone(),
     }
 }
 

@@ -3,6 +3,10 @@
 
 use std::f64::consts::TAU;
 
+/// The exponent f of a time constant tau = 1 + r 10^f (eq. 1): mutation moves it by one
+/// within these integers; the initial draw takes only the paper's list (readings).
+pub const TAU_EXPONENT_RANGE: std::ops::RangeInclusive<i32> = -10..=10;
+
 /// The kinds of gene a node can carry.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Kind {
@@ -152,8 +156,12 @@ impl Kind {
                 }
             }
             (Kind::TimeConstant, Value::Tau { f, r }) => {
-                if !(-10..=10).contains(f) {
-                    Err(format!("exponent f = {f} is outside [-10, 10]"))
+                if !TAU_EXPONENT_RANGE.contains(f) {
+                    Err(format!(
+                        "exponent f = {f} is outside [{}, {}]",
+                        TAU_EXPONENT_RANGE.start(),
+                        TAU_EXPONENT_RANGE.end()
+                    ))
                 } else if !(r.is_finite() && *r >= 0.0 && *r <= 1.0) {
                     Err(format!("r = {r} is outside [0, 1]"))
                 } else {

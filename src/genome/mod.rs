@@ -384,8 +384,13 @@ impl Genome {
                             .get("r")
                             .and_then(Json::as_f64)
                             .ok_or_else(|| here("needs number \"r\""))?;
-                        if !(-10..=10).contains(&f) {
-                            return Err(here(&format!("f = {f} is outside -10..=10")));
+                        let range = crate::genome::gene::TAU_EXPONENT_RANGE;
+                        if !(*range.start() as i64..=*range.end() as i64).contains(&f) {
+                            return Err(here(&format!(
+                                "f = {f} is outside {}..={}",
+                                range.start(),
+                                range.end()
+                            )));
                         }
                         Value::Tau { f: f as i32, r }
                     }

@@ -92,15 +92,24 @@ impl NetType {
             })
             .sum()
     }
-    /// Nodes mutated per mutation event: round(0.2 N) (docs/model.md section 5).
-    pub fn mutated_nodes(&self) -> usize {
-        (0.2 * self.cells as f64).round() as usize
+    /// A GasNet as Table 1 names them: gas and no leak, the conventional and the fully
+    /// recurrent ones (6R, 7R, 10I, 11I, 12I; the CTRNN/GasNet hybrids are not).
+    pub fn is_gasnet(&self) -> bool {
+        self.family
+            == Family::GasNet {
+                leaky: false,
+                gas: true,
+            }
+    }
+    /// A conventional GasNet: wired by its arcs, not fully recurrent (6R, 10I, 11I).
+    pub fn is_conventional_gasnet(&self) -> bool {
+        self.is_gasnet() && !self.fully_recurrent
     }
     /// Output range of the motor nodes.
     pub fn output_range(&self) -> (f64, f64) {
         match self.family {
             Family::GasNet { .. } => (-1.0, 1.0),
-            _ => (0.0, 1.0),
+            Family::Ctrnn | Family::CtrnnPnn | Family::Pnn { .. } => (0.0, 1.0),
         }
     }
 }

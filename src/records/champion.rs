@@ -17,8 +17,10 @@ pub struct Champion {
     pub genome: Genome,
     /// The run's seed.
     pub seed: u64,
-    /// Evaluation index (0-based) that produced it; generation = evaluation / 100.
+    /// Evaluation index (0-based) that produced it.
     pub evaluation: u64,
+    /// The generation it was made in: evaluation / population (paper: / 100).
+    pub generation: u64,
 }
 
 /// Which of a run's two champions a record is.
@@ -65,7 +67,7 @@ impl Champion {
     pub fn to_json(&self) -> Json {
         json!({
             "fitness": self.fitness,
-            "generation": self.evaluation / crate::settings::POPULATION as u64,
+            "generation": self.generation,
             "evaluation": self.evaluation,
             "weights_key": {"type": self.genome.net.id, "seed": self.seed, "evaluation": self.evaluation},
             "genome": self.genome.to_json(),
@@ -128,10 +130,16 @@ impl Champion {
                 "{ctx}: the recorded fitness is not a finite number"
             ));
         }
+        // records before the GA's parameters were settings have a population of 100
+        let generation = j
+            .get("generation")
+            .and_then(Json::as_u64)
+            .unwrap_or(evaluation / crate::settings::POPULATION as u64);
         Ok(Champion {
             fitness,
             seed,
             evaluation,
+            generation,
             genome,
         })
     }

@@ -96,6 +96,7 @@ pub fn parse_csv(text: &str, ctx: &str) -> Result<Vec<GenerationRecord>> {
 pub fn check_complete(
     history: &[GenerationRecord],
     generations: u64,
+    population: u64,
     recorded_peak: f64,
 ) -> std::result::Result<(), String> {
     let want = generations + 1;
@@ -105,7 +106,7 @@ pub fn check_complete(
             history.len()
         ));
     }
-    let pop = crate::settings::POPULATION as u64;
+    let pop = population;
     for (i, h) in history.iter().enumerate() {
         let g = i as u64;
         if h.generation != g || h.evaluations != (g + 1) * pop {

@@ -221,10 +221,7 @@ impl GenomeFile {
     /// The weights key to evaluate with: the one given, else the recorded one, else 0:0 for
     /// a bare genome; a 3R/4R record without its key is refused (its trial is unknown).
     pub fn weights_key(&self, given: Option<WeightsKey>) -> Result<WeightsKey> {
-        let fresh_weights = matches!(
-            self.genome.net.family,
-            gaswalk_kernels::nets::layout::Family::Pnn { .. }
-        );
+        let fresh_weights = self.genome.net.family.draws_fresh_weights();
         if self.keyless_record && fresh_weights && given.is_none() {
             return Err(Error::Input(format!(
                 "{}: a {} result record without its `weights_key`: the initial weights of its evaluation cannot be known, so a replay would not give its recorded fitness. Pass --weights-key SEED:EVALUATION",

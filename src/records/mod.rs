@@ -11,11 +11,14 @@
 
 pub mod champion;
 pub mod checkpoint;
+pub mod force_journal;
 pub mod generations;
 pub mod genome_file;
+pub mod machine;
 pub mod manifest;
 pub mod run_record;
 pub mod summary;
+pub mod timing;
 
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};

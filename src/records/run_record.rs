@@ -11,7 +11,8 @@ use crate::genome::types;
 use crate::genome::types::NetType;
 use crate::readings::Evaluation;
 use crate::settings::{
-    fall_name, gasnet_input_name, parse_fall, parse_gasnet_input, Batching, EvalSettings, RunSpec,
+    fall_name, gasnet_input_name, parse_fall, parse_gasnet_input, Batching, EvalSettings, GaParams,
+    RunSpec,
 };
 use gaswalk_kernels::biped::model::PARAMS;
 use serde::{Deserialize, Serialize};
@@ -39,6 +40,9 @@ pub struct RunFile {
     pub readings: Map<String, Json>,
     pub trial_steps: u64,
     pub population: u64,
+    /// The GA's parameters when any is not the paper's (docs/model.md section 5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ga: Option<Map<String, Json>>,
     pub model: Map<String, Json>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub made_by: Option<MadeBy>,
@@ -75,7 +79,8 @@ pub fn run_json(spec: &RunSpec) -> Json {
             .then(|| spec.eval.evaluation.name().into()),
         readings,
         trial_steps: spec.eval.steps as u64,
-        population: crate::settings::POPULATION as u64,
+        population: spec.ga.population() as u64,
+        ga: spec.ga.to_json().and_then(|j| j.as_object().cloned()),
         model,
         made_by: Some(MadeBy::this_build()),
     };
@@ -151,6 +156,7 @@ pub struct RunRecord {
     pub generations: u64,
     pub batching: Batching,
     pub eval: EvalSettings,
+    pub ga: GaParams,
     pub format: u64,
 }
 
@@ -176,6 +182,7 @@ pub fn parse_run_record(json: Json, ctx: &str) -> Result<RunRecord> {
     let batching = Batching::parse(&file.batching)
         .ok_or_else(|| Error::Input(format!("{ctx}: run.json has no valid `batching`")))?;
     let eval = eval_of(&file, ctx)?;
+    let ga = ga_of(&file, ctx)?;
     Ok(RunRecord {
         json,
         net,
@@ -183,8 +190,34 @@ pub fn parse_run_record(json: Json, ctx: &str) -> Result<RunRecord> {
         generations: file.generations,
         batching,
         eval,
+        ga,
         format,
     })
+}
+
+/// The GA's parameters of a run.json (the paper's when it names none; written only when not
+/// the paper's, so a `"ga"` object equal to them is not a record of this build); its
+/// population must be theirs.
+fn ga_of(file: &RunFile, ctx: &str) -> Result<GaParams> {
+    let ga = match &file.ga {
+        None => GaParams::default(),
+        Some(o) => {
+            let g = GaParams::from_pairs(o.iter().map(|(k, v)| (k.as_str(), v.as_f64())), ctx)?;
+            if g == GaParams::default() {
+                return Err(Error::Input(format!(
+                    "{ctx}: run.json's `ga` names the paper's values; it is written only when one differs"
+                )));
+            }
+            g
+        }
+    };
+    if file.population != ga.population() as u64 {
+        return Err(Error::Input(format!(
+            "{ctx}: run.json's population {} is not the grid's {} x {}",
+            file.population, ga.grid, ga.grid
+        )));
+    }
+    Ok(ga)
 }
 
 /// Evaluation settings of a run from its run.json object.

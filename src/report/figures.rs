@@ -189,7 +189,7 @@ pub(super) fn figures_section(
     let _ = writeln!(md, "\n## Figures\n\n![fitness curves](fitness_curves.png)\n\nFitness curves: mean over runs of the best fitness so far (line) and its range over runs (band). The dashed line is the paper's Table 2 peak of the type, a maximum over its runs: compare it with the top of the band, not with the mean.\n");
     let gasnets: Vec<&TypeResult> = types_res
         .iter()
-        .filter(|t| ["6R", "10I", "11I"].contains(&t.net.id))
+        .filter(|t| t.net.is_conventional_gasnet())
         .collect();
     let mut figure_runs: Vec<(String, &TypeResult)> = Vec::new();
     if let Some(best) = gasnets.iter().max_by(|a, b| a.peak().total_cmp(&b.peak())) {

@@ -167,6 +167,24 @@ pub(super) fn design_gaps(types_res: &[TypeResult]) -> Vec<String> {
             .collect();
         gaps.push(format!("{} trials (the paper: 20 s)", t.join(" / ")));
     }
+    // the GA's parameters are the paper's unless run.json names them (docs/model.md section 5)
+    if let Some(ga) = all.iter().find_map(|r| r.settings.get("ga")) {
+        let defaults = crate::settings::GaParams::default();
+        let named: Vec<String> = ga
+            .as_object()
+            .into_iter()
+            .flatten()
+            .filter(|(k, v)| {
+                let mut d = defaults.clone();
+                d.set(k, v.as_f64(), "").is_ok() && d != defaults
+            })
+            .map(|(k, v)| format!("ga.{k} = {v}"))
+            .collect();
+        gaps.push(format!(
+            "the GA's parameters not the paper's ({})",
+            named.join(", ")
+        ));
+    }
     gaps
 }
 

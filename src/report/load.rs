@@ -126,8 +126,13 @@ pub(super) fn read_run(dir: &Path) -> Result<RunResult> {
     )?;
     let peak = read_champion(&dir.join("peak.json"))?;
     let final_best = read_champion(&dir.join("final_best.json"))?;
-    check_complete(&history, rec.generations, peak.fitness)
-        .map_err(|why| Error::Input(format!("{ctx}: {why}")))?;
+    check_complete(
+        &history,
+        rec.generations,
+        rec.ga.population() as u64,
+        peak.fitness,
+    )
+    .map_err(|why| Error::Input(format!("{ctx}: {why}")))?;
     for (c, name) in [(&peak, "peak.json"), (&final_best, "final_best.json")] {
         if c.genome.net.id != rec.net.id || c.seed != rec.seed {
             return Err(Error::Input(format!(

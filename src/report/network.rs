@@ -47,7 +47,7 @@ impl Figure for NetDiagram<'_> {
         let root = root.titled(&self.title, (FONT, 18))?;
         let (body, legend) = root.split_vertically(root.dim_in_pixel().1 - 64);
         let (diagram, table) = body.split_horizontally(DIAGRAM_WIDTH);
-        let lines = if matches!(self.p.net.family, Family::GasNet { .. }) {
+        let lines = if self.p.net.family.is_gasnet_family() {
             draw_plane(&diagram, self.p)?
         } else {
             draw_matrix(&diagram, self.p, self.readings)?
@@ -331,7 +331,7 @@ fn draw_matrix<DB: DrawingBackend>(
         format!("cell (j, i): {what}; red positive, blue negative, full colour = {vmax:.3}"),
         ROLES_LINE.to_string(),
     ];
-    if matches!(p.net.family, Family::Pnn { .. }) {
+    if p.net.family.draws_fresh_weights() {
         lines.push(
             "the weights themselves start random in [0, 0.1] in every evaluation and change by the rules in the table"
                 .to_string(),
@@ -357,7 +357,7 @@ struct NodeTable {
 
 fn node_table(p: &Phenotype, readings: &Readings) -> NodeTable {
     let family = p.net.family;
-    let gasnet = matches!(family, Family::GasNet { .. });
+    let gasnet = family.is_gasnet_family();
     let emits = family.has_gas() && p.emitters.len() == p.n;
     let mut head = vec!["node"];
     if family.has_tau() || gasnet {
@@ -369,7 +369,7 @@ fn node_table(p: &Phenotype, readings: &Readings) -> NodeTable {
     if gasnet {
         head.extend(["k0", "self"]);
     }
-    if matches!(family, Family::Pnn { .. }) {
+    if family.is_pnn() {
         head.push("sign");
     }
     if family.is_plastic() {
@@ -401,7 +401,7 @@ fn node_table(p: &Phenotype, readings: &Readings) -> NodeTable {
                     .to_string(),
                 );
             }
-            if matches!(family, Family::Pnn { .. }) {
+            if family.is_pnn() {
                 r.push(format!("{:+}", pnn_sign(p, readings, i)));
             }
             if family.is_plastic() {
@@ -429,7 +429,7 @@ fn node_table(p: &Phenotype, readings: &Readings) -> NodeTable {
             "(elec = when electrically active, g1>0.1 = while gas 1 > 0.1 at it)".to_string(),
         );
     }
-    if matches!(family, Family::Pnn { .. }) && readings.pnn_signs == PnnSigns::None {
+    if family.is_pnn() && readings.pnn_signs == PnnSigns::None {
         notes.push("pnn_signs = none: every synapse excitatory".to_string());
     }
     NodeTable { head, rows, notes }

@@ -406,15 +406,17 @@ fn none_or(list: &[String]) -> String {
 
 /// Result 1.
 fn only_gasnets_walk_cyclically(d: &Data) -> (bool, String) {
-    const GASNETS: [&str; 3] = ["6R", "10I", "11I"];
-    let gas: usize = GASNETS
+    // the conventional GasNets (6R, 10I, 11I), as the paper's result names them
+    let gas: usize = d
+        .types
         .iter()
-        .map(|id| d.get(id).map_or(0, |t| t.cyclic_runs()))
+        .filter(|t| t.net.is_conventional_gasnet())
+        .map(|t| t.cyclic_runs())
         .sum();
     let others: Vec<String> = d
         .types
         .iter()
-        .filter(|t| !GASNETS.contains(&t.net.id) && t.cyclic_runs() > 0)
+        .filter(|t| !t.net.is_conventional_gasnet() && t.cyclic_runs() > 0)
         .map(|t| format!("{} ({} of {})", t.net.id, t.cyclic_runs(), t.runs.len()))
         .collect();
     (

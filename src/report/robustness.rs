@@ -80,9 +80,11 @@ impl ChangeNames {
 /// A champion is robust when it keeps at least this fraction of its fitness under every
 /// small change.
 pub const ROBUST: f64 = 0.8;
-/// The GasNet types of the extended-trial statement: the types Table 1 names GasNets (the
-/// conventional and the fully recurrent ones; the CTRNN/GasNet hybrids are not).
-pub const GASNETS: [&str; 5] = ["6R", "7R", "10I", "11I", "12I"];
+/// Whether `id` is one of the GasNet types of the extended-trial statement: the types Table 1
+/// names GasNets (`NetType::is_gasnet`: 6R, 7R, 10I, 11I, 12I).
+fn is_gasnet(id: &str) -> bool {
+    crate::genome::types::find(id).is_ok_and(|t| t.is_gasnet())
+}
 
 /// One champion under the changes.
 #[derive(Clone, Debug, PartialEq)]
@@ -165,7 +167,7 @@ pub fn extended_statement(
     let upright = |gas: bool| -> (usize, usize) {
         let up: Vec<&&Robustness> = runs
             .iter()
-            .filter(|(id, r)| GASNETS.contains(id) == gas && r.upright)
+            .filter(|(id, r)| is_gasnet(id) == gas && r.upright)
             .map(|(_, r)| r)
             .collect();
         (up.len(), up.iter().filter(|r| r.upright_extended).count())

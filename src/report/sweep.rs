@@ -87,14 +87,24 @@ fn choice_v3(md: &mut String, losses: &[(&Variant, L3)], sweep: &Sweep) {
     let _ = writeln!(md, "Damping bound of the grid's bodies: {}; every grid damping lies within it (a value above would have been refused).\n\nRanks, Spearman correlations, principal results, Mann-Whitney tests and the census classes of particular types did not enter the choice: they are the test.", bounds.join("; "));
 }
 
+/// A variant's own settings in one line, `key=value` as the sweep file writes them (`model.`
+/// left off, other tables' keys prefixed: `ga.grid=6`).
 fn settings_text(v: &Variant) -> String {
     let t = v.own.to_string();
-    let flat: Vec<String> = t
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && !l.starts_with('['))
-        .map(|l| l.replace(" = ", "="))
-        .collect();
+    let mut table = String::new();
+    let mut flat: Vec<String> = Vec::new();
+    for l in t.lines().map(str::trim).filter(|l| !l.is_empty()) {
+        if let Some(name) = l.strip_prefix('[').and_then(|l| l.strip_suffix(']')) {
+            table = name.to_string();
+            continue;
+        }
+        let pair = l.replace(" = ", "=");
+        flat.push(if table.is_empty() || table == "model" {
+            pair
+        } else {
+            format!("{table}.{pair}")
+        });
+    }
     if flat.is_empty() {
         "(defaults)".into()
     } else {
@@ -223,7 +233,14 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     let mut made = Output::new();
     let expected_runs = sweep.grid.types.len() * sweep.grid.seeds.len();
     let mut md = String::new();
-    let header = csv_header();
+    // the comparisons with the paper need its design (every type, 10 runs, 200 generations,
+    // 20 s trials): a sweep whose studies all miss it says so instead of giving numbers
+    let none_judged = rows
+        .iter()
+        .filter_map(|r| r.1.as_ref())
+        .all(|s| !s.design_gaps.is_empty());
+    let csv_columns = CsvColumns::of(&sweep, !none_judged);
+    let header = csv_columns.header();
     let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
     let _ = writeln!(md, "# Sweep report\n\nSweep folder `{}` ({} variants; grid: types `{}`, seeds `{}`). Each variant's report (tables): `<variant>/report/report.md`; its figures: `gaswalk report <folder>/<variant>`.\n", dir.display(), sweep.variants.len(), sweep.types, sweep.seeds);
     if sweep.choose.is_some() {
@@ -231,17 +248,11 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
     }
     let _ = writeln!(md, "{}\n", walking_line(&rows));
     let ceiling = rows.iter().find_map(|r| r.1.as_ref()).map(|s| s.ceiling);
-    // the comparisons with the paper need its design (every type, 10 runs, 200 generations,
-    // 20 s trials): a sweep whose studies all miss it says so instead of giving numbers
     let gaps = rows
         .iter()
         .filter_map(|r| r.1.as_ref())
         .map(|s| &s.design_gaps)
         .find(|g| !g.is_empty());
-    let none_judged = rows
-        .iter()
-        .filter_map(|r| r.1.as_ref())
-        .all(|s| !s.design_gaps.is_empty());
     if let (true, Some(g)) = (none_judged, gaps) {
         let _ = writeln!(md, "**Not the paper's design** ({}): the replication ceiling, the rank correlations against it and the paper's eleven principal results cannot be judged on this sweep; the numbers below compare the variants with each other.\n", g.join(", "));
     } else if let Some((c2, c3)) = ceiling {
@@ -289,12 +300,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
             cells.extend(["0".into(), "not run yet".into()]);
             cells.resize(head.len(), String::new());
             let _ = writeln!(md, "| {} |", cells.join(" | "));
-            let mut row = vec![
-                v.name.clone(),
-                v.candidate.to_string(),
-                settings_text(v),
-                "0".into(),
-            ];
+            let mut row = csv_columns.variant_cells(v, 0);
             row.resize(header.len(), String::new());
             csv.row(row);
             continue;
@@ -319,7 +325,7 @@ pub fn write_sweep_report(dir: &Path, out: &Path, figures: bool) -> Result<PathB
             complete,
         );
         census_row(&mut census_md, v, s);
-        let mut row = csv_row(v, s, l3);
+        let mut row = csv_columns.row(v, s, l3);
         row.resize(header.len(), String::new());
         csv.row(row);
     }
@@ -401,19 +407,134 @@ fn display_name(v: &Variant) -> String {
     }
 }
 
-/// The columns of sweep.csv.
-fn csv_header() -> Vec<String> {
-    let mut header: Vec<String> = "variant,candidate,settings,runs,torque_limit_n_m,stiffness_n_m_rad,damping_n_m_s_rad,l3,l3_peaks,l3_means,l3_steps,l3_duration,s_steps,s_runs,d_s,l3_without_duration,peak_max_m,peak_median_m,mean_median_m,loss_v2,loss_v2_peak_max,loss_v2_peak_median,loss_v2_mean_median,best_speed_m_s,best_stride_m,cyclic_fraction,rho_table2,rho_table2_own_p05,rho_table2_own_p95,rho_table3,rho_table3_own_p05,rho_table3_own_p95,results_hold"
-        .split(',')
-        .map(String::from)
-        .collect();
-    header.extend(
-        CLASSES
-            .iter()
-            .map(|c| format!("fraction_{}", c.replace([' ', '/', '-'], "_"))),
-    );
-    header.extend((1..=11).map(|k| format!("result_{k}")));
-    header
+/// Which column groups sweep.csv has: the calibration's (candidate, actuator) only for a
+/// sweep that chooses a body; the comparisons with the paper (L3, loss v2, rho, the eleven
+/// results) only when the studies are the paper's design; the sweep's own settings as
+/// columns when the variants set at most four between them (as sweep.md).
+struct CsvColumns {
+    chooses: bool,
+    judged: bool,
+    own_keys: Vec<String>,
+}
+
+impl CsvColumns {
+    fn of(sweep: &Sweep, judged: bool) -> CsvColumns {
+        CsvColumns {
+            chooses: sweep.choose.is_some(),
+            judged,
+            own_keys: match SettingColumns::of(sweep) {
+                SettingColumns::Keys(keys) => keys,
+                _ => Vec::new(),
+            },
+        }
+    }
+
+    fn header(&self) -> Vec<String> {
+        let words = |s: &str| s.split(',').map(String::from).collect::<Vec<String>>();
+        let mut h = words("variant");
+        if self.chooses {
+            h.extend(words("candidate"));
+        }
+        h.extend(words("settings"));
+        h.extend(self.own_keys.iter().cloned());
+        h.extend(words("runs"));
+        if self.chooses {
+            h.extend(words(
+                "torque_limit_n_m,stiffness_n_m_rad,damping_n_m_s_rad",
+            ));
+        }
+        if self.judged {
+            h.extend(words(
+                "l3,l3_peaks,l3_means,l3_steps,l3_duration,s_steps,s_runs,d_s,l3_without_duration",
+            ));
+        }
+        h.extend(words("peak_max_m,peak_median_m,mean_median_m"));
+        if self.judged {
+            h.extend(words(
+                "loss_v2,loss_v2_peak_max,loss_v2_peak_median,loss_v2_mean_median",
+            ));
+        }
+        h.extend(words("best_speed_m_s,best_stride_m,cyclic_fraction"));
+        if self.judged {
+            h.extend(words("rho_table2,rho_table2_own_p05,rho_table2_own_p95,rho_table3,rho_table3_own_p05,rho_table3_own_p95,results_hold"));
+        }
+        h.extend(
+            CLASSES
+                .iter()
+                .map(|c| format!("fraction_{}", c.replace([' ', '/', '-'], "_"))),
+        );
+        if self.judged {
+            h.extend((1..=11).map(|k| format!("result_{k}")));
+        }
+        h
+    }
+
+    /// The columns that say what the variant is (up to `runs`).
+    fn variant_cells(&self, v: &Variant, runs: usize) -> Vec<String> {
+        let mut row = vec![v.name.clone()];
+        if self.chooses {
+            row.push(v.candidate.to_string());
+        }
+        row.push(settings_text(v));
+        let own = own_settings(v);
+        row.extend(self.own_keys.iter().map(|k| {
+            own.iter()
+                .find(|(key, _)| key == k)
+                .map_or("base".into(), |(_, x)| x.clone())
+        }));
+        row.push(runs.to_string());
+        row
+    }
+
+    /// A variant's row, in [`CsvColumns::header`]'s order.
+    fn row(&self, v: &Variant, s: &Summary, l3: Option<L3>) -> Vec<String> {
+        let mut row = self.variant_cells(v, s.runs);
+        if self.chooses {
+            let (tau, k, c) = calibration::actuator(v);
+            row.extend([tau, k, c].map(|x| x.to_string()));
+        }
+        if self.judged {
+            row.extend(match l3 {
+                Some(x) => [
+                    x.total(),
+                    x.peaks,
+                    x.means,
+                    x.steps,
+                    x.duration,
+                    x.s,
+                    x.s_runs as f64,
+                    x.d,
+                    x.without_duration(),
+                ]
+                .iter()
+                .map(|v| v.to_string())
+                .collect(),
+                None => vec![String::new(); 9],
+            });
+        }
+        row.extend([s.peak_max, s.peak_median, s.mean_median].map(|x| x.to_string()));
+        if self.judged {
+            let terms = loss_terms(s);
+            row.extend([loss(s), terms[0], terms[1], terms[2]].map(|x| x.to_string()));
+        }
+        row.extend([s.best_speed, s.best_stride, s.cyclic_fraction].map(|x| x.to_string()));
+        if self.judged {
+            row.extend([
+                s.rho_peak.map_or(String::new(), |x| x.to_string()),
+                s.own_range.0.p05.to_string(),
+                s.own_range.0.p95.to_string(),
+                s.rho_mean.map_or(String::new(), |x| x.to_string()),
+                s.own_range.1.p05.to_string(),
+                s.own_range.1.p95.to_string(),
+                holding(s).to_string(),
+            ]);
+        }
+        row.extend(CLASSES.iter().map(|c| class_fraction(s, c).to_string()));
+        if self.judged {
+            row.extend(s.verdicts.iter().map(|x| x.text().to_string()));
+        }
+        row
+    }
 }
 
 /// The fraction of a variant's peak genomes in a census class.
@@ -558,61 +679,6 @@ fn census_row(md: &mut String, v: &Variant, s: &Summary) {
         },
         near.1
     );
-}
-
-/// A variant's row of sweep.csv, in [`csv_header`]'s order.
-fn csv_row(v: &Variant, s: &Summary, l3: Option<L3>) -> Vec<String> {
-    let (tau, k, c) = calibration::actuator(v);
-    let terms = loss_terms(s);
-    let l3_cols: Vec<String> = match l3 {
-        Some(x) => [
-            x.total(),
-            x.peaks,
-            x.means,
-            x.steps,
-            x.duration,
-            x.s,
-            x.s_runs as f64,
-            x.d,
-            x.without_duration(),
-        ]
-        .iter()
-        .map(|v| v.to_string())
-        .collect(),
-        None => vec![String::new(); 9],
-    };
-    let mut row = vec![
-        v.name.clone(),
-        v.candidate.to_string(),
-        settings_text(v),
-        s.runs.to_string(),
-        tau.to_string(),
-        k.to_string(),
-        c.to_string(),
-    ];
-    row.extend(l3_cols);
-    row.extend([
-        s.peak_max.to_string(),
-        s.peak_median.to_string(),
-        s.mean_median.to_string(),
-        loss(s).to_string(),
-        terms[0].to_string(),
-        terms[1].to_string(),
-        terms[2].to_string(),
-        s.best_speed.to_string(),
-        s.best_stride.to_string(),
-        s.cyclic_fraction.to_string(),
-        s.rho_peak.map_or(String::new(), |x| x.to_string()),
-        s.own_range.0.p05.to_string(),
-        s.own_range.0.p95.to_string(),
-        s.rho_mean.map_or(String::new(), |x| x.to_string()),
-        s.own_range.1.p05.to_string(),
-        s.own_range.1.p95.to_string(),
-        holding(s).to_string(),
-    ]);
-    row.extend(CLASSES.iter().map(|c| class_fraction(s, c).to_string()));
-    row.extend(s.verdicts.iter().map(|x| x.text().to_string()));
-    row
 }
 
 /// The matrix of verdicts: each principal result per variant with its support, and the

@@ -23,21 +23,52 @@ pub enum Family {
     GasNet { leaky: bool, gas: bool },
 }
 
+/// What each family has, in one place: every method matches every variant (no wildcard), so
+/// a new family does not compile until it says.
 impl Family {
+    /// Gases are emitted and modulate (4R's learning, the GasNets' gains).
     pub fn has_gas(self) -> bool {
-        matches!(
-            self,
-            Family::Pnn { gas: true } | Family::GasNet { gas: true, .. }
-        )
+        match self {
+            Family::Pnn { gas } | Family::GasNet { gas, .. } => gas,
+            Family::Ctrnn | Family::CtrnnPnn => false,
+        }
     }
+    /// Weights adapt during a trial.
     pub fn is_plastic(self) -> bool {
-        matches!(self, Family::Pnn { .. } | Family::CtrnnPnn)
+        match self {
+            Family::Pnn { .. } | Family::CtrnnPnn => true,
+            Family::Ctrnn | Family::GasNet { .. } => false,
+        }
     }
+    /// Nodes have a time constant (a leak).
     pub fn has_tau(self) -> bool {
-        matches!(
-            self,
-            Family::Ctrnn | Family::CtrnnPnn | Family::GasNet { leaky: true, .. }
-        )
+        match self {
+            Family::Ctrnn | Family::CtrnnPnn => true,
+            Family::GasNet { leaky, .. } => leaky,
+            Family::Pnn { .. } => false,
+        }
+    }
+    /// A GasNet network (eqs. 15-22), hybrids included.
+    pub fn is_gasnet_family(self) -> bool {
+        match self {
+            Family::GasNet { .. } => true,
+            Family::Ctrnn | Family::CtrnnPnn | Family::Pnn { .. } => false,
+        }
+    }
+    /// The plastic networks of eqs. 5-13 (3R, 4R), with a sign gene per node.
+    pub fn is_pnn(self) -> bool {
+        match self {
+            Family::Pnn { .. } => true,
+            Family::Ctrnn | Family::CtrnnPnn | Family::GasNet { .. } => false,
+        }
+    }
+    /// Every evaluation draws fresh initial weights from its key (3R, 4R: docs/model.md
+    /// section 4); other families' trials depend on the genome alone.
+    pub fn draws_fresh_weights(self) -> bool {
+        match self {
+            Family::Pnn { .. } => true,
+            Family::Ctrnn | Family::CtrnnPnn | Family::GasNet { .. } => false,
+        }
     }
 }
 
@@ -208,7 +239,7 @@ impl Layout {
     pub fn output_range(&self) -> (f64, f64) {
         match self.family {
             Family::GasNet { .. } => (-1.0, 1.0),
-            _ => (0.0, 1.0),
+            Family::Ctrnn | Family::CtrnnPnn | Family::Pnn { .. } => (0.0, 1.0),
         }
     }
 }
