@@ -455,7 +455,9 @@ impl Phenotype {
                             w.signum(),
                             self.plastic0[j * n + i]
                         ),
-                        _ => format!("{}({:+.3})", j + 1, w),
+                        Family::Ctrnn | Family::Pnn { .. } | Family::GasNet { .. } => {
+                            format!("{}({:+.3})", j + 1, w)
+                        }
                     }
                 })
                 .collect();

@@ -86,14 +86,15 @@ impl GaParams {
         (*self != GaParams::default()).then(|| {
             let mut o = serde_json::Map::new();
             for (k, _) in GA_KEYS {
-                o.insert(k.into(), self.value(k));
+                o.insert(k.into(), self.value(k).expect("a key of GA_KEYS"));
             }
             serde_json::Value::Object(o)
         })
     }
 
-    fn value(&self, key: &str) -> serde_json::Value {
-        match key {
+    /// The value of `key` as run.json writes it (`None`: not a key of `[ga]`).
+    pub fn value(&self, key: &str) -> Option<serde_json::Value> {
+        Some(match key {
             "grid" => self.grid.into(),
             "walk_max" => self.walk_max.into(),
             "mutated_fraction" => self.mutated_fraction.into(),
@@ -103,8 +104,8 @@ impl GaParams {
             "neighbour_chance" => self.neighbour_chance.into(),
             "tau_exponent_chance" => self.tau_exponent_chance.into(),
             "crossover_chance" => self.crossover_chance.into(),
-            _ => unreachable!("a key of GA_KEYS"),
-        }
+            _ => return None,
+        })
     }
 
     /// Set `key` to `v` (a config's or a run.json's number; `None`: the value given is not

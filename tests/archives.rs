@@ -579,6 +579,12 @@ fn an_own_sweep_archived_and_unpacked_is_reported_in_its_own_terms() {
         variant.contains("the friction coefficient 0.4375 and 0.5625 (0.5 in the run)"),
         "{variant}"
     );
+    // its own settings named at the top
+    assert!(
+        variant.contains("**Settings other than the defaults**")
+            && variant.contains("friction_mu (this study: 0.5, default: 0.8)"),
+        "{variant}"
+    );
     // the packed folder gone (as a clean clone holds only the archive and the sweep file):
     // a replay of one of its records, and its report, say which manifest to unpack
     std::fs::remove_dir_all(t.join("sw")).unwrap();

@@ -1107,3 +1107,51 @@ fn a_replaced_folder_without_a_journal_is_refused_and_a_persons_file_in_one_is_k
         .collect();
     assert_eq!(left, ["notes.txt"], "only the person's file is left");
 }
+
+/// A study extension that meets a run folder it cannot write changes no run: every folder
+/// is probed before any is changed (issue 39). The tests run as root, which permissions do
+/// not stop, so the folder is made immutable (`chattr +i`, which stops root too); where the
+/// file system refuses chattr the probe cannot be exercised and the test says so.
+#[test]
+fn an_extension_meeting_an_unwritable_run_folder_changes_no_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = fast_config(tmp.path());
+    let out = tmp.path().join("s");
+    let study = |g: &str| {
+        gw(
+            "study --types 1R --seeds 0-1 --generations {} --config {} --out {}",
+            &[&g, &cfg, &out],
+        )
+    };
+    study("1").ok();
+    let seed0: Vec<Vec<u8>> = RESULTS
+        .iter()
+        .map(|f| std::fs::read(out.join("1R/seed0").join(f)).unwrap())
+        .collect();
+    let locked = out.join("1R/seed1");
+    let chattr = |flag: &str| {
+        Command::new("chattr")
+            .arg(flag)
+            .arg(&locked)
+            .status()
+            .is_ok_and(|s| s.success())
+    };
+    if !chattr("+i") {
+        eprintln!("chattr +i is refused here: the writability probe is not exercised");
+        return;
+    }
+    let o = study("2").output();
+    chattr("-i");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("1R/seed1: cannot write there") && err.contains("nothing was changed"),
+        "{err}"
+    );
+    for (f, before) in RESULTS.iter().zip(&seed0) {
+        let now = std::fs::read(out.join("1R/seed0").join(f)).unwrap();
+        assert!(now == *before, "seed0's {f} is unchanged");
+    }
+    // made writable again, the same command extends both
+    study("2").ok();
+}

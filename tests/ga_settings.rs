@@ -134,6 +134,12 @@ fn other_ga_parameters_are_recorded_deterministic_resumable_and_named_by_the_rep
     gw("report {} --no-figures", &[&ours]).ok();
     let md = std::fs::read_to_string(ours.join("report/report.md")).unwrap();
     assert!(
+        md.contains("**Settings other than the defaults**")
+            && md.contains("ga.grid (this study: 6, default: 10)")
+            && md.contains("ga.crossover_chance (this study: 0.5, default: 1.0)"),
+        "{md}"
+    );
+    assert!(
         md.contains("the GA's parameters not the paper's (ga.grid = 6, ga.walk_max = 2, ga.mutated_fraction = 0.25"),
         "{md}"
     );

@@ -296,6 +296,12 @@ fn the_report_tabulates_only_runs_whose_records_it_checked() {
         assert!(md.contains(why), "Not included: {why}\n{md}");
         assert!(o.contains(why), "warned: {why}");
     }
+    // the opening reads: the folder, "What evolved", then the runs not included
+    let (evolved, left_out) = (
+        md.find("## What evolved").expect("What evolved"),
+        md.find("**Not included**").expect("Not included"),
+    );
+    assert!(evolved < left_out, "{md}");
     let gaits = std::fs::read_to_string(s.join("report/gaits.csv")).unwrap();
     assert_eq!(gaits.lines().filter(|l| l.starts_with("6R,0,")).count(), 1);
     // rerunning the study mends the damaged history from the checkpoint, byte for byte

@@ -743,4 +743,15 @@ fn a_huge_number_is_quoted_in_short_form() {
     );
     assert!(m.len() < 300, "{m}");
     assert!(!out.exists());
+    // a dimensionless constant's range has no unit after it (the table writes it "1")
+    std::fs::write(&cfg, "[model]\nfriction_mu = 1e308\n").unwrap();
+    let m = crate::common::gw(
+        "study --config {} --types 6R --seeds 0 --generations 1 --out {}",
+        &[&cfg, &out],
+    )
+    .refused();
+    assert!(
+        m.contains("is outside its range [0, 10] (docs/model.md)"),
+        "{m}"
+    );
 }

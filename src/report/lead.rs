@@ -188,6 +188,47 @@ pub(super) fn design_gaps(types_res: &[TypeResult]) -> Vec<String> {
     gaps
 }
 
+/// The model constants, readings and GA parameters of a run's settings that are not the
+/// defaults, each as "name (this study: x, default: y)" (the header names the rest).
+fn own_settings(settings: &serde_json::Value) -> Vec<String> {
+    let net = crate::genome::types::find(settings["type"].as_str().unwrap_or("")).ok();
+    let Some(net) = net else {
+        return Vec::new();
+    };
+    let defaults = crate::records::run_record::settings_json(&crate::evolution::study::run_spec(
+        net,
+        0,
+        &crate::settings::Settings::default(),
+    ));
+    let mut out = Vec::new();
+    if settings["fall"] != defaults["fall"] {
+        out.push(format!(
+            "fall (this study: {}, default: {})",
+            settings["fall"], defaults["fall"]
+        ));
+    }
+    for key in ["model", "readings"] {
+        out.extend(differing_settings(
+            &settings[key],
+            &defaults[key],
+            ("this study", "default"),
+        ));
+    }
+    if let Some(ga) = settings.get("ga").and_then(|g| g.as_object()) {
+        let paper = crate::settings::GaParams::default();
+        for (k, v) in ga {
+            let d = paper.value(k);
+            if d.as_ref() != Some(v) {
+                out.push(format!(
+                    "ga.{k} (this study: {v}, default: {})",
+                    d.map_or("-".into(), |d| d.to_string())
+                ));
+            }
+        }
+    }
+    out
+}
+
 /// report.md's opening: the folder, its settings, the settings per type when pooled and the
 /// runs not included; returns where "What evolved" goes.
 pub(super) fn header(
@@ -233,6 +274,14 @@ pub(super) fn header(
         crate::records::made_by_text(settings),
         modes.into_iter().collect::<Vec<_>>().join(", ")
     );
+    let own = own_settings(settings);
+    if !own.is_empty() {
+        let _ = writeln!(
+            md,
+            "**Settings other than the defaults** (the biped's constants, docs/model.md section 1; the paper's readings, section 8; the GA, section 5): {}.\n",
+            own.join("; ")
+        );
+    }
     let gaps = design_gaps(types_res);
     if !gaps.is_empty() {
         let _ = writeln!(
@@ -241,7 +290,7 @@ pub(super) fn header(
             gaps.join(", ")
         );
     }
-    // "What evolved" goes here once everything it sums up is computed
+    // "What evolved" goes here (report::SECTIONS puts it in)
     let lead_at = md.len();
     if allow_mixed {
         let base = experiment_of(settings);

@@ -43,15 +43,27 @@ type Section = fn(&Findings, &mut String, &mut Output);
 /// own file and one line here).
 const SECTIONS: &[Section] = &[
     |f, md, _| {
-        lead::header(md, &f.results_dir, &f.runs, &f.complaints, f.pooled);
+        // the opening, with "What evolved" after its first part (before the settings per
+        // type and the runs not included)
+        let mut opening = String::new();
+        let at = lead::header(
+            &mut opening,
+            &f.results_dir,
+            &f.runs,
+            &f.complaints,
+            f.pooled,
+        );
+        let rest = opening.split_off(at);
         let rho_words =
             (f.tables.correlation.enough_types).then_some(&f.tables.correlation.rho_words);
+        md.push_str(&opening);
         md.push_str(&lead::what_evolved(
             &f.runs,
             &f.principal,
             &f.support,
             rho_words,
         ));
+        md.push_str(&rest);
     },
     |f, md, out| tables::render(md, out, &f.runs, &f.tables),
     |f, md, out| mann_whitney::render(md, out, &f.runs, &f.mann_whitney),

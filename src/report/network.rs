@@ -285,7 +285,7 @@ fn draw_matrix<DB: DrawingBackend>(
             (0..n * n).map(|k| p.weights[k] * p.plastic0[k]).collect(),
             "the evolved initial weight w0 = sign(w0) 4 m0 (its magnitude adapts during the trial)",
         ),
-        _ => (p.weights.clone(), "the evolved weight"),
+        Family::Ctrnn | Family::GasNet { .. } => (p.weights.clone(), "the evolved weight"),
     };
     let vmax = values.iter().fold(1e-9f64, |m, v| m.max(v.abs()));
     let mut chart = ChartBuilder::on(area)

@@ -304,8 +304,226 @@ pub fn observe<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>) {
     check(c, b, &k);
 }
 
-/// One physics substep for one chunk: checks the state it starts from (the state after the
-/// previous substep), then integrates by semi-implicit Euler. Never allocates.
+/// One leg's share of the equations of motion at a substep (docs/model.md section 1): its
+/// generalised forces and its blocks of the mass matrix.
+struct LegTerms<L> {
+    /// Force on the base (x, z) and the leg's pitch torque, from its bodies and its foot.
+    base_force: (L, L),
+    q_pitch: L,
+    /// Q_h, Q_k: the generalised forces of the hip and knee coordinates.
+    q: [L; 2],
+    /// B_xh, B_zh, B_ph (= D_hh), B_xk, B_zk, B_pk (= D_hk): the base-leg coupling block.
+    b: [L; 6],
+    /// D_hh, D_hk, D_kk: the leg's own 2x2 block.
+    d: [L; 3],
+}
+
+/// The base's equations after eliminating both legs (the Schur complement S = A - sum B
+/// D^-1 B^T, symmetric, and r = Q_base - sum B D^-1 Q_leg), accumulated leg by leg.
+struct Reduced<L> {
+    s_xx: L,
+    s_zz: L,
+    s_xz: L,
+    s_xp: L,
+    s_zp: L,
+    s_pp: L,
+    r: [L; 3],
+}
+
+/// Stage 1, the foot (docs/model.md section 1, point-foot penalty contact): the normal
+/// spring-damper and the anchored tangential spring capped by friction. Updates the leg's
+/// anchor and touching flag; returns the ground's force on the foot.
+#[inline(always)]
+fn contact_force<L: SinCos>(
+    c: &Consts<L>,
+    b: &mut BipedLanes<L>,
+    leg: usize,
+    foot: (L, L),
+    foot_velocity: (L, L),
+) -> (L, L) {
+    let zero = L::zero();
+    if !c.ground {
+        return (zero, zero);
+    }
+    let ((fx, fz), (fvx, fvz)) = (foot, foot_velocity);
+    let pen = -fz;
+    let touching = pen.gt(zero);
+    let was = b.touching[leg].gt(L::splat(0.5));
+    // Anchor placed where the foot touched down; reset (re-placed) on a new contact.
+    let anchor = L::select(L::and(touching, L::not(was)), fx, b.anchor[leg]);
+    let normal = (b.sim.k_ground * pen - c.b_ground * fvz).max(zero);
+    let trial = -(c.k_fric * (fx - anchor)) - c.b_fric * fvx;
+    let cap = b.sim.mu * normal;
+    let tangential = trial.clamp(-cap, cap);
+    // When capped, the anchor slides so the spring alone gives the capped force.
+    let slid = L::select(trial.abs().gt(cap), fx + tangential * c.inv_k_fric, anchor);
+    b.anchor[leg] = L::select(touching, slid, fx);
+    b.touching[leg] = L::from_mask(touching);
+    (
+        L::select(touching, tangential, zero),
+        L::select(touching, normal, zero),
+    )
+}
+
+/// Stage 2, one leg: the foot's contact, the joint torques (torsional springs toward the
+/// rest angles, plus stops), gravity minus the centripetal accelerations of the thigh and
+/// shank, their Jacobians, and so the leg's generalised forces and mass-matrix blocks.
+#[inline(always)]
+fn leg_terms<L: SinCos>(
+    c: &Consts<L>,
+    b: &mut BipedLanes<L>,
+    t: &Trig<L>,
+    kin: &Kinematics<L>,
+    leg: usize,
+) -> LegTerms<L> {
+    let g = c.gravity;
+    let wp = b.qd[PITCH];
+    let (hip, knee) = (HIP_L + leg, KNEE_L + leg);
+    let (s1, c1) = t.thigh[leg];
+    let (s2, c2) = t.shank[leg];
+    let w1 = wp + b.qd[hip];
+    let w2 = w1 + b.qd[knee];
+    let (e1, e2) = ((c1, s1), (c2, s2)); // e(a) of thigh and shank
+    let (d1, d2) = ((s1, -c1), (s2, -c2)); // d(a)
+
+    let fvx = b.qd[X] + c.len_thigh * e1.0 * w1 + c.len_shank * e2.0 * w2;
+    let fvz = b.qd[Z] + c.len_thigh * e1.1 * w1 + c.len_shank * e2.1 * w2;
+    let (f_fx, f_fz) = contact_force(c, b, leg, (kin.foot_x[leg], kin.foot_z[leg]), (fvx, fvz));
+
+    let tau_hip = joint_torque(
+        c,
+        c.k_hip,
+        c.b_hip,
+        c.hip_limit,
+        b.rest[leg],
+        b.q[hip],
+        b.qd[hip],
+        c.hip_min,
+        c.hip_max,
+    );
+    let tau_knee = joint_torque(
+        c,
+        c.k_knee,
+        c.b_knee,
+        c.knee_limit,
+        b.rest[2 + leg],
+        b.q[knee],
+        b.qd[knee],
+        c.knee_min,
+        c.knee_max,
+    );
+
+    // body forces: gravity minus the centripetal (velocity-product) accelerations
+    // thigh COM = hip + c1 d1: a0 = -c1 d1 w1^2
+    let cen1 = c.c_thigh * w1 * w1;
+    let f1 = (c.m_thigh * (cen1 * d1.0), c.m_thigh * (cen1 * d1.1 - g));
+    // shank COM = hip + L1 d1 + c2 d2: a0 = -L1 d1 w1^2 - c2 d2 w2^2
+    let cen_l1 = c.len_thigh * w1 * w1;
+    let cen2 = c.c_shank * w2 * w2;
+    let f2 = (
+        c.m_shank * (cen_l1 * d1.0 + cen2 * d2.0),
+        c.m_shank * (cen_l1 * d1.1 + cen2 * d2.1 - g),
+    );
+
+    // Jacobians: d(point)/d(pitch) = d(point)/d(hip); d/d(knee)
+    let j1 = (c.c_thigh * e1.0, c.c_thigh * e1.1); // thigh COM
+    let u = (
+        c.len_thigh * e1.0 + c.c_shank * e2.0,
+        c.len_thigh * e1.1 + c.c_shank * e2.1,
+    ); // shank COM
+    let w = (c.c_shank * e2.0, c.c_shank * e2.1); // shank COM, knee
+    let uf = (
+        c.len_thigh * e1.0 + c.len_shank * e2.0,
+        c.len_thigh * e1.1 + c.len_shank * e2.1,
+    ); // foot
+    let wf = (c.len_shank * e2.0, c.len_shank * e2.1); // foot, knee
+
+    // generalised forces Q = sum_b J_b^T F_b + joint torques
+    let base_force = (f1.0 + f2.0 + f_fx, f1.1 + f2.1 + f_fz);
+    let q_pitch = j1.0 * f1.0 + j1.1 * f1.1 + u.0 * f2.0 + u.1 * f2.1 + uf.0 * f_fx + uf.1 * f_fz;
+    let q_h = q_pitch + tau_hip; // hip torque is internal to pitch (acts on trunk and thigh)
+    let q_k = w.0 * f2.0 + w.1 * f2.1 + wf.0 * f_fx + wf.1 * f_fz + tau_knee;
+
+    // mass-matrix blocks
+    let cos_knee = e1.0 * e2.0 + e1.1 * e2.1;
+    let d_hh = c.leg_hh_const + L::splat(2.0) * c.m2_l1_c2 * cos_knee;
+    let d_hk = c.leg_kk + c.m2_l1_c2 * cos_knee;
+    let d_kk = c.leg_kk;
+    let b_xh = c.m_thigh * j1.0 + c.m_shank * u.0;
+    let b_zh = c.m_thigh * j1.1 + c.m_shank * u.1;
+    let b_xk = c.m_shank * w.0;
+    let b_zk = c.m_shank * w.1;
+    LegTerms {
+        base_force,
+        q_pitch,
+        q: [q_h, q_k],
+        b: [b_xh, b_zh, d_hh, b_xk, b_zk, d_hk],
+        d: [d_hh, d_hk, d_kk],
+    }
+}
+
+/// Stage 3, eliminate a leg: X = B D^-1 (D is 2x2, positive definite), S -= X B^T,
+/// r -= X Q_leg. Returns D^-1 (hh, hk, kk) for the back substitution.
+#[inline(always)]
+fn eliminate_leg<L: Lane>(leg: &LegTerms<L>, red: &mut Reduced<L>) -> [L; 3] {
+    let zero = L::zero();
+    let [d_hh, d_hk, d_kk] = leg.d;
+    let inv_det = L::one() / (d_hh * d_kk - d_hk * d_hk);
+    let (i_hh, i_hk, i_kk) = (d_kk * inv_det, -(d_hk * inv_det), d_hh * inv_det);
+    let bh = [leg.b[0], leg.b[1], leg.b[2]];
+    let bk = [leg.b[3], leg.b[4], leg.b[5]];
+    let [q_h, q_k] = leg.q;
+    let mut x = [zero; 6];
+    for r in 0..3 {
+        x[r] = bh[r] * i_hh + bk[r] * i_hk;
+        x[3 + r] = bh[r] * i_hk + bk[r] * i_kk;
+    }
+    red.s_xx -= x[0] * bh[0] + x[3] * bk[0];
+    red.s_zz -= x[1] * bh[1] + x[4] * bk[1];
+    red.s_xz -= x[0] * bh[1] + x[3] * bk[1];
+    red.s_xp -= x[0] * bh[2] + x[3] * bk[2];
+    red.s_zp -= x[1] * bh[2] + x[4] * bk[2];
+    red.s_pp -= x[2] * bh[2] + x[5] * bk[2];
+    red.r[0] -= x[0] * q_h + x[3] * q_k;
+    red.r[1] -= x[1] * q_h + x[4] * q_k;
+    red.r[2] -= x[2] * q_h + x[5] * q_k;
+    [i_hh, i_hk, i_kk]
+}
+
+/// Stage 4, the base accelerations (x, z, pitch): S a = r by LDL^T (S is 3x3 symmetric
+/// positive definite).
+#[inline(always)]
+fn solve_base<L: Lane>(red: &Reduced<L>) -> [L; 3] {
+    let d0 = red.s_xx;
+    let inv_d0 = L::one() / d0;
+    let l10 = red.s_xz * inv_d0;
+    let l20 = red.s_xp * inv_d0;
+    let d1 = red.s_zz - l10 * red.s_xz;
+    let inv_d1 = L::one() / d1;
+    let l21 = (red.s_zp - l20 * red.s_xz) * inv_d1;
+    let d2 = red.s_pp - l20 * red.s_xp - l21 * (red.s_zp - l20 * red.s_xz);
+    let y0 = red.r[0];
+    let y1 = red.r[1] - l10 * y0;
+    let y2 = red.r[2] - l20 * y0 - l21 * y1;
+    let acc_p = y2 / d2;
+    let acc_z = y1 * inv_d1 - l21 * acc_p;
+    let acc_x = y0 * inv_d0 - l10 * acc_z - l20 * acc_p;
+    [acc_x, acc_z, acc_p]
+}
+
+/// Stage 5, a leg's accelerations by back substitution: D qdd_leg = Q_leg - B^T qdd_base.
+#[inline(always)]
+fn leg_accelerations<L: Lane>(bm: &[L; 6], q: &[L; 2], d_inv: &[L; 3], base: &[L; 3]) -> (L, L) {
+    let [acc_x, acc_z, acc_p] = *base;
+    let rh = q[0] - (bm[0] * acc_x + bm[1] * acc_z + bm[2] * acc_p);
+    let rk = q[1] - (bm[3] * acc_x + bm[4] * acc_z + bm[5] * acc_p);
+    (d_inv[0] * rh + d_inv[1] * rk, d_inv[1] * rh + d_inv[2] * rk)
+}
+
+/// One physics substep for one chunk (docs/model.md section 1): checks the state it starts
+/// from (the state after the previous substep), then the trunk's terms, each leg's terms
+/// eliminated into the base's equations, the base solved, the legs back-substituted, and
+/// semi-implicit Euler. Never allocates.
 #[inline(always)]
 pub fn substep<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>) {
     let t = trig(&b.q);
@@ -333,181 +551,47 @@ pub fn substep<L: SinCos>(c: &Consts<L>, b: &mut BipedLanes<L>) {
     let mut a_xp = c.m_trunk * jp_trunk.0;
     let mut a_zp = c.m_trunk * jp_trunk.1;
     let mut a_pp = c.trunk_pp;
-    // Schur complement accumulators: S = A - sum_legs B D^-1 B^T, r = Q_base - B D^-1 Q_leg.
-    let mut s_xx = c.m_total;
-    let mut s_zz = c.m_total;
-    let mut s_xz = zero;
-    let (mut s_xp, mut s_zp, mut s_pp) = (zero, zero, zero);
-    let (mut r_x, mut r_z, mut r_p) = (zero, zero, zero);
+    let mut red = Reduced {
+        s_xx: c.m_total,
+        s_zz: c.m_total,
+        s_xz: zero,
+        s_xp: zero,
+        s_zp: zero,
+        s_pp: zero,
+        r: [zero; 3],
+    };
 
-    // Per-leg quantities kept for the back substitution.
-    let mut leg_b = [[zero; 6]; 2]; // B_xh, B_zh, B_ph, B_xk, B_zk, B_pk
-    let mut leg_dinv = [[zero; 3]; 2]; // Dinv_hh, Dinv_hk, Dinv_kk
-    let mut leg_q = [[zero; 2]; 2]; // Q_h, Q_k
-
+    // each leg's terms, eliminated at once (only what the back substitution needs is kept)
+    let mut coupling = [[zero; 6]; 2];
+    let mut leg_q = [[zero; 2]; 2];
+    let mut d_inv = [[zero; 3]; 2];
     for leg in 0..2 {
-        let (hip, knee) = (HIP_L + leg, KNEE_L + leg);
-        let (s1, c1) = t.thigh[leg];
-        let (s2, c2) = t.shank[leg];
-        let w1 = wp + b.qd[hip];
-        let w2 = w1 + b.qd[knee];
-        let (e1, e2) = ((c1, s1), (c2, s2)); // e(a) of thigh and shank
-        let (d1, d2) = ((s1, -c1), (s2, -c2)); // d(a)
-
-        // --- contact at the point foot (docs/model.md section 1) ---
-        let (fx, fz) = (kin.foot_x[leg], kin.foot_z[leg]);
-        let fvx = b.qd[X] + c.len_thigh * e1.0 * w1 + c.len_shank * e2.0 * w2;
-        let fvz = b.qd[Z] + c.len_thigh * e1.1 * w1 + c.len_shank * e2.1 * w2;
-        let (mut f_fx, mut f_fz) = (zero, zero);
-        if c.ground {
-            let pen = -fz;
-            let touching = pen.gt(zero);
-            let was = b.touching[leg].gt(L::splat(0.5));
-            // Anchor placed where the foot touched down; reset (re-placed) on a new contact.
-            let anchor = L::select(L::and(touching, L::not(was)), fx, b.anchor[leg]);
-            let normal = (b.sim.k_ground * pen - c.b_ground * fvz).max(zero);
-            let trial = -(c.k_fric * (fx - anchor)) - c.b_fric * fvx;
-            let cap = b.sim.mu * normal;
-            let tangential = trial.clamp(-cap, cap);
-            // When capped, the anchor slides so the spring alone gives the capped force.
-            let slid = L::select(trial.abs().gt(cap), fx + tangential * c.inv_k_fric, anchor);
-            b.anchor[leg] = L::select(touching, slid, fx);
-            b.touching[leg] = L::from_mask(touching);
-            f_fx = L::select(touching, tangential, zero);
-            f_fz = L::select(touching, normal, zero);
-        }
-
-        // --- joint torques: torsional springs toward the rest angles, plus stops ---
-        let tau_hip = joint_torque(
-            c,
-            c.k_hip,
-            c.b_hip,
-            c.hip_limit,
-            b.rest[leg],
-            b.q[hip],
-            b.qd[hip],
-            c.hip_min,
-            c.hip_max,
-        );
-        let tau_knee = joint_torque(
-            c,
-            c.k_knee,
-            c.b_knee,
-            c.knee_limit,
-            b.rest[2 + leg],
-            b.q[knee],
-            b.qd[knee],
-            c.knee_min,
-            c.knee_max,
-        );
-
-        // --- body forces: gravity minus the centripetal (velocity-product) accelerations ---
-        // thigh COM = hip + c1 d1: a0 = -c1 d1 w1^2
-        let cen1 = c.c_thigh * w1 * w1;
-        let f1 = (c.m_thigh * (cen1 * d1.0), c.m_thigh * (cen1 * d1.1 - g));
-        // shank COM = hip + L1 d1 + c2 d2: a0 = -L1 d1 w1^2 - c2 d2 w2^2
-        let cen_l1 = c.len_thigh * w1 * w1;
-        let cen2 = c.c_shank * w2 * w2;
-        let f2 = (
-            c.m_shank * (cen_l1 * d1.0 + cen2 * d2.0),
-            c.m_shank * (cen_l1 * d1.1 + cen2 * d2.1 - g),
-        );
-
-        // --- Jacobians: d(point)/d(pitch) = d(point)/d(hip); d/d(knee) ---
-        let j1 = (c.c_thigh * e1.0, c.c_thigh * e1.1); // thigh COM
-        let u = (
-            c.len_thigh * e1.0 + c.c_shank * e2.0,
-            c.len_thigh * e1.1 + c.c_shank * e2.1,
-        ); // shank COM
-        let w = (c.c_shank * e2.0, c.c_shank * e2.1); // shank COM, knee
-        let uf = (
-            c.len_thigh * e1.0 + c.len_shank * e2.0,
-            c.len_thigh * e1.1 + c.len_shank * e2.1,
-        ); // foot
-        let wf = (c.len_shank * e2.0, c.len_shank * e2.1); // foot, knee
-
-        // --- generalised forces Q = sum_b J_b^T F_b + joint torques ---
-        let leg_base_x = f1.0 + f2.0 + f_fx;
-        let leg_base_z = f1.1 + f2.1 + f_fz;
-        let q_leg_p =
-            j1.0 * f1.0 + j1.1 * f1.1 + u.0 * f2.0 + u.1 * f2.1 + uf.0 * f_fx + uf.1 * f_fz;
-        let q_h = q_leg_p + tau_hip; // hip torque is internal to pitch (acts on trunk and thigh)
-        let q_k = w.0 * f2.0 + w.1 * f2.1 + wf.0 * f_fx + wf.1 * f_fz + tau_knee;
-        q_x += leg_base_x;
-        q_z += leg_base_z;
-        q_p += q_leg_p;
-
-        // --- mass-matrix blocks for this leg ---
-        let cos_knee = e1.0 * e2.0 + e1.1 * e2.1;
-        let d_hh = c.leg_hh_const + L::splat(2.0) * c.m2_l1_c2 * cos_knee;
-        let d_hk = c.leg_kk + c.m2_l1_c2 * cos_knee;
-        let d_kk = c.leg_kk;
-        let b_xh = c.m_thigh * j1.0 + c.m_shank * u.0;
-        let b_zh = c.m_thigh * j1.1 + c.m_shank * u.1;
-        let b_xk = c.m_shank * w.0;
-        let b_zk = c.m_shank * w.1;
-        a_xp += b_xh;
-        a_zp += b_zh;
-        a_pp += d_hh;
-
-        // Eliminate the leg: X = B D^-1 (D is 2x2, positive definite).
-        let inv_det = L::one() / (d_hh * d_kk - d_hk * d_hk);
-        let (i_hh, i_hk, i_kk) = (d_kk * inv_det, -(d_hk * inv_det), d_hh * inv_det);
-        let bh = [b_xh, b_zh, d_hh];
-        let bk = [b_xk, b_zk, d_hk];
-        let mut x = [zero; 6];
-        for r in 0..3 {
-            x[r] = bh[r] * i_hh + bk[r] * i_hk;
-            x[3 + r] = bh[r] * i_hk + bk[r] * i_kk;
-        }
-        s_xx -= x[0] * bh[0] + x[3] * bk[0];
-        s_zz -= x[1] * bh[1] + x[4] * bk[1];
-        s_xz -= x[0] * bh[1] + x[3] * bk[1];
-        s_xp -= x[0] * bh[2] + x[3] * bk[2];
-        s_zp -= x[1] * bh[2] + x[4] * bk[2];
-        s_pp -= x[2] * bh[2] + x[5] * bk[2];
-        r_x -= x[0] * q_h + x[3] * q_k;
-        r_z -= x[1] * q_h + x[4] * q_k;
-        r_p -= x[2] * q_h + x[5] * q_k;
-        leg_b[leg] = [b_xh, b_zh, d_hh, b_xk, b_zk, d_hk];
-        leg_dinv[leg] = [i_hh, i_hk, i_kk];
-        leg_q[leg] = [q_h, q_k];
+        let terms = leg_terms(c, b, &t, &kin, leg);
+        q_x += terms.base_force.0;
+        q_z += terms.base_force.1;
+        q_p += terms.q_pitch;
+        a_xp += terms.b[0];
+        a_zp += terms.b[1];
+        a_pp += terms.d[0];
+        d_inv[leg] = eliminate_leg(&terms, &mut red);
+        coupling[leg] = terms.b;
+        leg_q[leg] = terms.q;
     }
-    s_xp += a_xp;
-    s_zp += a_zp;
-    s_pp += a_pp;
-    r_x += q_x;
-    r_z += q_z;
-    r_p += q_p;
+    red.s_xp += a_xp;
+    red.s_zp += a_zp;
+    red.s_pp += a_pp;
+    red.r[0] += q_x;
+    red.r[1] += q_z;
+    red.r[2] += q_p;
 
-    // --- base accelerations: S a = r by LDL^T (S is 3x3 symmetric positive definite) ---
-    let d0 = s_xx;
-    let inv_d0 = L::one() / d0;
-    let l10 = s_xz * inv_d0;
-    let l20 = s_xp * inv_d0;
-    let d1 = s_zz - l10 * s_xz;
-    let inv_d1 = L::one() / d1;
-    let l21 = (s_zp - l20 * s_xz) * inv_d1;
-    let d2 = s_pp - l20 * s_xp - l21 * (s_zp - l20 * s_xz);
-    let y0 = r_x;
-    let y1 = r_z - l10 * y0;
-    let y2 = r_p - l20 * y0 - l21 * y1;
-    let acc_p = y2 / d2;
-    let acc_z = y1 * inv_d1 - l21 * acc_p;
-    let acc_x = y0 * inv_d0 - l10 * acc_z - l20 * acc_p;
-
-    // --- leg accelerations by back substitution: D qdd_leg = Q_leg - B^T qdd_base ---
-    let mut acc = [acc_x, acc_z, acc_p, zero, zero, zero, zero];
+    let base = solve_base(&red);
+    let mut acc = [base[0], base[1], base[2], zero, zero, zero, zero];
     for leg in 0..2 {
-        let bm = &leg_b[leg];
-        let rh = leg_q[leg][0] - (bm[0] * acc_x + bm[1] * acc_z + bm[2] * acc_p);
-        let rk = leg_q[leg][1] - (bm[3] * acc_x + bm[4] * acc_z + bm[5] * acc_p);
-        let di = &leg_dinv[leg];
-        acc[HIP_L + leg] = di[0] * rh + di[1] * rk;
-        acc[KNEE_L + leg] = di[1] * rh + di[2] * rk;
+        (acc[HIP_L + leg], acc[KNEE_L + leg]) =
+            leg_accelerations(&coupling[leg], &leg_q[leg], &d_inv[leg], &base);
     }
 
-    // --- semi-implicit Euler: velocities first, then positions with the new velocities ---
+    // semi-implicit Euler: velocities first, then positions with the new velocities
     for i in 0..7 {
         b.qd[i] += c.dt * acc[i];
         b.q[i] += c.dt * b.qd[i];

@@ -250,11 +250,16 @@ impl BipedModel {
         let (lo, hi) = p.range;
         if value < lo || value > hi {
             return Err(format!(
-                "model constant `{name}` = {} is outside its range [{}, {}] {} (docs/model.md)",
+                "model constant `{name}` = {} is outside its range [{}, {}]{} (docs/model.md)",
                 short(value),
                 short(lo),
                 short(hi),
-                p.unit
+                // a dimensionless constant's unit is written "1" in the table
+                if p.unit == "1" {
+                    String::new()
+                } else {
+                    format!(" {}", p.unit)
+                }
             ));
         }
         let stored = match p.kind {
