@@ -23,6 +23,7 @@ mod misuse;
 mod networks;
 mod packaging;
 mod physics;
+mod plans;
 mod planted;
 mod readings;
 mod records;

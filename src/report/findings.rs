@@ -31,7 +31,7 @@ pub struct Findings {
 /// The `--compare` folder, and what it is to this one.
 pub(super) enum Other {
     /// The same experiment under the other evaluation protocol: analysed in full.
-    Protocols { dir: PathBuf, runs: Vec<TypeResult> },
+    Protocols(Box<protocols::ProtocolComparison>),
     /// Another folder (the other batching mode, or with --allow-mixed another experiment).
     Folders(FolderComparison),
 }
@@ -73,10 +73,7 @@ pub fn analyse(results_dir: &Path, compare: Option<&Path>, allow_mixed: bool) ->
                 crate::say!("warning: {c}");
             }
             Some(if same_experiment {
-                Other::Protocols {
-                    dir: dir.to_path_buf(),
-                    runs: other,
-                }
+                Other::Protocols(Box::new(protocols::compare_protocols(&runs, dir, &other)))
             } else {
                 Other::Folders(compare_folders(
                     results_dir,

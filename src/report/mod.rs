@@ -76,9 +76,7 @@ const SECTIONS: &[Section] = &[
     |f, md, out| gaits::robustness_section(md, out, &f.runs),
     |f, md, out| verdicts::render(md, out, &f.principal, &f.support),
     |f, md, out| match &f.other {
-        Some(Other::Protocols { dir, runs }) => {
-            protocols::protocols_section(md, out, &f.runs, dir, runs)
-        }
+        Some(Other::Protocols(c)) => protocols::protocols_section(md, out, c),
         Some(Other::Folders(c)) => compare::render(md, out, c),
         None => {}
     },

@@ -14,7 +14,7 @@ use crate::records::run_record::differing_settings;
 use crate::report::output::Output;
 use crate::rng::{Purpose, Stream};
 use std::fmt::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Whether the runs were evaluated under variation.
 pub(super) fn is_varied(types_res: &[TypeResult]) -> bool {
@@ -254,15 +254,48 @@ fn statement_text(s: &(Option<bool>, String), trial_s: &str) -> String {
     )
 }
 
-/// The two protocols side by side (`this` is the report's study, `other` the --compare
-/// folder's; both analysed), and protocols.csv, per type.
-pub(super) fn protocols_section(
-    md: &mut String,
-    out: &mut Output,
+/// One type under the two protocols.
+pub(super) struct ProtocolRow {
+    id: &'static str,
+    /// Median kept and robust champions, this study's and the other's.
+    kept: (f64, f64),
+    robust: (usize, usize),
+    /// Two-sided Mann-Whitney U between the two sets of kept values.
+    p: f64,
+    /// m: Table 2 peak and Table 3 mean, this and the other.
+    peak: (f64, f64),
+    mean: (f64, f64),
+    /// Ranks (1 = highest) among the types both have.
+    rank2: (f64, f64),
+    rank3: (f64, f64),
+}
+
+/// The same experiment under the two protocols, as found (docs/varied/README.md's
+/// questions): this study beside the --compare folder's, both analysed.
+pub(super) struct ProtocolComparison {
+    dir: PathBuf,
+    protocols: (&'static str, &'static str),
+    rows: Vec<ProtocolRow>,
+    /// Types whose median kept is higher in this study.
+    rising: usize,
+    /// Types whose rank moves by 4 or more, in words.
+    moved: Vec<String>,
+    held: (Held, Held),
+    /// Spearman rho between the protocols of the Table 2 peaks and the Table 3 means, each
+    /// with its bootstrap range.
+    rho: ((f64, Ceiling), (f64, Ceiling)),
+    /// The eleven under each protocol, with their support.
+    this_verdicts: (Vec<principal::Judgement>, Vec<principal::Support>),
+    other_verdicts: (Vec<principal::Judgement>, Vec<principal::Support>),
+    trial_s: String,
+}
+
+/// Compare `this` study with `other`, the same experiment under the other protocol.
+pub(super) fn compare_protocols(
     this: &[TypeResult],
     other_dir: &Path,
     other: &[TypeResult],
-) {
+) -> ProtocolComparison {
     let protocol = |t: &[TypeResult]| {
         if is_varied(t) {
             "varied"
@@ -270,15 +303,83 @@ pub(super) fn protocols_section(
             "paper"
         }
     };
-    let (pa, pb) = (protocol(this), protocol(other));
     let pairs: Vec<(&TypeResult, &TypeResult)> = this
         .iter()
         .filter_map(|a| other.iter().find(|b| b.net == a.net).map(|b| (a, b)))
         .collect();
+    let col = |f: &dyn Fn(&TypeResult) -> f64, side: usize| -> Vec<f64> {
+        pairs
+            .iter()
+            .map(|(a, b)| f(if side == 0 { a } else { b }))
+            .collect()
+    };
+    let (r2a, r2b) = (
+        descending_ranks(&col(&|t| t.peak(), 0)),
+        descending_ranks(&col(&|t| t.peak(), 1)),
+    );
+    let (r3a, r3b) = (
+        descending_ranks(&col(&|t| t.mean(), 0)),
+        descending_ranks(&col(&|t| t.mean(), 1)),
+    );
+    let med = |t: &TypeResult| {
+        robustness::median(
+            t.runs
+                .iter()
+                .filter_map(|r| r.robustness.as_ref()?.kept)
+                .collect(),
+        )
+    };
+    let robust = |t: &TypeResult| {
+        t.runs
+            .iter()
+            .filter(|r| r.robustness.as_ref().is_some_and(|k| k.robust()))
+            .count()
+    };
+    let mut rising = 0;
+    let mut moved = Vec::new();
+    let mut rows = Vec::new();
+    for (i, (a, b)) in pairs.iter().enumerate() {
+        let (ma, mb) = (med(a), med(b));
+        if ma > mb {
+            rising += 1;
+        }
+        for (table, ra, rb) in [("Table 2", &r2a, &r2b), ("Table 3", &r3a, &r3b)] {
+            if (ra[i] - rb[i]).abs() >= 4.0 {
+                moved.push(format!("{} ({table}: {} -> {})", a.net.id, rb[i], ra[i]));
+            }
+        }
+        rows.push(ProtocolRow {
+            id: a.net.id,
+            kept: (ma, mb),
+            robust: (robust(a), robust(b)),
+            p: stats::mann_whitney(&kept_values(a), &kept_values(b)).p,
+            peak: (a.peak(), b.peak()),
+            mean: (a.mean(), b.mean()),
+            rank2: (r2a[i], r2b[i]),
+            rank3: (r3a[i], r3b[i]),
+        });
+    }
+    ProtocolComparison {
+        dir: other_dir.to_path_buf(),
+        protocols: (protocol(this), protocol(other)),
+        rows,
+        rising,
+        moved,
+        held: (held(this), held(other)),
+        rho: rank_correlation(&pairs),
+        this_verdicts: (principal::judge(this), principal::support(this)),
+        other_verdicts: (principal::judge(other), principal::support(other)),
+        trial_s: robustness::ChangeNames::of(&this[0].runs[0].eval).trial_s,
+    }
+}
+
+/// "The two protocols side by side" into `md`, and protocols.csv, per type.
+pub(super) fn protocols_section(md: &mut String, out: &mut Output, c: &ProtocolComparison) {
+    let (pa, pb) = c.protocols;
     let _ = writeln!(
         md,
         "## The two protocols side by side\n\nThis study (evaluation `{pa}`) beside `{}` (evaluation `{pb}`), the same experiment in every other setting (docs/varied/README.md states the questions and their criteria, written before the varied study ran). Held-out robustness: the robustness census of each study (single trials of the paper's protocol under changes evolution never saw; kept over the nominal trial's fitness); p: two-sided Mann-Whitney U between the two sets of ten kept values (a champion without one counted as 0). Ranks: 1 = highest.\n\n| type | median kept ({pa}) | median kept ({pb}) | robust ({pa}) | robust ({pb}) | p | Table 2 rank ({pa}) | Table 2 rank ({pb}) | Table 3 rank ({pa}) | Table 3 rank ({pb}) |\n|---|---|---|---|---|---|---|---|---|---|",
-        other_dir.display()
+        c.dir.display()
     );
     let mut csv = CsvFile::new(&[
         "type",
@@ -296,89 +397,47 @@ pub(super) fn protocols_section(
         "table3_rank_this",
         "table3_rank_other",
     ]);
-    let col = |f: &dyn Fn(&TypeResult) -> f64, side: usize| -> Vec<f64> {
-        pairs
-            .iter()
-            .map(|(a, b)| f(if side == 0 { a } else { b }))
-            .collect()
+    let f = |x: f64| {
+        if x.is_finite() {
+            format!("{x:.2}")
+        } else {
+            "-".into()
+        }
     };
-    let (r2a, r2b) = (
-        descending_ranks(&col(&|t| t.peak(), 0)),
-        descending_ranks(&col(&|t| t.peak(), 1)),
-    );
-    let (r3a, r3b) = (
-        descending_ranks(&col(&|t| t.mean(), 0)),
-        descending_ranks(&col(&|t| t.mean(), 1)),
-    );
-    let mut rising = 0;
-    let mut moved = Vec::new();
-    for (i, (a, b)) in pairs.iter().enumerate() {
-        let (ka, kb) = (kept_values(a), kept_values(b));
-        let med = |t: &TypeResult| {
-            robustness::median(
-                t.runs
-                    .iter()
-                    .filter_map(|r| r.robustness.as_ref()?.kept)
-                    .collect(),
-            )
-        };
-        let (ma, mb) = (med(a), med(b));
-        let robust = |t: &TypeResult| {
-            t.runs
-                .iter()
-                .filter(|r| r.robustness.as_ref().is_some_and(|k| k.robust()))
-                .count()
-        };
-        let p = stats::mann_whitney(&ka, &kb).p;
-        if ma > mb {
-            rising += 1;
-        }
-        for (table, ra, rb) in [("Table 2", &r2a, &r2b), ("Table 3", &r3a, &r3b)] {
-            if (ra[i] - rb[i]).abs() >= 4.0 {
-                moved.push(format!("{} ({table}: {} -> {})", a.net.id, rb[i], ra[i]));
-            }
-        }
-        let f = |x: f64| {
-            if x.is_finite() {
-                format!("{x:.2}")
-            } else {
-                "-".into()
-            }
-        };
+    for r in &c.rows {
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            a.net.id,
-            f(ma),
-            f(mb),
-            robust(a),
-            robust(b),
-            stats::p_text(p),
-            r2a[i],
-            r2b[i],
-            r3a[i],
-            r3b[i]
+            r.id,
+            f(r.kept.0),
+            f(r.kept.1),
+            r.robust.0,
+            r.robust.1,
+            stats::p_text(r.p),
+            r.rank2.0,
+            r.rank2.1,
+            r.rank3.0,
+            r.rank3.1
         );
         csv.row([
-            a.net.id.to_string(),
-            ma.to_string(),
-            mb.to_string(),
-            robust(a).to_string(),
-            robust(b).to_string(),
-            p.to_string(),
-            a.peak().to_string(),
-            b.peak().to_string(),
-            a.mean().to_string(),
-            b.mean().to_string(),
-            r2a[i].to_string(),
-            r2b[i].to_string(),
-            r3a[i].to_string(),
-            r3b[i].to_string(),
+            r.id.to_string(),
+            r.kept.0.to_string(),
+            r.kept.1.to_string(),
+            r.robust.0.to_string(),
+            r.robust.1.to_string(),
+            r.p.to_string(),
+            r.peak.0.to_string(),
+            r.peak.1.to_string(),
+            r.mean.0.to_string(),
+            r.mean.1.to_string(),
+            r.rank2.0.to_string(),
+            r.rank2.1.to_string(),
+            r.rank3.0.to_string(),
+            r.rank3.1.to_string(),
         ]);
     }
-    let (ha, hb) = (held(this), held(other));
-    let names = robustness::ChangeNames::of(&this[0].runs[0].eval);
-    let t = names.trial_s.as_str();
+    let (ha, hb) = &c.held;
+    let t = c.trial_s.as_str();
     let overall = if ha.median_kept > hb.median_kept && ha.robust > hb.robust {
         "rises"
     } else if ha.median_kept < hb.median_kept && ha.robust < hb.robust {
@@ -386,38 +445,39 @@ pub(super) fn protocols_section(
     } else {
         "is mixed"
     };
-    let ((rho2, range2), (rho3, range3)) = rank_correlation(&pairs);
+    let ((rho2, range2), (rho3, range3)) = &c.rho;
+    let (rho2, rho3) = (*rho2, *rho3);
     let _ = writeln!(
         md,
-        "\n**Held-out robustness {overall}** from `{pb}` to `{pa}`: median kept {:.2} against {:.2}, robust {} of {} against {} of {}; the median kept rises in {rising} of {} types.\n\n**Ranks between the protocols**: Spearman rho of the Table 2 peaks {rho2:.3} (bootstrap of both studies' runs: {}), of the Table 3 means {rho3:.3} ({}): the order is {} (Table 2) and {} (Table 3) by the pre-registered rule (kept at rho >= 0.8, changed below 0.5). Types whose rank moves by 4 or more: {}.\n",
+        "\n**Held-out robustness {overall}** from `{pb}` to `{pa}`: median kept {:.2} against {:.2}, robust {} of {} against {} of {}; the median kept rises in {} of {} types.\n\n**Ranks between the protocols**: Spearman rho of the Table 2 peaks {rho2:.3} (bootstrap of both studies' runs: {}), of the Table 3 means {rho3:.3} ({}): the order is {} (Table 2) and {} (Table 3) by the pre-registered rule (kept at rho >= 0.8, changed below 0.5). Types whose rank moves by 4 or more: {}.\n",
         ha.median_kept,
         hb.median_kept,
         ha.robust,
         ha.champions,
         hb.robust,
         hb.champions,
-        pairs.len(),
+        c.rising,
+        c.rows.len(),
         range2.text(),
         range3.text(),
         order_words(rho2),
         order_words(rho3),
-        if moved.is_empty() {
+        if c.moved.is_empty() {
             "none".to_string()
         } else {
-            moved.join(", ")
+            c.moved.join(", ")
         }
     );
     // the eleven under both
-    let (ja, sa) = (principal::judge(this), principal::support(this));
-    let (jb, sb) = (principal::judge(other), principal::support(other));
+    let ((ja, sa), (jb, sb)) = (&c.this_verdicts, &c.other_verdicts);
     let _ = writeln!(
         md,
         "**The eleven principal results under both protocols** ({} hold under `{pa}`, {} under `{pb}`; support: the fraction of bootstrap replicates in which a result holds):\n\n| # | result | {pa} | support | {pb} | support |\n|---|---|---|---|---|---|",
-        principal::count_holding(&ja),
-        principal::count_holding(&jb)
+        principal::count_holding(ja),
+        principal::count_holding(jb)
     );
     let mut differ = Vec::new();
-    for ((a, s), (b, t)) in ja.iter().zip(&sa).zip(jb.iter().zip(&sb)) {
+    for ((a, s), (b, t)) in ja.iter().zip(sa).zip(jb.iter().zip(sb)) {
         if a.verdict != b.verdict {
             differ.push(a.number.to_string());
         }
