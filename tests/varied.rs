@@ -382,6 +382,21 @@ fn a_varied_report_has_its_trials_and_puts_the_two_protocols_side_by_side() {
     }
     let protocols = std::fs::read_to_string(out.join("protocols.csv")).unwrap();
     assert_eq!(protocols.lines().count(), 3, "{protocols}");
+    // an effect size beside each p: the rank-biserial r of the kept values, in [-1, 1]
+    let head: Vec<&str> = protocols.lines().next().unwrap().split(',').collect();
+    let k = head
+        .iter()
+        .position(|c| *c == "kept_effect_r")
+        .expect("kept_effect_r");
+    for line in protocols.lines().skip(1) {
+        let r: f64 = line.split(',').nth(k).unwrap().parse().unwrap();
+        assert!((-1.0..=1.0).contains(&r), "{line}");
+    }
+    let side_by_side = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        side_by_side.contains("| p | r | Table 2 rank"),
+        "{side_by_side}"
+    );
     // the paper study's report is as before: no varied section, and a comparison with a
     // folder of another experiment is the plain one
     let out2 = tmp.path().join("report2");

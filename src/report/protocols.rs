@@ -260,8 +260,11 @@ pub(super) struct ProtocolRow {
     /// Median kept and robust champions, this study's and the other's.
     kept: (f64, f64),
     robust: (usize, usize),
-    /// Two-sided Mann-Whitney U between the two sets of kept values.
+    /// Two-sided Mann-Whitney U between the two sets of kept values, and its effect size
+    /// (rank-biserial r = 2U/(n1 n2) - 1: +1 when every kept value of this study is above
+    /// every one of the other's).
     p: f64,
+    effect_r: f64,
     /// m: Table 2 peak and Table 3 mean, this and the other.
     peak: (f64, f64),
     mean: (f64, f64),
@@ -348,11 +351,14 @@ pub(super) fn compare_protocols(
                 moved.push(format!("{} ({table}: {} -> {})", a.net.id, rb[i], ra[i]));
             }
         }
+        let (ka, kb) = (kept_values(a), kept_values(b));
+        let mw = stats::mann_whitney(&ka, &kb);
         rows.push(ProtocolRow {
             id: a.net.id,
             kept: (ma, mb),
             robust: (robust(a), robust(b)),
-            p: stats::mann_whitney(&kept_values(a), &kept_values(b)).p,
+            p: mw.p,
+            effect_r: 2.0 * mw.u / (ka.len() * kb.len()) as f64 - 1.0,
             peak: (a.peak(), b.peak()),
             mean: (a.mean(), b.mean()),
             rank2: (r2a[i], r2b[i]),
@@ -378,7 +384,7 @@ pub(super) fn protocols_section(md: &mut String, out: &mut Output, c: &ProtocolC
     let (pa, pb) = c.protocols;
     let _ = writeln!(
         md,
-        "## The two protocols side by side\n\nThis study (evaluation `{pa}`) beside `{}` (evaluation `{pb}`), the same experiment in every other setting (docs/varied/README.md states the questions and their criteria, written before the varied study ran). Held-out robustness: the robustness census of each study (single trials of the paper's protocol under changes evolution never saw; kept over the nominal trial's fitness); p: two-sided Mann-Whitney U between the two sets of ten kept values (a champion without one counted as 0). Ranks: 1 = highest.\n\n| type | median kept ({pa}) | median kept ({pb}) | robust ({pa}) | robust ({pb}) | p | Table 2 rank ({pa}) | Table 2 rank ({pb}) | Table 3 rank ({pa}) | Table 3 rank ({pb}) |\n|---|---|---|---|---|---|---|---|---|---|",
+        "## The two protocols side by side\n\nThis study (evaluation `{pa}`) beside `{}` (evaluation `{pb}`), the same experiment in every other setting (docs/varied/README.md states the questions and their criteria, written before the varied study ran). Held-out robustness: the robustness census of each study (single trials of the paper's protocol under changes evolution never saw; kept over the nominal trial's fitness); p: two-sided Mann-Whitney U between the two sets of ten kept values (a champion without one counted as 0); r: its effect size (rank-biserial, 2U/(n1 n2) - 1: +1 when every kept value under `{pa}` is above every one under `{pb}`). Ranks: 1 = highest.\n\n| type | median kept ({pa}) | median kept ({pb}) | robust ({pa}) | robust ({pb}) | p | r | Table 2 rank ({pa}) | Table 2 rank ({pb}) | Table 3 rank ({pa}) | Table 3 rank ({pb}) |\n|---|---|---|---|---|---|---|---|---|---|---|",
         c.dir.display()
     );
     let mut csv = CsvFile::new(&[
@@ -388,6 +394,7 @@ pub(super) fn protocols_section(md: &mut String, out: &mut Output, c: &ProtocolC
         "robust_this",
         "robust_other",
         "kept_p",
+        "kept_effect_r",
         "peak_this_m",
         "peak_other_m",
         "mean_this_m",
@@ -407,13 +414,14 @@ pub(super) fn protocols_section(md: &mut String, out: &mut Output, c: &ProtocolC
     for r in &c.rows {
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {:+.2} | {} | {} | {} | {} |",
             r.id,
             f(r.kept.0),
             f(r.kept.1),
             r.robust.0,
             r.robust.1,
             stats::p_text(r.p),
+            r.effect_r,
             r.rank2.0,
             r.rank2.1,
             r.rank3.0,
@@ -426,6 +434,7 @@ pub(super) fn protocols_section(md: &mut String, out: &mut Output, c: &ProtocolC
             r.robust.0.to_string(),
             r.robust.1.to_string(),
             r.p.to_string(),
+            r.effect_r.to_string(),
             r.peak.0.to_string(),
             r.peak.1.to_string(),
             r.mean.0.to_string(),
