@@ -149,6 +149,32 @@ def test_replay_agrees_with_evaluate_and_ends_at_the_trial_end():
     assert longer["trial_end"] == first["trial_end"]
 
 
+def test_replay_trace_is_the_clis_trace_csv(tmp_path):
+    # `replay(trace=True)` returns trace.csv's columns, the same numbers as `replay --trace`
+    record = REPO / "docs" / "results" / "runs" / "6R" / "seed0" / "peak.json"
+    r = gaswalk.replay(gaswalk.Genome.load(str(record)), trace=True)
+    t = r["trace"]
+    subprocess.run(
+        [str(BIN), "replay", str(record), "--trace", "--no-figures", "--out", str(tmp_path / "r")],
+        check=True,
+        capture_output=True,
+    )
+    lines = (tmp_path / "r" / "trace.csv").read_text().splitlines()
+    names = lines[0].split(",")
+    assert list(t) == names
+    assert {"out_1", "gas1_16", "gain_16", "emitting_1"} <= set(names)
+    assert len(t["step"]) == len(lines) - 1 == r["trial_end"]
+    rows = [[float(x) for x in line.split(",")] for line in lines[1:]]
+    # the CSV writes each f32 in its shortest form: equal as float32
+    for k, name in enumerate(names):
+        csv = np.array([row[k] for row in rows], dtype=np.float32)
+        assert np.array_equal(t[name].astype(np.float32), csv), name
+    # a type without gas has no gas columns; a PNN has its weights' summary
+    pnn = gaswalk.replay(gaswalk.Genome.load(str(REPO / "docs/results/runs/3R/seed0/peak.json")), trace=True)
+    assert "plastic_mean" in pnn["trace"] and "gas1_1" not in pnn["trace"]
+    assert "trace" not in gaswalk.replay(gaswalk.Genome.load(str(record)))
+
+
 def test_model_presets_and_overrides():
     default = gaswalk.model()
     assert gaswalk.model("calibrated") == default
