@@ -3,28 +3,28 @@
 //! correlations with the paper, gait analysis, Figures 1-2 and the judgement of the paper's
 //! eleven principal results (docs/model.md sections 6, 10).
 
-pub mod calibration;
-pub mod ceiling;
+pub(crate) mod calibration;
+pub(crate) mod ceiling;
 pub mod census;
 mod compare;
 pub mod cyclic;
-pub mod figures;
-pub mod findings;
+pub(crate) mod figures;
+pub(crate) mod findings;
 mod gaits;
 mod lead;
 pub mod load;
 mod mann_whitney;
-pub mod network;
-pub mod numbers;
-pub mod output;
-pub mod paper;
+pub(crate) mod network;
+pub(crate) mod numbers;
+pub(crate) mod output;
+pub(crate) mod paper;
 pub mod plots;
-pub mod principal;
+pub(crate) mod principal;
 mod protocols;
-pub mod robustness;
+pub(crate) mod robustness;
 pub mod stats;
-pub mod summary;
-pub mod sweep;
+pub(crate) mod summary;
+pub(crate) mod sweep;
 mod tables;
 mod verdicts;
 
@@ -88,7 +88,7 @@ fn figures(f: &Findings, md: &mut String, out: &mut Output) -> Result<()> {
 }
 
 /// The whole report in memory: report.md's text and every other file it makes.
-pub fn render(f: &Findings, with_figures: bool) -> Result<(String, Output)> {
+pub(crate) fn render(f: &Findings, with_figures: bool) -> Result<(String, Output)> {
     let (mut md, mut out) = (String::new(), Output::new());
     for section in SECTIONS {
         section(f, &mut md, &mut out);
@@ -169,7 +169,7 @@ pub fn write_report(
 }
 
 /// Write the whole report; returns the path of report.md and what it found.
-pub fn write_report_summary(
+pub(crate) fn write_report_summary(
     results_dir: &Path,
     out: &Path,
     figures: bool,

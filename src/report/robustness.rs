@@ -42,8 +42,7 @@ pub struct ChangeNames {
     pub columns: [String; 6],
     pub trial_s: String,
     pub extended_s: String,
-    /// The run's own dt (ms) and friction coefficient, as the sentences quote them.
-    pub dt_ms: String,
+    /// The run's own friction coefficient, as the sentences quote it.
     pub friction: String,
 }
 
@@ -72,7 +71,6 @@ impl ChangeNames {
             columns: CHANGES.map(column),
             trial_s: n(trial),
             extended_s: n(trial * extend),
-            dt_ms: n(eval.model.dt * 1000.0),
             friction: n(eval.model.friction_mu),
         }
     }

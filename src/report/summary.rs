@@ -13,7 +13,6 @@ use crate::report::stats;
 /// What a report found, for the sweep table (`sweep.md`).
 pub struct Summary {
     pub runs: usize,
-    pub types: usize,
     /// The highest Table 2 peak, the median of the Table 2 peaks and of the Table 3 means (m).
     pub peak_max: f64,
     pub peak_median: f64,
@@ -71,7 +70,6 @@ impl Summary {
         let cyclic: usize = types_res.iter().map(|t| t.cyclic_runs()).sum();
         Summary {
             runs: total_runs,
-            types: types_res.len(),
             peak_max: c.peaks.iter().copied().fold(f64::NEG_INFINITY, f64::max),
             peak_median: stats::median(&c.peaks),
             mean_median: stats::median(&c.means),
