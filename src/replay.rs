@@ -205,7 +205,7 @@ impl FileReplay {
 
 /// Replay `g` as the evaluation `key` (which draws the PNN weights; other types ignore it).
 pub fn replay(g: &Genome, key: WeightsKey, s: &EvalSettings, steps: usize) -> Replay {
-    replay_observed(g, key, s, steps, &mut |_| {})
+    replay_with(g, key, s, steps, None)
 }
 
 /// What an observer of a replay sees after each network step: the step (1-based), the
@@ -227,6 +227,18 @@ pub fn replay_observed(
     steps: usize,
     observe: &mut dyn FnMut(AfterStep),
 ) -> Replay {
+    replay_with(g, key, s, steps, Some(observe))
+}
+
+/// The one replay loop; the contact sensors are read for an observer only (the network
+/// step reads its own).
+fn replay_with(
+    g: &Genome,
+    key: WeightsKey,
+    s: &EvalSettings,
+    steps: usize,
+    mut observe: Option<&mut dyn FnMut(AfterStep)>,
+) -> Replay {
     let lay = layout_for(g.net, s.gasnet_input, &s.readings);
     let m = TrialModel::<f32>::new(&s.model, g.net.output_range());
     let mut body = BipedLanes::<f32>::standing(&s.model);
@@ -240,14 +252,16 @@ pub fn replay_observed(
     let mut exploded = false;
     for step in 1..=steps.max(s.steps) {
         let clock = body.clock;
-        let contact = contact_sensors(&m, &body);
+        let contact = observe.is_some().then(|| contact_sensors(&m, &body));
         network_step(&m, &lay, &mut body, &mut blk);
-        observe(AfterStep {
-            step,
-            layout: &lay,
-            block: &blk,
-            contact,
-        });
+        if let (Some(observe), Some(contact)) = (observe.as_mut(), contact) {
+            observe(AfterStep {
+                step,
+                layout: &lay,
+                block: &blk,
+                contact,
+            });
+        }
         if step == s.steps {
             biped::observe(&m.body, &mut body);
         }

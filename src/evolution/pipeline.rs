@@ -47,6 +47,11 @@ pub struct Pipeline {
     /// Scratch of [`Pipeline::issue`], kept so that issuing allocates nothing once grown.
     candidates: Vec<(u64, Members)>,
     issued_now: Vec<(u64, ga::Offspring)>,
+    /// [cell] the population as the candidate being looked at finds it: fitness, the open
+    /// evaluation whose genome now holds the cell (None: the committed one), unsettled.
+    seen_fitness: Vec<f64>,
+    seen_from: Vec<Option<u64>>,
+    unsettled: Vec<bool>,
 }
 
 impl Pipeline {
@@ -92,9 +97,17 @@ impl Pipeline {
         // unsettled while an earlier writer is still out (issued and not back, or waiting
         // and possibly writing it). Issued evaluations count only for the later candidates:
         // one issued out of order may replace a cell an earlier waiting tournament reads.
-        let mut fitness = state.fitness.clone();
-        let mut genome: Vec<&Genome> = state.population.iter().collect();
-        let mut unsettled = vec![false; state.population.len()];
+        // (scratch kept in the pipeline: issuing allocates nothing once grown)
+        let size = state.population.len();
+        let mut fitness = std::mem::take(&mut self.seen_fitness);
+        fitness.clear();
+        fitness.extend_from_slice(&state.fitness);
+        let mut from = std::mem::take(&mut self.seen_from);
+        from.clear();
+        from.resize(size, None);
+        let mut unsettled = std::mem::take(&mut self.unsettled);
+        unsettled.clear();
+        unsettled.resize(size, false);
         let mut issued_before = self.open.iter().peekable();
         let reads = |m: &Members| [m.principal, m.others[0], m.others[1]];
         let net = state.spec.net;
@@ -110,11 +123,11 @@ impl Pipeline {
             )
         });
         for (n, m) in candidates.drain(..).chain(fresh) {
-            while let Some((_, o)) = issued_before.next_if(|(&e, _)| e < p + n) {
+            while let Some((&e, o)) = issued_before.next_if(|(&e, _)| e < p + n) {
                 match o.outcome {
                     Some(back) => {
                         fitness[o.cell] = back.fitness;
-                        genome[o.cell] = &o.genome;
+                        from[o.cell] = Some(e);
                         unsettled[o.cell] = false;
                     }
                     None => unsettled[o.cell] = true,
@@ -137,7 +150,10 @@ impl Pipeline {
                 n,
                 &state.spec.eval.readings,
                 &state.spec.ga,
-                |c| genome[c],
+                |c| match from[c] {
+                    Some(e) => &self.open[&e].genome,
+                    None => &state.population[c],
+                },
                 &fitness,
             );
             unsettled[o.target] = true;
@@ -150,6 +166,9 @@ impl Pipeline {
         self.next_tournament = self.next_tournament.max(limit);
         self.candidates = candidates;
         self.issued_now = issued_now;
+        self.seen_fitness = fitness;
+        self.seen_from = from;
+        self.unsettled = unsettled;
     }
 
     /// The genome of issued evaluation `e`.

@@ -95,7 +95,7 @@ pub(super) fn compare_folders(
                 peaks: (t.peak(), u.peak()),
                 means: (t.mean(), u.mean()),
                 p: mw.p,
-                effect_r: 2.0 * mw.u / (fa.len() * fb.len()) as f64 - 1.0,
+                effect_r: mw.effect_r,
             })
         })
         .collect();

@@ -351,14 +351,13 @@ pub(super) fn compare_protocols(
                 moved.push(format!("{} ({table}: {} -> {})", a.net.id, rb[i], ra[i]));
             }
         }
-        let (ka, kb) = (kept_values(a), kept_values(b));
-        let mw = stats::mann_whitney(&ka, &kb);
+        let mw = stats::mann_whitney(&kept_values(a), &kept_values(b));
         rows.push(ProtocolRow {
             id: a.net.id,
             kept: (ma, mb),
             robust: (robust(a), robust(b)),
             p: mw.p,
-            effect_r: 2.0 * mw.u / (ka.len() * kb.len()) as f64 - 1.0,
+            effect_r: mw.effect_r,
             peak: (a.peak(), b.peak()),
             mean: (a.mean(), b.mean()),
             rank2: (r2a[i], r2b[i]),

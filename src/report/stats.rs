@@ -48,6 +48,9 @@ pub struct MannWhitney {
     /// Two-sided p-value.
     pub p: f64,
     pub exact: bool,
+    /// The rank-biserial effect size r = 2U/(n1 n2) - 1: +1 when every value of the first
+    /// sample is above every one of the second, -1 the reverse.
+    pub effect_r: f64,
 }
 
 /// Two-sided Mann-Whitney U test of samples a and b.
@@ -58,6 +61,7 @@ pub fn mann_whitney(a: &[f64], b: &[f64]) -> MannWhitney {
     let r = ranks(&all);
     let r1: f64 = r[..n1].iter().sum();
     let u = r1 - (n1 * (n1 + 1)) as f64 / 2.0;
+    let effect_r = 2.0 * u / (n1 * n2) as f64 - 1.0;
     let has_ties = {
         let mut s = all.clone();
         s.sort_by(f64::total_cmp);
@@ -74,6 +78,7 @@ pub fn mann_whitney(a: &[f64], b: &[f64]) -> MannWhitney {
             u,
             p: (2.0 * lower.min(upper)).min(1.0),
             exact: true,
+            effect_r,
         };
     }
     // Normal approximation with tie correction and continuity correction.
@@ -98,6 +103,7 @@ pub fn mann_whitney(a: &[f64], b: &[f64]) -> MannWhitney {
             u,
             p: 1.0,
             exact: false,
+            effect_r,
         };
     }
     let z = ((u - mean).abs() - 0.5).max(0.0) / var.sqrt();
@@ -105,6 +111,7 @@ pub fn mann_whitney(a: &[f64], b: &[f64]) -> MannWhitney {
         u,
         p: (2.0 * normal_tail(z)).min(1.0),
         exact: false,
+        effect_r,
     }
 }
 
