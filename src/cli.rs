@@ -380,8 +380,8 @@ impl Command {
         match self {
             Command::Reproduce(args) => {
                 args.run()?;
-                let path = ReportPlan::new(&args.out, None, true, None, false)?.run()?;
-                crate::say!("report: {}", path.display());
+                let plan = ReportPlan::new(&args.out, None, true, None, false)?;
+                crate::say!("report: {}", plan.run()?.display());
                 Ok(())
             }
             Command::Study(args) => args.run(),
@@ -397,17 +397,15 @@ impl Command {
             }
             Command::Inspect(a) => print_stdout(&inspect(&a.given())?),
             Command::Evolve(a) => {
-                let net = types::find(&a.net_type)?;
-                let s = a.common.given().settings()?;
+                let (net, s) = (types::find(&a.net_type)?, a.common.given().settings()?);
                 let plan = StudyPlan::single(net, a.seed, &s, a.out, a.common.force);
                 crate::say!("{}", plan.closing(&plan.run()?));
                 Ok(())
             }
             Command::Report(a) => {
-                let figures = !a.no_figures;
-                let plan = ReportPlan::new(&a.results, a.out, figures, a.compare, a.allow_mixed)?;
-                let path = plan.run()?;
-                crate::say!("report written to {}", path.display());
+                let plan =
+                    ReportPlan::new(&a.results, a.out, !a.no_figures, a.compare, a.allow_mixed)?;
+                crate::say!("report written to {}", plan.run()?.display());
                 Ok(())
             }
             Command::Replay(a) => {

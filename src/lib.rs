@@ -1,20 +1,15 @@
 //! gaswalk: evolves GasNets, CTRNNs and plastic networks as controllers of a planar biped,
 //! reproducing McHale & Husbands (see docs/model.md). (No evolved biped walks yet.)
 //!
-//! Modules, one concept each, lowest layer first (ARCHITECTURE.md has the order):
-//! - [`error`], [`environment`], [`files`], [`config`]: errors with exit codes, the only
-//!   reader of environment variables, atomic writes and locks, input parsing;
-//! - [`rng`], [`readings`], [`genome`], [`settings`]: random streams, the contested readings,
-//!   network types and genomes, what decides a result (and a study's grid);
-//! - [`phenotype`], [`encoding`]: a genome decoded for the kernels; genomes as points of a
-//!   box, for continuous optimisers (the Python module's `Encoding`);
-//! - [`records`], [`archive`]: every file format; a folder of runs as a verified archive;
-//! - [`simulate`]: the biped alone under a schedule of rest angles;
-//! - [`evolution`]: trials, lane pools, the GA, a run's state and folder, studies;
-//! - [`replay`], [`trace`], [`sweep`], [`report`]: one genome again and what its network
-//!   did, many studies, their tables and figures;
+//! Two crates: the model and the study engine are `gaswalk-core` (core/, re-exported here
+//! module by module, so `gaswalk::genome`, `gaswalk::study`, ... are the paths); this crate
+//! adds what needs plotting, images, tarballs and digests, and the commands:
+//! - [`archive`]: a folder of runs as a verified archive (its manifest, `archive::manifest`);
+//! - [`report`]: the study's tables, tests, verdicts and figures, and the sweep report;
 //! - [`commands`]: one plan per command, checked before anything is written;
 //! - [`cli`]: raw arguments into those plans.
+//!
+//! ARCHITECTURE.md has the layer order across both crates.
 
 // Index loops are kept where they read like the equations' sums over i and j.
 #![allow(clippy::needless_range_loop)]
@@ -22,25 +17,11 @@
 pub mod archive;
 pub mod cli;
 pub mod commands;
-pub mod config;
-pub mod encoding;
-pub mod environment;
-pub mod error;
-pub mod evolution;
-pub mod files;
-pub mod genome;
-pub mod phenotype;
-pub mod readings;
-pub mod records;
-pub mod replay;
 pub mod report;
-pub mod rng;
-pub mod settings;
-pub mod simulate;
-pub mod sweep;
-pub mod trace;
 
-pub use gaswalk_kernels as kernels;
-// The evolution modules at the crate root as well, so `gaswalk::ga`, `gaswalk::study`, ...
-// stay the public paths.
-pub use evolution::{engine, evaluate, ga, pipeline, run, study};
+// the core's modules at this crate's root, so the two crates read as one library
+pub use gaswalk_core::{
+    config, encoding, engine, environment, error, evaluate, evolution, files, ga, genome, kernels,
+    phenotype, pipeline, readings, records, replay, rng, run, say, settings, simulate, study,
+    sweep, trace,
+};

@@ -1,5 +1,5 @@
 //! ARCHITECTURE.md "Adding a network type", followed: a 15th type ("15I", a CTRNN on the I sensor
-//! layout) added as the guide's one entry in `src/genome/types.rs` (built with
+//! layout) added as the guide's one entry in `core/src/genome/types.rs` (built with
 //! `cargo test --release --features example-type --test extension`; CI runs it), then a short
 //! study and its report with it. A type the paper does not have is reported as such and
 //! takes no part in the paper ranks, the correlations, the ceiling or the principal results.

@@ -110,19 +110,31 @@ fn check(
     bad.into_iter().collect()
 }
 
+/// The two crates' source folders: the core (core/src) and the crate above it (src), whose
+/// root re-exports the core's modules, so one order spans both.
+const CRATE_SOURCES: [&str; 2] = ["core/src", "src"];
+
 #[test]
-fn the_crate_uses_only_lower_layers() {
+fn the_crates_use_only_lower_layers() {
     let order = declared("Layer order:");
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     // the evolution modules are re-exported at the crate root (gaswalk::ga, ...)
     let evolution = [
         "ga", "engine", "evaluate", "pipeline", "run", "study", "trial",
     ];
+    let files: Vec<PathBuf> = CRATE_SOURCES
+        .iter()
+        .flat_map(|d| rust_files(&root.join(d)))
+        .collect();
     let bad = check(
         &order,
-        &rust_files(&src),
+        &files,
         false,
         |f| {
+            let src = CRATE_SOURCES
+                .iter()
+                .map(|d| root.join(d))
+                .find(|d| f.starts_with(d))?;
             let rel = f.strip_prefix(&src).unwrap();
             let top = rel.iter().next()?.to_str()?.trim_end_matches(".rs");
             (top != "lib" && top != "main").then(|| top.to_string())
@@ -142,6 +154,40 @@ fn the_crate_uses_only_lower_layers() {
         "references against the layer order:\n{}",
         bad.join("\n")
     );
+    // the core is below everything of the crate above it: a module of src/ that the core
+    // would need is in the wrong crate (the compiler refuses the reference; the order says
+    // where the line is)
+    let core_modules: Vec<String> = rust_files(&root.join("core/src"))
+        .iter()
+        .filter_map(|f| {
+            let rel = f.strip_prefix(root.join("core/src")).ok()?;
+            let top = rel
+                .iter()
+                .next()?
+                .to_str()?
+                .trim_end_matches(".rs")
+                .to_string();
+            (top != "lib").then_some(top)
+        })
+        .collect();
+    let rank = |m: &str| order.iter().position(|o| o == m).unwrap();
+    let highest_core = core_modules.iter().map(|m| rank(m)).max().unwrap();
+    for f in rust_files(&root.join("src")) {
+        let rel = f.strip_prefix(root.join("src")).unwrap();
+        let top = rel
+            .iter()
+            .next()
+            .unwrap()
+            .to_str()
+            .unwrap()
+            .trim_end_matches(".rs");
+        if top != "lib" && top != "main" {
+            assert!(
+                rank(top) > highest_core,
+                "src/{top} is declared below a module of the core crate"
+            );
+        }
+    }
 }
 
 #[test]
@@ -197,10 +243,10 @@ fn the_kernels_use_only_lower_layers() {
 /// ARCHITECTURE.md that starts with `label`, its file stems lowest first, `mod` for the
 /// folder's mod.rs. `crate::<folder>::x`, `super::x` (and, for evolution, the crate-root
 /// re-exports `crate::x`) name file x; `super::item` names mod.rs.
-fn check_folder(label: &str, folder: &str, root_aliases: &[&str]) {
+fn check_folder(label: &str, crate_src: &str, folder: &str, root_aliases: &[&str]) {
     let order = declared(label);
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("src")
+        .join(crate_src)
         .join(folder);
     let files: Vec<PathBuf> = rust_files(&dir)
         .into_iter()
@@ -223,14 +269,14 @@ fn check_folder(label: &str, folder: &str, root_aliases: &[&str]) {
     );
     assert!(
         bad.is_empty(),
-        "references against the order inside src/{folder}:\n{}",
+        "references against the order inside {crate_src}/{folder}:\n{}",
         bad.join("\n")
     );
 }
 
 #[test]
 fn the_report_files_use_only_lower_files() {
-    check_folder("Report layer order:", "report", &[]);
+    check_folder("Report layer order:", "src", "report", &[]);
 }
 
 #[test]
@@ -238,23 +284,23 @@ fn the_evolution_files_use_only_lower_files() {
     let aliases = [
         "ga", "engine", "evaluate", "pipeline", "run", "study", "trial",
     ];
-    check_folder("Evolution layer order:", "evolution", &aliases);
+    check_folder("Evolution layer order:", "core/src", "evolution", &aliases);
 }
 
 #[test]
 fn the_records_files_use_only_lower_files() {
-    check_folder("Records layer order:", "records", &[]);
+    check_folder("Records layer order:", "core/src", "records", &[]);
 }
 
 /// Every name is imported from where it is defined: no glob import of the crate's own
 /// modules (`use super::*` hides which file a name comes from and lets files import each
 /// other in a circle the order above cannot see) and no re-export that keeps an old address,
-/// outside `#[cfg(test)]` modules and the two crate roots.
+/// outside `#[cfg(test)]` modules and the three crate roots.
 #[test]
 fn names_are_imported_from_their_definitions() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut bad = Vec::new();
-    for dir in ["src", "kernels/src"] {
+    for dir in ["src", "core/src", "kernels/src"] {
         for f in rust_files(&root.join(dir)) {
             let text = std::fs::read_to_string(&f).unwrap();
             let before_tests = code(text.split("#[cfg(test)]").next().unwrap_or(""));

@@ -16,7 +16,7 @@ const RESULTS: [&str; 4] = [
     "final_best.json",
 ];
 
-/// `gaswalk ARGS`, aborted just before its `n`-th rename (src/environment.rs's test hook).
+/// `gaswalk ARGS`, aborted just before its `n`-th rename (core/src/environment.rs's test hook).
 fn aborted_at(args: &[String], n: u64) -> Output {
     Gw::new(args)
         .env("GASWALK_ABORT_AT_RENAME", n.to_string())

@@ -137,11 +137,11 @@ fn a_package_lists_no_result_data() {
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let list = String::from_utf8_lossy(&o.stdout);
-    assert!(list.lines().any(|l| l == "src/archive.rs"), "{list}");
+    assert!(list.lines().any(|l| l == "src/archive/mod.rs"), "{list}");
     let data: Vec<&str> = list
         .lines()
         .filter(|l| {
-            gaswalk::records::manifest::is_run_file(l)
+            gaswalk::records::archived::is_run_file(l)
                 || l.ends_with(".tar.xz")
                 || l.ends_with(".manifest")
         })

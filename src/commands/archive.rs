@@ -1,8 +1,8 @@
 //! `archive pack | unpack | verify`: a folder of runs <-> a verified tarball and manifest.
 
 use crate::archive;
+use crate::archive::manifest::Equal;
 use crate::error::{Error, Result};
-use crate::records::manifest::Equal;
 use std::path::{Path, PathBuf};
 
 /// `--equal PREFIX=MANIFEST:OTHER` of `archive pack`.

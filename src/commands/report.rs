@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::files::FolderLock;
-use crate::records::manifest::{unpacked_runs_missing, SWEEP_FILE};
+use crate::records::archived::{unpacked_runs_missing, SWEEP_FILE};
 use crate::report::{sweep::write_sweep_report, write_report};
 use std::path::{Path, PathBuf};
 

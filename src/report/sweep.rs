@@ -13,7 +13,7 @@ use super::stats::mann_whitney;
 use super::{write_report_summary, Summary};
 use crate::error::{Error, Result};
 use crate::files::{read_to_string, write_atomic, CsvFile};
-use crate::records::manifest::SWEEP_FILE;
+use crate::records::archived::SWEEP_FILE;
 use crate::report::output::Output;
 use crate::sweep::{Choice, Sweep, Variant};
 use std::fmt::Write;

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// The Slurm array variables gaswalk reads (src/environment.rs): cleared for every command
+/// The Slurm array variables gaswalk reads (core/src/environment.rs): cleared for every command
 /// a test runs, so that `cargo test` inside a Slurm array job is not silently sharded.
 pub const SLURM_VARIABLES: [&str; 3] = [
     "SLURM_ARRAY_TASK_ID",

@@ -1,5 +1,5 @@
 //! Run archives (docs/model.md section 12, "Run archives"): a folder of runs kept as one
-//! xz-compressed tarball and a manifest of hashes ([`crate::records::manifest`]), the way result
+//! xz-compressed tarball and a manifest of hashes ([`manifest`]), the way result
 //! sets are published beside code. `pack` writes both; `unpack` gives the files back and checks
 //! every one against the manifest; `verify` checks a folder (an extracted archive, or a rerun
 //! made with any later build) against the manifest without the archive.
@@ -8,10 +8,11 @@
 //! machine) and holds each distinct file once: a file whose bytes equal an earlier file's is
 //! a tar hard link to it, which `unpack` turns into a copy.
 
+pub mod manifest;
+
 use crate::error::{io_err, Error, Result};
-use crate::records::manifest::{
-    is_archived_file, results_digest, sha256_hex, Entry, Equal, Manifest, RUN_FILES,
-};
+use crate::records::archived::{is_archived_file, RUN_FILES};
+use manifest::{results_digest, sha256_hex, Entry, Equal, Manifest};
 use std::collections::HashMap;
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -138,7 +139,7 @@ pub fn pack(folder: &Path, archive: &Path, manifest: &Path, equal: &[Equal]) -> 
     leave_out_equal_studies(folder, manifest, equal, &mut files)?;
     if files
         .iter()
-        .all(|f| !crate::records::manifest::is_run_file(f))
+        .all(|f| !crate::records::archived::is_run_file(f))
     {
         return Err(Error::Input(format!(
             "{}: no run files (run.json, peak.json, final_best.json, generations.csv in seed<k> folders)",

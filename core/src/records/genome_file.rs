@@ -66,7 +66,7 @@ pub struct GenomeFile {
 
 /// Read a genome file: a bare genome or a champion record, with its settings.
 pub fn open_genome(path: &Path) -> Result<GenomeFile> {
-    if let Some(m) = super::manifest::archived_in(path) {
+    if let Some(m) = super::archived::archived_in(path) {
         return Err(Error::Input(format!(
             "{}: no such file; it is kept in an archive: `gaswalk archive unpack {}` writes it",
             path.display(),

@@ -1,6 +1,11 @@
 //! Build identity for the records (docs/model.md section 12, "Provenance"): the source commit
 //! this crate was built from, so that every run.json and champion record names the code that
 //! made it. Outside a git checkout (a crates.io package) the commit is "unknown".
+//!
+//! The code watched is the code that computes a result from the settings run.json holds:
+//! this crate and the kernels (and the manifests). The `gaswalk` crate above it (report,
+//! archives, commands, CLI) only reads and writes results, so an edit there does not
+//! rebuild this crate or mark its records "-modified".
 
 use std::process::Command;
 
@@ -13,17 +18,21 @@ fn git(args: &[&str]) -> Option<String> {
 
 fn main() {
     // rerun when the checked-out commit, the index or the sources change
+    // (paths from this crate's folder, core/, in the workspace's checkout)
     for p in [
-        ".git/HEAD",
-        ".git/index",
+        "../.git/HEAD",
+        "../.git/index",
         "src",
-        "kernels/src",
         "Cargo.toml",
+        "../kernels/src",
+        "../kernels/Cargo.toml",
+        "../Cargo.toml",
+        "../Cargo.lock",
     ] {
         println!("cargo:rerun-if-changed={p}");
     }
     if let Some(head) = git(&["symbolic-ref", "-q", "HEAD"]) {
-        println!("cargo:rerun-if-changed=.git/{head}");
+        println!("cargo:rerun-if-changed=../.git/{head}");
     }
     let commit = git(&["rev-parse", "--short=12", "HEAD"]).unwrap_or_else(|| "unknown".into());
     // uncommitted changes to the code (not to docs or results) make the build "-modified"
@@ -33,10 +42,11 @@ fn main() {
         "--untracked-files=no",
         "--",
         "src",
-        "kernels/src",
         "Cargo.toml",
-        "Cargo.lock",
-        "kernels/Cargo.toml",
+        "../kernels/src",
+        "../kernels/Cargo.toml",
+        "../Cargo.toml",
+        "../Cargo.lock",
     ])
     .is_some_and(|s| !s.is_empty());
     let id = if modified && commit != "unknown" {

@@ -246,7 +246,7 @@ fn same_results(a: &Settings, b: &Settings) -> bool {
 /// same sweep, or one with variants added or removed; a variant whose settings changed is
 /// refused (its finished runs would not be what the file says), unless `force`.
 pub fn claim_folder(out: &Path, sweep: &Sweep, text: &str, force: bool) -> Result<()> {
-    let copy = out.join(crate::records::manifest::SWEEP_FILE);
+    let copy = out.join(crate::records::archived::SWEEP_FILE);
     if let Ok(old_text) = std::fs::read_to_string(&copy) {
         if let Ok(old) = Sweep::parse(&old_text, &copy.display().to_string()) {
             let changed: Vec<&str> = sweep

@@ -9,13 +9,13 @@
 //! format this build can read), never on the crate version. Records of format 1 (gaswalk
 //! 0.1.0, without a format number) still read.
 
+pub mod archived;
 pub mod champion;
 pub mod checkpoint;
 pub mod force_journal;
 pub mod generations;
 pub mod genome_file;
 pub mod machine;
-pub mod manifest;
 pub mod run_record;
 pub mod summary;
 pub mod timing;
