@@ -724,27 +724,30 @@ fn the_decision_of_every_folder_state_is_the_table_s() {
     use gaswalk::evolution::decision::{
         decide, Asked, Decided, Decision::*, FilesSeen, Journal::*, JournalSeen, Snapshot, View::*,
     };
-    use serde_json::{json, Value as Json};
-    let settings =
-        |generations: u64, steps: u64| json!({"generations": generations, "trial_steps": steps});
-    let asked_json = settings(6, 800);
-    let asked = Asked {
-        settings: &asked_json,
-        generations: 6,
+    use gaswalk::settings::{RunSpec, Settings};
+    // a run's settings, typed: 1R seed 0 with the defaults but these two
+    let settings = |generations: u64, steps: usize| {
+        let net = gaswalk::genome::types::find("1R").unwrap();
+        let mut spec = gaswalk::study::run_spec(net, 0, &Settings::default());
+        spec.generations = generations;
+        spec.eval.steps = steps;
+        spec
     };
+    let asked_spec = settings(6, 800);
+    let asked = Asked { spec: &asked_spec };
     let unfinished = || FilesSeen {
         finished: false,
         final_best_broken: None,
         run_json: None,
         history_broken: None,
     };
-    let finished = |generations: u64, steps: u64| FilesSeen {
+    let finished = |generations: u64, steps: usize| FilesSeen {
         finished: true,
         final_best_broken: None,
         run_json: Some(Ok(settings(generations, steps))),
         history_broken: None,
     };
-    let journal = |old: FilesSeen, intent: Option<Json>, done: bool| {
+    let journal = |old: FilesSeen, intent: Option<RunSpec>, done: bool| {
         let old_settings = old.run_json.as_ref().and_then(|r| r.as_ref().ok().cloned());
         Some(JournalSeen {
             old,
@@ -875,7 +878,7 @@ fn the_decision_of_every_folder_state_is_the_table_s() {
             "force journal killed before set-aside was done, the forced command",
             folder(
                 unfinished(),
-                journal(finished(6, 400), Some(asked_json.clone()), false),
+                journal(finished(6, 400), Some(asked_spec.clone()), false),
             ),
             false,
             ok(Keep, Replace, Here),
@@ -885,7 +888,7 @@ fn the_decision_of_every_folder_state_is_the_table_s() {
             "force journal after set-aside, the forced command",
             folder(
                 unfinished(),
-                journal(finished(6, 400), Some(asked_json.clone()), true),
+                journal(finished(6, 400), Some(asked_spec.clone()), true),
             ),
             false,
             ok(Keep, StartOrResume, Here),

@@ -118,7 +118,12 @@ fn other_ga_parameters_are_recorded_deterministic_resumable_and_named_by_the_rep
         &[&tmp.path().join("paper.toml"), &ours],
     )
     .refused();
-    assert!(e.contains("ga (only in the saved run)"), "{e}");
+    // every GA key that differs, with both values (compared as typed settings)
+    assert!(e.contains("ga.grid (saved: 6, asked: 10)"), "{e}");
+    assert!(
+        e.contains("ga.crossover_chance (saved: 0.5, asked: 1.0)"),
+        "{e}"
+    );
     // a champion replays to its recorded fitness (a replay refuses any other under the
     // record's own settings; the GA does not enter a trial)
     let r = tmp.path().join("r");

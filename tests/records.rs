@@ -464,3 +464,95 @@ fn a_report_removes_what_its_earlier_report_made_and_it_does_not() {
         "a file it does not own stays"
     );
 }
+
+/// Two runs' settings are compared as typed values, row by row, the rows generated from the
+/// tables that define the settings (every body constant of `PARAMS`, every reading, every
+/// GA key): run.json's every setting is a row and every row a setting of run.json; a number
+/// written another way (300 for 300.0) is the same value; a difference names its key and
+/// both values as run.json writes them; a record of gaswalk 0.1.0 (format 1) equals the same
+/// settings written by this build.
+#[test]
+fn settings_are_compared_as_typed_values_generated_from_the_tables() {
+    use gaswalk::records::run_record::{parse_run_record, settings_json, spec_of};
+    use gaswalk::records::run_settings::{differences, rows, Aside, Value};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/runs/calibration/t80-c20/1R/seed0/run.json");
+    let old = json(&path);
+    assert!(old.get("gaswalk_version").is_some(), "a format 1 record");
+    let spec = spec_of(&old, "old").unwrap();
+    // the same settings as this build writes them: the same rows, no difference
+    let now = settings_json(&spec);
+    assert_eq!(
+        differences(
+            &spec,
+            &spec_of(&now, "now").unwrap(),
+            Aside::Nothing,
+            ("a", "b")
+        ),
+        Vec::<String>::new()
+    );
+    // every setting of run.json is a row, in its order (population aside: grid squared),
+    // and back
+    let mut keys: Vec<String> = Vec::new();
+    for (k, v) in old.as_object().unwrap() {
+        if gaswalk::records::PROVENANCE_KEYS.contains(&k.as_str()) {
+            continue;
+        }
+        match v.as_object() {
+            Some(o) => keys.extend(o.keys().map(|x| format!("{k}.{x}"))),
+            None if k != "population" => keys.push(k.clone()),
+            None => {}
+        }
+    }
+    let table: Vec<String> = rows(&spec).into_iter().map(|(k, _)| k).collect();
+    let ga_rows: Vec<&String> = table.iter().filter(|k| k.starts_with("ga.")).collect();
+    assert_eq!(ga_rows.len(), 9, "the nine GA keys");
+    // the paper's GA and protocol are not written into run.json; every other row is a key
+    // of it, in its order
+    assert!(table.contains(&"evaluation".to_string()));
+    let written: Vec<&str> = table
+        .iter()
+        .filter(|k| !k.starts_with("ga.") && *k != "evaluation")
+        .map(|k| k.as_str())
+        .collect();
+    assert_eq!(
+        written,
+        keys.iter().map(|k| k.as_str()).collect::<Vec<_>>(),
+        "rows against run.json's keys"
+    );
+    assert_eq!(
+        table.iter().filter(|k| k.starts_with("model.")).count(),
+        gaswalk::kernels::biped::model::PARAMS.len()
+    );
+    assert_eq!(
+        table.iter().filter(|k| k.starts_with("readings.")).count(),
+        gaswalk::readings::KEYS.len()
+    );
+    // an integer written for a float is the same value (compared as JSON, 300 != 300.0)
+    let mut edited = old.clone();
+    edited["model"]["hip_stiffness"] = serde_json::json!(300);
+    assert_ne!(
+        edited["model"]["hip_stiffness"],
+        old["model"]["hip_stiffness"]
+    );
+    let same = parse_run_record(edited, "edited").unwrap().spec();
+    assert!(differences(&spec, &same, Aside::Nothing, ("a", "b")).is_empty());
+    // a difference names the key and both values, as run.json writes them
+    let mut other = spec.clone();
+    other.eval.model.friction_mu = 0.5;
+    other.eval.evaluation = gaswalk::readings::Evaluation::Varied;
+    other.seed = 3;
+    assert_eq!(
+        differences(&spec, &other, Aside::TypeAndSeed, ("saved", "asked")),
+        vec![
+            "evaluation (saved: \"paper\", asked: \"varied\")".to_string(),
+            "model.friction_mu (saved: 0.8, asked: 0.5)".to_string(),
+        ]
+    );
+    assert_eq!(
+        differences(&spec, &other, Aside::Nothing, ("saved", "asked"))[0],
+        "seed (saved: 0, asked: 3)"
+    );
+    assert_eq!(Value::Number(300.0).to_string(), "300.0");
+    assert_eq!(Value::Count(300).to_string(), "300");
+}

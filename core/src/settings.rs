@@ -58,7 +58,7 @@ impl Default for GaParams {
 }
 
 /// The keys of `[ga]`, in record order, with what each allows.
-const GA_KEYS: [(&str, &str); 9] = [
+pub const GA_KEYS: [(&str, &str); 9] = [
     ("grid", "an integer in 3..=100"),
     ("walk_max", "an integer in 1..=20"),
     ("mutated_fraction", "a number in [0, 1]"),

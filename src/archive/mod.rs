@@ -12,6 +12,8 @@ pub mod manifest;
 
 use crate::error::{io_err, Error, Result};
 use crate::records::archived::{is_archived_file, RUN_FILES};
+use crate::records::run_record::spec_of;
+use crate::records::run_settings::{differences, Aside};
 use manifest::{results_digest, sha256_hex, Entry, Equal, Manifest};
 use std::collections::HashMap;
 use std::io::Read;
@@ -555,18 +557,20 @@ pub struct Verified {
     pub extra: Vec<String>,
 }
 
-/// Compare the run files under `folder` with the manifest, file by file (a study it records
-/// as equal to another manifest's, with that manifest's entries).
 /// Why a champion record's embedded settings are not its run's (the run.json beside it),
 /// if they are not: a record edited so, or moved beside another run, replays otherwise.
+/// Compared as typed settings (`records::run_settings`).
 fn settings_not_its_runs(record: &Path, bytes: &[u8]) -> Option<String> {
     let j: serde_json::Value = serde_json::from_slice(bytes).ok()?;
     let settings = j.get("settings")?;
     let run_json = record.with_file_name("run.json");
     let run: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&run_json).ok()?).ok()?;
-    let diff =
-        crate::records::run_record::differing_settings(settings, &run, ("record", "run.json"));
+    let typed = |j: &serde_json::Value, what: &str| spec_of(j, what).map_err(|e| e.to_string());
+    let diff = match (typed(settings, "its settings"), typed(&run, "its run.json")) {
+        (Ok(a), Ok(b)) => differences(&a, &b, Aside::Nothing, ("record", "run.json")),
+        (Err(e), _) | (_, Err(e)) => vec![e],
+    };
     (!diff.is_empty()).then(|| {
         format!(
             "its settings differ from its run.json's: {}",
@@ -575,6 +579,8 @@ fn settings_not_its_runs(record: &Path, bytes: &[u8]) -> Option<String> {
     })
 }
 
+/// Compare the run files under `folder` with the manifest, file by file (a study it records
+/// as equal to another manifest's, with that manifest's entries).
 pub fn verify(manifest_path: &Path, folder: &Path) -> Result<Verified> {
     let m = Manifest::read(manifest_path)?;
     let files = run_files(folder)?;

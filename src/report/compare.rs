@@ -3,8 +3,7 @@
 //! experiments whose every difference is named.
 use crate::error::{Error, Result};
 use crate::files::CsvFile;
-use crate::records::run_record::differing_settings;
-use crate::report::load::experiment_of;
+use crate::records::run_settings::{differences, Aside};
 use crate::report::load::TypeResult;
 use crate::report::output::Output;
 use crate::report::stats;
@@ -41,11 +40,7 @@ pub(super) fn differing(a: &[TypeResult], b: &[TypeResult], words: (&str, &str))
         a.first().and_then(|t| t.runs.first()),
         b.first().and_then(|t| t.runs.first()),
     ) {
-        (Some(x), Some(y)) => differing_settings(
-            &experiment_of(&x.settings),
-            &experiment_of(&y.settings),
-            words,
-        ),
+        (Some(x), Some(y)) => differences(&x.spec, &y.spec, Aside::TypeAndSeed, words),
         _ => Vec::new(),
     }
 }

@@ -1,12 +1,12 @@
 //! "What evolved", the lead of report.md: what the runs' champions do, in words.
-use crate::records::run_record::differing_settings;
+use crate::records::run_settings::{differences, differences_named, Aside};
 use crate::report::census::Census;
-use crate::report::load::experiment_of;
 use crate::report::load::RunResult;
 use crate::report::load::TypeResult;
 use crate::report::principal;
 use crate::report::robustness;
 use crate::report::stats;
+use crate::settings::RunSpec;
 use std::fmt::Write;
 use std::path::Path;
 
@@ -188,44 +188,27 @@ pub(super) fn design_gaps(types_res: &[TypeResult]) -> Vec<String> {
     gaps
 }
 
-/// The model constants, readings and GA parameters of a run's settings that are not the
-/// defaults, each as "name (this study: x, default: y)" (the header names the rest).
-fn own_settings(settings: &serde_json::Value) -> Vec<String> {
-    let net = crate::genome::types::find(settings["type"].as_str().unwrap_or("")).ok();
-    let Some(net) = net else {
-        return Vec::new();
-    };
-    let defaults = crate::records::run_record::settings_json(&crate::evolution::study::run_spec(
-        net,
-        0,
-        &crate::settings::Settings::default(),
+/// The fall rule, model constants, readings and GA parameters of a run's settings that are
+/// not the defaults, each as "name (this study: x, default: y)" (the header names the rest).
+fn own_settings(spec: &RunSpec) -> Vec<String> {
+    let defaults =
+        crate::evolution::study::run_spec(spec.net, 0, &crate::settings::Settings::default());
+    let words = ("this study", "default");
+    let mut out = differences_named(spec, &defaults, |k| (k == "fall").then_some(k), words);
+    for group in ["model.", "readings."] {
+        out.extend(differences_named(
+            spec,
+            &defaults,
+            |k| k.strip_prefix(group),
+            words,
+        ));
+    }
+    out.extend(differences_named(
+        spec,
+        &defaults,
+        |k| k.starts_with("ga.").then_some(k),
+        words,
     ));
-    let mut out = Vec::new();
-    if settings["fall"] != defaults["fall"] {
-        out.push(format!(
-            "fall (this study: {}, default: {})",
-            settings["fall"], defaults["fall"]
-        ));
-    }
-    for key in ["model", "readings"] {
-        out.extend(differing_settings(
-            &settings[key],
-            &defaults[key],
-            ("this study", "default"),
-        ));
-    }
-    if let Some(ga) = settings.get("ga").and_then(|g| g.as_object()) {
-        let paper = crate::settings::GaParams::default();
-        for (k, v) in ga {
-            let d = paper.value(k);
-            if d.as_ref() != Some(v) {
-                out.push(format!(
-                    "ga.{k} (this study: {v}, default: {})",
-                    d.map_or("-".into(), |d| d.to_string())
-                ));
-            }
-        }
-    }
     out
 }
 
@@ -274,7 +257,7 @@ pub(super) fn header(
         crate::records::made_by_text(settings),
         modes.into_iter().collect::<Vec<_>>().join(", ")
     );
-    let own = own_settings(settings);
+    let own = own_settings(&types_res[0].runs[0].spec);
     if !own.is_empty() {
         let _ = writeln!(
             md,
@@ -293,7 +276,7 @@ pub(super) fn header(
     // "What evolved" goes here (report::SECTIONS puts it in)
     let lead_at = md.len();
     if allow_mixed {
-        let base = experiment_of(settings);
+        let base = &types_res[0].runs[0].spec;
         let _ = writeln!(
             md,
             "**Settings per type** (where they differ from the first run's):\n"
@@ -302,11 +285,8 @@ pub(super) fn header(
             // every distinct difference among the type's runs (one type may mix as well)
             let mut diff: Vec<String> = Vec::new();
             for r in &t.runs {
-                for d in differing_settings(
-                    &base,
-                    &experiment_of(&r.settings),
-                    ("first run", "this run"),
-                ) {
+                let words = ("first run", "this run");
+                for d in differences(base, &r.spec, Aside::TypeAndSeed, words) {
                     let d = format!("{d} in seed {}", r.seed);
                     diff.push(d);
                 }

@@ -11,8 +11,8 @@ use crate::records::champion::read_champion;
 use crate::records::champion::Champion;
 use crate::records::generations::check_complete;
 use crate::records::generations::parse_csv;
-use crate::records::run_record::differing_settings;
 use crate::records::run_record::read_run_record;
+use crate::records::run_settings::{differences, Aside};
 use crate::replay::replay;
 use crate::replay::{replay_trials, Replay, TrialFitnesses};
 use crate::report::census::Census;
@@ -20,7 +20,7 @@ use crate::report::cyclic;
 use crate::report::cyclic::Gait;
 use crate::report::robustness;
 use crate::report::stats;
-use crate::settings::EvalSettings;
+use crate::settings::{EvalSettings, RunSpec};
 use rayon::prelude::*;
 use serde_json::Value as Json;
 use std::path::Path;
@@ -35,6 +35,8 @@ pub struct RunResult {
     pub peak: Champion,
     pub final_best: Champion,
     pub settings: Json,
+    /// The settings, typed: what the report compares between runs and folders.
+    pub spec: RunSpec,
     pub eval: EvalSettings,
     /// The cyclic detector and the gait census of the peak genome's trial.
     pub gait: Option<Gait>,
@@ -156,6 +158,7 @@ pub(super) fn read_run(dir: &Path) -> Result<RunResult> {
             .collect(),
         peak,
         final_best,
+        spec: rec.spec(),
         settings: rec.json,
         eval: rec.eval,
         gait: None,
@@ -304,23 +307,12 @@ pub(super) fn drop_unreproduced(types_res: &mut Vec<TypeResult>, complaints: &mu
     types_res.retain(|t| !t.runs.is_empty());
 }
 
-/// Settings other than type and seed, as a run.json holds them.
-pub(super) fn experiment_of(j: &Json) -> Json {
-    let mut j = j.clone();
-    if let Some(o) = j.as_object_mut() {
-        o.remove("seed");
-        o.remove("type");
-    }
-    j
-}
-
 /// One report is one experiment: every run made with the settings of the first, the type
 /// and the seed aside. Otherwise the differing settings and the two runs are named.
 pub(super) fn check_one_experiment(types_res: &[TypeResult]) -> Result<()> {
     let first = &types_res[0].runs[0];
-    let base = experiment_of(&first.settings);
     for r in types_res.iter().flat_map(|t| &t.runs) {
-        let diff = differing_settings(&base, &experiment_of(&r.settings), ("first", "this"));
+        let diff = differences(&first.spec, &r.spec, Aside::TypeAndSeed, ("first", "this"));
         if !diff.is_empty() {
             return Err(Error::Input(format!(
                 "{} and {}: runs made with different settings ({}); one report is one experiment. Report them from separate folders, or pass --allow-mixed to pool them (each type's settings are then listed)",

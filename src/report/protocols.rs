@@ -6,11 +6,11 @@
 //! with support, walkers and the continuation statement (docs/varied/README.md's questions).
 
 use super::ceiling::{summarise, Ceiling, OWN_REPLICATES};
-use super::load::{experiment_of, RunResult, TypeResult};
+use super::load::{RunResult, TypeResult};
 use super::{census, principal, robustness, stats};
 use crate::files::CsvFile;
 use crate::readings::{Evaluation, VARIED_TRIALS};
-use crate::records::run_record::differing_settings;
+use crate::records::run_settings::{differences, Aside};
 use crate::report::output::Output;
 use crate::rng::{Purpose, Stream};
 use std::fmt::Write;
@@ -126,11 +126,7 @@ pub(super) fn protocols_differ_only(a: &[TypeResult], b: &[TypeResult]) -> bool 
     ) else {
         return false;
     };
-    let diff = differing_settings(
-        &experiment_of(&ra.settings),
-        &experiment_of(&rb.settings),
-        ("this", "other"),
-    );
+    let diff = differences(&ra.spec, &rb.spec, Aside::TypeAndSeed, ("this", "other"));
     !diff.is_empty() && diff.iter().all(|d| d.starts_with("evaluation"))
 }
 

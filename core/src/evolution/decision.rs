@@ -4,8 +4,8 @@
 //! holds it to a table of every state a folder and its force journal can be in.
 
 use crate::error::{input, Result};
-use crate::records::run_record::{differing_settings, differing_settings_but_generations};
-use serde_json::Value as Json;
+use crate::records::run_settings::{differences, Aside};
+use crate::settings::RunSpec;
 use std::path::{Path, PathBuf};
 
 /// What a command does with a run folder (decided before anything is written).
@@ -45,8 +45,9 @@ pub struct FilesSeen {
     pub finished: bool,
     /// Why final_best.json is not a result (empty, cut), if it is not.
     pub final_best_broken: Option<String>,
-    /// run.json: its settings, or why they cannot be read (read only for a finished run).
-    pub run_json: Option<Result<Json>>,
+    /// run.json: its settings, typed, or why they cannot be read (read only for a finished
+    /// run).
+    pub run_json: Option<Result<RunSpec>>,
     /// Why generations.csv is not the complete history of run.json's generation count.
     pub history_broken: Option<String>,
 }
@@ -56,14 +57,14 @@ pub struct FilesSeen {
 pub struct JournalSeen {
     /// The old run's files (from `.replaced/` where moved, else from the folder).
     pub old: FilesSeen,
-    /// The old run's run.json, leniently read (None: missing or not JSON).
-    pub old_settings: Option<Json>,
+    /// The old run's run.json, leniently read (None: missing, not JSON or not a record).
+    pub old_settings: Option<RunSpec>,
     /// `SET_ASIDE_DONE`: every old file is in `.replaced/`.
     pub done: bool,
     /// `FORCE_TO.json`: the settings the force is to.
-    pub intent: Option<Json>,
+    pub intent: Option<RunSpec>,
     /// The settings of the folder's checkpoint (a journal of gaswalk 0.1.0 has no intent).
-    pub checkpoint_settings: Option<Json>,
+    pub checkpoint_settings: Option<RunSpec>,
     /// The folder holds a checkpoint (of the forced run, once `done`).
     pub has_checkpoint: bool,
 }
@@ -77,10 +78,9 @@ pub struct Snapshot {
     pub journal: Option<JournalSeen>,
 }
 
-/// The settings asked for: run.json's object of the command's run.
+/// The settings asked for: the command's run.
 pub struct Asked<'a> {
-    pub settings: &'a Json,
-    pub generations: u64,
+    pub spec: &'a RunSpec,
 }
 
 /// A decision and the files it was made on.
@@ -114,7 +114,7 @@ fn decide_plain(
         Some(Err(e)) => return Err(e.clone()),
         None => return input(format!("{}: no run.json", path.display())),
     };
-    let diff = differing_settings_but_generations(saved, asked.settings, ("saved", "asked"));
+    let diff = differences(saved, asked.spec, Aside::Generations, ("saved", "asked"));
     if !diff.is_empty() {
         return input(format!(
             "{}: this finished run was made with other settings: {}. Use the same settings, another --out folder, or --force to replace it",
@@ -122,10 +122,10 @@ fn decide_plain(
             diff.join("; ")
         ));
     }
-    let had = saved.get("generations").and_then(Json::as_u64).unwrap_or(0);
+    let (had, asked_generations) = (saved.generations, asked.spec.generations);
     // a damaged history (cut, emptied, edited) is not a finished result either: the
     // checkpoint rewrites it
-    if had == asked.generations {
+    if had == asked_generations {
         if let Some(why) = &files.history_broken {
             notes.push(format!(
                 "{}: {why}; the run resumes from its checkpoint, which rewrites it",
@@ -134,13 +134,13 @@ fn decide_plain(
             return Ok(Decision::StartOrResume);
         }
     }
-    match had.cmp(&asked.generations) {
+    match had.cmp(&asked_generations) {
         std::cmp::Ordering::Equal => Ok(Decision::Finished),
         std::cmp::Ordering::Less => Ok(Decision::Extend),
         std::cmp::Ordering::Greater => input(format!(
             "{}: this run is finished with {had} generations; asking for {} would discard results. Ask for --generations {had} (or more, to extend it), or use another --out folder",
             path.display(),
-            asked.generations
+            asked_generations
         )),
     }
 }
@@ -178,18 +178,16 @@ pub fn decide(
     // count once the forced run has a checkpoint to resume or extend (before that, a
     // third generation count is neither command: refused)
     let has_checkpoint = j.done && j.has_checkpoint;
-    let is_forced = |f: &Json| {
-        differing_settings(f, asked.settings, ("forced", "asked")).is_empty()
-            || ((legacy || has_checkpoint)
-                && differing_settings_but_generations(f, asked.settings, ("forced", "asked"))
-                    .is_empty())
+    let same = |f: &RunSpec, aside| differences(f, asked.spec, aside, ("", "")).is_empty();
+    let is_forced = |f: &RunSpec| {
+        same(f, Aside::Nothing) || ((legacy || has_checkpoint) && same(f, Aside::Generations))
     };
     let restore = |notes: &mut Vec<String>| -> Result<Decided> {
         let d = decide_plain(&s.path, &j.old, asked, notes)?;
         Ok(done(Journal::Restore, d, View::OldRun))
     };
     if let Some(old) = &j.old_settings {
-        if differing_settings(old, asked.settings, ("saved", "asked")).is_empty() {
+        if same(old, Aside::Nothing) {
             notes.push(format!(
                 "{}: an interrupted --force left the old run in .replaced/; restoring it",
                 s.path.display()
@@ -215,10 +213,10 @@ pub fn decide(
         // a journal of 0.1.0 killed while setting aside: nothing of the forced run exists
         None if !j.done => restore(notes),
         _ => {
-            let words = |other: &Option<Json>, what: &str| match other {
+            let words = |other: &Option<RunSpec>, what: &str| match other {
                 Some(o) => format!(
                     "{what} differs from what was asked in: {}",
-                    differing_settings(o, asked.settings, (what, "asked")).join("; ")
+                    differences(o, asked.spec, Aside::Nothing, (what, "asked")).join("; ")
                 ),
                 None => format!("{what}: unknown"),
             };

@@ -9,7 +9,8 @@ use crate::records::champion::read_champion;
 use crate::records::champion::Which;
 use crate::records::checkpoint::Checkpoint;
 use crate::records::pretty;
-use crate::records::run_record::differing_settings_but_generations;
+use crate::records::run_record::spec_of;
+use crate::records::run_settings::{differences, Aside};
 use crate::settings::RunSpec;
 use serde_json::Value as Json;
 use std::path::{Path, PathBuf};
@@ -108,11 +109,7 @@ impl RunDir {
     pub fn decide(&self, spec: &RunSpec, force: bool) -> Result<Verdict> {
         self.check_obstacles()?;
         self.check_journal()?;
-        let settings = spec.to_json();
-        let asked = Asked {
-            settings: &settings,
-            generations: spec.generations,
-        };
+        let asked = Asked { spec };
         let mut notes = Vec::new();
         let decided = decision::decide(&self.snapshot(), &asked, force, &mut notes);
         for n in &notes {
@@ -137,10 +134,11 @@ impl RunDir {
             return false;
         }
         match std::fs::read_to_string(aside.join(FORCE_INTENT)) {
-            Ok(text) => crate::records::force_journal::read_intent(&text).is_some_and(|intent| {
-                crate::records::run_record::differing_settings(&intent, &spec.to_json(), ("", ""))
-                    .is_empty()
-            }),
+            Ok(text) => crate::records::force_journal::read_intent(&text)
+                .and_then(|intent| spec_of(&intent, "FORCE_TO.json").ok())
+                .is_some_and(|intent| {
+                    differences(&intent, spec, Aside::Nothing, ("", "")).is_empty()
+                }),
             Err(_) => !aside.join(SET_ASIDE_DONE).exists(),
         }
     }
@@ -151,15 +149,23 @@ impl RunDir {
         let read = |p: &Path| -> Option<Json> {
             serde_json::from_str(&std::fs::read_to_string(p).ok()?).ok()
         };
+        // settings read leniently: None when missing, not JSON or not a settings record
+        let settings_in = |j: Option<Json>, p: &Path| spec_of(&j?, &p.display().to_string()).ok();
         let journal = aside.is_dir().then(|| {
             let old_view = self.old_run_view();
             JournalSeen {
                 old: old_view.files_seen(),
-                old_settings: read(&old_view.file("run.json")),
+                old_settings: settings_in(
+                    read(&old_view.file("run.json")),
+                    &old_view.file("run.json"),
+                ),
                 done: aside.join(SET_ASIDE_DONE).exists(),
-                intent: read(&aside.join(FORCE_INTENT)),
-                checkpoint_settings: read(&self.path.join("checkpoint.json"))
-                    .and_then(|cp| cp.get("settings").cloned()),
+                intent: settings_in(read(&aside.join(FORCE_INTENT)), &aside.join(FORCE_INTENT)),
+                checkpoint_settings: settings_in(
+                    read(&self.path.join("checkpoint.json"))
+                        .and_then(|cp| cp.get("settings").cloned()),
+                    &self.path.join("checkpoint.json"),
+                ),
                 has_checkpoint: self.path.join("checkpoint.json").is_file(),
             }
         });
@@ -180,22 +186,22 @@ impl RunDir {
             .map(|e| e.to_string());
         let run_json = (finished && final_best_broken.is_none()).then(|| {
             let path = self.file("run.json");
-            serde_json::from_str::<Json>(&read_to_string(&path)?).map_err(|e| {
+            let json = serde_json::from_str::<Json>(&read_to_string(&path)?).map_err(|e| {
                 Error::Input(format!(
                     "{}: not valid JSON ({e}); a finished run needs its settings: use --force to run it again",
                     path.display()
                 ))
+            })?;
+            spec_of(&json, &path.display().to_string()).map_err(|e| {
+                Error::Input(format!(
+                    "{e}; a finished run needs its settings: use --force to run it again"
+                ))
             })
         });
         let history_broken = match &run_json {
-            Some(Ok(saved)) => {
-                let had = saved.get("generations").and_then(Json::as_u64).unwrap_or(0);
-                let population = saved
-                    .get("population")
-                    .and_then(Json::as_u64)
-                    .unwrap_or(crate::settings::POPULATION as u64);
-                self.check_history(had, population).err()
-            }
+            Some(Ok(saved)) => self
+                .check_history(saved.generations, saved.ga.population() as u64)
+                .err(),
             _ => None,
         };
         FilesSeen {
@@ -373,11 +379,8 @@ impl RunDir {
         }
         let ctx = cp.display().to_string();
         let checkpoint = Checkpoint::parse(&read_to_string(&cp)?, &ctx)?;
-        let diff = differing_settings_but_generations(
-            &checkpoint.settings,
-            &spec.to_json(),
-            ("saved", "asked"),
-        );
+        let saved = spec_of(&checkpoint.settings, &format!("{ctx}: its settings"))?;
+        let diff = differences(&saved, &spec, Aside::Generations, ("saved", "asked"));
         if !diff.is_empty() {
             return input(format!(
                 "{}: the checkpoint was made with other settings: {}. Use the same settings, another --out folder, or --force to start over",

@@ -17,6 +17,7 @@ pub mod generations;
 pub mod genome_file;
 pub mod machine;
 pub mod run_record;
+pub mod run_settings;
 pub mod summary;
 pub mod timing;
 

@@ -1,7 +1,8 @@
 //! run.json: every setting that decides a run's results, and who made it.
 //!
 //! The settings part (type, seed, generations, batching, the readings, the trial length,
-//! the body) is what resumption, extension and the report compare; the provenance keys
+//! the body) is what resumption, extension and the report compare, as typed values
+//! ([`RunRecord::spec`], `records::run_settings`); the provenance keys
 //! ([`super::PROVENANCE_KEYS`]) are never compared. The same settings object is embedded in
 //! every champion record written since format 2, so a record carries its own settings.
 
@@ -103,49 +104,6 @@ pub fn settings_of(j: &Json) -> Json {
     j
 }
 
-/// Names of settings whose values differ between two settings objects (provenance aside);
-/// each as "key (first: a, second: b)" with the words given for the two sides.
-pub fn differing_settings(a: &Json, b: &Json, words: (&str, &str)) -> Vec<String> {
-    let mut out = Vec::new();
-    diff_into(&settings_of(a), &settings_of(b), "", words, &mut out);
-    out
-}
-
-fn diff_into(a: &Json, b: &Json, prefix: &str, words: (&str, &str), out: &mut Vec<String>) {
-    match (a, b) {
-        (Json::Object(x), Json::Object(y)) => {
-            for (k, v) in x {
-                match y.get(k) {
-                    Some(w) => diff_into(v, w, &format!("{prefix}{k}."), words, out),
-                    None => out.push(format!("{prefix}{k} (only in the {} run)", words.0)),
-                }
-            }
-            for k in y.keys().filter(|k| !x.contains_key(*k)) {
-                out.push(format!("{prefix}{k} (only in the {} run)", words.1));
-            }
-        }
-        _ if a != b => out.push(format!(
-            "{} ({}: {a}, {}: {b})",
-            prefix.trim_end_matches('.'),
-            words.0,
-            words.1
-        )),
-        _ => {}
-    }
-}
-
-/// [`differing_settings`] with the generation count aside (an extension changes only that).
-pub fn differing_settings_but_generations(a: &Json, b: &Json, words: (&str, &str)) -> Vec<String> {
-    let strip = |j: &Json| {
-        let mut j = settings_of(j);
-        if let Some(o) = j.as_object_mut() {
-            o.remove("generations");
-        }
-        j
-    };
-    differing_settings(&strip(a), &strip(b), words)
-}
-
 /// A run.json read back and checked: its type, seed and evaluation settings.
 #[derive(Clone, Debug)]
 pub struct RunRecord {
@@ -165,6 +123,25 @@ impl RunRecord {
     pub fn settings(&self) -> Json {
         settings_of(&self.json)
     }
+
+    /// The run's settings, typed: what two runs compare (`records::run_settings`). The lane
+    /// width, which decides no result and is not recorded, is the default.
+    pub fn spec(&self) -> RunSpec {
+        RunSpec {
+            net: self.net,
+            seed: self.seed,
+            generations: self.generations,
+            batching: self.batching,
+            eval: self.eval.clone(),
+            ga: self.ga.clone(),
+        }
+    }
+}
+
+/// A settings object (run.json, the settings a champion record or a checkpoint embeds,
+/// FORCE_TO.json) as typed settings, checked as [`parse_run_record`] checks run.json.
+pub fn spec_of(json: &Json, ctx: &str) -> Result<RunSpec> {
+    Ok(parse_run_record(json.clone(), ctx)?.spec())
 }
 
 /// Read run.json (any format this build knows).
