@@ -3,8 +3,8 @@
 //! sorted Table 2 peaks and Table 3 means, the steps of the ~1 m runs, how long the two best
 //! runs stayed up). Fixed before any study of the calibration they judge was run.
 
-use super::census::Census;
-use super::summary::{PeakRun, Summary};
+use super::peaks::{counted_near_1m, steps_near_1m, PeakRun};
+use super::summary::Summary;
 use crate::sweep::Variant;
 
 /// Values below this count as this in both losses (m).
@@ -71,14 +71,6 @@ pub const PAPER_MEANS_SORTED: [f64; 14] = [
 pub const PAPER_STEPS_AT_1M: f64 = 2.0;
 /// s: the paper's two best walkers walked for about 20 and 10 s.
 pub const PAPER_BEST_DURATION: f64 = 15.0;
-/// m: the closed band of peaks whose steps S counts, and the wider band used when fewer
-/// than [`S_MIN_RUNS`] runs lie in the first.
-pub const S_BAND: (f64, f64) = (0.75, 1.25);
-pub const S_WIDE_BAND: (f64, f64) = (0.5, 1.5);
-pub const S_MIN_RUNS: usize = 10;
-/// S below this counts as this (and S is this when no run lies in the wider band).
-pub const S_FLOOR: f64 = 0.5;
-
 /// L3 and its terms.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct L3 {
@@ -124,30 +116,6 @@ fn sorted_term(ours: &[f64], paper: &[f64; 14]) -> f64 {
         .map(|(x, p)| (x.max(LOSS_FLOOR) / p).ln().abs())
         .sum::<f64>()
         / paper.len() as f64
-}
-
-/// S: the median number of steps of the peak genomes whose peak lies in [`S_BAND`] (in
-/// [`S_WIDE_BAND`] if fewer than [`S_MIN_RUNS`] lie there), floored at [`S_FLOOR`].
-pub fn steps_near_1m(runs: &[PeakRun]) -> (f64, usize) {
-    counted_near_1m(runs, |c| c.steps)
-}
-
-/// [`steps_near_1m`] with each run's steps counted by `count`.
-pub fn counted_near_1m(runs: &[PeakRun], count: impl Fn(&Census) -> usize) -> (f64, usize) {
-    let within = |band: (f64, f64)| -> Vec<f64> {
-        runs.iter()
-            .filter(|r| r.peak >= band.0 && r.peak <= band.1)
-            .map(|r| count(&r.census) as f64)
-            .collect()
-    };
-    let mut steps = within(S_BAND);
-    if steps.len() < S_MIN_RUNS {
-        steps = within(S_WIDE_BAND);
-    }
-    if steps.is_empty() {
-        return (S_FLOOR, 0);
-    }
-    (super::stats::median(&steps).max(S_FLOOR), steps.len())
 }
 
 /// The best run of each type (the highest peak; a tie to the lower seed), then the two
@@ -238,6 +206,8 @@ pub fn midpoints_run(chosen: &Variant, rows: &[(&Variant, f64)]) -> Option<Vec<S
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::report::census::Census;
+    use crate::report::peaks::S_FLOOR;
     use crate::settings::Settings;
     use crate::sweep::Variant;
 

@@ -1,9 +1,11 @@
 //! What a report finds, as typed values: the analysed runs, Tables 2-3 and the correlations,
-//! the Mann-Whitney tests, the eleven verdicts with their support and the comparison with
+//! the censuses of the champions (gaits, robustness, a varied study's trials), the
+//! Mann-Whitney tests, the eleven verdicts with their support and the comparison with
 //! another folder. `analyse` reads the folders and computes; it writes nothing. The
 //! renderers (`report::render`) and the sweep's summary (`Summary::of`) read only this.
 
 use crate::error::{Error, Result};
+use crate::report::censuses::{GaitCensus, RobustnessCensus, VariedCensus};
 use crate::report::compare::{compare_folders, FolderComparison};
 use crate::report::load::{analyse_runs, check_one_experiment, drop_unreproduced, TypeResult};
 use crate::report::mann_whitney::{pair_tests, PairTests};
@@ -22,6 +24,10 @@ pub struct Findings {
     /// Runs of other settings pooled (`--allow-mixed`).
     pub(super) pooled: bool,
     pub(super) tables: Comparison,
+    /// The censuses of the runs' peak genomes: gaits, robustness, a varied study's trials.
+    pub(super) gaits: GaitCensus,
+    pub(super) robustness: RobustnessCensus,
+    pub(super) varied: Option<VariedCensus>,
     pub(super) mann_whitney: PairTests,
     pub(super) principal: Vec<principal::Judgement>,
     pub(super) support: Vec<principal::Support>,
@@ -88,6 +94,9 @@ pub fn analyse(results_dir: &Path, compare: Option<&Path>, allow_mixed: bool) ->
     Ok(Findings {
         results_dir: results_dir.to_path_buf(),
         tables: compare_with_paper(&runs),
+        gaits: GaitCensus::of(&runs),
+        robustness: RobustnessCensus::of(&runs),
+        varied: VariedCensus::of(&runs),
         mann_whitney: pair_tests(&runs),
         principal: principal::judge(&runs),
         support: principal::support(&runs),

@@ -1,68 +1,51 @@
 //! The report's gait sections: the census of the runs' peak genomes and their robustness
 //! (docs/model.md section 10).
 use crate::files::CsvFile;
-use crate::report::calibration;
-use crate::report::census::Census;
+use crate::report::censuses::{Classes, GaitCensus, RobustnessCensus};
 use crate::report::load::TypeResult;
 use crate::report::numbers::plain_number;
 use crate::report::output::Output;
-use crate::report::robustness;
-use crate::report::stats;
-use crate::report::summary::peak_runs;
 use crate::report::tables::f2;
 use std::fmt::Write;
 
 /// The gait census per type (classes, median steps, median time up) and `gaits.csv`: every
 /// run's peak genome and final best, with the cyclic detector's figures of the peak.
-pub(super) fn census_section(md: &mut String, out: &mut Output, types_res: &[TypeResult]) {
+pub(super) fn census_section(
+    md: &mut String,
+    out: &mut Output,
+    types_res: &[TypeResult],
+    g: &GaitCensus,
+    trial_s: &str,
+) {
     let header = census_header();
     let mut csv = CsvFile::new(&header.iter().map(String::as_str).collect::<Vec<_>>());
-    let _ = writeln!(md, "## Gait census of the runs' peak genomes\n\nEach run's peak genome replayed and its trial classified (docs/model.md section 6, gait census: `no step`, `steps` = 1-3 steps, `walk`, `step-to`, `shuffle`, `hop/run`, `slide/skip` = travel mostly without steps (sliding feet, hops shorter than a step), `other` = the physics blew up). Time up: until the fall ({} s when upright at the end). Cyclic: the detector of the paper's result 1 (docs/model.md section 6). Foot movements: each foot's forward movements of at least 0.1 m from a liftoff, counted at the next touchdown or, still in the air, at the trial's end (steps count touchdowns only). Per run, peak and final best: `gaits.csv`.\n\n| type | runs | classes | median steps | median foot movements | median time up (s) | upright at the end | cyclic runs |\n|---|---|---|---|---|---|---|---|", robustness::ChangeNames::of(&types_res[0].runs[0].eval).trial_s);
-    for t in types_res {
-        let cs: Vec<&Census> = t.runs.iter().filter_map(|r| r.census.as_ref()).collect();
-        let classes = super::census::class_counts(cs.iter().map(|c| c.class))
-            .iter()
-            .map(|(c, n)| format!("{c} {n}"))
-            .collect::<Vec<_>>()
-            .join(", ");
-        let steps: Vec<f64> = cs.iter().map(|c| c.steps as f64).collect();
-        let moves: Vec<f64> = cs.iter().map(|c| c.foot_moves as f64).collect();
-        let up: Vec<f64> = cs.iter().map(|c| c.duration).collect();
+    let _ = writeln!(md, "## Gait census of the runs' peak genomes\n\nEach run's peak genome replayed and its trial classified (docs/model.md section 6, gait census: `no step`, `steps` = 1-3 steps, `walk`, `step-to`, `shuffle`, `hop/run`, `slide/skip` = travel mostly without steps (sliding feet, hops shorter than a step), `other` = the physics blew up). Time up: until the fall ({trial_s} s when upright at the end). Cyclic: the detector of the paper's result 1 (docs/model.md section 6). Foot movements: each foot's forward movements of at least 0.1 m from a liftoff, counted at the next touchdown or, still in the air, at the trial's end (steps count touchdowns only). Per run, peak and final best: `gaits.csv`.\n\n| type | runs | classes | median steps | median foot movements | median time up (s) | upright at the end | cyclic runs |\n|---|---|---|---|---|---|---|---|");
+    for (t, row) in types_res.iter().zip(&g.rows) {
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} | {} | {} | {} |",
-            t.net.id,
-            t.runs.len(),
-            classes,
-            plain_number(stats::median(&steps)),
-            plain_number(stats::median(&moves)),
-            f2(stats::median(&up)),
-            cs.iter().filter(|c| c.upright).count(),
-            t.cyclic_runs()
+            row.id,
+            row.runs,
+            classes_text(&row.classes),
+            plain_number(row.median_steps),
+            plain_number(row.median_foot_moves),
+            f2(row.median_time_up),
+            row.upright,
+            row.cyclic
         );
         for r in &t.runs {
             csv.row(census_csv_row(t, r));
         }
     }
-    let all: Vec<&str> = types_res
-        .iter()
-        .flat_map(|t| {
-            t.runs
-                .iter()
-                .filter_map(|r| r.census.as_ref().map(|c| c.class))
-        })
-        .collect();
-    let totals = super::census::class_counts(all.iter().copied())
-        .iter()
-        .map(|(c, n)| format!("{c} {n}"))
-        .collect::<Vec<_>>()
-        .join(", ");
-    let _ = writeln!(md, "\nAll {} runs: {totals}.\n", all.len());
+    let _ = writeln!(
+        md,
+        "\nAll {} runs: {}.\n",
+        g.champions,
+        classes_text(&g.classes)
+    );
     // the paper's "bipeds that have traveled around 1 meter have typically taken around two
     // steps", under both counts (S of the calibration's L3, docs/model.md section 11)
-    let runs = peak_runs(types_res);
-    let (s, n) = calibration::steps_near_1m(&runs);
-    let (sm, nm) = calibration::counted_near_1m(&runs, |c| c.foot_moves);
+    let ((s, n), (sm, nm)) = (g.near_1m, g.near_1m_by_foot_moves);
     let _ = writeln!(
         md,
         "Near 1 m (the runs whose peak lies in [0.75, 1.25] m, or [0.5, 1.5] m if fewer than 10 do): median steps {} over {n} runs counted by touchdowns, {} over {nm} runs counted by foot movements (the paper: \"bipeds that have traveled around 1 meter have typically taken around two steps\").\n",
@@ -70,6 +53,14 @@ pub(super) fn census_section(md: &mut String, out: &mut Output, types_res: &[Typ
         plain_number(sm)
     );
     out.csv("gaits.csv", csv);
+}
+
+/// Class counts as the census table writes them: "steps 6, no step 4" (empty: none).
+fn classes_text(c: &Classes) -> String {
+    c.iter()
+        .map(|(c, n)| format!("{c} {n}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The columns of gaits.csv: the run, each champion's census (peak and final best), the
@@ -166,11 +157,16 @@ fn census_csv_row(t: &TypeResult, r: &super::load::RunResult) -> Vec<String> {
 
 /// The robustness census: robustness.csv (every run's peak genome under each change) and a
 /// section of report.md (per type the median fraction kept; the extended-trial statement).
-pub(super) fn robustness_section(md: &mut String, out: &mut Output, types_res: &[TypeResult]) {
+pub(super) fn robustness_section(
+    md: &mut String,
+    out: &mut Output,
+    types_res: &[TypeResult],
+    c: &RobustnessCensus,
+) {
     use super::robustness::ROBUST;
     // every number and name from the runs' own settings (a report is one experiment; pooled
     // with --allow-mixed, the first run's, and each run is changed relative to its own)
-    let names = robustness::ChangeNames::of(&types_res[0].runs[0].eval);
+    let names = &c.names;
     let (t, x) = (&names.trial_s, &names.extended_s);
     let (up_t, up_x) = (format!("upright_{t}s"), format!("upright_{x}s"));
     let mut header = vec!["type", "seed", "peak_m"];
@@ -184,58 +180,48 @@ pub(super) fn robustness_section(md: &mut String, out: &mut Output, types_res: &
         names.labels[1].trim_start_matches("friction "),
         names.labels[2].trim_start_matches("friction "),
         names.friction,
-        if super::protocols::is_varied(types_res) {
+        if c.varied {
             " Under evaluation `varied` each change is a single trial of the paper's protocol and the fitness divided by is the nominal trial's (`peak_m` in robustness.csv), so that these numbers compare with a paper-protocol study's."
         } else {
             ""
         }
     );
-    let mut all = Vec::new();
-    for t in types_res {
-        let rs: Vec<&robustness::Robustness> = t
-            .runs
-            .iter()
-            .filter_map(|r| r.robustness.as_ref())
-            .collect();
-        for (r, rb) in t.runs.iter().zip(&rs) {
-            let mut row = vec![
+    for (t, row) in types_res.iter().zip(&c.rows) {
+        let rs = t.runs.iter().filter_map(|r| r.robustness.as_ref());
+        for (r, rb) in t.runs.iter().zip(rs) {
+            let mut line = vec![
                 t.net.id.to_string(),
                 r.seed.to_string(),
                 rb.fitness.to_string(),
             ];
-            row.extend(rb.changed.iter().map(|f| f.to_string()));
-            row.push(rb.kept.map_or(String::new(), |k| format!("{k:.3}")));
-            row.push(rb.robust().to_string());
-            row.push(rb.upright.to_string());
-            row.push(rb.upright_extended.to_string());
-            csv.row(row);
-            all.push((t.net.id, *rb));
+            line.extend(rb.changed.iter().map(|f| f.to_string()));
+            line.push(rb.kept.map_or(String::new(), |k| format!("{k:.3}")));
+            line.push(rb.robust().to_string());
+            line.push(rb.upright.to_string());
+            line.push(rb.upright_extended.to_string());
+            csv.row(line);
         }
-        let kept = robustness::median(rs.iter().filter_map(|r| r.kept).collect());
-        let up: Vec<&&robustness::Robustness> = rs.iter().filter(|r| r.upright).collect();
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} | {} |",
-            t.net.id,
-            rs.len(),
-            if kept.is_finite() {
-                format!("{kept:.2}")
+            row.id,
+            row.runs,
+            if row.median_kept.is_finite() {
+                format!("{:.2}", row.median_kept)
             } else {
                 "-".into()
             },
-            rs.iter().filter(|r| r.robust()).count(),
-            up.len(),
-            up.iter().filter(|r| r.upright_extended).count()
+            row.robust,
+            row.upright,
+            row.upright_extended
         );
     }
-    let robust = all.iter().filter(|(_, r)| r.robust()).count();
-    let kept_all = robustness::median(all.iter().filter_map(|(_, r)| r.kept).collect());
     let _ = writeln!(
         md,
-        "\nAll {} champions: median kept {kept_all:.2}; {robust} robust.\n",
-        all.len()
+        "\nAll {} champions: median kept {:.2}; {} robust.\n",
+        c.champions, c.median_kept, c.robust
     );
-    let (holds, evidence) = robustness::extended_statement(&all, &names);
+    let (holds, evidence) = &c.extended;
     let _ = writeln!(
         md,
         "**An extra statement, not one of the eleven: \"GasNets' gaits continue when the trial is extended\"** (the paper's conclusion: \"the evolved GasNets discovered more stable gaits (that continued if the trial period was extended)\"). Criterion, written before it was computed (docs/model.md section 10): at least one champion of the GasNet types 6R, 7R, 10I, 11I, 12I is upright at the end of its {t} s trial; at least half of those are still upright at {x} s; and that fraction is at least the other types' (over their champions upright at {t} s, if any). **{}.** {evidence}.\n",

@@ -6,6 +6,7 @@
 pub(crate) mod calibration;
 pub(crate) mod ceiling;
 pub mod census;
+pub(crate) mod censuses;
 mod compare;
 pub mod cyclic;
 pub(crate) mod figures;
@@ -18,6 +19,7 @@ pub(crate) mod network;
 pub(crate) mod numbers;
 pub(crate) mod output;
 pub(crate) mod paper;
+pub(crate) mod peaks;
 pub mod plots;
 pub(crate) mod principal;
 mod protocols;
@@ -67,13 +69,16 @@ const SECTIONS: &[Section] = &[
     },
     |f, md, out| tables::render(md, out, &f.runs, &f.tables),
     |f, md, out| mann_whitney::render(md, out, &f.runs, &f.mann_whitney),
-    |f, md, out| gaits::census_section(md, out, &f.runs),
     |f, md, out| {
-        if protocols::is_varied(&f.runs) {
-            protocols::varied_section(md, out, &f.runs);
+        let trial_s = &f.robustness.names.trial_s;
+        gaits::census_section(md, out, &f.runs, &f.gaits, trial_s)
+    },
+    |f, md, out| {
+        if let Some(v) = &f.varied {
+            protocols::varied_section(md, out, &f.runs, v);
         }
     },
-    |f, md, out| gaits::robustness_section(md, out, &f.runs),
+    |f, md, out| gaits::robustness_section(md, out, &f.runs, &f.robustness),
     |f, md, out| verdicts::render(md, out, &f.principal, &f.support),
     |f, md, out| match &f.other {
         Some(Other::Protocols(c)) => protocols::protocols_section(md, out, c),

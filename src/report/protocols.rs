@@ -6,27 +6,21 @@
 //! with support, walkers and the continuation statement (docs/varied/README.md's questions).
 
 use super::ceiling::{summarise, Ceiling, OWN_REPLICATES};
+use super::censuses::{
+    is_varied, with_trials, Classes, GaitCensus, RobustnessCensus, VariedCensus,
+};
 use super::load::{RunResult, TypeResult};
-use super::{census, principal, robustness, stats};
+use super::{principal, robustness, stats};
 use crate::files::CsvFile;
-use crate::readings::{Evaluation, VARIED_TRIALS};
+use crate::readings::VARIED_TRIALS;
 use crate::records::run_settings::{differences, Aside};
 use crate::report::output::Output;
 use crate::rng::{Purpose, Stream};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
-/// Whether the runs were evaluated under variation.
-pub(super) fn is_varied(types_res: &[TypeResult]) -> bool {
-    types_res
-        .iter()
-        .flat_map(|t| &t.runs)
-        .any(|r| r.eval.evaluation == Evaluation::Varied)
-}
-
 /// Class counts as a table cell: "steps 6, no step 4".
-fn classes_text<'a>(classes: impl IntoIterator<Item = &'a str>) -> String {
-    let c = census::class_counts(classes);
+fn classes_text(c: &Classes) -> String {
     if c.is_empty() {
         return "-".into();
     }
@@ -37,7 +31,12 @@ fn classes_text<'a>(classes: impl IntoIterator<Item = &'a str>) -> String {
 }
 
 /// The section of a varied study, and varied_trials.csv (every run's peak: each trial).
-pub(super) fn varied_section(md: &mut String, out: &mut Output, types_res: &[TypeResult]) {
+pub(super) fn varied_section(
+    md: &mut String,
+    out: &mut Output,
+    types_res: &[TypeResult],
+    v: &VariedCensus,
+) {
     let names: Vec<&str> = VARIED_TRIALS.iter().map(|t| t.name).collect();
     let _ = writeln!(
         md,
@@ -58,61 +57,43 @@ pub(super) fn varied_section(md: &mut String, out: &mut Output, types_res: &[Typ
         "nominal_upright",
     ]);
     let mut csv = CsvFile::new(&header);
-    let mut all_nominal = Vec::new();
-    let mut all_worst = Vec::new();
     for t in types_res {
-        let runs: Vec<(&RunResult, &super::load::VariedTrials)> = t
-            .runs
-            .iter()
-            .filter_map(|r| r.trials.as_ref().map(|v| (r, v)))
-            .collect();
-        if runs.is_empty() {
-            continue;
-        }
-        let mut worst_counts = vec![0usize; names.len()];
-        for (r, v) in &runs {
-            worst_counts[v.peak.worst] += 1;
+        for (r, v, nominal) in with_trials(t) {
             let mut row = vec![
                 t.net.id.to_string(),
                 r.seed.to_string(),
                 v.peak.fitness().to_string(),
             ];
             row.extend(v.peak.each.iter().map(|(_, f)| f.to_string()));
-            let nominal = r.census.as_ref().expect("analysed");
             row.push(v.peak.each[v.peak.worst].0.to_string());
             row.push(nominal.class.to_string());
             row.push(v.worst_census.class.to_string());
             row.push(nominal.upright.to_string());
             csv.row(row);
-            all_nominal.push(nominal.class);
-            all_worst.push(v.worst_census.class);
         }
-        let fit: Vec<f64> = runs.iter().map(|(_, v)| v.peak.fitness()).collect();
-        let nom: Vec<f64> = runs.iter().map(|(_, v)| v.peak.each[0].1).collect();
+    }
+    for row in &v.rows {
         let _ = writeln!(
             md,
             "| {} | {} | {:.2} | {:.2} | {} | {} | {} |",
-            t.net.id,
-            runs.len(),
-            stats::median(&fit),
-            stats::median(&nom),
-            worst_counts
+            row.id,
+            row.runs,
+            row.median_fitness,
+            row.median_nominal,
+            row.worst_counts
                 .iter()
                 .map(|n| n.to_string())
                 .collect::<Vec<_>>()
                 .join(" / "),
-            classes_text(
-                runs.iter()
-                    .map(|(r, _)| r.census.as_ref().expect("analysed").class)
-            ),
-            classes_text(runs.iter().map(|(_, v)| v.worst_census.class)),
+            classes_text(&row.nominal_classes),
+            classes_text(&row.worst_classes),
         );
     }
     let _ = writeln!(
         md,
         "\nAll champions, nominal trial: {}; worst trial: {}. The gait census above and the robustness census below are of the nominal trial.\n",
-        classes_text(all_nominal.iter().copied()),
-        classes_text(all_worst.iter().copied())
+        classes_text(&v.nominal_classes),
+        classes_text(&v.worst_classes)
     );
     out.csv("varied_trials.csv", csv);
 }
@@ -197,47 +178,6 @@ fn order_words(rho: f64) -> &'static str {
     }
 }
 
-/// Robustness, walkers and the continuation statement of one study.
-struct Held {
-    median_kept: f64,
-    robust: usize,
-    champions: usize,
-    walk: usize,
-    walk_upright: usize,
-    upright: usize,
-    statement: (Option<bool>, String),
-}
-
-fn held(types_res: &[TypeResult]) -> Held {
-    let rb: Vec<(&str, &robustness::Robustness)> = types_res
-        .iter()
-        .flat_map(|t| {
-            t.runs
-                .iter()
-                .filter_map(|r| r.robustness.as_ref().map(|k| (t.net.id, k)))
-        })
-        .collect();
-    let censuses: Vec<&census::Census> = types_res
-        .iter()
-        .flat_map(|t| t.runs.iter().filter_map(|r| r.census.as_ref()))
-        .collect();
-    Held {
-        median_kept: robustness::median(rb.iter().filter_map(|(_, r)| r.kept).collect()),
-        robust: rb.iter().filter(|(_, r)| r.robust()).count(),
-        champions: rb.len(),
-        walk: censuses.iter().filter(|c| c.class == "walk").count(),
-        walk_upright: censuses
-            .iter()
-            .filter(|c| c.class == "walk" && c.upright)
-            .count(),
-        upright: censuses.iter().filter(|c| c.upright).count(),
-        statement: robustness::extended_statement(
-            &rb,
-            &robustness::ChangeNames::of(&types_res[0].runs[0].eval),
-        ),
-    }
-}
-
 fn statement_text(s: &(Option<bool>, String), trial_s: &str) -> String {
     format!(
         "**{}.** {}",
@@ -279,7 +219,11 @@ pub(super) struct ProtocolComparison {
     rising: usize,
     /// Types whose rank moves by 4 or more, in words.
     moved: Vec<String>,
-    held: (Held, Held),
+    /// The gait and robustness censuses of this study and of the other.
+    held: (
+        (GaitCensus, RobustnessCensus),
+        (GaitCensus, RobustnessCensus),
+    ),
     /// Spearman rho between the protocols of the Table 2 peaks and the Table 3 means, each
     /// with its bootstrap range.
     rho: ((f64, Ceiling), (f64, Ceiling)),
@@ -366,7 +310,10 @@ pub(super) fn compare_protocols(
         rows,
         rising,
         moved,
-        held: (held(this), held(other)),
+        held: (
+            (GaitCensus::of(this), RobustnessCensus::of(this)),
+            (GaitCensus::of(other), RobustnessCensus::of(other)),
+        ),
         rho: rank_correlation(&pairs),
         this_verdicts: (principal::judge(this), principal::support(this)),
         other_verdicts: (principal::judge(other), principal::support(other)),
@@ -440,7 +387,7 @@ pub(super) fn protocols_section(md: &mut String, out: &mut Output, c: &ProtocolC
             r.rank3.1.to_string(),
         ]);
     }
-    let (ha, hb) = &c.held;
+    let ((ga, ha), (gb, hb)) = &c.held;
     let t = c.trial_s.as_str();
     let overall = if ha.median_kept > hb.median_kept && ha.robust > hb.robust {
         "rises"
@@ -504,14 +451,14 @@ pub(super) fn protocols_section(md: &mut String, out: &mut Output, c: &ProtocolC
         } else {
             differ.join(", ")
         },
-        ha.walk,
-        hb.walk,
-        ha.walk_upright,
-        hb.walk_upright,
-        ha.upright,
-        hb.upright,
-        statement_text(&ha.statement, t),
-        statement_text(&hb.statement, t)
+        ga.walkers,
+        gb.walkers,
+        ga.walkers_upright,
+        gb.walkers_upright,
+        ga.upright,
+        gb.upright,
+        statement_text(&ha.extended, t),
+        statement_text(&hb.extended, t)
     );
     out.csv("protocols.csv", csv);
 }

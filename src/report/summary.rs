@@ -1,13 +1,10 @@
 //! What a report found, in the few numbers a sweep compares across its variants
 //! (`sweep.md`, the calibration's losses).
 
-use crate::genome::types;
 use crate::report::ceiling;
-use crate::report::census::Census;
 use crate::report::findings::Findings;
-use crate::report::load::TypeResult;
+use crate::report::peaks::{peak_runs, PeakRun};
 use crate::report::principal;
-use crate::report::robustness;
 use crate::report::stats;
 
 /// What a report found, for the sweep table (`sweep.md`).
@@ -43,19 +40,6 @@ pub struct Summary {
     pub design_gaps: Vec<String>,
 }
 
-/// One run's peak genome as L3 reads it.
-#[derive(Clone, Debug)]
-pub struct PeakRun {
-    /// Position of the run's type in Table 1 (0 = 1R).
-    pub type_order: usize,
-    pub type_id: &'static str,
-    pub seed: u64,
-    /// m: the run's peak fitness.
-    pub peak: f64,
-    /// The census of the peak genome's trial.
-    pub census: Census,
-}
-
 impl Summary {
     /// What a report found, from its parts.
     pub(super) fn of(f: &Findings) -> Summary {
@@ -83,18 +67,8 @@ impl Summary {
             own_range: c.correlation.own_range,
             verdicts: pr.iter().map(|r| r.verdict).collect(),
             support: support.iter().map(|s| s.holds).collect(),
-            robust: types_res
-                .iter()
-                .flat_map(|t| &t.runs)
-                .filter(|r| r.robustness.as_ref().is_some_and(|x| x.robust()))
-                .count(),
-            median_kept: robustness::median(
-                types_res
-                    .iter()
-                    .flat_map(|t| &t.runs)
-                    .filter_map(|r| r.robustness.as_ref().and_then(|x| x.kept))
-                    .collect(),
-            ),
+            robust: f.robustness.robust,
+            median_kept: f.robustness.median_kept,
             best_speed: best.census.as_ref().map_or(f64::NAN, |c| c.speed),
             best_stride: best.gait.as_ref().map_or(f64::NAN, |g| g.mean_stride_m),
             cyclic_fraction: cyclic as f64 / total_runs as f64,
@@ -102,24 +76,4 @@ impl Summary {
             design_gaps: super::lead::design_gaps(types_res),
         }
     }
-}
-
-/// Every run's peak genome with its census, as the calibration's terms read them.
-pub(super) fn peak_runs(types_res: &[TypeResult]) -> Vec<PeakRun> {
-    types_res
-        .iter()
-        .flat_map(|t| {
-            let order = types::all()
-                .iter()
-                .position(|n| n.id == t.net.id)
-                .unwrap_or(0);
-            t.runs.iter().map(move |r| PeakRun {
-                type_order: order,
-                type_id: t.net.id,
-                seed: r.seed,
-                peak: r.peak.fitness,
-                census: r.census.clone().expect("analysed"),
-            })
-        })
-        .collect()
 }

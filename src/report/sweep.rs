@@ -668,7 +668,7 @@ fn census_row(md: &mut String, v: &Variant, s: &Summary) {
     for c in CLASSES {
         let _ = write!(md, " {:.2} |", class_fraction(s, c));
     }
-    let near = calibration::steps_near_1m(&s.peak_runs);
+    let near = crate::report::peaks::steps_near_1m(&s.peak_runs);
     let _ = writeln!(
         md,
         " {} ({}) |",
