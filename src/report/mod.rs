@@ -81,7 +81,9 @@ const SECTIONS: &[Section] = &[
     |f, md, out| gaits::robustness_section(md, out, &f.runs, &f.robustness),
     |f, md, out| verdicts::render(md, out, &f.principal, &f.support),
     |f, md, out| match &f.other {
-        Some(Other::Protocols(c)) => protocols::protocols_section(md, out, c),
+        Some(Other::Protocols(c)) => {
+            protocols::protocols_section(md, out, c, (&f.gaits, &f.robustness))
+        }
         Some(Other::Folders(c)) => compare::render(md, out, c),
         None => {}
     },

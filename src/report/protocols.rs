@@ -219,11 +219,8 @@ pub(super) struct ProtocolComparison {
     rising: usize,
     /// Types whose rank moves by 4 or more, in words.
     moved: Vec<String>,
-    /// The gait and robustness censuses of this study and of the other.
-    held: (
-        (GaitCensus, RobustnessCensus),
-        (GaitCensus, RobustnessCensus),
-    ),
+    /// The other study's gait and robustness censuses (this study's are its findings').
+    other_censuses: (GaitCensus, RobustnessCensus),
     /// Spearman rho between the protocols of the Table 2 peaks and the Table 3 means, each
     /// with its bootstrap range.
     rho: ((f64, Ceiling), (f64, Ceiling)),
@@ -310,10 +307,7 @@ pub(super) fn compare_protocols(
         rows,
         rising,
         moved,
-        held: (
-            (GaitCensus::of(this), RobustnessCensus::of(this)),
-            (GaitCensus::of(other), RobustnessCensus::of(other)),
-        ),
+        other_censuses: (GaitCensus::of(other), RobustnessCensus::of(other)),
         rho: rank_correlation(&pairs),
         this_verdicts: (principal::judge(this), principal::support(this)),
         other_verdicts: (principal::judge(other), principal::support(other)),
@@ -322,7 +316,12 @@ pub(super) fn compare_protocols(
 }
 
 /// "The two protocols side by side" into `md`, and protocols.csv, per type.
-pub(super) fn protocols_section(md: &mut String, out: &mut Output, c: &ProtocolComparison) {
+pub(super) fn protocols_section(
+    md: &mut String,
+    out: &mut Output,
+    c: &ProtocolComparison,
+    (ga, ha): (&GaitCensus, &RobustnessCensus),
+) {
     let (pa, pb) = c.protocols;
     let _ = writeln!(
         md,
@@ -387,7 +386,7 @@ pub(super) fn protocols_section(md: &mut String, out: &mut Output, c: &ProtocolC
             r.rank3.1.to_string(),
         ]);
     }
-    let ((ga, ha), (gb, hb)) = &c.held;
+    let (gb, hb) = &c.other_censuses;
     let t = c.trial_s.as_str();
     let overall = if ha.median_kept > hb.median_kept && ha.robust > hb.robust {
         "rises"
