@@ -324,3 +324,59 @@ fn names_are_imported_from_their_definitions() {
         bad.join("\n")
     );
 }
+
+/// The core's public surface is what something outside it uses: every `pub` function,
+/// constant and static of core/src (outside `#[cfg(test)]` modules and the crate root) is
+/// named in the crate above it, the Python module, the tests or the benches; the rest is
+/// `pub(crate)`, so that the compiler names what nothing reads. (Types stay public where a
+/// public signature names them, which the compiler's `private_interfaces` lint holds. By
+/// name: a word used anywhere outside keeps an item public, so this test can only miss an
+/// item, never refuse one that is used.)
+#[test]
+fn the_cores_public_items_are_used_outside_it() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let outside: String = ["src", "python/src", "tests", "benches"]
+        .iter()
+        .flat_map(|d| rust_files(&root.join(d)))
+        .map(|f| std::fs::read_to_string(f).unwrap())
+        .collect::<Vec<_>>()
+        .join("\n");
+    let used = |name: &str| {
+        outside.match_indices(name).any(|(i, _)| {
+            let before = outside[..i].chars().last();
+            let after = outside[i + name.len()..].chars().next();
+            let word = |c: Option<char>| c.is_some_and(|c| c.is_alphanumeric() || c == '_');
+            !word(before) && !word(after)
+        })
+    };
+    let mut unused = Vec::new();
+    for f in rust_files(&root.join("core/src")) {
+        if f.ends_with("core/src/lib.rs") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&f).unwrap();
+        let before_tests = text.split("#[cfg(test)]").next().unwrap_or("");
+        for line in before_tests.lines() {
+            let Some(rest) = line.trim_start().strip_prefix("pub ") else {
+                continue;
+            };
+            let mut words = rest.split(|c: char| !(c.is_alphanumeric() || c == '_'));
+            let kind = words.next().unwrap_or("");
+            if !["fn", "const", "static"].contains(&kind) {
+                continue;
+            }
+            let name = words.find(|w| !w.is_empty()).unwrap_or("");
+            if !used(name) {
+                unused.push(format!(
+                    "{}: {kind} {name}",
+                    f.strip_prefix(root).unwrap().display()
+                ));
+            }
+        }
+    }
+    assert!(
+        unused.is_empty(),
+        "public items of the core that nothing outside it names (make them pub(crate)):\n{}",
+        unused.join("\n")
+    );
+}

@@ -18,7 +18,7 @@ pub enum SettingValue {
 }
 
 impl SettingValue {
-    pub fn of_toml(v: &toml::Value) -> SettingValue {
+    pub(crate) fn of_toml(v: &toml::Value) -> SettingValue {
         match v {
             toml::Value::Boolean(b) => SettingValue::Bool(*b),
             toml::Value::Integer(i) => SettingValue::Int(*i),
@@ -51,7 +51,7 @@ pub struct ModelInput {
 }
 
 impl ModelInput {
-    pub fn of_table(table: &toml::Table) -> ModelInput {
+    pub(crate) fn of_table(table: &toml::Table) -> ModelInput {
         ModelInput {
             preset: table.get("preset").map(SettingValue::of_toml),
             constants: table
@@ -65,7 +65,7 @@ impl ModelInput {
 
 /// Apply a model input to `model`: the preset, then every constant; unknown names and bad
 /// values are errors naming the field, then the whole body is validated.
-pub fn apply_model(model: &mut BipedModel, m: &ModelInput, context: &str) -> Result<()> {
+pub(crate) fn apply_model(model: &mut BipedModel, m: &ModelInput, context: &str) -> Result<()> {
     // a preset first, so that the explicit keys beside it override its constants
     if let Some(p) = &m.preset {
         let name = match p {
@@ -103,7 +103,11 @@ pub fn apply_model(model: &mut BipedModel, m: &ModelInput, context: &str) -> Res
 }
 
 /// [`apply_model`] of a `[model]` TOML table.
-pub fn apply_model_table(model: &mut BipedModel, table: &toml::Table, context: &str) -> Result<()> {
+pub(crate) fn apply_model_table(
+    model: &mut BipedModel,
+    table: &toml::Table,
+    context: &str,
+) -> Result<()> {
     apply_model(model, &ModelInput::of_table(table), context)
 }
 

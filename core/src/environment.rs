@@ -12,7 +12,7 @@ pub fn slurm_array_variable(name: &str) -> Option<String> {
 
 /// The test hook of `files::rename`: `GASWALK_ABORT_AT_RENAME=N` aborts the process just
 /// before its N-th rename (tests/misuse.rs kills a command at every step that way).
-pub fn abort_at_rename() -> Option<u64> {
+pub(crate) fn abort_at_rename() -> Option<u64> {
     std::env::var("GASWALK_ABORT_AT_RENAME")
         .ok()
         .and_then(|v| v.parse().ok())

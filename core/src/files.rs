@@ -81,7 +81,7 @@ fn dangling_err(link: &Path) -> Error {
 /// Whether files can be made in `dir` (a run folder a command is about to change): a
 /// probe file is made exclusively and removed again. Checked for every folder before the
 /// first is changed, so that one read-only folder refuses the command while none is touched.
-pub fn check_writable(dir: &Path) -> Result<()> {
+pub(crate) fn check_writable(dir: &Path) -> Result<()> {
     let probe = dir.join(format!(".write-probe.tmp{}", std::process::id()));
     let mut o = std::fs::OpenOptions::new();
     o.write(true).create_new(true);
@@ -100,23 +100,6 @@ pub fn check_writable(dir: &Path) -> Result<()> {
 fn dangling_link_on(path: &Path) -> Option<&Path> {
     path.ancestors().find(|p| {
         std::fs::symlink_metadata(p).is_ok_and(|m| m.file_type().is_symlink()) && !p.exists()
-    })
-}
-
-/// Create (truncate) a file the command writes: a path that cannot be written is an input
-/// error naming the folder, as for [`create_dir`].
-pub fn create_file(path: &Path) -> Result<std::fs::File> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    std::fs::File::create(path).map_err(|e| match e.kind() {
-        // the folder exists (the caller made it) but takes no new file (/proc, /sys)
-        std::io::ErrorKind::NotFound => Error::Input(format!(
-            "{}: cannot write there ({e}); give a path to a writable folder",
-            dir.display()
-        )),
-        _ => path_err(dir, e),
     })
 }
 
@@ -144,7 +127,7 @@ fn path_err(dir: &Path, e: std::io::Error) -> Error {
 /// a figure) that a killed writer left in `dir`: only those whose process is gone (no
 /// `/proc/<pid>`), so a live writer of the same file keeps its own. Where `/proc` does not
 /// exist nothing is removed.
-pub fn remove_stale_temporaries(dir: &Path, name: &str) {
+pub(crate) fn remove_stale_temporaries(dir: &Path, name: &str) {
     let prefix = format!(".{name}.tmp");
     if !Path::new("/proc/self").exists() {
         return;
@@ -199,7 +182,7 @@ pub fn remove_made_folders(leaf: &Path, top: &Path) {
 }
 
 /// Is this a temporary file of [`write_atomic`] (`.<name>.tmp<pid>`)?
-pub fn is_temporary(name: &str) -> bool {
+pub(crate) fn is_temporary(name: &str) -> bool {
     name.starts_with('.') && name.contains(".tmp")
 }
 
@@ -281,13 +264,13 @@ fn refuse_non_regular(path: &Path) -> std::io::Result<()> {
 
 /// A path gaswalk writes into a results folder (a result, a mark, a lock) that is there
 /// already as anything but a regular file: an input error (exit 2) naming it.
-pub fn check_own_file(path: &Path) -> Result<()> {
+pub(crate) fn check_own_file(path: &Path) -> Result<()> {
     refuse_non_regular(path).map_err(|e| Error::Input(e.to_string()))
 }
 
 /// A folder gaswalk makes inside a results folder (`.replaced/`) that is there already as
 /// anything but a real folder (a file, a symlink to elsewhere): an input error naming it.
-pub fn check_own_folder(path: &Path) -> Result<()> {
+pub(crate) fn check_own_folder(path: &Path) -> Result<()> {
     match std::fs::symlink_metadata(path) {
         Ok(m) if !m.file_type().is_dir() => Err(Error::Input(format!(
             "{} is not a folder (a file or a symlink where gaswalk keeps its own folder); remove it",

@@ -111,15 +111,7 @@ fn arc_connections_into(
     }
 }
 
-/// e^(-2 d / r_j) for d < r_j (eq. 16), j != i.
-pub fn gas_falloff(positions: &[DVec2], emitters: &[Emitter]) -> Vec<f64> {
-    let n = positions.len();
-    let mut f = vec![0.0; n * n];
-    gas_falloff_into(positions, emitters, &mut f);
-    f
-}
-
-/// [`gas_falloff`] into `f` ([j*n+i], zeroed by the caller).
+/// e^(-2 d / r_j) for d < r_j (eq. 16), j != i, into `f` ([j*n+i], zeroed by the caller).
 fn gas_falloff_into(positions: &[DVec2], emitters: &[Emitter], f: &mut [f64]) {
     let n = positions.len();
     for j in 0..n {
@@ -290,7 +282,7 @@ impl Phenotype {
     }
 
     /// [`Phenotype::params`] into `out` (length `state_start`; every slot written).
-    pub fn params_into(&self, lay: &Layout, out: &mut [f32]) {
+    pub(crate) fn params_into(&self, lay: &Layout, out: &mut [f32]) {
         out.fill(0.0);
         let mut put = |offset: usize, values: &mut dyn Iterator<Item = f64>| {
             if offset != NONE {
@@ -350,7 +342,7 @@ impl Phenotype {
     }
 
     /// [`Phenotype::trial_block`] into `block` (length `stride`; every slot written).
-    pub fn trial_block_into(&self, lay: &Layout, block: &mut [f32]) {
+    pub(crate) fn trial_block_into(&self, lay: &Layout, block: &mut [f32]) {
         self.params_into(lay, &mut block[..lay.state_start]);
         lay.reset(block);
     }

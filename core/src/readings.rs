@@ -9,9 +9,9 @@
 use crate::error::{input, Result};
 
 /// The exponents f of eq. 1 drawn at initialisation (the paper's list, as printed).
-pub const TAU_EXPONENTS: [i32; 10] = [-10, -8, -6, -4, -2, 0, 2, 4, 8, 10];
+pub(crate) const TAU_EXPONENTS: [i32; 10] = [-10, -8, -6, -4, -2, 0, 2, 4, 8, 10];
 /// The same list with the 6 it lacks (the reading `tau_exponents = "with_6"`).
-pub const TAU_EXPONENTS_WITH_6: [i32; 11] = [-10, -8, -6, -4, -2, 0, 2, 4, 6, 8, 10];
+pub(crate) const TAU_EXPONENTS_WITH_6: [i32; 11] = [-10, -8, -6, -4, -2, 0, 2, 4, 6, 8, 10];
 
 macro_rules! reading {
     ($(#[$doc:meta])* $name:ident { $( $(#[$vdoc:meta])* $variant:ident = $text:literal ),+ $(,)? }) => {
@@ -20,7 +20,7 @@ macro_rules! reading {
         pub enum $name { $( $(#[$vdoc])* $variant ),+ }
         impl $name {
             /// Every value as written in a config file, the default first.
-            pub const VALUES: &'static [&'static str] = &[$($text),+];
+            pub(crate) const VALUES: &'static [&'static str] = &[$($text),+];
             pub fn name(self) -> &'static str {
                 match self { $( $name::$variant => $text ),+ }
             }
@@ -209,7 +209,7 @@ fn unknown(ctx: &str, key: &str, value: &str, allowed: &[&str]) -> String {
 }
 
 /// Parse one value of an enumerated setting, naming the key and the values allowed.
-pub fn parse_value<T>(
+pub(crate) fn parse_value<T>(
     ctx: &str,
     key: &str,
     value: &str,
@@ -224,7 +224,7 @@ pub fn parse_value<T>(
 
 impl Readings {
     /// The exponents f of eq. 1 drawn at initialisation.
-    pub fn tau_exponent_set(&self) -> &'static [i32] {
+    pub(crate) fn tau_exponent_set(&self) -> &'static [i32] {
         match self.tau_exponents {
             TauExponents::Printed => &TAU_EXPONENTS,
             TauExponents::With6 => &TAU_EXPONENTS_WITH_6,
@@ -296,7 +296,7 @@ pub const VARIED_TRIALS: [TrialVariation; 5] = [
 ];
 
 /// The most trials one evaluation runs (`varied`).
-pub const MAX_TRIALS: usize = VARIED_TRIALS.len();
+pub(crate) const MAX_TRIALS: usize = VARIED_TRIALS.len();
 
 impl Evaluation {
     /// The trials of one evaluation: the nominal one alone, or the five of [`VARIED_TRIALS`].
@@ -308,7 +308,7 @@ impl Evaluation {
     }
 
     /// The trial named `name` (a replay's `--trial`), or an error listing the names.
-    pub fn trial_named(self, name: &str) -> Result<usize> {
+    pub(crate) fn trial_named(self, name: &str) -> Result<usize> {
         let trials = self.trials();
         trials.iter().position(|t| t.name == name).map_or_else(
             || {

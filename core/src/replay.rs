@@ -49,7 +49,7 @@ impl Replay {
 }
 
 /// The longest replay either surface simulates, in seconds.
-pub const MAX_SECONDS: f64 = 3600.0;
+pub(crate) const MAX_SECONDS: f64 = 3600.0;
 
 /// Every trial of one evaluation replayed (one, or five under `evaluation = "varied"`,
 /// docs/model.md section 13): each trial's fitness and the evaluation's, the worst.
@@ -69,7 +69,7 @@ impl TrialFitnesses {
 }
 
 /// The settings of trial `k` of `s`'s evaluation, as a single trial of the paper's protocol.
-pub fn trial_settings(s: &EvalSettings, k: usize) -> Result<EvalSettings> {
+pub(crate) fn trial_settings(s: &EvalSettings, k: usize) -> Result<EvalSettings> {
     let model = s.trial_model(k)?;
     Ok(EvalSettings {
         model,
@@ -210,7 +210,7 @@ pub fn replay(g: &Genome, key: WeightsKey, s: &EvalSettings, steps: usize) -> Re
 
 /// What an observer of a replay sees after each network step: the step (1-based), the
 /// network's layout and block (one scalar lane) after it, and the contact sensors it read.
-pub struct AfterStep<'a> {
+pub(crate) struct AfterStep<'a> {
     pub step: usize,
     pub layout: &'a Layout,
     pub block: &'a [f32],
@@ -220,7 +220,7 @@ pub struct AfterStep<'a> {
 
 /// [`replay`], calling `observe` after every network step; the observer only reads, so the
 /// trial is bit for bit the same.
-pub fn replay_observed(
+pub(crate) fn replay_observed(
     g: &Genome,
     key: WeightsKey,
     s: &EvalSettings,

@@ -9,7 +9,7 @@ use gaswalk_kernels::biped::model::FallHeight;
 use gaswalk_kernels::nets::layout::GasNetInput;
 
 /// The paper's grid side and population (the defaults of [`GaParams`]).
-pub const GRID: usize = 10;
+pub(crate) const GRID: usize = 10;
 pub const POPULATION: usize = GRID * GRID;
 
 /// The GA's own parameters (docs/model.md section 5; a config's `[ga]` table). The paper's
@@ -58,7 +58,7 @@ impl Default for GaParams {
 }
 
 /// The keys of `[ga]`, in record order, with what each allows.
-pub const GA_KEYS: [(&str, &str); 9] = [
+pub(crate) const GA_KEYS: [(&str, &str); 9] = [
     ("grid", "an integer in 3..=100"),
     ("walk_max", "an integer in 1..=20"),
     ("mutated_fraction", "a number in [0, 1]"),
@@ -142,7 +142,7 @@ impl GaParams {
     }
 
     /// A `[ga]` table (or a run.json's `"ga"` object) applied over the paper's values.
-    pub fn from_pairs<'a>(
+    pub(crate) fn from_pairs<'a>(
         pairs: impl IntoIterator<Item = (&'a str, Option<f64>)>,
         ctx: &str,
     ) -> Result<GaParams> {
@@ -311,7 +311,7 @@ crate::readings::each_reading!(define_study_file);
 
 /// A TOML document into a derived struct; errors say where, in the words of the other
 /// parsers ("unknown key", the keys allowed).
-pub fn from_toml_text<T: serde::de::DeserializeOwned>(text: &str, ctx: &str) -> Result<T> {
+pub(crate) fn from_toml_text<T: serde::de::DeserializeOwned>(text: &str, ctx: &str) -> Result<T> {
     toml::from_str(text).map_err(|e| {
         let at = e
             .span()
@@ -339,7 +339,7 @@ pub const GASNET_INPUTS: [&str; 3] = ["paper", "source_input", "original"];
 /// The values of `fall`, the default first.
 pub const FALLS: [&str; 2] = ["com", "hip"];
 
-pub fn gasnet_input_name(g: GasNetInput) -> &'static str {
+pub(crate) fn gasnet_input_name(g: GasNetInput) -> &'static str {
     match g {
         GasNetInput::Paper => "paper",
         GasNetInput::SourceInput => "source_input",
@@ -347,14 +347,14 @@ pub fn gasnet_input_name(g: GasNetInput) -> &'static str {
     }
 }
 
-pub fn fall_name(f: FallHeight) -> &'static str {
+pub(crate) fn fall_name(f: FallHeight) -> &'static str {
     match f {
         FallHeight::Com => "com",
         FallHeight::Hip => "hip",
     }
 }
 
-pub fn parse_gasnet_input(s: &str) -> Option<GasNetInput> {
+pub(crate) fn parse_gasnet_input(s: &str) -> Option<GasNetInput> {
     match s {
         "paper" => Some(GasNetInput::Paper),
         "source_input" => Some(GasNetInput::SourceInput),
@@ -363,7 +363,7 @@ pub fn parse_gasnet_input(s: &str) -> Option<GasNetInput> {
     }
 }
 
-pub fn parse_fall(s: &str) -> Option<FallHeight> {
+pub(crate) fn parse_fall(s: &str) -> Option<FallHeight> {
     match s {
         "com" => Some(FallHeight::Com),
         "hip" => Some(FallHeight::Hip),
@@ -372,7 +372,7 @@ pub fn parse_fall(s: &str) -> Option<FallHeight> {
 }
 
 /// The SIMD lane widths a study can run at (`evolution::engine::at_lane_width`).
-pub const LANE_WIDTHS: [usize; 3] = [1, 8, 16];
+pub(crate) const LANE_WIDTHS: [usize; 3] = [1, 8, 16];
 
 pub fn check_lane_width(w: usize) -> Result<usize> {
     if LANE_WIDTHS.contains(&w) {
@@ -496,7 +496,7 @@ impl Settings {
 }
 
 /// The most seeds one range of a seed list holds.
-pub const MAX_SEED_RANGE: u64 = 100_001;
+pub(crate) const MAX_SEED_RANGE: u64 = 100_001;
 
 /// Parse a seed list: inclusive ranges and commas, e.g. "0-4,7".
 pub fn parse_seeds(s: &str) -> Result<Vec<u64>> {
@@ -653,7 +653,7 @@ pub fn shard_from_slurm(env: impl Fn(&str) -> Option<String>) -> Result<Option<(
 }
 
 /// The runs of shard k of n: run i (in type-major, seed-minor order) goes to shard i mod n.
-pub fn shard_select<T: Clone>(items: &[T], shard: Option<(usize, usize)>) -> Vec<T> {
+pub(crate) fn shard_select<T: Clone>(items: &[T], shard: Option<(usize, usize)>) -> Vec<T> {
     match shard {
         None => items.to_vec(),
         Some((k, n)) => items

@@ -208,7 +208,7 @@ impl Scenario {
     }
 
     /// Rest angles in force for a substep that starts at substep index `n`.
-    pub fn rest_at(&self, n: usize) -> [f64; 4] {
+    pub(crate) fn rest_at(&self, n: usize) -> [f64; 4] {
         let t = n as f64 * self.model.dt;
         let mut rest = [0.0; 4];
         for (te, r) in &self.schedule {
@@ -332,7 +332,7 @@ pub fn run<L: SinCos>(
 /// The most trajectory rows (lanes x samples) one `simulate` records: each is held in
 /// memory as a sample and as a CSV line (about 500 bytes together), so 10 million take
 /// about 5 GB.
-pub const MAX_ROWS: u64 = 10_000_000;
+pub(crate) const MAX_ROWS: u64 = 10_000_000;
 
 impl Scenario {
     /// Rows the scenario records: every lane at t = 0 and after every network step (or

@@ -92,7 +92,7 @@ pub struct Trace {
 
 /// Replay `g` for `steps` network steps (the trial's own evaluation, as [`crate::replay::replay`])
 /// and trace every step.
-pub fn traced_replay(
+pub(crate) fn traced_replay(
     g: &Genome,
     key: WeightsKey,
     s: &EvalSettings,

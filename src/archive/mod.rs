@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 
 /// The run files under `folder`, as sorted `/`-separated relative paths. A symlink or
 /// anything but a file or a folder on the way is refused: an archive holds what is there.
-pub fn run_files(folder: &Path) -> Result<Vec<String>> {
+pub(crate) fn run_files(folder: &Path) -> Result<Vec<String>> {
     fn walk(dir: &Path, rel: &str, out: &mut Vec<String>) -> Result<()> {
         let mut names: Vec<_> = std::fs::read_dir(dir)
             .map_err(|e| io_err(dir, e))?

@@ -27,14 +27,14 @@ use rayon::prelude::*;
 use std::collections::VecDeque;
 
 /// Code generic over the lane type, run at a lane width chosen at run time.
-pub trait AtLaneWidth {
+pub(crate) trait AtLaneWidth {
     type Output;
     fn run<L: SinCos>(self) -> Self::Output;
 }
 
 /// The one dispatch from a lane width (settings::LANE_WIDTHS: 1, 8, 16; checked where settings
 /// are built, `settings::check_lane_width`) to its lane type.
-pub fn at_lane_width<F: AtLaneWidth>(width: usize, f: F) -> F::Output {
+pub(crate) fn at_lane_width<F: AtLaneWidth>(width: usize, f: F) -> F::Output {
     match width {
         1 => f.run::<f32>(),
         8 => f.run::<wide::f32x8>(),

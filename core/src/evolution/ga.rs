@@ -105,7 +105,7 @@ pub fn tournament(
 }
 
 /// [`tournament`] against a population given cell by cell.
-pub fn tournament_on<'a>(
+pub(crate) fn tournament_on<'a>(
     seed: u64,
     n: u64,
     readings: &Readings,
@@ -320,7 +320,7 @@ pub fn initial_population(
 /// Draw the next batch of tournaments starting at tournament `first` (docs/model.md section 5), at most
 /// `limit` of them (the rest of the generation). Exact: stop before the first tournament
 /// that reads a cell an earlier tournament of the batch replaces.
-pub fn next_batch(
+pub(crate) fn next_batch(
     spec: &RunSpec,
     first: u64,
     limit: u64,

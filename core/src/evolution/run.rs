@@ -85,11 +85,11 @@ impl RunDir {
             old_run: Some((aside, complete)),
         }
     }
-    pub fn checkpoint_path(&self) -> PathBuf {
+    pub(crate) fn checkpoint_path(&self) -> PathBuf {
         self.file("checkpoint.json")
     }
     /// A run is finished when its final results are written.
-    pub fn is_finished(&self) -> bool {
+    pub(crate) fn is_finished(&self) -> bool {
         self.file("final_best.json").exists() && self.file("generations.csv").exists()
     }
 
@@ -128,7 +128,7 @@ impl RunDir {
 
     /// Whether a `--force` to `spec`'s settings was interrupted here: its journal in
     /// `.replaced/` names exactly these settings, or was cut before it named any.
-    pub fn holds_interrupted_force_to(&self, spec: &RunSpec) -> bool {
+    pub(crate) fn holds_interrupted_force_to(&self, spec: &RunSpec) -> bool {
         let aside = self.path.join(REPLACED);
         if !aside.is_dir() {
             return false;
@@ -292,7 +292,7 @@ impl RunDir {
     /// run finishes), so a forced run killed midway is never taken for a finished one, and
     /// the old run can be restored until then. A force after an interrupted one keeps the
     /// finished run already set aside and drops the interrupted force's partial files.
-    pub fn set_aside(&self) -> Result<()> {
+    pub(crate) fn set_aside(&self) -> Result<()> {
         let aside = self.path.join(REPLACED);
         if aside.join(SET_ASIDE_DONE).exists() {
             for name in SET_ASIDE_FILES {
@@ -315,7 +315,7 @@ impl RunDir {
 
     /// The first step of a force, before any run of the command is set aside: record in
     /// `.replaced/` the settings the force is to.
-    pub fn write_force_intent(&self, spec: &RunSpec) -> Result<()> {
+    pub(crate) fn write_force_intent(&self, spec: &RunSpec) -> Result<()> {
         let aside = self.path.join(REPLACED);
         crate::files::create_dir(&aside)?;
         write_atomic(
@@ -326,7 +326,7 @@ impl RunDir {
 
     /// Bring the set-aside run back: the partial files of the interrupted force go, the old
     /// files return (the checkpoint last), `.replaced/` goes.
-    pub fn restore_set_aside(&self) -> Result<()> {
+    pub(crate) fn restore_set_aside(&self) -> Result<()> {
         let aside = self.path.join(REPLACED);
         // after the set-aside finished, every such file here is the interrupted force's;
         // before, the ones here are the old run's own, not yet moved
@@ -357,14 +357,14 @@ impl RunDir {
     }
 
     /// Extension: the run is no longer finished until its new last generation.
-    pub fn reopen(&self) -> Result<()> {
+    pub(crate) fn reopen(&self) -> Result<()> {
         let f = self.file("final_best.json");
         std::fs::remove_file(&f).map_err(|e| io_err(&f, e))
     }
 
     /// After every run of a command finished: what --force set aside is no longer needed
     /// (kept until then, so that the old command can restore the whole study).
-    pub fn clear_replaced(&self) {
+    pub(crate) fn clear_replaced(&self) {
         if self.path.join(REPLACED).is_dir() {
             let _ = self.remove_journal();
         }
@@ -372,7 +372,7 @@ impl RunDir {
 
     /// Resume from the checkpoint if there is one (refusing other settings; a checkpoint of
     /// fewer generations than asked is extended), else start.
-    pub fn load_or_start(&self, spec: RunSpec, force: bool) -> Result<RunState> {
+    pub(crate) fn load_or_start(&self, spec: RunSpec, force: bool) -> Result<RunState> {
         let cp = self.checkpoint_path();
         if force || !cp.exists() {
             return Ok(RunState::new(spec));
@@ -401,7 +401,7 @@ impl RunDir {
     }
 
     /// run.json: the settings of the run the folder now holds.
-    pub fn write_run_json(&self, state: &RunState) -> Result<()> {
+    pub(crate) fn write_run_json(&self, state: &RunState) -> Result<()> {
         write_atomic(
             &self.file("run.json"),
             pretty(&state.spec.to_json()).as_bytes(),
@@ -409,7 +409,7 @@ impl RunDir {
     }
 
     /// Write run.json and machine.json at the start (or restart) of a run.
-    pub fn write_start(&self, state: &RunState, threads: usize) -> Result<()> {
+    pub(crate) fn write_start(&self, state: &RunState, threads: usize) -> Result<()> {
         self.write_run_json(state)?;
         write_atomic(
             &self.file(crate::records::machine::FILE),
@@ -426,7 +426,7 @@ impl RunDir {
     /// the generations since it, with the same results; the files on disk never list a
     /// generation the checkpoint does not hold. final_best.json, the mark of a finished run,
     /// comes last.
-    pub fn write_generation(&self, state: &RunState, timing: &[(u64, f64)]) -> Result<()> {
+    pub(crate) fn write_generation(&self, state: &RunState, timing: &[(u64, f64)]) -> Result<()> {
         let csv = crate::records::generations::to_csv(&state.history);
         write_atomic(&self.file("generations.csv"), csv.as_bytes())?;
         write_atomic(
@@ -460,7 +460,7 @@ impl RunDir {
     }
 
     /// timing.csv lines of generations up to `done` (kept on resume).
-    pub fn read_timing(&self, done: u64) -> Vec<(u64, f64)> {
+    pub(crate) fn read_timing(&self, done: u64) -> Vec<(u64, f64)> {
         let Ok(text) = std::fs::read_to_string(self.file(crate::records::timing::FILE)) else {
             return Vec::new();
         };

@@ -15,16 +15,16 @@ use crate::settings::RunSpec;
 use serde_json::Value as Json;
 
 /// Generations between checkpoints, at least.
-pub const CHECKPOINT_EVERY: u64 = 5;
+pub(crate) const CHECKPOINT_EVERY: u64 = 5;
 /// Seconds between checkpoints of one run, at least.
-pub const CHECKPOINT_SECONDS: f64 = 10.0;
+pub(crate) const CHECKPOINT_SECONDS: f64 = 10.0;
 
 /// Whether a run's files and checkpoint are written after this generation: at its end, and
 /// every [`CHECKPOINT_EVERY`] generations once [`CHECKPOINT_SECONDS`] have passed since the
 /// last write (`None`: never written by this process). A killed run redoes at most about that
 /// much work, with the same results. (Writing three fsynced files every generation cost about
 /// 6 % of a study; a 370 kB checkpoint every 5 generations, about 3 %.)
-pub fn checkpoint_due(state: &RunState, last_written: Option<std::time::Instant>) -> bool {
+pub(crate) fn checkpoint_due(state: &RunState, last_written: Option<std::time::Instant>) -> bool {
     state.finished()
         || (state.generations_done().is_multiple_of(CHECKPOINT_EVERY)
             && last_written.is_none_or(|t| t.elapsed().as_secs_f64() >= CHECKPOINT_SECONDS))
@@ -87,12 +87,12 @@ impl RunState {
     }
 
     /// Evaluations per generation: the population (paper: 100).
-    pub fn per_generation(&self) -> u64 {
+    pub(crate) fn per_generation(&self) -> u64 {
         self.spec.ga.population() as u64
     }
 
     /// Generations completed (generation 0 = the initial population evaluated).
-    pub fn generations_done(&self) -> u64 {
+    pub(crate) fn generations_done(&self) -> u64 {
         self.evaluations / self.per_generation()
     }
 
@@ -102,7 +102,7 @@ impl RunState {
 
     /// Total evaluations of the run: the initial population plus one population per
     /// generation.
-    pub fn total_evaluations(&self) -> u64 {
+    pub(crate) fn total_evaluations(&self) -> u64 {
         (self.spec.generations + 1) * self.per_generation()
     }
 

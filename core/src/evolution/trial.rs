@@ -57,7 +57,7 @@ impl Outcome {
     /// The outcome held by sub-lane `i` of a chunk whose trial has ended (or run its length)
     /// after `steps` network steps: exploded trials and non-finite values get fitness 0
     /// (docs/model.md section 4).
-    pub fn of_lane<L: Lane>(b: &BipedLanes<L>, i: usize, steps: usize) -> Outcome {
+    pub(crate) fn of_lane<L: Lane>(b: &BipedLanes<L>, i: usize, steps: usize) -> Outcome {
         let status = b.status.extract(i);
         let ending = if status == EXPLODED {
             Ending::Exploded
@@ -91,7 +91,7 @@ impl Outcome {
     /// order): the worst trial's, with every trial's fitness beside it (docs/model.md section
     /// 13). The earliest of equal fitnesses is the worst, so the choice depends on the
     /// fitnesses alone, never on which trial finished first.
-    pub fn worst_of(trials: &[Outcome]) -> Outcome {
+    pub(crate) fn worst_of(trials: &[Outcome]) -> Outcome {
         let mut worst = 0;
         let mut per_trial = [0.0; MAX_TRIALS];
         for (k, o) in trials.iter().enumerate() {
@@ -125,7 +125,7 @@ impl Usage {
         self.useful_lane_steps += o.useful_lane_steps;
         self.computed_lane_steps += o.computed_lane_steps;
     }
-    pub fn utilisation(&self) -> f64 {
+    pub(crate) fn utilisation(&self) -> f64 {
         if self.computed_lane_steps == 0 {
             0.0
         } else {

@@ -5,7 +5,7 @@ use std::f64::consts::TAU;
 
 /// The exponent f of a time constant tau = 1 + r 10^f (eq. 1): mutation moves it by one
 /// within these integers; the initial draw takes only the paper's list (readings).
-pub const TAU_EXPONENT_RANGE: std::ops::RangeInclusive<i32> = -10..=10;
+pub(crate) const TAU_EXPONENT_RANGE: std::ops::RangeInclusive<i32> = -10..=10;
 
 /// The kinds of gene a node can carry.
 #[derive(Clone, Debug, PartialEq)]
@@ -47,7 +47,7 @@ pub struct GeneSpec {
 impl Value {
     /// The value's numbers in a flat genome (docs/model.md section 3, "Flat genomes"),
     /// appended to `out`; [`Kind::check`] it first.
-    pub fn append_numbers(&self, out: &mut Vec<f64>) {
+    pub(crate) fn append_numbers(&self, out: &mut Vec<f64>) {
         match self {
             Value::Real(x) => out.push(*x),
             Value::Index(i) => out.push(*i as f64),
@@ -88,7 +88,7 @@ pub fn time_constant(f: i32, r: f64) -> f64 {
 }
 
 /// 10^f for integer f, the same bits on every platform (no libm).
-pub fn pow10(f: i32) -> f64 {
+pub(crate) fn pow10(f: i32) -> f64 {
     let mut p = 1.0f64;
     for _ in 0..f.unsigned_abs() {
         p *= 10.0;

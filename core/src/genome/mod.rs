@@ -127,13 +127,13 @@ impl Genome {
     }
 
     /// The numbers of gene `k` (in the type's gene order) of node `i`.
-    pub fn gene_numbers(&self, i: usize, k: usize) -> &[f64] {
+    pub(crate) fn gene_numbers(&self, i: usize, k: usize) -> &[f64] {
         let start = i * self.net.node_width() + self.net.gene_offset(k);
         &self.values[start..start + self.net.genes[k].kind.width(self.net.cells)]
     }
 
     /// The same, to change in place (mutation keeps every number in its kind's range).
-    pub fn gene_mut(&mut self, i: usize, k: usize) -> &mut [f64] {
+    pub(crate) fn gene_mut(&mut self, i: usize, k: usize) -> &mut [f64] {
         let start = i * self.net.node_width() + self.net.gene_offset(k);
         let width = self.net.genes[k].kind.width(self.net.cells);
         &mut self.values[start..start + width]
@@ -185,7 +185,7 @@ impl Genome {
     }
 
     /// Crossover's child: nodes `..cut` of `first`, the rest of `second` (one copy).
-    pub fn spliced(first: &Genome, second: &Genome, cut: usize) -> Genome {
+    pub(crate) fn spliced(first: &Genome, second: &Genome, cut: usize) -> Genome {
         let at = cut * first.net.node_width();
         let mut values = Vec::with_capacity(first.values.len());
         values.extend_from_slice(&first.values[..at]);

@@ -115,15 +115,15 @@ impl NetType {
 }
 
 pub const RULES: &[&str] = &["plain_hebb", "postsynaptic", "presynaptic", "covariance"];
-pub const ETAS: &[f64] = &[0.0, 0.3, 0.6, 0.9];
-pub const SIGNS: &[&str] = &["+1", "-1"];
+pub(crate) const ETAS: &[f64] = &[0.0, 0.3, 0.6, 0.9];
+pub(crate) const SIGNS: &[&str] = &["+1", "-1"];
 /// The GasNet gain set P of docs/model.md section 3.
 pub const GAINS: &[f64] = &[
     -4.0, -2.0, -1.0, -0.5, -0.25, -0.125, 0.0, 0.125, 0.25, 0.5, 1.0, 2.0, 4.0,
 ];
-pub const REC: &[&str] = &["none", "+1", "-1"];
-pub const TE: &[&str] = &["never", "electrical", "gas1", "gas2"];
-pub const CE: &[&str] = &["gas1", "gas2"];
+pub(crate) const REC: &[&str] = &["none", "+1", "-1"];
+pub(crate) const TE: &[&str] = &["never", "electrical", "gas1", "gas2"];
+pub(crate) const CE: &[&str] = &["gas1", "gas2"];
 
 fn real(name: &'static str, lo: f64, hi: f64, doc: &'static str) -> GeneSpec {
     GeneSpec {
@@ -338,7 +338,7 @@ pub fn under(net: &'static NetType, readings: &Readings) -> &'static NetType {
 }
 
 /// The form of a type whose genes include `gene` (for genome files of either reading).
-pub fn with_gene(net: &'static NetType, gene: &str) -> &'static NetType {
+pub(crate) fn with_gene(net: &'static NetType, gene: &str) -> &'static NetType {
     if net.gene_index(gene).is_some() {
         return net;
     }

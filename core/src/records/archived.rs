@@ -30,7 +30,7 @@ fn manifest_on_the_way(path: &Path) -> Option<std::path::PathBuf> {
 }
 
 /// The manifest to unpack when `path` is missing because its archive is not unpacked.
-pub fn archived_in(path: &Path) -> Option<std::path::PathBuf> {
+pub(crate) fn archived_in(path: &Path) -> Option<std::path::PathBuf> {
     match path.exists() {
         true => None,
         false => manifest_on_the_way(path),

@@ -76,7 +76,7 @@ impl Champion {
 
     /// The self-contained record written into a run folder: the champion, which one it is,
     /// the run's settings object (run.json without provenance) and the build.
-    pub fn to_record(&self, which: Which, settings: &Json) -> Json {
+    pub(crate) fn to_record(&self, which: Which, settings: &Json) -> Json {
         let mut j = json!({
             "format": FORMAT,
             "record": which.name(),

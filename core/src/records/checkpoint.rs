@@ -9,7 +9,7 @@ use serde_json::{json, Value as Json};
 
 /// What a checkpoint holds.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Checkpoint {
+pub(crate) struct Checkpoint {
     /// The run's settings object (run.json without provenance).
     pub settings: Json,
     pub evaluations: u64,

@@ -14,16 +14,16 @@ pub const SET_ASIDE_DONE: &str = "SET_ASIDE_DONE";
 /// Written into `.replaced/` before anything is moved: the settings the force is to (its
 /// run.json's settings object), so that an interrupted force is finished by its own command
 /// and undone by the old one, whatever the kill point.
-pub const FORCE_INTENT: &str = "FORCE_TO.json";
+pub(crate) const FORCE_INTENT: &str = "FORCE_TO.json";
 /// The text of [`SET_ASIDE_DONE`].
-pub const SET_ASIDE_DONE_TEXT: &[u8] = b"the finished run a --force replaces\n";
+pub(crate) const SET_ASIDE_DONE_TEXT: &[u8] = b"the finished run a --force replaces\n";
 
 /// The text of [`FORCE_INTENT`] for a force to `spec`.
-pub fn intent_text(spec: &RunSpec) -> String {
+pub(crate) fn intent_text(spec: &RunSpec) -> String {
     crate::records::pretty(&crate::records::run_record::settings_json(spec))
 }
 
 /// [`FORCE_INTENT`]'s settings, if the text is JSON.
-pub fn read_intent(text: &str) -> Option<Json> {
+pub(crate) fn read_intent(text: &str) -> Option<Json> {
     serde_json::from_str(text).ok()
 }

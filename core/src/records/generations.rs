@@ -27,7 +27,7 @@ pub struct GenerationRecord {
 
 impl GenerationRecord {
     /// The line's values in column order (the checkpoint's form as well).
-    pub fn to_numbers(&self) -> [f64; 7] {
+    pub(crate) fn to_numbers(self) -> [f64; 7] {
         [
             self.generation as f64,
             self.evaluations as f64,
@@ -38,7 +38,7 @@ impl GenerationRecord {
             self.warnings as f64,
         ]
     }
-    pub fn from_numbers(a: [f64; 7]) -> GenerationRecord {
+    pub(crate) fn from_numbers(a: [f64; 7]) -> GenerationRecord {
         GenerationRecord {
             generation: a[0] as u64,
             evaluations: a[1] as u64,

@@ -303,7 +303,7 @@ impl GenomeFile {
 impl Evaluation {
     /// Hold a replayed fitness to the record: under the record's own settings a different
     /// number is an error naming both; under given settings both are returned as a line.
-    pub fn check_fitness(&self, source: &str, replayed: f64) -> Result<Option<String>> {
+    pub(crate) fn check_fitness(&self, source: &str, replayed: f64) -> Result<Option<String>> {
         match self.check {
             FitnessCheck::Nothing => Ok(None),
             FitnessCheck::Exact(recorded) if recorded.to_bits() == replayed.to_bits() => Ok(None),

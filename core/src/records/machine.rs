@@ -4,10 +4,10 @@
 use serde_json::{json, Value as Json};
 
 /// The file's name in a run folder.
-pub const FILE: &str = "machine.json";
+pub(crate) const FILE: &str = "machine.json";
 
 /// machine.json of this process.
-pub fn machine_json(threads: usize, lane_width: usize) -> Json {
+pub(crate) fn machine_json(threads: usize, lane_width: usize) -> Json {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
         .and_then(|c| {

@@ -27,13 +27,13 @@ use serde_json::Value as Json;
 use std::path::Path;
 
 /// The crate's version (Cargo.toml).
-pub const CRATE_VERSION: &str = env!("CARGO_PKG_VERSION");
+pub(crate) const CRATE_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The model's version (CHANGELOG.md): what a study computes. Bumped whenever a result of
 /// the same settings would change.
 pub const MODEL_VERSION: u32 = 3;
 /// The source commit this build was made from (build.rs); "-modified" when the code had
 /// uncommitted changes, "unknown" outside a git checkout.
-pub const COMMIT: &str = env!("GASWALK_COMMIT");
+pub(crate) const COMMIT: &str = env!("GASWALK_COMMIT");
 /// The format of the records this build writes. Format 1: gaswalk 0.1.0's files, which name
 /// no format (and whose champion records carry no settings).
 pub const FORMAT: u64 = 2;
@@ -75,7 +75,7 @@ pub fn version_line() -> &'static str {
 pub const PROVENANCE_KEYS: [&str; 3] = ["format", "gaswalk_version", "made_by"];
 
 /// A record's format: 1 when it names none; a newer format than this build writes is refused.
-pub fn format_of(j: &Json, ctx: &str) -> Result<u64> {
+pub(crate) fn format_of(j: &Json, ctx: &str) -> Result<u64> {
     match j.get("format") {
         None => Ok(1),
         Some(v) => match v.as_u64() {
@@ -113,12 +113,12 @@ pub fn pretty(j: &Json) -> String {
 }
 
 /// Parse JSON text; the error names `ctx`.
-pub fn parse_json(text: &str, ctx: &str) -> Result<Json> {
+pub(crate) fn parse_json(text: &str, ctx: &str) -> Result<Json> {
     serde_json::from_str(text).map_err(|e| Error::Input(format!("{ctx}: not valid JSON: {e}")))
 }
 
 /// Read and parse a JSON file.
-pub fn read_json(path: &Path) -> Result<Json> {
+pub(crate) fn read_json(path: &Path) -> Result<Json> {
     parse_json(
         &crate::files::read_to_string(path)?,
         &path.display().to_string(),

@@ -23,7 +23,7 @@ use std::path::Path;
 /// run.json as stored. Format 1 files have `gaswalk_version` and no `format` or `made_by`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct RunFile {
+pub(crate) struct RunFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub format: Option<u64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -89,7 +89,7 @@ pub fn run_json(spec: &RunSpec) -> Json {
 }
 
 /// Remove the keys that say who wrote a record.
-pub fn strip_provenance(j: &mut Json) {
+pub(crate) fn strip_provenance(j: &mut Json) {
     if let Some(o) = j.as_object_mut() {
         for k in super::PROVENANCE_KEYS {
             o.remove(k);
@@ -98,7 +98,7 @@ pub fn strip_provenance(j: &mut Json) {
 }
 
 /// A run.json object without its provenance: what two runs compare.
-pub fn settings_of(j: &Json) -> Json {
+pub(crate) fn settings_of(j: &Json) -> Json {
     let mut j = j.clone();
     strip_provenance(&mut j);
     j

@@ -2,7 +2,7 @@
 //! between machines and runs); kept on resume for the generations already done.
 
 /// The file's name in a run folder.
-pub const FILE: &str = "timing.csv";
+pub(crate) const FILE: &str = "timing.csv";
 
 /// The file's text: `generation,seconds`, one line per generation, seconds to 0.1 ms.
 pub fn to_csv(timing: &[(u64, f64)]) -> String {
