@@ -340,6 +340,15 @@ fn has_flight(s: &[Sample]) -> bool {
     false
 }
 
+/// Class counts as text: "steps 6, no step 4" (empty for none).
+pub fn classes_text(counts: &[(&str, usize)]) -> String {
+    counts
+        .iter()
+        .map(|(c, n)| format!("{c} {n}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Counts per class of `classes`, in [`CLASSES`] order, classes that occur only.
 pub fn class_counts<'a>(classes: impl IntoIterator<Item = &'a str>) -> Vec<(&'static str, usize)> {
     let mut counts = [0usize; CLASSES.len()];

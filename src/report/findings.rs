@@ -66,6 +66,7 @@ pub fn analyse(results_dir: &Path, compare: Option<&Path>, allow_mixed: bool) ->
     for c in &complaints {
         crate::say!("warning: {c}");
     }
+    let robustness = RobustnessCensus::of(&runs);
     let other = match other {
         None => None,
         Some((dir, (mut other, mut other_complaints))) => {
@@ -79,7 +80,12 @@ pub fn analyse(results_dir: &Path, compare: Option<&Path>, allow_mixed: bool) ->
                 crate::say!("warning: {c}");
             }
             Some(if same_experiment {
-                Other::Protocols(Box::new(protocols::compare_protocols(&runs, dir, &other)))
+                Other::Protocols(Box::new(protocols::compare_protocols(
+                    &runs,
+                    &robustness,
+                    dir,
+                    &other,
+                )))
             } else {
                 Other::Folders(compare_folders(
                     results_dir,
@@ -95,7 +101,7 @@ pub fn analyse(results_dir: &Path, compare: Option<&Path>, allow_mixed: bool) ->
         results_dir: results_dir.to_path_buf(),
         tables: compare_with_paper(&runs),
         gaits: GaitCensus::of(&runs),
-        robustness: RobustnessCensus::of(&runs),
+        robustness,
         varied: VariedCensus::of(&runs),
         mann_whitney: pair_tests(&runs),
         principal: principal::judge(&runs),

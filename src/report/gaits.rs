@@ -1,7 +1,8 @@
 //! The report's gait sections: the census of the runs' peak genomes and their robustness
 //! (docs/model.md section 10).
 use crate::files::CsvFile;
-use crate::report::censuses::{Classes, GaitCensus, RobustnessCensus};
+use crate::report::census::classes_text;
+use crate::report::censuses::{GaitCensus, RobustnessCensus};
 use crate::report::load::TypeResult;
 use crate::report::numbers::plain_number;
 use crate::report::output::Output;
@@ -53,14 +54,6 @@ pub(super) fn census_section(
         plain_number(sm)
     );
     out.csv("gaits.csv", csv);
-}
-
-/// Class counts as the census table writes them: "steps 6, no step 4" (empty: none).
-fn classes_text(c: &Classes) -> String {
-    c.iter()
-        .map(|(c, n)| format!("{c} {n}"))
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 /// The columns of gaits.csv: the run, each champion's census (peak and final best), the

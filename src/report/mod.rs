@@ -82,7 +82,13 @@ const SECTIONS: &[Section] = &[
     |f, md, out| verdicts::render(md, out, &f.principal, &f.support),
     |f, md, out| match &f.other {
         Some(Other::Protocols(c)) => {
-            protocols::protocols_section(md, out, c, (&f.gaits, &f.robustness))
+            let this = protocols::ThisStudy {
+                gaits: &f.gaits,
+                robustness: &f.robustness,
+                principal: &f.principal,
+                support: &f.support,
+            };
+            protocols::protocols_section(md, out, c, this)
         }
         Some(Other::Folders(c)) => compare::render(md, out, c),
         None => {}

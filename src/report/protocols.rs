@@ -6,11 +6,12 @@
 //! with support, walkers and the continuation statement (docs/varied/README.md's questions).
 
 use super::ceiling::{summarise, Ceiling, OWN_REPLICATES};
+use super::census;
 use super::censuses::{
     is_varied, with_trials, Classes, GaitCensus, RobustnessCensus, VariedCensus,
 };
 use super::load::{RunResult, TypeResult};
-use super::{principal, robustness, stats};
+use super::{principal, stats};
 use crate::files::CsvFile;
 use crate::readings::VARIED_TRIALS;
 use crate::records::run_settings::{differences, Aside};
@@ -19,15 +20,12 @@ use crate::rng::{Purpose, Stream};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
-/// Class counts as a table cell: "steps 6, no step 4".
+/// Class counts as a cell of this section's table, "-" for none.
 fn classes_text(c: &Classes) -> String {
-    if c.is_empty() {
-        return "-".into();
+    match c.is_empty() {
+        true => "-".into(),
+        false => census::classes_text(c),
     }
-    c.iter()
-        .map(|(k, n)| format!("{k} {n}"))
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 /// The section of a varied study, and varied_trials.csv (every run's peak: each trial).
@@ -225,17 +223,28 @@ pub(super) struct ProtocolComparison {
     /// with its bootstrap range.
     rho: ((f64, Ceiling), (f64, Ceiling)),
     /// The eleven under each protocol, with their support.
-    this_verdicts: (Vec<principal::Judgement>, Vec<principal::Support>),
+    /// The eleven under the other protocol, with their support (this study's are its
+    /// findings').
     other_verdicts: (Vec<principal::Judgement>, Vec<principal::Support>),
-    trial_s: String,
 }
 
-/// Compare `this` study with `other`, the same experiment under the other protocol.
+/// What the comparison reads of this study's own findings.
+pub(super) struct ThisStudy<'a> {
+    pub gaits: &'a GaitCensus,
+    pub robustness: &'a RobustnessCensus,
+    pub principal: &'a [principal::Judgement],
+    pub support: &'a [principal::Support],
+}
+
+/// Compare `this` study (its runs and its robustness census) with `other`, the same
+/// experiment under the other protocol.
 pub(super) fn compare_protocols(
     this: &[TypeResult],
+    this_robustness: &RobustnessCensus,
     other_dir: &Path,
     other: &[TypeResult],
 ) -> ProtocolComparison {
+    let other_censuses = (GaitCensus::of(other), RobustnessCensus::of(other));
     let protocol = |t: &[TypeResult]| {
         if is_varied(t) {
             "varied"
@@ -261,25 +270,20 @@ pub(super) fn compare_protocols(
         descending_ranks(&col(&|t| t.mean(), 0)),
         descending_ranks(&col(&|t| t.mean(), 1)),
     );
-    let med = |t: &TypeResult| {
-        robustness::median(
-            t.runs
-                .iter()
-                .filter_map(|r| r.robustness.as_ref()?.kept)
-                .collect(),
-        )
-    };
-    let robust = |t: &TypeResult| {
-        t.runs
+    // a type's row of a robustness census (every analysed type has one)
+    let row = |c: &'_ RobustnessCensus, t: &TypeResult| -> (f64, usize) {
+        let r = c
+            .rows
             .iter()
-            .filter(|r| r.robustness.as_ref().is_some_and(|k| k.robust()))
-            .count()
+            .find(|r| r.id == t.net.id)
+            .expect("a row per type");
+        (r.median_kept, r.robust)
     };
     let mut rising = 0;
     let mut moved = Vec::new();
     let mut rows = Vec::new();
     for (i, (a, b)) in pairs.iter().enumerate() {
-        let (ma, mb) = (med(a), med(b));
+        let ((ma, robust_a), (mb, robust_b)) = (row(this_robustness, a), row(&other_censuses.1, b));
         if ma > mb {
             rising += 1;
         }
@@ -292,7 +296,7 @@ pub(super) fn compare_protocols(
         rows.push(ProtocolRow {
             id: a.net.id,
             kept: (ma, mb),
-            robust: (robust(a), robust(b)),
+            robust: (robust_a, robust_b),
             p: mw.p,
             effect_r: mw.effect_r,
             peak: (a.peak(), b.peak()),
@@ -307,11 +311,9 @@ pub(super) fn compare_protocols(
         rows,
         rising,
         moved,
-        other_censuses: (GaitCensus::of(other), RobustnessCensus::of(other)),
+        other_censuses,
         rho: rank_correlation(&pairs),
-        this_verdicts: (principal::judge(this), principal::support(this)),
         other_verdicts: (principal::judge(other), principal::support(other)),
-        trial_s: robustness::ChangeNames::of(&this[0].runs[0].eval).trial_s,
     }
 }
 
@@ -320,8 +322,9 @@ pub(super) fn protocols_section(
     md: &mut String,
     out: &mut Output,
     c: &ProtocolComparison,
-    (ga, ha): (&GaitCensus, &RobustnessCensus),
+    this: ThisStudy,
 ) {
+    let (ga, ha) = (this.gaits, this.robustness);
     let (pa, pb) = c.protocols;
     let _ = writeln!(
         md,
@@ -387,7 +390,7 @@ pub(super) fn protocols_section(
         ]);
     }
     let (gb, hb) = &c.other_censuses;
-    let t = c.trial_s.as_str();
+    let t = ha.names.trial_s.as_str();
     let overall = if ha.median_kept > hb.median_kept && ha.robust > hb.robust {
         "rises"
     } else if ha.median_kept < hb.median_kept && ha.robust < hb.robust {
@@ -419,7 +422,7 @@ pub(super) fn protocols_section(
         }
     );
     // the eleven under both
-    let ((ja, sa), (jb, sb)) = (&c.this_verdicts, &c.other_verdicts);
+    let ((ja, sa), (jb, sb)) = ((this.principal, this.support), &c.other_verdicts);
     let _ = writeln!(
         md,
         "**The eleven principal results under both protocols** ({} hold under `{pa}`, {} under `{pb}`; support: the fraction of bootstrap replicates in which a result holds):\n\n| # | result | {pa} | support | {pb} | support |\n|---|---|---|---|---|---|",
