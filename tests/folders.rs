@@ -1155,3 +1155,56 @@ fn an_extension_meeting_an_unwritable_run_folder_changes_no_run() {
     // made writable again, the same command extends both
     study("2").ok();
 }
+
+/// A force journal whose intent this build cannot read (FORCE_TO.json of a newer record
+/// format, or edited) is neither restored, finished nor replaced: every command refuses it,
+/// naming the file, and changes nothing; with the intent as the force wrote it, the forced
+/// command finishes the force.
+#[test]
+fn a_force_journal_whose_intent_this_build_cannot_read_is_refused_and_kept() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = fast_config(tmp.path());
+    let dir = tmp.path().join("r");
+    let args = evolve_args(&dir, &cfg, 2);
+    Gw::new(&args).ok();
+    let before = result_bytes(&dir);
+    let mut forced = args.clone();
+    forced.push("--force".into());
+    let o = Gw::new(&forced)
+        .env("GASWALK_ABORT_AT_RENAME", "2")
+        .output();
+    assert!(!o.status.success());
+    let intent = dir.join(".replaced").join("FORCE_TO.json");
+    let written = std::fs::read_to_string(&intent).unwrap();
+    // every file but the folder's lock (which holds the last command's process id)
+    let every_file = || {
+        common::files_under(&dir)
+            .into_iter()
+            .filter(|p| !p.ends_with(".lock"))
+            .map(|p| (p.clone(), std::fs::read(&p).unwrap()))
+            .collect::<Vec<_>>()
+    };
+    for unreadable in [
+        // a newer record format
+        written.replacen('{', "{\"format\": 99,", 1),
+        "{\"type\": \"1R\"}".to_string(),
+        "not json".to_string(),
+    ] {
+        std::fs::write(&intent, &unreadable).unwrap();
+        let seen = every_file();
+        for a in [&args, &forced] {
+            let err = Gw::new(a).exits(2);
+            assert!(
+                err.contains("FORCE_TO.json") && err.contains("cannot read"),
+                "{unreadable}: {err}"
+            );
+            assert!(every_file() == seen, "{unreadable}: nothing changed");
+        }
+    }
+    std::fs::write(&intent, &written).unwrap();
+    Gw::new(&forced).ok();
+    assert!(
+        result_bytes(&dir) == before,
+        "the same settings give the same run"
+    );
+}

@@ -234,10 +234,24 @@ impl RunDir {
     /// restored over the run or deleted with the journal: refused, naming it, nothing changed.
     fn check_journal(&self) -> Result<()> {
         let aside = self.path.join(REPLACED);
-        if !aside.is_dir()
-            || aside.join(FORCE_INTENT).exists()
-            || aside.join(SET_ASIDE_DONE).exists()
-        {
+        let intent = aside.join(FORCE_INTENT);
+        if aside.is_dir() && intent.exists() {
+            // written whole (atomically) by a force: a file that is not the settings of a
+            // run is another build's (a newer record format) or edited, never this build's
+            // journal of 0.1.0 (which has none)
+            let text = read_to_string(&intent)?;
+            let ctx = intent.display().to_string();
+            let read = crate::records::force_journal::read_intent(&text)
+                .ok_or_else(|| Error::Input(format!("{ctx}: not JSON")))
+                .and_then(|j| spec_of(&j, &ctx));
+            if let Err(e) = read {
+                return input(format!(
+                    "{e}: the settings of an interrupted --force that this build cannot read, so the run folder is neither restored nor replaced. Finish or undo that force with the gaswalk that made it, or move {} out of the run folder",
+                    aside.display()
+                ));
+            }
+        }
+        if !aside.is_dir() || intent.exists() || aside.join(SET_ASIDE_DONE).exists() {
             return Ok(());
         }
         let intent_temp = format!(".{FORCE_INTENT}.tmp");
