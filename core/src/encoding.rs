@@ -25,7 +25,7 @@ const TAU_EXPONENT_BINS: usize =
 /// What one coordinate of the flat vector holds.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Coordinate {
-    /// e.g. "node3.bias", "node3.tau.f", "node3.weights[5]" (nodes 1-based, as in the files).
+    /// e.g. "node3.bias", "node3.tau.f", `node3.weights[5]` (nodes 1-based, as in the files).
     pub name: String,
     pub lower: f64,
     pub upper: f64,

@@ -22,7 +22,7 @@ pub struct Traced {
     pub state: bool,
     /// Gas concentrations and emission (eqs. 16-18).
     pub gas: bool,
-    /// The gain k_i = P[p_i] modulated by the gases (eq. 19).
+    /// The gain k_i = P\[p_i\] modulated by the gases (eq. 19).
     pub gain: bool,
     /// Adaptive weights (eqs. 5-14).
     pub plastic: bool,
@@ -76,7 +76,7 @@ pub struct TraceStep {
     pub gas1: Vec<f32>,
     pub gas2: Vec<f32>,
     pub emitting: Vec<f32>,
-    /// Per node: the gain k_i = P[p_i] this step (eq. 19); empty without gas modulation.
+    /// Per node: the gain k_i = P\[p_i\] this step (eq. 19); empty without gas modulation.
     pub gain: Vec<f32>,
     /// Mean, minimum and maximum of the n x n adaptive weights (3R, 4R: w_ji; 5R: m_ji);
     /// `None` for a type without plasticity.
@@ -176,7 +176,7 @@ fn read_step(after: &AfterStep, traced: Traced, network_dt: f64) -> TraceStep {
 
 impl Trace {
     /// The CSV's columns: step, t_s, contact_left, contact_right, then per node
-    /// out_<i> (and y_<i>, gas1_<i>, gas2_<i>, emitting_<i>, gain_<i> where traced), then
+    /// `out_<i>` (and `y_<i>`, `gas1_<i>`, `gas2_<i>`, `emitting_<i>`, `gain_<i>` where traced), then
     /// plastic_mean, plastic_min, plastic_max (PNNs).
     pub fn columns(&self) -> Vec<String> {
         let mut c: Vec<String> = ["step", "t_s", "contact_left", "contact_right"]

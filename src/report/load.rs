@@ -170,7 +170,7 @@ pub(super) fn read_run(dir: &Path) -> Result<RunResult> {
 }
 
 /// Every finished run under `root` (`<root>/<type>/seed<k>`), and complaints about the rest:
-/// a partial run, a run that fails a check of [`read_run`], or a second copy of a (type,
+/// a partial run, a run that fails a check of `read_run`, or a second copy of a (type,
 /// seed) is listed under "Not included" with the reason, never tabulated.
 pub fn load(root: &Path) -> Result<(Vec<TypeResult>, Vec<String>)> {
     if !root.is_dir() {

@@ -11,7 +11,7 @@
 //! An evaluation of several trials (`evaluation = "varied"`, docs/model.md section 13) puts
 //! each trial in a lane of its own, with the lane's own simulation constants
 //! (`BipedLanes::sim`), so its five trials fill lanes as five genomes would; its outcome is
-//! returned once the last of them ends ([`Outcome::worst_of`], in trial order).
+//! returned once the last of them ends (`Outcome::worst_of`, in trial order).
 
 use super::trial::{Outcome, Usage};
 use crate::genome::types::NetType;

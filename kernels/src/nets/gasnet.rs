@@ -1,6 +1,6 @@
 //! GasNets (docs/model.md section 3): 6R, 7R, 10I, 11I, 12I (gas, no leak); 8R, 13I (leak, no gas,
 //! eq. 21); 9R, 14I (leak and gas, eq. 22). Update order of one network step:
-//! 1. gas concentrations (eqs. 16-18); 2. gain k_i = P[p_i] (index form of eq. 19);
+//! 1. gas concentrations (eqs. 16-18); 2. gain k_i = P\[p_i\] (index form of eq. 19);
 //! 3. outputs from the previous step (eq. 15); 4. emission switches.
 
 use super::gas;
@@ -8,7 +8,7 @@ use super::layout::{GasNetInput, Layout, Sensor};
 use crate::lane::Lane;
 use crate::math::{floor, logistic, tanh};
 
-/// P[p] for p in 0..=12, P = {-4, -2, -1, -1/2, -1/4, -1/8, 0, 1/8, 1/4, 1/2, 1, 2, 4}:
+/// P\[p\] for p in 0..=12, P = {-4, -2, -1, -1/2, -1/4, -1/8, 0, 1/8, 1/4, 1/2, 1, 2, 4}:
 /// sign(p - 6) 2^(|p - 6| - 4), and 0 at p = 6.
 #[inline(always)]
 pub fn gain_from_index<L: Lane>(p: L) -> L {

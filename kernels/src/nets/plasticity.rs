@@ -66,8 +66,8 @@ pub fn adapt<L: Lane>(w: L, eta: L, dw: L) -> L {
 ///   computed only for the (lane, node) pairs whose node uses that rule, as vectors over j in
 ///   lane-major order, then scattered back into lanes (about a quarter of the pairs).
 ///
-/// `weights`: [n*n] at j*n+i, in [0, 1]; `x`: [n] presynaptic activity; `y`: [n]
-/// postsynaptic activity; `rules`, `rate`: [n] per postsynaptic node.
+/// `weights`: \[n*n\] at j*n+i, in \[0, 1\]; `x`: \[n\] presynaptic activity; `y`: \[n\]
+/// postsynaptic activity; `rules`, `rate`: \[n\] per postsynaptic node.
 #[inline(always)]
 pub fn adapt_all<L: Lane, const N: usize>(
     n: usize,
