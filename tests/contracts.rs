@@ -19,6 +19,7 @@ mod folders;
 mod ga_settings;
 mod golden;
 mod layers;
+mod library;
 mod misuse;
 mod networks;
 mod packaging;

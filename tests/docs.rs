@@ -118,3 +118,27 @@ fn every_csv_column_the_tool_writes_is_documented() {
         missing.join("\n")
     );
 }
+
+/// docs/guide.md's "From Rust" example is tests/library.rs's, line for line (that test runs
+/// it), so the guide's code compiles and does what it says.
+#[test]
+fn the_guides_rust_example_is_the_tested_one() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let guide = std::fs::read_to_string(root.join("docs/guide.md")).unwrap();
+    let block = guide
+        .split("## From Rust")
+        .nth(1)
+        .and_then(|s| s.split("```rust\n").nth(1))
+        .and_then(|s| s.split("\n```").next())
+        .expect("docs/guide.md has a Rust block under \"From Rust\"");
+    let test = std::fs::read_to_string(root.join("tests/library.rs")).unwrap();
+    let tested: Vec<&str> = test
+        .split("// guide: begin\n")
+        .nth(1)
+        .and_then(|s| s.split("    // guide: end").next())
+        .expect("tests/library.rs marks the guide's lines")
+        .lines()
+        .map(|l| l.strip_prefix("    ").unwrap_or(l))
+        .collect();
+    assert_eq!(block.lines().collect::<Vec<_>>(), tested);
+}
