@@ -16,7 +16,7 @@ pub(crate) fn is_varied(types_res: &[TypeResult]) -> bool {
     types_res
         .iter()
         .flat_map(|t| &t.runs)
-        .any(|r| r.eval.evaluation == Evaluation::Varied)
+        .any(|r| r.spec.eval.evaluation == Evaluation::Varied)
 }
 
 /// Gait classes and how many of each, in the census's order (classes with none left out).
@@ -129,7 +129,7 @@ fn of_type(t: &TypeResult) -> Vec<&Robustness> {
 
 impl RobustnessCensus {
     pub(crate) fn of(types_res: &[TypeResult]) -> RobustnessCensus {
-        let names = ChangeNames::of(&types_res[0].runs[0].eval);
+        let names = ChangeNames::of(&types_res[0].runs[0].spec.eval);
         let rows = types_res
             .iter()
             .map(|t| {

@@ -41,14 +41,14 @@ pub(super) fn figures_for(name: &str, t: &TypeResult) -> Result<Output> {
     let (rep, title) = replay_titled(t, r);
     let samples = &rep.samples[..=rep.end()];
     let frames = frame_indices(samples.len(), 8);
-    let p = crate::phenotype::decode(&r.peak.genome, &r.eval.readings, r.peak.weights_key());
+    let p = crate::phenotype::decode(&r.peak.genome, &r.spec.eval.readings, r.peak.weights_key());
     network::network_diagram(
         &mut out,
         &figure(&format!("{name}_network")),
         &network::NetDiagram {
             title: format!("Network of {title}"),
             p: &p,
-            readings: &r.eval.readings,
+            readings: &r.spec.eval.readings,
         },
     )?;
     plots::joint_angles(
@@ -56,7 +56,7 @@ pub(super) fn figures_for(name: &str, t: &TypeResult) -> Result<Output> {
         &figure(&format!("{name}_figure1")),
         samples,
         &format!("Joint angles, {title}"),
-        figure_window(&frames, r.eval.model.network_dt),
+        figure_window(&frames, r.spec.eval.model.network_dt),
     )?;
     stick_figure(&mut out, &format!("{name}_figure2"), &rep, r, &title)?;
     Ok(out)
@@ -69,9 +69,14 @@ fn figure(stem: &str) -> PathBuf {
 
 /// The peak genome's trial replayed, and the title its figures carry.
 pub(super) fn replay_titled(t: &TypeResult, r: &RunResult) -> (crate::replay::Replay, String) {
-    let rep = replay(&r.peak.genome, r.peak.weights_key(), &r.eval, r.eval.steps);
+    let rep = replay(
+        &r.peak.genome,
+        r.peak.weights_key(),
+        &r.spec.eval,
+        r.spec.eval.steps,
+    );
     let ending = if rep.ended_at.is_some() {
-        format!(", fell at {:.2} s", rep.duration(&r.eval))
+        format!(", fell at {:.2} s", rep.duration(&r.spec.eval))
     } else {
         ", upright at the end".to_string()
     };
@@ -104,7 +109,7 @@ pub(super) fn stick_figure(
         &figure(file),
         samples,
         &frames,
-        &r.eval.model,
+        &r.spec.eval.model,
         &format!("Stick figures, {title}"),
     )
 }
@@ -136,7 +141,7 @@ pub(super) fn gallery(out: &mut Output, types_res: &[TypeResult]) -> Result<Stri
             let samples = &rep.samples[..=rep.end()];
             out.add(
                 figure(&animation),
-                plots::animation_svg(samples, &r.eval.model, 4, &format!("{class}: {title}")).into_bytes(),
+                plots::animation_svg(samples, &r.spec.eval.model, 4, &format!("{class}: {title}")).into_bytes(),
             );
             let c = r.census.as_ref().expect("classified");
             let text = format!(

@@ -158,9 +158,9 @@ pub(super) fn design_gaps(types_res: &[TypeResult]) -> Vec<String> {
         };
         gaps.push(format!("{} {unit} (the paper: 200)", g.join(" / ")));
     }
-    let steps: std::collections::BTreeSet<usize> = all.iter().map(|r| r.eval.steps).collect();
+    let steps: std::collections::BTreeSet<usize> = all.iter().map(|r| r.spec.eval.steps).collect();
     if steps.iter().any(|s| *s != 800) {
-        let dt = all[0].eval.model.network_dt;
+        let dt = all[0].spec.eval.model.network_dt;
         let t: Vec<String> = steps
             .iter()
             .map(|s| format!("{} s", super::numbers::plain_number(*s as f64 * dt)))

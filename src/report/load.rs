@@ -37,7 +37,6 @@ pub struct RunResult {
     pub settings: Json,
     /// The settings, typed: what the report compares between runs and folders.
     pub spec: RunSpec,
-    pub eval: EvalSettings,
     /// The cyclic detector and the gait census of the peak genome's trial.
     pub gait: Option<Gait>,
     pub census: Option<Census>,
@@ -160,7 +159,6 @@ pub(super) fn read_run(dir: &Path) -> Result<RunResult> {
         final_best,
         spec: rec.spec(),
         settings: rec.json,
-        eval: rec.eval,
         gait: None,
         census: None,
         final_census: None,
@@ -361,16 +359,16 @@ pub(super) fn analyse_runs(types_res: &mut [TypeResult]) {
     types_res.par_iter_mut().for_each(|t| {
         t.runs.par_iter_mut().for_each(|r| {
             let same = r.final_best.evaluation == r.peak.evaluation;
-            let (gait, census) = if r.eval.evaluation == Evaluation::Paper {
-                analyse_trial(&r.peak, &r.eval)
+            let (gait, census) = if r.spec.eval.evaluation == Evaluation::Paper {
+                analyse_trial(&r.peak, &r.spec.eval)
             } else {
-                let (peak, replays) = trials_of(&r.peak, &r.eval);
-                let nominal = analyse_replay(&replays[0], &r.eval);
-                let worst_census = analyse_replay(&replays[peak.worst], &r.eval).1;
+                let (peak, replays) = trials_of(&r.peak, &r.spec.eval);
+                let nominal = analyse_replay(&replays[0], &r.spec.eval);
+                let worst_census = analyse_replay(&replays[peak.worst], &r.spec.eval).1;
                 let final_best = if same {
                     peak.clone()
                 } else {
-                    trials_of(&r.final_best, &r.eval).0
+                    trials_of(&r.final_best, &r.spec.eval).0
                 };
                 r.trials = Some(VariedTrials {
                     peak,
@@ -383,11 +381,11 @@ pub(super) fn analyse_runs(types_res: &mut [TypeResult]) {
             r.final_census = Some(if same {
                 census.clone()
             } else {
-                analyse_trial(&r.final_best, &r.eval).1
+                analyse_trial(&r.final_best, &r.spec.eval).1
             });
             r.robustness = Some(robustness::census(
                 &r.peak,
-                &r.eval,
+                &r.spec.eval,
                 census.fitness,
                 census.upright,
             ));
