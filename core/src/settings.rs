@@ -339,7 +339,7 @@ pub const GASNET_INPUTS: [&str; 3] = ["paper", "source_input", "original"];
 /// The values of `fall`, the default first.
 pub const FALLS: [&str; 2] = ["com", "hip"];
 
-pub(crate) fn gasnet_input_name(g: GasNetInput) -> &'static str {
+pub fn gasnet_input_name(g: GasNetInput) -> &'static str {
     match g {
         GasNetInput::Paper => "paper",
         GasNetInput::SourceInput => "source_input",

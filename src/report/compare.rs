@@ -154,11 +154,7 @@ pub(super) fn render(md: &mut String, out: &mut Output, c: &FolderComparison) {
 pub(super) fn batching_of(t: &[TypeResult]) -> String {
     let modes: std::collections::BTreeSet<&str> = t
         .iter()
-        .flat_map(|t| {
-            t.runs
-                .iter()
-                .map(|r| r.settings["batching"].as_str().unwrap_or("?"))
-        })
+        .flat_map(|t| t.runs.iter().map(|r| r.spec.batching.name()))
         .collect();
     modes.into_iter().collect::<Vec<_>>().join("+")
 }

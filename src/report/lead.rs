@@ -1,4 +1,5 @@
 //! "What evolved", the lead of report.md: what the runs' champions do, in words.
+use crate::readings::Evaluation;
 use crate::records::run_settings::{differences, differences_named, Aside};
 use crate::report::census::Census;
 use crate::report::load::RunResult;
@@ -145,10 +146,8 @@ pub(super) fn design_gaps(types_res: &[TypeResult]) -> Vec<String> {
         });
     }
     let all: Vec<&RunResult> = types_res.iter().flat_map(|t| &t.runs).collect();
-    let generations: std::collections::BTreeSet<u64> = all
-        .iter()
-        .filter_map(|r| r.settings["generations"].as_u64())
-        .collect();
+    let generations: std::collections::BTreeSet<u64> =
+        all.iter().map(|r| r.spec.generations).collect();
     if generations.iter().any(|g| *g < 200) {
         let g: Vec<String> = generations.iter().map(|g| g.to_string()).collect();
         let unit = if g == ["1"] {
@@ -221,14 +220,11 @@ pub(super) fn header(
     complaints: &[String],
     allow_mixed: bool,
 ) -> usize {
-    let settings = &types_res[0].runs[0].settings;
-    let modes: std::collections::BTreeSet<String> = types_res
+    let first = &types_res[0].runs[0];
+    let spec = &first.spec;
+    let modes: std::collections::BTreeSet<&str> = types_res
         .iter()
-        .flat_map(|t| {
-            t.runs
-                .iter()
-                .map(|r| r.settings["batching"].as_str().unwrap_or("?").to_string())
-        })
+        .flat_map(|t| t.runs.iter().map(|r| r.spec.batching.name()))
         .collect();
     let total_runs: usize = types_res.iter().map(|t| t.runs.len()).sum();
     let _ = writeln!(md, "# gaswalk report\n");
@@ -243,21 +239,22 @@ pub(super) fn header(
         } else {
             "all with the same settings"
         },
-        settings["generations"],
-        settings["batching"].as_str().unwrap_or("?"),
-        settings["gasnet_input"].as_str().unwrap_or("?"),
-        settings["trial_steps"],
-        match settings.get("evaluation").and_then(|e| e.as_str()) {
+        spec.generations,
+        spec.batching.name(),
+        crate::settings::gasnet_input_name(spec.eval.gasnet_input),
+        spec.eval.steps,
+        match spec.eval.evaluation {
             // the paper's protocol is not named (its reports read as before)
-            Some(e) => format!(
-                ", evaluation `{e}` (each evaluation the worst of five trials in slightly different simulations, docs/model.md section 13)"
+            Evaluation::Paper => String::new(),
+            e => format!(
+                ", evaluation `{}` (each evaluation the worst of five trials in slightly different simulations, docs/model.md section 13)",
+                e.name()
             ),
-            None => String::new(),
         },
-        crate::records::made_by_text(settings),
+        crate::records::made_by_text(&first.settings),
         modes.into_iter().collect::<Vec<_>>().join(", ")
     );
-    let own = own_settings(&types_res[0].runs[0].spec);
+    let own = own_settings(spec);
     if !own.is_empty() {
         let _ = writeln!(
             md,
@@ -276,7 +273,7 @@ pub(super) fn header(
     // "What evolved" goes here (report::SECTIONS puts it in)
     let lead_at = md.len();
     if allow_mixed {
-        let base = &types_res[0].runs[0].spec;
+        let base = spec;
         let _ = writeln!(
             md,
             "**Settings per type** (where they differ from the first run's):\n"
