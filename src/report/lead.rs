@@ -1,6 +1,6 @@
 //! "What evolved", the lead of report.md: what the runs' champions do, in words.
 use crate::readings::Evaluation;
-use crate::records::run_settings::{differences, differences_named, Aside};
+use crate::records::run_settings::{differences, differences_named, rows, Aside};
 use crate::report::census::Census;
 use crate::report::load::RunResult;
 use crate::report::load::TypeResult;
@@ -167,17 +167,17 @@ pub(super) fn design_gaps(types_res: &[TypeResult]) -> Vec<String> {
         gaps.push(format!("{} trials (the paper: 20 s)", t.join(" / ")));
     }
     // the GA's parameters are the paper's unless run.json names them (docs/model.md section 5)
-    if let Some(ga) = all.iter().find_map(|r| r.settings.get("ga")) {
-        let defaults = crate::settings::GaParams::default();
-        let named: Vec<String> = ga
-            .as_object()
+    let paper_ga = crate::settings::GaParams::default();
+    if let Some(r) = all.iter().find(|r| r.spec.ga != paper_ga) {
+        let paper = RunSpec {
+            ga: paper_ga,
+            ..r.spec.clone()
+        };
+        let named: Vec<String> = rows(&r.spec)
             .into_iter()
-            .flatten()
-            .filter(|(k, v)| {
-                let mut d = defaults.clone();
-                d.set(k, v.as_f64(), "").is_ok() && d != defaults
-            })
-            .map(|(k, v)| format!("ga.{k} = {v}"))
+            .zip(rows(&paper))
+            .filter(|((k, x), (_, y))| k.starts_with("ga.") && x != y)
+            .map(|((k, x), _)| format!("{k} = {x}"))
             .collect();
         gaps.push(format!(
             "the GA's parameters not the paper's ({})",
