@@ -16,19 +16,20 @@ fn git(args: &[&str]) -> Option<String> {
         .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
+/// The code that computes results, from this crate's folder (core/) in the workspace's
+/// checkout: its edits make a build "-modified".
+const CODE: [&str; 6] = [
+    "src",
+    "Cargo.toml",
+    "../kernels/src",
+    "../kernels/Cargo.toml",
+    "../Cargo.toml",
+    "../Cargo.lock",
+];
+
 fn main() {
-    // rerun when the checked-out commit, the index or the sources change
-    // (paths from this crate's folder, core/, in the workspace's checkout)
-    for p in [
-        "../.git/HEAD",
-        "../.git/index",
-        "src",
-        "Cargo.toml",
-        "../kernels/src",
-        "../kernels/Cargo.toml",
-        "../Cargo.toml",
-        "../Cargo.lock",
-    ] {
+    // rerun when the checked-out commit, the index or the code change
+    for p in ["../.git/HEAD", "../.git/index"].iter().chain(&CODE) {
         println!("cargo:rerun-if-changed={p}");
     }
     if let Some(head) = git(&["symbolic-ref", "-q", "HEAD"]) {
@@ -36,19 +37,8 @@ fn main() {
     }
     let commit = git(&["rev-parse", "--short=12", "HEAD"]).unwrap_or_else(|| "unknown".into());
     // uncommitted changes to the code (not to docs or results) make the build "-modified"
-    let modified = git(&[
-        "status",
-        "--porcelain",
-        "--untracked-files=no",
-        "--",
-        "src",
-        "Cargo.toml",
-        "../kernels/src",
-        "../kernels/Cargo.toml",
-        "../Cargo.toml",
-        "../Cargo.lock",
-    ])
-    .is_some_and(|s| !s.is_empty());
+    let status = ["status", "--porcelain", "--untracked-files=no", "--"];
+    let modified = git(&[&status[..], &CODE[..]].concat()).is_some_and(|s| !s.is_empty());
     let id = if modified && commit != "unknown" {
         format!("{commit}-modified")
     } else {

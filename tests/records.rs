@@ -535,7 +535,7 @@ fn settings_are_compared_as_typed_values_generated_from_the_tables() {
         edited["model"]["hip_stiffness"],
         old["model"]["hip_stiffness"]
     );
-    let same = parse_run_record(edited, "edited").unwrap().spec();
+    let same = parse_run_record(edited, "edited").unwrap().spec;
     assert!(differences(&spec, &same, Aside::Nothing, ("a", "b")).is_empty());
     // a difference names the key and both values, as run.json writes them
     let mut other = spec.clone();

@@ -114,11 +114,11 @@ pub(super) fn read_run(dir: &Path) -> Result<RunResult> {
         .and_then(|p| p.file_name())
         .and_then(|n| n.to_str())
         .unwrap_or("");
-    let own = format!("seed{}", rec.seed);
-    if folder != own || type_folder != rec.net.id {
+    let own = format!("seed{}", rec.spec.seed);
+    if folder != own || type_folder != rec.spec.net.id {
         return Err(Error::Input(format!(
             "{ctx}: its run.json is type {} seed {}, which belongs in {}/{own}; a run is tabulated only from its own folder",
-            rec.net.id, rec.seed, rec.net.id
+            rec.spec.net.id, rec.spec.seed, rec.spec.net.id
         )));
     }
     let history = parse_csv(
@@ -129,16 +129,16 @@ pub(super) fn read_run(dir: &Path) -> Result<RunResult> {
     let final_best = read_champion(&dir.join("final_best.json"))?;
     check_complete(
         &history,
-        rec.generations,
-        rec.ga.population() as u64,
+        rec.spec.generations,
+        rec.spec.ga.population() as u64,
         peak.fitness,
     )
     .map_err(|why| Error::Input(format!("{ctx}: {why}")))?;
     for (c, name) in [(&peak, "peak.json"), (&final_best, "final_best.json")] {
-        if c.genome.net.id != rec.net.id || c.seed != rec.seed {
+        if c.genome.net.id != rec.spec.net.id || c.seed != rec.spec.seed {
             return Err(Error::Input(format!(
                 "{ctx}/{name}: a genome of type {} seed {}, not of this run (type {} seed {})",
-                c.genome.net.id, c.seed, rec.net.id, rec.seed
+                c.genome.net.id, c.seed, rec.spec.net.id, rec.spec.seed
             )));
         }
     }
@@ -149,7 +149,7 @@ pub(super) fn read_run(dir: &Path) -> Result<RunResult> {
         )));
     }
     Ok(RunResult {
-        seed: rec.seed,
+        seed: rec.spec.seed,
         dir: dir.to_path_buf(),
         curve: history
             .iter()
@@ -157,7 +157,7 @@ pub(super) fn read_run(dir: &Path) -> Result<RunResult> {
             .collect(),
         peak,
         final_best,
-        spec: rec.spec(),
+        spec: rec.spec,
         settings: rec.json,
         gait: None,
         census: None,

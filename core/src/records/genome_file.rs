@@ -149,14 +149,14 @@ pub fn parse_genome_file(
         },
     };
     if let Some((r, from)) = &run {
-        if r.net.id != champion.genome.net.id || r.seed != champion.seed {
+        if r.spec.net.id != champion.genome.net.id || r.spec.seed != champion.seed {
             return Err(Error::Input(format!(
                 "{ctx}: a {} record of seed {}, but {} says type {} seed {}: it is not this record's run. Give its settings with --config FILE",
                 champion.genome.net.id,
                 champion.seed,
                 from.describe(),
-                r.net.id,
-                r.seed
+                r.spec.net.id,
+                r.spec.seed
             )));
         }
     }
@@ -248,7 +248,7 @@ impl GenomeFile {
             ),
             (None, Some(rec)) => match &rec.run {
                 Some((run, from)) => (
-                    run.eval.clone(),
+                    run.spec.eval.clone(),
                     from.clone(),
                     if same_key {
                         FitnessCheck::Exact(rec.champion.fitness)

@@ -9,7 +9,6 @@
 use super::{format_of, MadeBy, FORMAT};
 use crate::error::{Error, Result};
 use crate::genome::types;
-use crate::genome::types::NetType;
 use crate::readings::Evaluation;
 use crate::settings::{
     fall_name, gasnet_input_name, parse_fall, parse_gasnet_input, Batching, EvalSettings, GaParams,
@@ -104,17 +103,14 @@ pub(crate) fn settings_of(j: &Json) -> Json {
     j
 }
 
-/// A run.json read back and checked: its type, seed and evaluation settings.
+/// A run.json read back and checked: the file as read and the run's settings, typed.
 #[derive(Clone, Debug)]
 pub struct RunRecord {
     /// The file as read (settings and provenance).
     pub json: Json,
-    pub net: &'static NetType,
-    pub seed: u64,
-    pub generations: u64,
-    pub batching: Batching,
-    pub eval: EvalSettings,
-    pub ga: GaParams,
+    /// The run's settings: what two runs compare (`records::run_settings`). The lane
+    /// width, which decides no result and is not recorded, is the default.
+    pub spec: RunSpec,
     pub format: u64,
 }
 
@@ -123,25 +119,12 @@ impl RunRecord {
     pub fn settings(&self) -> Json {
         settings_of(&self.json)
     }
-
-    /// The run's settings, typed: what two runs compare (`records::run_settings`). The lane
-    /// width, which decides no result and is not recorded, is the default.
-    pub fn spec(&self) -> RunSpec {
-        RunSpec {
-            net: self.net,
-            seed: self.seed,
-            generations: self.generations,
-            batching: self.batching,
-            eval: self.eval.clone(),
-            ga: self.ga.clone(),
-        }
-    }
 }
 
 /// A settings object (run.json, the settings a champion record or a checkpoint embeds,
 /// FORCE_TO.json) as typed settings, checked as [`parse_run_record`] checks run.json.
 pub fn spec_of(json: &Json, ctx: &str) -> Result<RunSpec> {
-    Ok(parse_run_record(json.clone(), ctx)?.spec())
+    Ok(parse_run_record(json.clone(), ctx)?.spec)
 }
 
 /// Read run.json (any format this build knows).
@@ -162,12 +145,14 @@ pub fn parse_run_record(json: Json, ctx: &str) -> Result<RunRecord> {
     let ga = ga_of(&file, ctx)?;
     Ok(RunRecord {
         json,
-        net,
-        seed: file.seed,
-        generations: file.generations,
-        batching,
-        eval,
-        ga,
+        spec: RunSpec {
+            net,
+            seed: file.seed,
+            generations: file.generations,
+            batching,
+            eval,
+            ga,
+        },
         format,
     })
 }
