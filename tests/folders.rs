@@ -37,6 +37,15 @@ fn evolve_args(out: &Path, cfg: &str, generations: u32) -> Vec<String> {
     )
 }
 
+/// A finished 2-generation run in `<tmp>/r` and the command line that made it.
+fn finished_run(tmp: &Path) -> (PathBuf, Vec<String>) {
+    let cfg = fast_config(tmp);
+    let dir = tmp.join("r");
+    let args = evolve_args(&dir, &cfg, 2);
+    Gw::new(&args).ok();
+    (dir, args)
+}
+
 fn same_results(a: &Path, b: &Path) {
     for f in RESULTS {
         let x = std::fs::read(a.join(f)).unwrap_or_else(|e| panic!("{}/{f}: {e}", a.display()));
@@ -1055,10 +1064,7 @@ fn a_refused_report_leaves_no_lock_file_behind() {
 #[test]
 fn a_replaced_folder_without_a_journal_is_refused_and_a_persons_file_in_one_is_kept() {
     let tmp = tempfile::tempdir().unwrap();
-    let cfg = fast_config(tmp.path());
-    let dir = tmp.path().join("r");
-    let args = evolve_args(&dir, &cfg, 2);
-    Gw::new(&args).ok();
+    let (dir, args) = finished_run(tmp.path());
     let results = || result_bytes(&dir);
     let before = results();
     let aside = dir.join(".replaced");
@@ -1163,10 +1169,7 @@ fn an_extension_meeting_an_unwritable_run_folder_changes_no_run() {
 #[test]
 fn a_force_journal_whose_intent_this_build_cannot_read_is_refused_and_kept() {
     let tmp = tempfile::tempdir().unwrap();
-    let cfg = fast_config(tmp.path());
-    let dir = tmp.path().join("r");
-    let args = evolve_args(&dir, &cfg, 2);
-    Gw::new(&args).ok();
+    let (dir, args) = finished_run(tmp.path());
     let before = result_bytes(&dir);
     let mut forced = args.clone();
     forced.push("--force".into());
